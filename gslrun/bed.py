@@ -57,7 +57,7 @@ class BedSpec:
             "schema": BED_SCHEMA,
             "decks": deck_fingerprint(),
             "material": self.material.physics(),
-            "fidelity": self.fidelity.to_dict(),
+            "fidelity": self.fidelity.settling_dict(),
             "dims": self.dims.to_dict(),
             "box_top": self.box_top,
             "gravity": self.gravity,

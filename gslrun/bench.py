@@ -76,6 +76,8 @@ class Point:
     gravity: float
     omega: float
     durations: Durations = Durations()
+    seed: int = 1
+    start_shift: float = 0.0  # m: a replica on the same bed (see REPLICA_SHIFT)
     status: str = "pending"
     folder: Path | None = None
     meta: dict = field(default_factory=dict)
@@ -92,7 +94,14 @@ KNOB_STEPS = {
     "bed_depth_factor": (0.3,),
     "output_interval": (0.01,),
     "rolling_model": ("epsd2", "none"),
+    "freeze_beyond": (1.0, 0.5),
+    "stiffness_scales_with_gravity": (True,),
 }
+
+#: Replica k of a point starts the wheel k * REPLICA_SHIFT further along the
+#: same bed.  A run is chaotic: identical decks but for omega's tenth digit
+#: gave 9.7 and 12.7 mm of sinkage, so every accuracy claim needs the spread.
+REPLICA_SHIFT = 0.002
 
 
 def knob_variants(base: Fidelity, material: Material, steps: dict[str, Iterable] | None = None) -> list[Variant]:
@@ -106,7 +115,8 @@ def knob_variants(base: Fidelity, material: Material, steps: dict[str, Iterable]
                 variants.append(Variant(f"{base.name} rolling={value}", knob, base, mat))
             else:
                 fid = dataclasses.replace(base, **{knob: value})
-                variants.append(Variant(f"{base.name} {knob}={value:g}", knob, fid, material))
+                shown = f"{value:g}" if isinstance(value, float) else str(value)
+                variants.append(Variant(f"{base.name} {knob}={shown}", knob, fid, material))
     return variants
 
 
@@ -124,7 +134,8 @@ def point_spec(point: Point, wheel: WheelGeometry):
         gravity=point.gravity, theta_deg=point.condition.theta_deg, omega=point.omega,
         wheel=wheel, material=v.material, fidelity=v.fidelity,
         sink_time=d.sink / scale, drive_time=d.drive / scale,
-        output_interval=v.fidelity.output_interval / scale, bed_length=v.bed_length)
+        output_interval=v.fidelity.output_interval / scale, bed_length=v.bed_length,
+        seed=point.seed, start_shift=point.start_shift)
 
 
 def estimated_cost(point: Point, wheel: WheelGeometry) -> float:
@@ -144,8 +155,11 @@ def run_point(point: Point, out: Path, bed_cache: Path, profile: LaunchProfile,
     """
     from .wheel_run import run_wheel
 
+    from .sweep import scene_fingerprint
+
     spec = point_spec(point, wheel)
-    key = stable_hash(spec.inputs())
+    # the scene's code is part of a point's identity, as in a sweep
+    key = stable_hash({"inputs": spec.inputs(), "scene": scene_fingerprint()})
     folder = out / "points" / key
     point.folder = folder
     done, failed = folder / "done.json", folder / "failed.json"
@@ -330,7 +344,7 @@ def score(points: list[Point], refs: dict[str, Point], n_grousers: int) -> list[
 
 # ---- the benchmark as a whole ----------------------------------------------------
 
-SECTIONS = ("knobs", "presets", "gsl", "stability")
+SECTIONS = ("knobs", "presets", "gsl", "stability", "spread")
 
 
 @dataclass(frozen=True)
@@ -347,6 +361,9 @@ class BenchPlan:
     stiffnesses: tuple[float, ...]
     stability_durations: Durations
     stability_condition: Condition | None = None  # default: the first condition
+    replicas: int = 1  # runs per scene in the spread section (start shifts on one bed)
+    spread: tuple[tuple[str, dict], ...] = ()  # (name, changes to the base) scored with replicas
+    seeds: tuple[int, ...] = ()  # bed seeds of the base scene in the spread section
 
 
 def full_plan() -> BenchPlan:
@@ -362,6 +379,11 @@ def full_plan() -> BenchPlan:
         stiffnesses=(2e6, 5e6, 1e7, 2e7, 5e7, 1e8),
         stability_durations=Durations(0.2, 0.4),
         stability_condition=Condition("reference-earth", gsl.EARTH_GRAVITY, ref.omega * math.sqrt(6), 0.0),
+        replicas=4,
+        spread=(("standard", {}), ("standard freeze_beyond=1", {"freeze_beyond": 1.0}),
+                ("standard freeze_beyond=0.5", {"freeze_beyond": 0.5}),
+                ("standard E=2e7", {"youngs_modulus": 2e7})),
+        seeds=(1, 2, 3, 4),
     )
 
 
@@ -374,6 +396,7 @@ def quick_plan() -> BenchPlan:
         conditions=(moon,), durations=Durations(0.2, 0.4),
         knob_steps={"rayleigh_fraction": (0.35,)}, presets=("tiny",),
         dt_fractions=(0.25, 3.0), stiffnesses=(), stability_durations=Durations(0.1, 0.2),
+        replicas=2, spread=(("tiny", {}),), seeds=(1, 2),
     )
 
 
@@ -393,8 +416,8 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     unique: dict[str, Point] = {}
 
     def point(variant: Variant, cond: Condition, gravity: float, omega: float,
-              durations: Durations = plan.durations) -> Point:
-        p = Point(variant, cond, gravity, omega, durations)
+              durations: Durations = plan.durations, seed: int = 1, shift: float = 0.0) -> Point:
+        p = Point(variant, cond, gravity, omega, durations, seed=seed, start_shift=shift)
         return unique.setdefault(stable_hash(point_spec(p, wheel).inputs()), p)
 
     refs = {first.name: point(Variant(plan.reference.name, "reference", plan.reference, material),
@@ -412,6 +435,13 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     stability += [point(Variant(f"E={e:.0e}", "youngs_modulus", dataclasses.replace(base, youngs_modulus=e),
                                 material), cond_s, cond_s.gravity, cond_s.omega, stab_d) for e in plan.stiffnesses]
 
+    spread_variants = [refs[first.name].variant] + [
+        Variant(name, "spread", dataclasses.replace(base, **changes), material) for name, changes in plan.spread]
+    replicas = {v.name: [point(v, first, first.gravity, first.omega, shift=k * REPLICA_SHIFT)
+                         for k in range(plan.replicas)] for v in spread_variants}
+    base_variant = Variant(plan.base, "preset", base, material)
+    seeded = [point(base_variant, first, first.gravity, first.omega, seed=sd) for sd in plan.seeds]
+
     wanted: list[Point] = []
     if {"knobs", "presets", "gsl"} & set(sections):
         wanted += list(refs.values())
@@ -423,6 +453,8 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
         wanted += list(tests.values())
     if "stability" in sections:
         wanted += stability
+    if "spread" in sections:
+        wanted += [p for ps in replicas.values() for p in ps] + seeded
     todo = list({id(p): p for p in wanted}.values())
     todo.sort(key=lambda p: -estimated_cost(p, wheel))
     say(f"{len(todo)} distinct wheel runs, {jobs} at a time, costliest first")
@@ -460,6 +492,15 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
                      "time step that ran. A run that blew up was stopped by the runner with a typed error "
                      "(status `blow-up: kind`) instead of returning numbers."])
         written["stability"] = out / "stability.md"
+    if "spread" in sections:
+        rows = spread_rows(replicas, refs[first.name].variant.name, seeded, plan.base)
+        write_table(rows, out / "spread", "Spread of repeated runs, and errors of means",
+                    [f"Condition `{first.name}`. Each scene ran {plan.replicas} times on one bed, the wheel "
+                     f"started {REPLICA_SHIFT * 1e3:g} mm further each time; `{plan.base} (bed seeds)` ran on "
+                     f"{len(plan.seeds)} independently packed beds instead. sd: standard deviation of the runs' "
+                     "steady values; err_*: difference of means against the reference's mean (h, P relative); "
+                     "noise_*: two standard errors of that difference, so an error below it is noise."])
+        written["spread"] = out / "spread.md"
     atomic_write_json(out / "bench.json", {
         "sections": list(sections), "wall_s": time.perf_counter() - start, "jobs": jobs,
         "reference": _describe(refs[first.name]) if refs[first.name].status == "ok" else None,
@@ -488,6 +529,40 @@ def _gsl_row(key, target: Point, test: Point, ref: Point | None, n: int) -> dict
         "target_vs_reference_err_s": target_vs_ref.get("err_s_steady"),
         "test_wall_s": point_row(test)["wall_s"], "target_wall_s": point_row(target)["wall_s"],
     }
+
+
+def _stats(points: list[Point]) -> dict:
+    ok = [p for p in points if p.status == "ok"]
+    out = {"runs": len(points), "ok": len(ok)}
+    for m in ("s", "h", "P"):
+        vals = np.array([p.meta["steady"][f"{m}_mean"] for p in ok], float)
+        out[f"{m}_mean"] = float(vals.mean()) if len(vals) else math.nan
+        out[f"{m}_sd"] = float(vals.std(ddof=1)) if len(vals) > 1 else math.nan
+    cpu = [point_row(p)["cpu_s"] for p in ok]
+    out["cpu_s"] = float(np.median(cpu)) if cpu else math.nan
+    out["grains"] = point_row(ok[0])["grains"] if ok else None
+    return out
+
+
+def spread_rows(replicas: dict[str, list[Point]], reference: str, seeded: list[Point], base: str) -> list[dict]:
+    """Mean and spread of each scene's replicas; errors of means against the reference's mean."""
+    groups = {**replicas, f"{base} (bed seeds)": seeded}
+    stats = {name: _stats(ps) for name, ps in groups.items()}
+    ref = stats[reference]
+    rows = []
+    for name, st in stats.items():
+        row = {"variant": name, "condition": "", "status": "ok" if st["ok"] == st["runs"] else f"{st['ok']}/{st['runs']} ok",
+               **st}
+        if name != reference and st["ok"] and ref["ok"]:
+            for m, rel in (("s", False), ("h", True), ("P", True)):
+                diff = abs(st[f"{m}_mean"] - ref[f"{m}_mean"])
+                se = math.sqrt(np.nan_to_num(st[f"{m}_sd"]) ** 2 / st["ok"] + np.nan_to_num(ref[f"{m}_sd"]) ** 2 / ref["ok"])
+                scale = abs(ref[f"{m}_mean"]) if rel else 1.0
+                row[f"err_{m}"] = diff / scale
+                row[f"noise_{m}"] = 2 * se / scale
+            row["cost_vs_reference"] = st["cpu_s"] / ref["cpu_s"] if ref["cpu_s"] else math.nan
+        rows.append(row)
+    return rows
 
 
 def _stability_rows(points: list[Point], n: int) -> list[dict]:

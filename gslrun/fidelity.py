@@ -70,6 +70,11 @@ class Fidelity:
     stiffness_scales_with_gravity: bool = False
     stiffness_reference_gravity: float = 9.81
     fill_height_ratio: float = 1.56  # fill region height / bed depth (measured: settles to ~depth)
+    # Frozen far field: grains further than this many wheel diameters beyond
+    # the wheel's rim (along x) are not integrated and their mutual contacts
+    # are not computed; the window follows the wheel between deck chunks.
+    # None integrates the whole bed.  See docs/benchmarks.md for its cost.
+    freeze_beyond: float | None = None
 
     def __post_init__(self) -> None:
         if not 0 <= self.polydispersity < 0.5:
@@ -78,6 +83,8 @@ class Fidelity:
         # are accepted so that the stability benchmark can show where.
         if not 0 < self.rayleigh_fraction <= 5.0:
             raise ConfigError(f"fidelity {self.name}: rayleigh_fraction must lie in (0, 5]")
+        if self.freeze_beyond is not None and self.freeze_beyond <= 0:
+            raise ConfigError(f"fidelity {self.name}: freeze_beyond must be positive (wheel diameters) or None")
         if self.particle_radius <= 0 or self.youngs_modulus <= 0:
             raise ConfigError(f"fidelity {self.name}: radius and Young's modulus must be positive")
 
@@ -152,9 +159,16 @@ class Fidelity:
     def to_dict(self) -> dict:
         return asdict(self)
 
+    def settling_dict(self) -> dict:
+        """The fields a bed's settling can depend on (drive-only knobs left out, so they reuse beds)."""
+        return {k: v for k, v in asdict(self).items() if k not in DRIVE_ONLY_FIELDS}
+
     def with_changes(self, **changes) -> "Fidelity":
         return replace(self, **changes)
 
+
+# Read by the wheel deck only; changing them must not settle a new bed.
+DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond"})
 
 # Figures measured on this machine are in docs/wheel-scene.md.
 PRESETS: dict[str, Fidelity] = {

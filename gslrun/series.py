@@ -152,6 +152,7 @@ class LogFacts:
     rayleigh_measured: float | None = None  # f_ts[1] as LIGGGHTS computed it
     skin_ratio_max: float | None = None  # f_ts[3]: displacement per step / skin
     complete: bool = False
+    active_counts: list = field(default_factory=list)  # grains in the frozen far field's window, per update
 
     def phase_totals(self, phase: str) -> dict:
         runs = [r for r in self.runs if r[0] == phase]
@@ -201,6 +202,8 @@ def parse_log(text: str) -> LogFacts:
             facts.complete = True
         elif name == "SUNK":
             facts.sunk = {k: _num(v) for k, v in kv.items()}
+        elif name == "WINDOW":
+            facts.active_counts.append(int(_num(kv.get("active", "nan"))))
         elif name == "HUB":
             facts.hub_mass = _num(kv.get("mass", "nan"))
     facts.rayleigh_measured, facts.skin_ratio_max = _timestep_check(text)

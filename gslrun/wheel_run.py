@@ -57,6 +57,9 @@ class WheelRunSpec:
     drive_time: float
     output_interval: float
     seed: int = 1
+    # Start the wheel this far (m) beyond the preset's start: a replica on the
+    # same bed, whose grain-scale history differs (a cheap way to sample noise).
+    start_shift: float = 0.0
     write_vtk: bool = False
     bed_length: float | None = None  # None: sized from the travel
     max_lost_grains: int | None = None  # None: max(5, 0.1 % of the bed)
@@ -67,6 +70,8 @@ class WheelRunSpec:
             raise ConfigError("gravity must be positive")
         if not -60 < self.theta_deg < 60:
             raise ConfigError("slope angle must lie within (-60, 60) degrees")
+        if not 0 <= self.start_shift <= 0.5 * self.wheel.diameter:
+            raise ConfigError("start_shift must lie in [0, D/2]")
         if self.sink_time < 0 or self.drive_time <= 0 or self.output_interval <= 0:
             raise ConfigError("sink_time >= 0, drive_time > 0 and output_interval > 0 are required")
 
@@ -83,6 +88,7 @@ class WheelRunSpec:
             "drive_time": self.drive_time,
             "output_interval": self.output_interval,
             "seed": self.seed,
+            "start_shift": self.start_shift,
             "write_vtk": self.write_vtk,
             "bed_length": self.bed_length,
         }
@@ -134,7 +140,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, case_dir:
 
     # placement: lowest grouser tip a quarter grain above the surface under the wheel
     r_out = wheel.outer_radius
-    x0 = fid.start_x(wheel)
+    x0 = fid.start_x(wheel) + spec.start_shift
     xs, zs = surface["x"].to_numpy(), surface["z"].to_numpy()
     under = (xs > x0 - r_out) & (xs < x0 + r_out)
     z_surf = float(zs[under].max()) if under.any() else float(np.interp(x0, xs, zs))
@@ -189,12 +195,25 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, case_dir:
         # "far above the surface", and low enough that the mesh is still inside the box
         "z_max": min(z0 + 0.5 * wheel.diameter, box["zhi"] - r_out - 0.1 * wheel.diameter),
         "x_min": r_out + 0.5 * fid.max_radius,
-        "x_stop": length - x0,
+        "x_stop": length - fid.start_x(wheel),  # the same clear margin as at the start
+        "freeze": freeze_window(fid, wheel, v_rim, chunk_steps * dt),
         "write_vtk": spec.write_vtk,
         "vtk_every": max(1, int(round(max(spec.output_interval, 0.02) / dt))),
         # for the record
         "z_surface_start": z_surf,
     }
+
+
+def freeze_window(fid, wheel: WheelGeometry, v_rim: float, chunk_time: float) -> dict | None:
+    """Distances behind and ahead of the axle kept active (None: the whole bed).
+
+    Ahead, the window also holds the travel one chunk can reach at the rim
+    speed plus the travel margin, so the wheel never meets frozen soil.
+    """
+    if fid.freeze_beyond is None:
+        return None
+    reach = wheel.outer_radius + fid.freeze_beyond * wheel.diameter
+    return {"behind": reach, "ahead": reach + v_rim * chunk_time * (1.0 + fid.travel_margin)}
 
 
 def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
@@ -211,7 +230,8 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     case_dir.mkdir(parents=True, exist_ok=True)
     bspec = bed_spec_for(spec)
     t0 = time.perf_counter()
-    bed = get_bed(bspec, Path(bed_cache), profile)
+    # absolute: the decks run inside their own folders
+    bed = get_bed(bspec, Path(bed_cache).resolve(), profile)
     bed_wall = time.perf_counter() - t0
     surface = bed.track_surface(spec.wheel.width / 2.0)
     atomic_write_text(case_dir / "surface.csv", surface.to_csv(index=False, float_format="%.7g"))
@@ -293,6 +313,7 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
         # per CPU-second of the solver processes: independent of other load on the machine
         "solver_cpu_time_s": cpu.cpu_s,
         "particle_steps_per_cpu_s": (_all_particle_steps(facts) / cpu.cpu_s) if cpu.cpu_s else None,
+        "frozen_far_field": _window_record(ctx["freeze"], facts.active_counts, bed.n_grains),
         "mesh": {k: report[k] for k in ("n_triangles", "min_angle_deg", "max_neighbours", "degenerate")},
         "ranks": profile.ranks,
         "steady": steady,
@@ -304,6 +325,14 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     atomic_write_text(case_dir / SERIES_CSV, series.to_csv(index=False, float_format="%.8g"))
     atomic_write_json(case_dir / META_JSON, _jsonable(meta))
     return WheelResult(series=series, metadata=meta, case_dir=case_dir)
+
+
+def _window_record(freeze: dict | None, active_counts: list, n_grains: int) -> dict | None:
+    if freeze is None:
+        return None
+    mean_active = float(np.mean(active_counts)) if active_counts else math.nan
+    return {**freeze, "updates": len(active_counts), "mean_active_grains": mean_active,
+            "mean_active_fraction": mean_active / n_grains if n_grains else math.nan}
 
 
 def _all_particle_steps(facts) -> int:
@@ -417,6 +446,20 @@ def _jsonable(obj):
     return obj
 
 
+def _with_overrides(fid, assignments: list[str]):
+    """``fid`` with FIELD=VALUE overrides (values read as YAML scalars: 1e7, true, null)."""
+    import yaml
+
+    fields = {f.name for f in dataclasses.fields(fid)}
+    changes = {}
+    for item in assignments:
+        name, sep, value = item.partition("=")
+        if not sep or name not in fields:
+            raise ConfigError(f"--set {item!r}: expected FIELD=VALUE with FIELD one of {', '.join(sorted(fields))}")
+        changes[name] = yaml.safe_load(value)
+    return fid.with_changes(**changes) if changes else fid
+
+
 def main(argv: list[str] | None = None) -> int:
     """One wheel run from the command line (a developer's tool; studies use `gslrun sweep`).
 
@@ -444,12 +487,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--ranks", type=int, default=1)
     p.add_argument("--vtk", action="store_true", help="write VTK/STL frames to CASE/post")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override a fidelity field, e.g. freeze_beyond=1.0 (repeatable)")
     p.add_argument("--case", type=Path, required=True)
     p.add_argument("--beds", type=Path, required=True, help="bed cache folder")
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     try:
-        fid = get_fidelity(a.fidelity)
+        fid = _with_overrides(get_fidelity(a.fidelity), a.set)
         spec = WheelRunSpec(gravity=a.gravity, theta_deg=a.theta, omega=a.omega,
                             wheel=WheelGeometry(mass=a.mass), material=load_material(a.material),
                             fidelity=fid, sink_time=a.sink, drive_time=a.drive,

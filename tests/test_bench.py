@@ -1,4 +1,5 @@
 """Benchmark: the Pareto front (pure) and the quick benchmark on the real binary."""
+import dataclasses
 import math
 
 import pytest
@@ -34,9 +35,7 @@ def test_knob_variants_move_one_knob_at_a_time():
     variants = bench.knob_variants(base, load_material(FJS1))
     assert variants[0].fidelity == base
     for v in variants[1:]:
-        changed = [k for k in ("particle_radius", "youngs_modulus", "rayleigh_fraction", "bed_width_factor",
-                               "bed_depth_factor", "output_interval")
-                   if getattr(v.fidelity, k) != getattr(base, k)]
+        changed = [f.name for f in dataclasses.fields(base) if getattr(v.fidelity, f.name) != getattr(base, f.name)]
         changed += ["rolling_model"] if v.material.rolling_model != "cdt" else []
         assert changed == [v.knob], v.name
 
@@ -47,8 +46,8 @@ def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
     from conftest import FJS1
 
     written = bench.run_bench(load_material(FJS1), tmp_path, bench.quick_plan(),
-                              sections=("knobs", "gsl", "stability"))
-    for name in ("knobs", "pareto", "gsl", "stability"):
+                              sections=("knobs", "gsl", "stability", "spread"))
+    for name in ("knobs", "pareto", "gsl", "stability", "spread"):
         assert written[name].is_file(), name
     import pandas as pd
 
@@ -62,6 +61,12 @@ def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
     statuses = dict(zip(stability["rayleigh_fraction"], stability["status"]))
     assert statuses[0.25] == "ok"
     assert statuses[3.0].startswith("blow-up"), "a time step of 3 t_R must be caught, not returned"
+    spread = pd.read_csv(tmp_path / "spread.csv").set_index("variant")
+    assert set(spread.index) == {"tiny-fine", "tiny", "tiny (bed seeds)"}
+    assert (spread["ok"] == 2).all()
+    # a shifted start and another bed seed each give a different run
+    assert spread.loc["tiny", "s_sd"] > 0 and spread.loc["tiny (bed seeds)", "h_sd"] > 0
+    assert spread.loc["tiny", "noise_h"] > 0 and math.isfinite(spread.loc["tiny", "err_h"])
 
 
 def test_report_only_runs_nothing_and_marks_missing_points(tmp_path):

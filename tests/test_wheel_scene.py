@@ -196,3 +196,25 @@ def test_concurrent_cases_settle_a_bed_once(tmp_path):
     other = get_bed(bed_spec_for(_spec(0, seed=8)), cache, PROFILE)
     assert other.folder != results[0].folder
     assert other.surface["z"].to_numpy().tolist() != results[0].surface["z"].to_numpy().tolist()
+
+
+def test_frozen_far_field_follows_the_wheel_and_keeps_the_weight_balance(tmp_path, bed_cache, cases):
+    """With the far field frozen, fewer grains move, the window advances with
+    the axle, and the run still balances the weight and drives forward."""
+    import dataclasses
+
+    flat = cases(0)
+    fid = dataclasses.replace(get_fidelity("tiny"), freeze_beyond=0.3)
+    spec = dataclasses.replace(_spec(0), fidelity=fid, bed_length=flat.metadata["bed"]["dims"]["length"])
+    res = run_wheel(spec, tmp_path / "frozen", bed_cache, PROFILE)
+    meta = res.metadata
+    assert meta["bed"]["reused"], "a drive-only knob must not settle a new bed"
+    window = meta["frozen_far_field"]
+    assert window["updates"] >= 3
+    assert 0.2 < window["mean_active_fraction"] < 0.95
+    log = (res.case_dir / "log.liggghts").read_text()
+    los = [float(line.split("lo=")[1].split()[0]) for line in log.splitlines() if line.startswith("GSLRUN_WINDOW")]
+    assert los[-1] > los[0], "the window must move with the wheel"
+    assert meta["grains_lost"] == 0
+    assert res.steady["Fz_mean"] == pytest.approx(WheelGeometry().mass * G, rel=0.10)
+    assert res.steady["V_mean"] > 0 and -1 <= res.steady["s_mean"] <= 1
