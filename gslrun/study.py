@@ -128,6 +128,13 @@ class MethodsSection(_Strict):
     equal_mass: EmptyMethod | None = None
 
 
+class FidelitySection(pydantic.BaseModel):
+    """A preset and changes to its fields: ``{preset: standard, freeze_beyond: null}``."""
+
+    model_config = pydantic.ConfigDict(extra="allow")
+    preset: str = "standard"
+
+
 class StudyFile(_Strict):
     name: str = pydantic.Field(pattern=r"^[A-Za-z0-9_.-]+$")
     material: str
@@ -135,7 +142,7 @@ class StudyFile(_Strict):
     target: TargetSection = TargetSection()
     conditions: ConditionsSection
     durations: DurationsSection = DurationsSection()
-    fidelity: str = "standard"
+    fidelity: str | FidelitySection = "standard"
     seeds: list[int] = pydantic.Field(default_factory=lambda: [1], min_length=1)
     methods: MethodsSection = MethodsSection(gsl=GslMethod())
     output: str | None = None
@@ -209,7 +216,7 @@ class Study:
     path: Path
     material_path: Path
     material: Material
-    fidelity: str
+    fidelity: "Fidelity"  # the preset with the study's changes
     target_gravity: float
     methods: tuple[Method, ...]
     cases: tuple[Case, ...]
@@ -239,7 +246,7 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
         raise ConfigError(f"{path}: material: file not found: {material_path}")
     material = load_material(material_path)
 
-    _check_fidelity(parsed.fidelity, path)
+    fidelity = _fidelity(parsed.fidelity, path)
     methods = _methods(parsed, path)
     conditions = _conditions(parsed.conditions)
     if len(set(conditions)) != len(conditions):
@@ -251,23 +258,52 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     cases = []
     for condition in conditions:
         for seed in parsed.seeds:
-            target = _target_spec(parsed, condition, seed)
+            target = _target_spec(parsed, condition, seed, fidelity)
             tests = {m.name: _test_spec(m, target) for m in methods}
             cases.append(Case(condition, seed, target, tests))
 
     out = Path(output_dir or (parsed.output if parsed.output else Path("runs") / parsed.name))
     if not out.is_absolute() and parsed.output and not output_dir:
         out = path.parent / out
-    return Study(parsed.name, path, material_path, material, parsed.fidelity, target_g,
+    return Study(parsed.name, path, material_path, material, fidelity, target_g,
                  tuple(methods), tuple(cases), Path(out), raw)
 
 
-def _check_fidelity(name: str, path: Path) -> None:
+def _fidelity(section: "str | FidelitySection", path: Path):
+    """The study's fidelity: a preset, with the fields it changes checked by name and type."""
+    import dataclasses
+
     from . import fidelity
 
+    name, changes = (section, {}) if isinstance(section, str) else (section.preset, dict(section.model_extra or {}))
+    where = "fidelity" if isinstance(section, str) else "fidelity.preset"
     if name not in fidelity.PRESETS:
         names = ", ".join(fidelity.PRESETS)
-        raise ConfigError(f"{path}: fidelity: unknown preset {name!r}; choose one of {names}")
+        raise ConfigError(f"{path}: {where}: unknown preset {name!r}; choose one of {names}")
+    base = fidelity.PRESETS[name]
+    fields = {f.name: f for f in dataclasses.fields(base) if f.name != "name"}
+    for key, value in changes.items():
+        if key not in fields:
+            raise ConfigError(f"{path}: fidelity.{key}: not a fidelity field; choose from {', '.join(sorted(fields))}")
+        changes[key] = _field_value(key, value, str(fields[key].type), path)
+    try:
+        return base.with_changes(**changes)
+    except ConfigError as err:
+        raise ConfigError(f"{path}: fidelity: {err}") from None
+
+
+def _field_value(key: str, value, annotation: str, path: Path):
+    """``value`` checked against the field's annotation ("float", "bool", "float | None")."""
+    is_number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if annotation == "bool":
+        ok, kind = isinstance(value, bool), "true or false"
+    elif "None" in annotation:
+        ok, kind = value is None or is_number, "a number or null"
+    else:
+        ok, kind = is_number, "a number"
+    if not ok:
+        raise ConfigError(f"{path}: fidelity.{key}: expected {kind}, got {value!r}")
+    return float(value) if is_number else value
 
 
 def _methods(parsed: StudyFile, path: Path) -> list[Method]:
@@ -297,11 +333,9 @@ def _conditions(section: ConditionsSection) -> list[Condition]:
     return found
 
 
-def _target_spec(parsed: StudyFile, condition: Condition, seed: int) -> RunSpec:
-    from . import fidelity
-
+def _target_spec(parsed: StudyFile, condition: Condition, seed: int, fidelity) -> RunSpec:
     w, d = parsed.wheel, parsed.durations
-    interval = d.output_interval or fidelity.PRESETS[parsed.fidelity].output_interval
+    interval = d.output_interval or fidelity.output_interval
     return RunSpec(
         gravity=parsed.target.gravity, mass=w.mass, diameter=w.diameter, width=w.width,
         n_grousers=w.n_grousers, grouser_height=w.grouser_height,

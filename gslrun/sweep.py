@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from . import engine, fidelity as fidelity_mod
+from . import engine
 from .decks import templates_dir
 from .errors import GslrunError
 from .study import RunSpec, Study
@@ -124,7 +124,7 @@ def run_inputs(study: Study, spec: RunSpec, fingerprint: str) -> dict:
     return {
         "run": dataclasses.asdict(spec),
         "material": study.material.physics(),
-        "fidelity": fidelity_mod.get_fidelity(study.fidelity).to_dict(),
+        "fidelity": study.fidelity.to_dict(),
         "scene": fingerprint,
     }
 
@@ -178,7 +178,7 @@ def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,
         grouser_height=s.grouser_height, grouser_thickness=s.grouser_thickness, mass=s.mass)
     spec = wheel_run.WheelRunSpec(
         gravity=s.gravity, theta_deg=s.theta_deg, omega=s.omega, wheel=wheel,
-        material=study.material, fidelity=fidelity_mod.get_fidelity(study.fidelity),
+        material=study.material, fidelity=study.fidelity,
         sink_time=s.sink_time, drive_time=s.drive_time, output_interval=s.output_interval,
         seed=s.seed, write_vtk=write_vtk)
     result = wheel_run.run_wheel(spec, state.folder.resolve(), bed_cache_dir(study), profile)

@@ -87,6 +87,25 @@ def test_unknown_fidelity_lists_the_presets(write_study):
         load_study(write_study({"fidelity": "ultra"}))
 
 
+def test_fidelity_mapping_changes_named_fields_of_a_preset(write_study):
+    study = load_study(write_study({"fidelity": {"preset": "tiny", "freeze_beyond": 0.8, "youngs_modulus": 6e6}}))
+    assert study.fidelity.name == "tiny"
+    assert study.fidelity.freeze_beyond == 0.8 and study.fidelity.youngs_modulus == 6e6
+    assert load_study(write_study({"fidelity": {"preset": "tiny", "freeze_beyond": None}})).fidelity.freeze_beyond is None
+
+
+@pytest.mark.parametrize("section, words", [
+    ({"preset": "tiny", "radius": 0.01}, r"fidelity\.radius: not a fidelity field"),
+    ({"preset": "tiny", "youngs_modulus": "soft"}, r"fidelity\.youngs_modulus: expected a number"),
+    ({"preset": "tiny", "stiffness_scales_with_gravity": 1}, r"fidelity\.stiffness_scales_with_gravity: expected true or false"),
+    ({"preset": "tiny", "freeze_beyond": -1}, r"fidelity: .*freeze_beyond must be positive"),
+    ({"preset": "ultra"}, r"fidelity\.preset: unknown preset 'ultra'"),
+])
+def test_fidelity_mapping_errors_name_the_field(write_study, section, words):
+    with pytest.raises(ConfigError, match=words):
+        load_study(write_study({"fidelity": section}))
+
+
 def test_missing_study_file_and_bad_yaml(tmp_path):
     with pytest.raises(ConfigError, match="file not found"):
         load_study(tmp_path / "none.yaml")
@@ -107,4 +126,4 @@ def test_shipped_studies_load():
     paper = load_study(STUDIES / "omura2025.yaml")
     assert len(paper.cases) == 10 and len(paper.runs()) == 20
     quick = load_study(STUDIES / "quick.yaml")
-    assert quick.fidelity == "quick" and len(quick.runs()) >= 2
+    assert quick.fidelity.name == "quick" and len(quick.runs()) >= 2
