@@ -493,13 +493,15 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
                      "(status `blow-up: kind`) instead of returning numbers."])
         written["stability"] = out / "stability.md"
     if "spread" in sections:
-        rows = spread_rows(replicas, refs[first.name].variant.name, seeded, plan.base)
+        rows = spread_rows(replicas, refs[first.name].variant.name, seeded, plan.base, n)
         write_table(rows, out / "spread", "Spread of repeated runs, and errors of means",
                     [f"Condition `{first.name}`. Each scene ran {plan.replicas} times on one bed, the wheel "
                      f"started {REPLICA_SHIFT * 1e3:g} mm further each time; `{plan.base} (bed seeds)` ran on "
                      f"{len(plan.seeds)} independently packed beds instead. sd: standard deviation of the runs' "
                      "steady values; err_*: difference of means against the reference's mean (h, P relative); "
-                     "noise_*: two standard errors of that difference, so an error below it is noise."])
+                     "noise_*: two standard errors of that difference, so an error below it is noise. "
+                     "rmse_s_between_runs: mean pairwise RMSE of the pitch-averaged slip series, the floor "
+                     "under an RMSE between two single runs."])
         written["spread"] = out / "spread.md"
     atomic_write_json(out / "bench.json", {
         "sections": list(sections), "wall_s": time.perf_counter() - start, "jobs": jobs,
@@ -531,9 +533,14 @@ def _gsl_row(key, target: Point, test: Point, ref: Point | None, n: int) -> dict
     }
 
 
-def _stats(points: list[Point]) -> dict:
+def _stats(points: list[Point], n_grousers: int) -> dict:
     ok = [p for p in points if p.status == "ok"]
     out = {"runs": len(points), "ok": len(ok)}
+    # mean pairwise RMSE between the runs' pitch-averaged slip: the floor under
+    # any RMSE between two single runs (a GSL prediction against its target)
+    pitch = compare.grouser_pitch_time(n_grousers, ok[0].omega) if ok else 0.0
+    out["rmse_s_between_runs"] = (compare.seed_spread([p.series for p in ok], pitch)["s"]["seed_rmse_pitch_avg"]
+                                  if len(ok) > 1 else math.nan)
     for m in ("s", "h", "P"):
         vals = np.array([p.meta["steady"][f"{m}_mean"] for p in ok], float)
         out[f"{m}_mean"] = float(vals.mean()) if len(vals) else math.nan
@@ -544,10 +551,11 @@ def _stats(points: list[Point]) -> dict:
     return out
 
 
-def spread_rows(replicas: dict[str, list[Point]], reference: str, seeded: list[Point], base: str) -> list[dict]:
+def spread_rows(replicas: dict[str, list[Point]], reference: str, seeded: list[Point], base: str,
+                n_grousers: int) -> list[dict]:
     """Mean and spread of each scene's replicas; errors of means against the reference's mean."""
     groups = {**replicas, f"{base} (bed seeds)": seeded}
-    stats = {name: _stats(ps) for name, ps in groups.items()}
+    stats = {name: _stats(ps, n_grousers) for name, ps in groups.items()}
     ref = stats[reference]
     rows = []
     for name, st in stats.items():
