@@ -382,7 +382,9 @@ def full_plan() -> BenchPlan:
         replicas=4,
         spread=(("standard", {}), ("standard freeze_beyond=1", {"freeze_beyond": 1.0}),
                 ("standard freeze_beyond=0.5", {"freeze_beyond": 0.5}),
-                ("standard E=2e7", {"youngs_modulus": 2e7})),
+                ("standard E=2e7", {"youngs_modulus": 2e7}),
+                ("standard E ~ g", {"stiffness_scales_with_gravity": True}),
+                ("standard freeze_beyond=1, E ~ g", {"freeze_beyond": 1.0, "stiffness_scales_with_gravity": True})),
         seeds=(1, 2, 3, 4),
     )
 

@@ -127,3 +127,7 @@ def test_shipped_studies_load():
     assert len(paper.cases) == 10 and len(paper.runs()) == 20
     quick = load_study(STUDIES / "quick.yaml")
     assert quick.fidelity.name == "quick" and len(quick.runs()) >= 2
+    before = load_study(STUDIES / "benchmarks" / "omura2025-before.yaml")
+    assert before.fidelity.freeze_beyond is None and not before.fidelity.stiffness_scales_with_gravity
+    # the same cases as the paper study, only the scene differs
+    assert [c.condition for c in before.cases] == [c.condition for c in paper.cases]
