@@ -184,7 +184,6 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, case_dir:
                 "dx": x0 - park["x"], "dy": 0.0 - park["y"], "dz": z0 - park["z"]},
         "stl": STL,
         "sink_steps": sink_steps,
-        "sink_chunks": -(-sink_steps // chunk_steps),
         "chunk_steps": chunk_steps,
         "drive_steps": drive_steps,
         "drive_chunks": -(-drive_steps // chunk_steps),
