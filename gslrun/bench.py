@@ -384,7 +384,12 @@ def full_plan() -> BenchPlan:
                 ("standard freeze_beyond=0.5", {"freeze_beyond": 0.5}),
                 ("standard E=2e7", {"youngs_modulus": 2e7}),
                 ("standard E ~ g", {"stiffness_scales_with_gravity": True}),
-                ("standard freeze_beyond=1, E ~ g", {"freeze_beyond": 1.0, "stiffness_scales_with_gravity": True})),
+                ("standard freeze_beyond=1, E ~ g", {"freeze_beyond": 1.0, "stiffness_scales_with_gravity": True}),
+                # the reference's bed cross-section, paid for by the frozen far field
+                ("standard bed 2.5 B x 0.5 D, freeze_beyond=0.5",
+                 {"bed_width_factor": 2.5, "bed_depth_factor": 0.5, "freeze_beyond": 0.5}),
+                ("standard bed 2.5 B x 0.5 D, freeze_beyond=1",
+                 {"bed_width_factor": 2.5, "bed_depth_factor": 0.5, "freeze_beyond": 1.0})),
         seeds=(1, 2, 3, 4),
     )
 

@@ -199,17 +199,21 @@ PRESETS: dict[str, Fidelity] = {
         output_interval=0.01,
         max_bed_length=1.6,
     ),
-    # Studies: the 20-run paper study in about an hour on 2 cores.
+    # Studies.  The reference's bed cross-section (2.5 B x 0.5 D): the
+    # narrower 2 B x 0.4 D bed slipped 0.09 more than the reference (mean of 4
+    # runs each); the frozen far field pays for the extra grains
+    # (docs/benchmarks.md, "Spread of repeated runs").
     "standard": Fidelity(
         name="standard",
         particle_radius=0.005,
         polydispersity=0.1,
         youngs_modulus=1e7,
         rayleigh_fraction=0.2,
-        bed_width_factor=2.0,
-        bed_depth_factor=0.4,
+        bed_width_factor=2.5,
+        bed_depth_factor=0.5,
         output_interval=0.005,
         max_bed_length=2.0,
+        freeze_beyond=0.5,
     ),
     # Finest affordable: the paper's ~3.5 mm grains, stiffer, bigger bed.
     "reference": Fidelity(

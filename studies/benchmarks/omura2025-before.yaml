@@ -22,6 +22,8 @@ durations:        # in the target's time; every test time follows the scaling la
   drive: 1.5      # s of driving
 fidelity:          # the standard preset as it was before the lean-scene changes
   preset: standard
+  bed_width_factor: 2.0
+  bed_depth_factor: 0.4
   freeze_beyond: null
   stiffness_scales_with_gravity: false
 seeds: [1]
