@@ -79,3 +79,35 @@ def test_report_only_runs_nothing_and_marks_missing_points(tmp_path):
     assert not (tmp_path / "points").exists()
     knobs = pd.read_csv(written["knobs"].with_suffix(".csv"))
     assert (knobs["status"] == "not run").all()
+
+
+def _fake_point(s, h, P, cpu=10.0, omega=math.pi):
+    import numpy as np
+    import pandas as pd
+
+    t = np.linspace(0.01, 1.0, 100)
+    series = pd.DataFrame({"t": t, "s": s + 0 * t, "h": h + 0 * t, "P": P + 0 * t, "V": 0.2 + 0 * t,
+                           "x": t, "z": 0.1 + 0 * t, "T": 0.1 + 0 * t, "Fx": 0 * t, "Fz": 5 + 0 * t})
+    meta = {"steady": {"s_mean": s, "h_mean": h, "P_mean": P, "Fz_mean": 5.0}, "solver_cpu_time_s": cpu,
+            "particle_count": 1000, "inputs": {"wheel": {"mass": 3.0}}}
+    cond = bench.Condition("c", 1.635, omega, 0.0)
+    variant = bench.Variant("v", "preset", None, None)
+    p = bench.Point(variant=variant, condition=cond, gravity=1.635, omega=omega)
+    p.status, p.meta, p.series = "ok", meta, series
+    return p
+
+
+def test_spread_rows_give_errors_of_means_with_their_noise():
+    ref = [_fake_point(0.10, 0.010, 0.50, cpu=100), _fake_point(0.12, 0.012, 0.50, cpu=100)]
+    cand = [_fake_point(0.20, 0.010, 0.55, cpu=10), _fake_point(0.20, 0.010, 0.45, cpu=10)]
+    rows = {r["variant"]: r for r in bench.spread_rows({"ref": ref, "cand": cand}, "ref", cand, "cand", 24)}
+    c = rows["cand"]
+    assert c["err_s"] == pytest.approx(0.09)
+    assert c["err_h"] == pytest.approx(1 / 11)
+    assert c["err_P"] == pytest.approx(0.0)
+    # two standard errors of the difference: slip sd 0.0141 (ref) and 0 (cand), 2 runs each
+    assert c["noise_s"] == pytest.approx(2 * math.sqrt(0.02 ** 2 / 2 / 2))
+    assert c["cost_vs_reference"] == pytest.approx(0.1)
+    # constant series 0.02 apart in slip: the RMSE between the two reference runs
+    assert rows["ref"]["rmse_s_between_runs"] == pytest.approx(0.02)
+    assert "err_s" not in rows["ref"]
