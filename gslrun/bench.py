@@ -94,7 +94,7 @@ KNOB_STEPS = {
     "bed_depth_factor": (0.3,),
     "output_interval": (0.01,),
     "rolling_model": ("epsd2", "none"),
-    "freeze_beyond": (1.0, 0.5),
+    "freeze_beyond": (None, 1.0, 0.5),  # None: the whole bed integrated
     "stiffness_scales_with_gravity": (True,),
 }
 
@@ -113,6 +113,8 @@ def knob_variants(base: Fidelity, material: Material, steps: dict[str, Iterable]
             if knob == "rolling_model":
                 mat = dataclasses.replace(material, rolling_model=value)
                 variants.append(Variant(f"{base.name} rolling={value}", knob, base, mat))
+            elif getattr(base, knob) == value:  # a step to where the base already is
+                continue
             else:
                 fid = dataclasses.replace(base, **{knob: value})
                 shown = f"{value:g}" if isinstance(value, float) else str(value)
@@ -380,16 +382,14 @@ def full_plan() -> BenchPlan:
         stability_durations=Durations(0.2, 0.4),
         stability_condition=Condition("reference-earth", gsl.EARTH_GRAVITY, ref.omega * math.sqrt(6), 0.0),
         replicas=4,
-        spread=(("standard", {}), ("standard freeze_beyond=1", {"freeze_beyond": 1.0}),
-                ("standard freeze_beyond=0.5", {"freeze_beyond": 0.5}),
-                ("standard E=2e7", {"youngs_modulus": 2e7}),
-                ("standard E ~ g", {"stiffness_scales_with_gravity": True}),
-                ("standard freeze_beyond=1, E ~ g", {"freeze_beyond": 1.0, "stiffness_scales_with_gravity": True}),
-                # the reference's bed cross-section, paid for by the frozen far field
-                ("standard bed 2.5 B x 0.5 D, freeze_beyond=0.5",
-                 {"bed_width_factor": 2.5, "bed_depth_factor": 0.5, "freeze_beyond": 0.5}),
-                ("standard bed 2.5 B x 0.5 D, freeze_beyond=1",
-                 {"bed_width_factor": 2.5, "bed_depth_factor": 0.5, "freeze_beyond": 1.0})),
+        # changes to the base (the standard preset): its old bed, the frozen
+        # far field off and wider, and E ~ g
+        spread=(("standard", {}),
+                ("standard, old bed 2 B x 0.4 D, nothing frozen",
+                 {"bed_width_factor": 2.0, "bed_depth_factor": 0.4, "freeze_beyond": None}),
+                ("standard, nothing frozen", {"freeze_beyond": None}),
+                ("standard, frozen beyond 1 D", {"freeze_beyond": 1.0}),
+                ("standard, E ~ g", {"stiffness_scales_with_gravity": True})),
         seeds=(1, 2, 3, 4),
     )
 
