@@ -130,6 +130,16 @@ def seed_spread(targets: list[pd.DataFrame], pitch_s: float) -> dict[str, dict[s
     return spread
 
 
+def seed_mean(series: list[pd.DataFrame]) -> pd.DataFrame:
+    """Mean of several runs' series on the first one's time grid; NaN where one does not reach."""
+    grid = series[0]["t"].to_numpy(float)
+    on_grid = [interpolate_onto(s, grid) for s in series]
+    data = {"t": grid}
+    for metric in METRICS:
+        data[metric] = np.mean([s[metric].to_numpy(float) for s in on_grid], axis=0)
+    return pd.DataFrame(data)
+
+
 # ---- the study-level driver ----------------------------------------------------
 
 @dataclass
@@ -174,6 +184,7 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     rows: list[dict] = []
     series_for_plots: list[tuple[Case, Method, pd.DataFrame, pd.DataFrame]] = []
     by_condition: dict = {}
+    pairs: dict = {}  # (condition, method) -> [(target, prediction)] over seeds
     for case in study.cases:
         if case.target not in done:
             continue
@@ -189,6 +200,7 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
                 rows.append({"method": method.name, "omega": case.condition.omega,
                              "theta_deg": case.condition.theta_deg, "seed": case.seed, **row})
             series_for_plots.append((case, method, target, prediction))
+            pairs.setdefault((case.condition, method.name), []).append((target, prediction))
 
     table = pd.DataFrame(rows)
     if table.empty:
@@ -203,10 +215,24 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
             for name, value in values.items():
                 table.loc[sel, name] = value
 
+    # With several seeds, the mean series of the targets against the mean of
+    # the predictions: the scatter of single runs averages out as 1/sqrt(n).
+    mean_rows = []
+    for (condition, method_name), runs in pairs.items():
+        if len(runs) < 2:
+            continue
+        pitch = grouser_pitch_time(study.cases[0].target.n_grousers, condition.omega)
+        for row in compare_series(seed_mean([t for t, _ in runs]), seed_mean([p for _, p in runs]), pitch):
+            mean_rows.append({"method": method_name, "omega": condition.omega,
+                              "theta_deg": condition.theta_deg, "seeds": len(runs), **row})
+    mean_table = pd.DataFrame(mean_rows)
+
     folder = study.output_dir / "report"
     folder.mkdir(parents=True, exist_ok=True)
     atomic_write_text(folder / "errors.csv", table.to_csv(index=False))
-    atomic_write_text(folder / "errors.md", markdown_table(table, study, missing))
+    if not mean_table.empty:
+        atomic_write_text(folder / "errors_seed_mean.csv", mean_table.to_csv(index=False))
+    atomic_write_text(folder / "errors.md", markdown_table(table, study, missing, mean_table))
     figures: list[Path] = []
     if plots:
         from . import plots as plots_mod
@@ -214,7 +240,8 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     return ComparisonReport(table, folder, figures, missing)
 
 
-def markdown_table(table: pd.DataFrame, study: Study, missing: list[str]) -> str:
+def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
+                   mean_table: pd.DataFrame | None = None) -> str:
     lines = [
         f"# {study.name}: prediction errors",
         "",
@@ -231,6 +258,13 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str]) -> str
     if "seed_rmse_pitch_avg" in table:
         cols += ["seed_rmse_pitch_avg", "seed_steady_std"]
     lines += tables.markdown(table, cols, {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+    if mean_table is not None and not mean_table.empty:
+        lines += ["", "## Means over seeds", "",
+                  "The mean of the seeds' target series against the mean of their predictions "
+                  "(on the first target's time grid): the scatter of single runs averages out.", ""]
+        lines += tables.markdown(mean_table, ["method", "omega", "theta_deg", "seeds", "metric", "unit", "rmse_raw",
+                                              "rmse_pitch_avg", "steady_target", "steady_predicted", "steady_diff"],
+                                 {"omega": lambda v: f"{v / math.pi:.3g} pi"})
     if missing:
         lines += ["", "Runs not finished (left out):", *[f"- {m}" for m in missing]]
     return "\n".join(lines) + "\n"

@@ -79,6 +79,22 @@ def test_seed_spread_of_identical_series_is_zero_and_of_offset_is_offset():
     assert spread["seed_steady_std"] == pytest.approx(np.std([0.3, 0.35], ddof=1))
 
 
+def test_seed_mean_cancels_scatter_that_single_pairs_show():
+    """Two seeds scatter +-0.02 about the same slip in both target and prediction:
+    each single pair is 0.04 off, the means agree."""
+    t = np.linspace(0.01, 1, 100)
+    targets = [series(t, s=0.30 + 0.02 + 0 * t), series(t + 0.001, s=0.30 - 0.02 + 0 * t)]
+    predictions = [series(t, s=0.30 - 0.02 + 0 * t), series(t, s=0.30 + 0.02 + 0 * t)]
+    single = compare.compare_series(targets[0], predictions[0], 0.0)
+    assert {r["metric"]: r for r in single}["s"]["rmse_raw"] == pytest.approx(0.04)
+    mean_t, mean_p = compare.seed_mean(targets), compare.seed_mean(predictions)
+    assert mean_t["t"].tolist() == targets[0]["t"].tolist()
+    # the second target starts 1 ms later: no mean before it
+    assert np.isnan(mean_t["s"].iloc[0]) and mean_t["s"].iloc[1:].to_numpy() == pytest.approx(0.30)
+    rows = {r["metric"]: r for r in compare.compare_series(mean_t, mean_p, 0.0)}
+    assert rows["s"]["rmse_raw"] == pytest.approx(0.0, abs=1e-12)
+
+
 def test_gsl_round_trip_on_synthetic_physics_gives_zero_error():
     """A fake 'test' built from a target by Eq. 4 predicts it exactly."""
     f = gsl.ScalingFactors(alpha=6, beta=0.5, gamma=2)
