@@ -18,7 +18,7 @@ the preset's grain size (see ``gslrun calibrate``).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, fields, replace
 
 from .errors import ConfigError
 
@@ -165,6 +165,36 @@ class Fidelity:
 
     def with_changes(self, **changes) -> "Fidelity":
         return replace(self, **changes)
+
+    def with_named_changes(self, changes: dict, where: str = "fidelity") -> "Fidelity":
+        """``with_changes`` for values read from a file or the command line.
+
+        Each name must be a field and each value fit its annotation ("float",
+        "bool" or "float | None"); errors name ``where.field``.
+        """
+        types = {f.name: str(f.type) for f in fields(self) if f.name != "name"}
+        checked = {}
+        for key, value in changes.items():
+            if key not in types:
+                raise ConfigError(f"{where}.{key}: not a fidelity field; choose from {', '.join(sorted(types))}")
+            checked[key] = _field_value(f"{where}.{key}", value, types[key])
+        try:
+            return replace(self, **checked)
+        except ConfigError as err:
+            raise ConfigError(f"{where}: {err}") from None
+
+
+def _field_value(name: str, value, annotation: str):
+    is_number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if annotation == "bool":
+        ok, kind = isinstance(value, bool), "true or false"
+    elif "None" in annotation:
+        ok, kind = value is None or is_number, "a number or null"
+    else:
+        ok, kind = is_number, "a number"
+    if not ok:
+        raise ConfigError(f"{name}: expected {kind}, got {value!r}")
+    return float(value) if is_number else value
 
 
 # Read by the wheel deck only; changing them must not settle a new bed.

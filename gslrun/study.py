@@ -271,8 +271,6 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
 
 def _fidelity(section: "str | FidelitySection", path: Path):
     """The study's fidelity: a preset, with the fields it changes checked by name and type."""
-    import dataclasses
-
     from . import fidelity
 
     name, changes = (section, {}) if isinstance(section, str) else (section.preset, dict(section.model_extra or {}))
@@ -280,30 +278,10 @@ def _fidelity(section: "str | FidelitySection", path: Path):
     if name not in fidelity.PRESETS:
         names = ", ".join(fidelity.PRESETS)
         raise ConfigError(f"{path}: {where}: unknown preset {name!r}; choose one of {names}")
-    base = fidelity.PRESETS[name]
-    fields = {f.name: f for f in dataclasses.fields(base) if f.name != "name"}
-    for key, value in changes.items():
-        if key not in fields:
-            raise ConfigError(f"{path}: fidelity.{key}: not a fidelity field; choose from {', '.join(sorted(fields))}")
-        changes[key] = _field_value(key, value, str(fields[key].type), path)
     try:
-        return base.with_changes(**changes)
+        return fidelity.PRESETS[name].with_named_changes(changes)
     except ConfigError as err:
-        raise ConfigError(f"{path}: fidelity: {err}") from None
-
-
-def _field_value(key: str, value, annotation: str, path: Path):
-    """``value`` checked against the field's annotation ("float", "bool", "float | None")."""
-    is_number = isinstance(value, (int, float)) and not isinstance(value, bool)
-    if annotation == "bool":
-        ok, kind = isinstance(value, bool), "true or false"
-    elif "None" in annotation:
-        ok, kind = value is None or is_number, "a number or null"
-    else:
-        ok, kind = is_number, "a number"
-    if not ok:
-        raise ConfigError(f"{path}: fidelity.{key}: expected {kind}, got {value!r}")
-    return float(value) if is_number else value
+        raise ConfigError(f"{path}: {err}") from None
 
 
 def _methods(parsed: StudyFile, path: Path) -> list[Method]:

@@ -450,14 +450,13 @@ def _with_overrides(fid, assignments: list[str]):
     """``fid`` with FIELD=VALUE overrides (values read as YAML scalars: 1e7, true, null)."""
     import yaml
 
-    fields = {f.name for f in dataclasses.fields(fid)}
     changes = {}
     for item in assignments:
         name, sep, value = item.partition("=")
-        if not sep or name not in fields:
-            raise ConfigError(f"--set {item!r}: expected FIELD=VALUE with FIELD one of {', '.join(sorted(fields))}")
+        if not sep:
+            raise ConfigError(f"--set {item!r}: expected FIELD=VALUE")
         changes[name] = yaml.safe_load(value)
-    return fid.with_changes(**changes) if changes else fid
+    return fid.with_named_changes(changes, where="--set fidelity")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -68,3 +68,17 @@ def test_stiffness_scaling_with_gravity_matches_dimensionless_time_step():
     dt_moon, dt_earth = f.timestep(2890, 0.3, 9.81 / 6), f.timestep(2890, 0.3, 9.81)
     # dt * sqrt(g / D) is the same under both gravities
     assert dt_moon * math.sqrt(9.81 / 6) == pytest.approx(dt_earth * math.sqrt(9.81))
+
+
+def test_named_changes_are_checked_by_name_and_type():
+    from gslrun.errors import ConfigError
+    from gslrun.fidelity import get_fidelity
+
+    tiny = get_fidelity("tiny")
+    changed = tiny.with_named_changes({"freeze_beyond": 1, "stiffness_scales_with_gravity": True})
+    assert changed.freeze_beyond == 1.0 and isinstance(changed.freeze_beyond, float)
+    assert changed.stiffness_scales_with_gravity and changed.youngs_modulus == tiny.youngs_modulus
+    with pytest.raises(ConfigError, match=r"--set\.radius: not a fidelity field"):
+        tiny.with_named_changes({"radius": 1.0}, where="--set")
+    with pytest.raises(ConfigError, match=r"fidelity\.freeze_beyond: expected a number or null"):
+        tiny.with_named_changes({"freeze_beyond": "far"})
