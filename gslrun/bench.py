@@ -155,9 +155,8 @@ def run_point(point: Point, out: Path, bed_cache: Path, profile: LaunchProfile,
 
     With ``run=False`` only finished points are read; the rest are "not run".
     """
-    from .wheel_run import run_wheel
-
     from .sweep import scene_fingerprint
+    from .wheel_run import run_wheel
 
     spec = point_spec(point, wheel)
     # the scene's code is part of a point's identity, as in a sweep
@@ -297,8 +296,8 @@ def write_table(rows: list[dict], path_stem: Path, title: str, notes: list[str])
     lines += tables.markdown(df, cols)
     failed = df[df["status"] != "ok"] if "status" in df else df.iloc[0:0]
     for _, r in failed.iterrows():
-        name = r.get("variant", r.get("preset"))
-        lines.append(f"\n- {name} / {r['condition']}: {r['status']}" + (f": {r['message']}" if r.get("message") else ""))
+        where = " / ".join(str(r[k]) for k in ("variant", "preset", "condition") if k in r)
+        lines.append(f"\n- {where}: {r['status']}" + (f": {r['message']}" if r.get("message") else ""))
     atomic_write_text(path_stem.with_suffix(".md"), "\n".join(lines) + "\n")
 
 
@@ -566,8 +565,7 @@ def spread_rows(replicas: dict[str, list[Point]], reference: str, seeded: list[P
     ref = stats[reference]
     rows = []
     for name, st in stats.items():
-        row = {"variant": name, "condition": "", "status": "ok" if st["ok"] == st["runs"] else f"{st['ok']}/{st['runs']} ok",
-               **st}
+        row = {"variant": name, "status": "ok" if st["ok"] == st["runs"] else f"{st['ok']}/{st['runs']} ok", **st}
         if name != reference and st["ok"] and ref["ok"]:
             for m, rel in (("s", False), ("h", True), ("P", True)):
                 diff = abs(st[f"{m}_mean"] - ref[f"{m}_mean"])
