@@ -143,6 +143,7 @@ class LogFacts:
     """What a wheel run's log says about itself."""
 
     blowup: str | None = None  # lost_grains | energy | wheel_left_bed (the deck's markers)
+    blowup_phase: str | None = None  # sink | drive: where the deck stopped the run
     stop: str | None = None  # end_of_bed when the wheel reached the far end early
     done: dict = field(default_factory=dict)  # step, x, z, lost at the end
     sunk: dict = field(default_factory=dict)
@@ -194,7 +195,7 @@ def parse_log(text: str) -> LogFacts:
             if phase == "drive" and "step" in kv:
                 facts.drive_start_step = int(_num(kv["step"]))
         elif name == "BLOWUP":
-            facts.blowup = value
+            facts.blowup, facts.blowup_phase = value, phase
         elif name == "STOP":
             facts.stop = value
         elif name == "DONE":
@@ -244,8 +245,8 @@ def _timestep_check(text: str) -> tuple[float | None, float | None]:
 
 # ---- LIGGGHTS aborts that are blow-ups ------------------------------------------
 
-# The deck checks only between drive chunks (~0.05 s) and not while sinking,
-# so a wheel can go unphysical inside a chunk, and LIGGGHTS then aborts on
+# The deck checks only between chunks (~0.05 s, sinking and driving), so a
+# wheel can go unphysical inside a chunk, and LIGGGHTS then aborts on
 # its own.  Two of its errors can only mean that (LIGGGHTS 3.8 sources):
 # - the wheel mesh left the simulation box: the wheel left the bed;
 # - "Internal error" in tri_mesh_I.h: the sphere-triangle contact found no

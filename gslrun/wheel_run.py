@@ -187,6 +187,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, case_dir:
         "chunk_steps": chunk_steps,
         "drive_steps": drive_steps,
         "drive_chunks": -(-drive_steps // chunk_steps),
+        "sink_chunks": -(-sink_steps // chunk_steps),
         "thermo_every": chunk_steps,
         "check_every": check_every,
         "print_every": print_every,
@@ -421,9 +422,19 @@ def _raise_if_blowup(err: SolverError, case_dir: Path, bed: Bed, ctx: dict) -> N
 
 
 def _blowup_message(kind: str, facts, ctx: dict) -> str:
+    where = {"sink": "while the wheel sank in", "drive": "while driving"}.get(facts.blowup_phase)
+    what = _blowup_cause(kind, facts, ctx)
+    step = facts.done.get("step")
+    by = f", by step {int(step)}" if step is not None and math.isfinite(step) else ""
+    return f"{what} {where}{by}" if where else what
+
+
+def _blowup_cause(kind: str, facts, ctx: dict) -> str:
     done = facts.done
     if kind == "lost_grains":
-        return f"{done.get('lost')} grains left the box (limit {ctx['max_lost']})"
+        lost = done.get("lost")
+        lost = int(lost) if lost is not None and math.isfinite(lost) else lost
+        return f"{lost} grains left the box (limit {ctx['max_lost']})"
     if kind == "energy":
         return f"soil kinetic energy above {ctx['ke_limit']:.3g} J"
     if kind == "wheel_left_bed":

@@ -136,15 +136,16 @@ def test_absurd_time_step_blows_the_bed_up_while_settling(tmp_path):
 def test_large_time_step_bed_explodes_under_the_sinking_wheel(tmp_path):
     """dt = 0.5 t_R: the bed settles (not quietly), then explodes as the wheel sinks in.
 
-    The deck has no checks while sinking; the wheel is thrown up out of the
-    box (z 0.11 -> 0.24 m) and LIGGGHTS aborts with its mesh-lost error.
-    The last output row shows why (measured: 314 of 1093 grains gone, soil
-    KE 4.4 J), so the runner names the cause, not the symptom.
+    The deck checks between sink-in chunks as it does while driving, so it
+    stops the run itself before driving starts (measured: 7 of 1087 grains
+    gone by the second chunk) and the error says it happened while sinking.
     """
     fid = get_fidelity("tiny").with_changes(rayleigh_fraction=0.5)
     e = _blow_up(_spec(fidelity=fid, drive=0.3), tmp_path / "dt05", tmp_path / "beds")
     assert e.kind in ("lost_grains", "energy")
-    assert MESH_LOST in e.log_tail or "GSLRUN_BLOWUP" in e.log_tail
+    assert "GSLRUN_BLOWUP" in e.log_tail
+    assert "while the wheel sank in" in str(e)
+    assert "GSLRUN_PHASE drive" not in (tmp_path / "dt05" / "log.liggghts").read_text()
 
 
 # ---- the parsers, on canned output ---------------------------------------------------
