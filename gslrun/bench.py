@@ -393,6 +393,40 @@ def full_plan() -> BenchPlan:
     )
 
 
+def parse_candidate(text: str, base: Fidelity) -> tuple[str, dict]:
+    """``"NAME: field=value, field=value"`` as a spread candidate (name, changes).
+
+    Values are read as YAML scalars (``1e7``, ``true``, ``null``) and checked
+    against the fidelity's fields, so a typo is an error naming the field.
+    """
+    from .errors import ConfigError
+    from .yamlio import parse_scalar
+
+    name, sep, rest = text.partition(":")
+    name = name.strip()
+    if not sep or not name or not rest.strip():
+        raise ConfigError(f"--try {text!r}: expected 'NAME: field=value[, field=value ...]'")
+    changes = {}
+    for item in rest.split(","):
+        key, eq, value = item.partition("=")
+        if not eq or not key.strip():
+            raise ConfigError(f"--try {name}: {item.strip()!r} is not field=value")
+        changes[key.strip()] = parse_scalar(value.strip())
+    base.with_named_changes(changes, where=f"--try {name}")  # raises on a bad field or value
+    return name, changes
+
+
+def with_candidates(plan: BenchPlan, candidates: Iterable[tuple[str, dict]]) -> BenchPlan:
+    """``plan`` with more scenes in its spread section (each run ``plan.replicas`` times)."""
+    extra = tuple(candidates)
+    taken = {name for name, _ in plan.spread} | {plan.reference.name}
+    clash = [name for name, _ in extra if name in taken]
+    if clash:
+        from .errors import ConfigError
+        raise ConfigError(f"--try: the name {clash[0]!r} is already a scene of the benchmark")
+    return dataclasses.replace(plan, spread=plan.spread + extra)
+
+
 def quick_plan() -> BenchPlan:
     """Tiny scenes, short runs: the whole pipeline in about a minute."""
     moon = Condition("quick", MOON, math.pi, 0.0)
@@ -442,7 +476,8 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
                                 material), cond_s, cond_s.gravity, cond_s.omega, stab_d) for e in plan.stiffnesses]
 
     spread_variants = [refs[first.name].variant] + [
-        Variant(name, "spread", dataclasses.replace(base, **changes), material) for name, changes in plan.spread]
+        Variant(name, "spread", base.with_named_changes(changes, where=name), material)
+        for name, changes in plan.spread]
     replicas = {v.name: [point(v, first, first.gravity, first.omega, shift=k * REPLICA_SHIFT)
                          for k in range(plan.replicas)] for v in spread_variants}
     base_variant = Variant(plan.base, "preset", base, material)

@@ -307,13 +307,17 @@ def bench_cmd(
     quick: bool = typer.Option(False, "--quick", help="Tiny scenes at Earth gravity: the pipeline in about a minute."),
     section: list[str] = typer.Option(
         None, "--section", "-s",
-        help="Run only these sections (repeatable): knobs, presets, gsl, stability. Default: all."),
+        help="Run only these sections (repeatable): knobs, presets, gsl, stability, spread. Default: all."),
     folder: Path = typer.Option(Path("runs/bench"), "--out", help="Folder for points, tables and plots."),
     material: Path = typer.Option(Path("studies/materials/fjs1.yaml"), help="Material file."),
     jobs: int = typer.Option(1, "--jobs", "-j",
                              help="Runs at once. 1 keeps wall times comparable; more share the cores."),
     report_only: bool = typer.Option(False, "--report-only",
                                      help="Run nothing: rewrite the tables from the finished points."),
+    candidate: list[str] = typer.Option(
+        None, "--try",
+        help="A candidate scene for the spread section, as 'NAME: field=value, ...' changes to the base "
+             "preset (repeatable), e.g. --try 'finer: particle_radius=0.00425'."),
 ) -> None:
     """Benchmark runtime against error: fidelity knobs, presets, GSL error, stability.
 
@@ -328,6 +332,11 @@ def bench_cmd(
     if unknown:
         raise ConfigError(f"--section: unknown {', '.join(unknown)}; choose from {', '.join(bench.SECTIONS)}")
     plan = bench.quick_plan() if quick else bench.full_plan()
+    if candidate:
+        from .fidelity import get_fidelity
+
+        base = get_fidelity(plan.base)
+        plan = bench.with_candidates(plan, [bench.parse_candidate(c, base) for c in candidate])
     written = bench.run_bench(load_material(material), folder, plan, sections, jobs=jobs,
                               on_progress=lambda msg: out.print(msg, highlight=False, markup=False),
                               run=not report_only)

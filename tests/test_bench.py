@@ -5,6 +5,8 @@ import math
 import pytest
 
 from gslrun import bench
+from gslrun.errors import ConfigError
+from gslrun.fidelity import get_fidelity
 
 
 def test_pareto_front_keeps_only_undominated_points():
@@ -111,3 +113,20 @@ def test_spread_rows_give_errors_of_means_with_their_noise():
     # constant series 0.02 apart in slip: the RMSE between the two reference runs
     assert rows["ref"]["rmse_s_between_runs"] == pytest.approx(0.02)
     assert "err_s" not in rows["ref"]
+
+
+def test_a_candidate_from_the_command_line_is_checked_and_joins_the_spread_section():
+    base = get_fidelity("standard")
+    name, changes = bench.parse_candidate("finer, stiffer: particle_radius=0.00425, youngs_modulus=2e7", base)
+    assert name == "finer, stiffer" and changes == {"particle_radius": 0.00425, "youngs_modulus": 2e7}
+    assert bench.parse_candidate("whole bed: freeze_beyond=null", base)[1] == {"freeze_beyond": None}
+    plan = bench.with_candidates(bench.full_plan(), [(name, changes)])
+    assert plan.spread[-1] == (name, changes)
+    for bad, says in (("no colon here", "expected 'NAME"),
+                      ("x: particle_radiu=0.004", "particle_radiu"),
+                      ("x: youngs_modulus=soft", "youngs_modulus"),
+                      ("x: particle_radius", "not field=value")):
+        with pytest.raises(ConfigError, match=says):
+            bench.parse_candidate(bad, base)
+    with pytest.raises(ConfigError, match="already a scene"):
+        bench.with_candidates(plan, [("standard", {})])
