@@ -85,6 +85,9 @@ class Point:
     error: str | None = None
 
 
+#: Sinkage "at the start of driving" is the mean h over this first part of the drive [s].
+DRIVE_START_WINDOW = 0.05
+
 #: The knob steps of the full benchmark (each moved alone from the base).
 KNOB_STEPS = {
     "particle_radius": (0.006,),
@@ -586,6 +589,13 @@ def _stats(points: list[Point], n_grousers: int) -> dict:
         vals = np.array([p.meta["steady"][f"{m}_mean"] for p in ok], float)
         out[f"{m}_mean"] = float(vals.mean()) if len(vals) else math.nan
         out[f"{m}_sd"] = float(vals.std(ddof=1)) if len(vals) > 1 else math.nan
+    # sinkage in two parts: where the wheel stands when it starts to turn
+    # (the static sinkage under its weight) and how much deeper it digs by the
+    # steady window; they follow different knobs (docs/benchmarks.md)
+    start = np.array([p.series["h"][p.series["t"] <= DRIVE_START_WINDOW].mean() for p in ok], float)
+    steady_h = np.array([p.meta["steady"]["h_mean"] for p in ok], float)
+    out["h_start_mean"] = float(start.mean()) if len(start) else math.nan
+    out["h_dug_mean"] = float((steady_h - start).mean()) if len(start) else math.nan
     cpu = [point_row(p)["cpu_s"] for p in ok]
     out["cpu_s"] = float(np.median(cpu)) if cpu else math.nan
     out["grains"] = point_row(ok[0])["grains"] if ok else None

@@ -83,12 +83,13 @@ def test_report_only_runs_nothing_and_marks_missing_points(tmp_path):
     assert (knobs["status"] == "not run").all()
 
 
-def _fake_point(s, h, P, cpu=10.0, omega=math.pi):
+def _fake_point(s, h, P, cpu=10.0, omega=math.pi, h_start=None):
     import numpy as np
     import pandas as pd
 
     t = np.linspace(0.01, 1.0, 100)
-    series = pd.DataFrame({"t": t, "s": s + 0 * t, "h": h + 0 * t, "P": P + 0 * t, "V": 0.2 + 0 * t,
+    h_series = np.where(t <= bench.DRIVE_START_WINDOW, h if h_start is None else h_start, h)
+    series = pd.DataFrame({"t": t, "s": s + 0 * t, "h": h_series, "P": P + 0 * t, "V": 0.2 + 0 * t,
                            "x": t, "z": 0.1 + 0 * t, "T": 0.1 + 0 * t, "Fx": 0 * t, "Fz": 5 + 0 * t})
     meta = {"steady": {"s_mean": s, "h_mean": h, "P_mean": P, "Fz_mean": 5.0}, "solver_cpu_time_s": cpu,
             "particle_count": 1000, "inputs": {"wheel": {"mass": 3.0}}}
@@ -113,6 +114,13 @@ def test_spread_rows_give_errors_of_means_with_their_noise():
     # constant series 0.02 apart in slip: the RMSE between the two reference runs
     assert rows["ref"]["rmse_s_between_runs"] == pytest.approx(0.02)
     assert "err_s" not in rows["ref"]
+
+
+def test_spread_rows_split_sinkage_into_standing_and_digging():
+    dug = [_fake_point(0.1, 0.013, 0.5, h_start=0.009), _fake_point(0.1, 0.013, 0.5, h_start=0.010)]
+    row = bench.spread_rows({"a": dug}, "a", [], "a", 24)[0]
+    assert row["h_start_mean"] == pytest.approx(0.0095)
+    assert row["h_dug_mean"] == pytest.approx(0.0035)
 
 
 def test_a_candidate_from_the_command_line_is_checked_and_joins_the_spread_section():
