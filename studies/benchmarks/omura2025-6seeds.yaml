@@ -1,0 +1,18 @@
+# studies/omura2025.yaml with six bed seeds per condition: the GSL slip
+# RMSE of the seeds' mean prediction against their mean target, per
+# condition (docs/study-omura2025.md, "Seeds in every condition"). Seeds 1-3
+# are the runs of omura2025-3seeds.yaml: copy its runs/ folder to reuse them.
+name: omura2025-6seeds
+material: ../materials/fjs1.yaml
+wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
+        grouser_thickness: 0.002, mass: 3.0}
+target: {gravity: moon}
+conditions:
+  grid:
+    omega: [pi, 2 pi]
+    theta_deg: [-10, -5, 0, 5, 10]
+durations: {sink: 0.4, drive: 1.5}
+fidelity: standard
+seeds: [1, 2, 3, 4, 5, 6]
+methods:
+  gsl: {alpha: 6, beta: 1, gamma: 1}
