@@ -82,3 +82,12 @@ def test_named_changes_are_checked_by_name_and_type():
         tiny.with_named_changes({"radius": 1.0}, where="--set")
     with pytest.raises(ConfigError, match=r"fidelity\.freeze_beyond: expected a number or null"):
         tiny.with_named_changes({"freeze_beyond": "far"})
+
+
+def test_wheel_run_set_reads_values_as_a_study_file_does():
+    from gslrun.wheel_run import _with_overrides
+
+    fid = _with_overrides(get_fidelity("standard"), ["youngs_modulus=2e7", "freeze_beyond=null"])
+    assert fid.youngs_modulus == 2e7 and fid.freeze_beyond is None
+    with pytest.raises(ConfigError, match="--set fidelity.youngs_modulus: expected a number"):
+        _with_overrides(get_fidelity("standard"), ["youngs_modulus=stiff"])
