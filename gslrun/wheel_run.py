@@ -458,15 +458,15 @@ def _jsonable(obj):
 
 
 def _with_overrides(fid, assignments: list[str]):
-    """``fid`` with FIELD=VALUE overrides (values read as YAML scalars: 1e7, true, null)."""
-    import yaml
+    """``fid`` with FIELD=VALUE overrides (values read as in a study file: 1e7, true, null)."""
+    from .yamlio import parse_scalar
 
     changes = {}
     for item in assignments:
         name, sep, value = item.partition("=")
         if not sep:
             raise ConfigError(f"--set {item!r}: expected FIELD=VALUE")
-        changes[name] = yaml.safe_load(value)
+        changes[name] = parse_scalar(value)
     return fid.with_named_changes(changes, where="--set fidelity")
 
 
