@@ -26,11 +26,12 @@ import pandas as pd
 
 from . import compare, gsl, tables
 from .engine import LaunchProfile
-from .errors import GslrunError
+from .errors import ConfigError, GslrunError
 from .fidelity import Fidelity, get_fidelity
 from .geometry import WheelGeometry
 from .materials import Material
 from .workspace import atomic_write_json, atomic_write_text, read_json, stable_hash
+from .yamlio import parse_assignments
 
 log = logging.getLogger(__name__)
 
@@ -402,19 +403,11 @@ def parse_candidate(text: str, base: Fidelity) -> tuple[str, dict]:
     Values are read as YAML scalars (``1e7``, ``true``, ``null``) and checked
     against the fidelity's fields, so a typo is an error naming the field.
     """
-    from .errors import ConfigError
-    from .yamlio import parse_scalar
-
     name, sep, rest = text.partition(":")
     name = name.strip()
     if not sep or not name or not rest.strip():
         raise ConfigError(f"--try {text!r}: expected 'NAME: field=value[, field=value ...]'")
-    changes = {}
-    for item in rest.split(","):
-        key, eq, value = item.partition("=")
-        if not eq or not key.strip():
-            raise ConfigError(f"--try {name}: {item.strip()!r} is not field=value")
-        changes[key.strip()] = parse_scalar(value.strip())
+    changes = parse_assignments(rest.split(","), where=f"--try {name}")
     base.with_named_changes(changes, where=f"--try {name}")  # raises on a bad field or value
     return name, changes
 
@@ -425,7 +418,6 @@ def with_candidates(plan: BenchPlan, candidates: Iterable[tuple[str, dict]]) -> 
     taken = {name for name, _ in plan.spread} | {plan.reference.name}
     clash = [name for name, _ in extra if name in taken]
     if clash:
-        from .errors import ConfigError
         raise ConfigError(f"--try: the name {clash[0]!r} is already a scene of the benchmark")
     return dataclasses.replace(plan, spread=plan.spread + extra)
 
@@ -585,17 +577,17 @@ def _stats(points: list[Point], n_grousers: int) -> dict:
     pitch = compare.grouser_pitch_time(n_grousers, ok[0].omega) if ok else 0.0
     out["rmse_s_between_runs"] = (compare.seed_spread([p.series for p in ok], pitch)["s"]["seed_rmse_pitch_avg"]
                                   if len(ok) > 1 else math.nan)
+    steady = {}
     for m in ("s", "h", "P"):
-        vals = np.array([p.meta["steady"][f"{m}_mean"] for p in ok], float)
+        steady[m] = vals = np.array([p.meta["steady"][f"{m}_mean"] for p in ok], float)
         out[f"{m}_mean"] = float(vals.mean()) if len(vals) else math.nan
         out[f"{m}_sd"] = float(vals.std(ddof=1)) if len(vals) > 1 else math.nan
     # sinkage in two parts: where the wheel stands when it starts to turn
     # (the static sinkage under its weight) and how much deeper it digs by the
     # steady window; they follow different knobs (docs/benchmarks.md)
     start = np.array([p.series["h"][p.series["t"] <= DRIVE_START_WINDOW].mean() for p in ok], float)
-    steady_h = np.array([p.meta["steady"]["h_mean"] for p in ok], float)
     out["h_start_mean"] = float(start.mean()) if len(start) else math.nan
-    out["h_dug_mean"] = float((steady_h - start).mean()) if len(start) else math.nan
+    out["h_dug_mean"] = float((steady["h"] - start).mean()) if len(start) else math.nan
     cpu = [point_row(p)["cpu_s"] for p in ok]
     out["cpu_s"] = float(np.median(cpu)) if cpu else math.nan
     out["grains"] = point_row(ok[0])["grains"] if ok else None

@@ -459,15 +459,9 @@ def _jsonable(obj):
 
 def _with_overrides(fid, assignments: list[str]):
     """``fid`` with FIELD=VALUE overrides (values read as in a study file: 1e7, true, null)."""
-    from .yamlio import parse_scalar
+    from .yamlio import parse_assignments
 
-    changes = {}
-    for item in assignments:
-        name, sep, value = item.partition("=")
-        if not sep:
-            raise ConfigError(f"--set {item!r}: expected FIELD=VALUE")
-        changes[name] = parse_scalar(value)
-    return fid.with_named_changes(changes, where="--set fidelity")
+    return fid.with_named_changes(parse_assignments(assignments, where="--set"), where="--set fidelity")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 import yaml
 
@@ -35,6 +35,17 @@ def parse_scalar(text: str) -> Any:
         return yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as err:
         raise ConfigError(f"{text!r}: not a value ({err})") from err
+
+
+def parse_assignments(items: Iterable[str], where: str) -> dict[str, Any]:
+    """``["field=value", ...]`` from a command line as ``{field: value}``, values as in a file."""
+    changes = {}
+    for item in items:
+        key, eq, value = item.partition("=")
+        if not eq or not key.strip():
+            raise ConfigError(f"{where}: {item.strip()!r} is not field=value")
+        changes[key.strip()] = parse_scalar(value.strip())
+    return changes
 
 
 def load_yaml(path: Path) -> Any:
