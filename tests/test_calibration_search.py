@@ -165,6 +165,35 @@ def test_loop_spends_the_budget_when_told_not_to_stop():
         assert best.misfit == min(p.misfit for p in pts)
 
 
+def test_a_failed_point_is_recorded_and_the_search_goes_on():
+    """A test that does not finish (a mould that would not fill) costs its point only."""
+    from gslrun.errors import ParseError
+    world = _linear_world()
+
+    def ev(p, packing):
+        if p["cohesion_energy_density"] > 0.5 * BOUNDS[2][1]:
+            raise ParseError("bulk density: the mould was not full")
+        return world(p, packing)
+
+    pts, rec = search.run_search(ev, BOUNDS, TARGETS, budget=8, stop_at_tolerance=False)
+    failed = [p for p in pts if p.failed]
+    assert failed and all("mould was not full" in p.failed for p in failed)
+    assert all(not p.settled and not p.within_tolerance for p in failed)
+    assert not pts[rec.best_index].failed
+    assert len(pts) > search.DESIGN_POINTS  # the loop went on after the failures
+    assert rec.evaluations[failed[0].index]["failed"]
+
+
+def test_a_search_whose_every_point_fails_says_so():
+    from gslrun.errors import GslrunError, ParseError
+
+    def ev(p, packing):
+        raise ParseError("bulk density: the mould was not full")
+
+    with pytest.raises(GslrunError, match="every evaluation of the search failed"):
+        search.run_search(ev, BOUNDS, TARGETS, budget=6)
+
+
 def test_loop_stops_after_the_design_when_a_design_point_is_within():
     centre = search.to_params(search.design_points()[4], BOUNDS)
 

@@ -46,6 +46,12 @@ class MouldGeometry:
         return polygon_area(self.radius, self.n_sides) * self.height
 
 
+#: How many times the volume's layer count the pour may take (see context()).
+COHESIVE_LAYER_FACTOR = 3
+#: Bump when the bulk deck's Python-side layout changes (re-keys bulk cases only).
+BULK_DECK_VERSION = 2
+
+
 def mould_geometry(settings: CalibrationSettings) -> MouldGeometry:
     d = settings.diameter
     return MouldGeometry(radius=0.5 * settings.sizes.mould_diameter * d,
@@ -67,10 +73,14 @@ def context(material: Material, settings: CalibrationSettings, folder: Path) -> 
     layer_height = settings.sizes.pour_layer * d
     # a layer at volume fraction f settles to ~f/0.55 of its height
     per_layer = layer_height * settings.pour_fraction / 0.55
-    # The pour goes on until the wall is covered; a frictional heap stands up
-    # to ~45 deg above the rim in the middle by then (height <= the radius).
+    # The pour goes on until the wall is covered. Grains above the rim leave
+    # after every layer, so a cohesive soil, whose grains stick where they land
+    # instead of rolling to the wall, needs many more layers than its volume:
+    # k_c 2.5e5 J/m3 left the wall cells 1-8 mm low after 14 layers (mu 0.6,
+    # mu_r 0.3 epsd2, standard). The deck stops at the first full layer, so
+    # the cap costs a free-flowing soil nothing.
     heap = g.radius
-    n_layers = int(math.ceil((g.height + heap) / per_layer)) + 3
+    n_layers = COHESIVE_LAYER_FACTOR * (int(math.ceil((g.height + heap) / per_layer)) + 3)
     fall = math.sqrt(2.0 * (layer_height + 2 * d) / settings.gravity)
     layer_steps = int(math.ceil(settings.pour_layer_wait * fall / dt / thermo)) * thermo
     pour_top = g.height + heap + layer_height + 3 * d

@@ -142,6 +142,10 @@ def calibrate_command(
                    f"{jobs} LIGGGHTS runs at a time")
 
         def progress(pt: Point) -> None:
+            if pt.failed:
+                typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} FAILED (left out of the models): "
+                           f"{pt.failed}")
+                return
             m = pt.measured
             spread = ""
             if len(pt.packings) > 1:

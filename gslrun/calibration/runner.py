@@ -124,7 +124,7 @@ def _contact(material: Material, settings: CalibrationSettings) -> dict[str, Any
 def run_bulk_density(material: Material, settings: CalibrationSettings, root: Path,
                      slots: Slots, profile: LaunchProfile) -> dict[str, Any]:
     identity = {"test": "bulk_density", "material": material_identity(material),
-                "settings": settings.identity()}
+                "settings": settings.identity(), "bulk_deck": bulk_density.BULK_DECK_VERSION}
     ctx: dict[str, Any] = {}
 
     def build(folder: Path) -> Path:

@@ -59,7 +59,7 @@ from typing import Any, Callable, Protocol, Sequence
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, GslrunError, SolverError
 from ..materials import Material
 from .runner import Evaluation, Slots, evaluate
 from .settings import CalibrationSettings
@@ -356,15 +356,20 @@ class Point:
     reused: bool
     stage: str  # "initial" (the first, parallel batch) or "sequential"
     settled: bool = True  # False: a packing jittered instead of settling (runner.agitated_cases)
+    failed: str = ""  # why a test of this point did not finish ("" when all did)
 
     def spread(self) -> dict[str, float]:
         """max - min over the packings, per quantity (0 for one packing)."""
+        if not self.packings:
+            return {t: float("nan") for t in TARGETS}
         return {t: float(max(p[t] for p in self.packings) - min(p[t] for p in self.packings))
                 for t in TARGETS}
 
     def std(self) -> dict[str, float]:
         """Sample standard deviation over the packings (0 for one packing)."""
         n = len(self.packings)
+        if n == 0:
+            return {t: float("nan") for t in TARGETS}
         return {t: float(np.std([p[t] for p in self.packings], ddof=1)) if n > 1 else 0.0
                 for t in TARGETS}
 
@@ -386,6 +391,7 @@ class Point:
             "within_tolerance": self.within_tolerance,
             "stage": self.stage,
             "unit": list(self.unit),
+            "failed": self.failed,
         }
 
 
@@ -454,14 +460,31 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
         jobs = [(i, k) for i in range(len(batch)) for k in range(packings)]
         start = time.perf_counter()
         n = workers or len(jobs)
+        def attempt(ik: tuple[int, int]) -> tuple[dict[str, float], Any] | GslrunError:
+            # one failed test (a mould that would not fill, a blown-up shear)
+            # costs its point, not the search and the points beside it
+            try:
+                return evaluate_point(params[ik[0]], ik[1])
+            except GslrunError as exc:
+                log.warning("search point %s, packing %d failed: %s", fmt_params(params[ik[0]]), ik[1], exc)
+                return exc
+
         if n > 1 and len(jobs) > 1:
             with ThreadPoolExecutor(max_workers=n) as pool:
-                results = list(pool.map(lambda ik: evaluate_point(params[ik[0]], ik[1]), jobs))
+                results = list(pool.map(attempt, jobs))
         else:
-            results = [evaluate_point(params[i], k) for i, k in jobs]
+            results = [attempt(ik) for ik in jobs]
         wall = time.perf_counter() - start
         for i, p in enumerate(params):
             got = [results[j] for j, (ii, _k) in enumerate(jobs) if ii == i]
+            failures = [str(r) for r in got if isinstance(r, GslrunError)]
+            if failures:
+                pt = _failed_point(len(points), p, bounds, transform, stage, "; ".join(failures))
+                points.append(pt)
+                record.evaluations.append(pt.to_record())
+                if on_point:
+                    on_point(pt)
+                continue
             per = [{t: float(m[t]) for t in TARGETS} for m, _e in got]
             evs = [e for _m, e in got]
             mean = {t: float(np.mean([q[t] for q in per])) for t in TARGETS}
@@ -494,7 +517,11 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
     record.stopped_because = "budget spent"
     while not done() and len(points) < budget:
         # the models learn from settled soils only (an agitated one is no data point)
-        fit_on = [pt for pt in points if pt.settled] or points
+        fit_on = ([pt for pt in points if pt.settled]
+                  or [pt for pt in points if not pt.failed])
+        if not fit_on:
+            record.stopped_because = "every evaluation so far failed"
+            break
         xs = np.array([pt.unit for pt in fit_on])
         ys = np.array([[pt.measured[t] for t in TARGETS] for pt in fit_on])
         x_new = proposer.next(xs, ys, np.array([pt.misfit for pt in fit_on]))
@@ -509,8 +536,20 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
 def best_index(points: Sequence[Point]) -> int:
     """The point within tolerance of least misfit, else the point of least misfit."""
     inside = [p for p in points if p.within_tolerance]
-    pool = inside or [p for p in points if p.settled] or list(points)
+    pool = inside or [p for p in points if p.settled] or [p for p in points if not p.failed]
+    if not pool:
+        raise SolverError("every evaluation of the search failed: " + "; ".join(p.failed for p in points))
     return min(pool, key=lambda p: p.misfit).index
+
+
+def _failed_point(index: int, params: dict[str, float], bounds: np.ndarray, transform: str,
+                  stage: str, why: str) -> Point:
+    """A point whose tests did not all finish: recorded, never fitted or chosen."""
+    nan = {t: float("nan") for t in TARGETS}
+    return Point(index=index, parameters=params, unit=[float(v) for v in to_unit(params, bounds, transform)],
+                 measured=nan, packings=[], evaluations=[], misfit=float("inf"), errors=dict(nan),
+                 within_tolerance=False, wall_time_s=0.0, reused=False, stage=stage,
+                 settled=False, failed=why)
 
 
 def search(material: Material, settings: CalibrationSettings, root: Path, slots: Slots,
