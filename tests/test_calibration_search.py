@@ -165,6 +165,19 @@ def test_loop_spends_the_budget_when_told_not_to_stop():
         assert best.misfit == min(p.misfit for p in pts)
 
 
+def test_the_chosen_point_is_confirmed_on_more_packings():
+    calls = []
+    pts, rec = search.run_search(_linear_world(calls), BOUNDS, TARGETS, budget=6, stop_at_tolerance=False)
+    best = pts[rec.best_index]
+    assert len(best.packings) == search.DEFAULT_CONFIRM_PACKINGS
+    assert rec.evaluations[rec.best_index]["confirmed_on_packings"] == 2
+    assert [c[3] for c in calls].count(1) == 1  # only the best point saw packing 1
+    assert all(len(p.packings) == 1 for p in pts if p.index != rec.best_index)
+    _, rec1 = search.run_search(_linear_world(), BOUNDS, TARGETS, budget=6, stop_at_tolerance=False,
+                                confirm_packings=1)
+    assert "confirmed_on_packings" not in rec1.evaluations[rec1.best_index]
+
+
 def test_a_failed_point_is_recorded_and_the_search_goes_on():
     """A test that does not finish (a mould that would not fill) costs its point only."""
     from gslrun.errors import ParseError

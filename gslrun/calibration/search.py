@@ -71,6 +71,7 @@ TARGETS = ("min_bulk_density", "cohesion", "friction_angle")
 DESIGN_POINTS = 5
 DEFAULT_BUDGET = 9
 DEFAULT_PACKINGS = 1
+DEFAULT_CONFIRM_PACKINGS = 2  # packings the chosen point is measured on before it is shipped
 MAX_PACKINGS = 6  # each packing is one more full evaluation; more belongs in a study of the noise
 KC_INDEX = 2
 
@@ -431,6 +432,7 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
                method: str | Proposer = DEFAULT_METHOD, transform: str = KC_TRANSFORM,
                stop_at_tolerance: bool = True, seed: int = 0, workers: int | None = None,
                on_point: Callable[[Point], None] | None = None,
+               confirm_packings: int = DEFAULT_CONFIRM_PACKINGS,
                ) -> tuple[list[Point], SearchRecord]:
     """The search loop, whatever evaluates a point.
 
@@ -440,7 +442,9 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
     propose. The first batch and the packings of one point are evaluated in
     parallel (``workers`` threads; the evaluator bounds the solver processes).
     Returns every point and the record; ``record.best_index`` is the point of
-    least misfit.
+    least misfit. The best point is then measured on more packings, up to
+    ``confirm_packings`` in all: the search explores on few, but the figures
+    a tuned soil ships with rest on several.
     """
     if budget < DESIGN_POINTS:
         raise ConfigError(f"search budget must be at least {DESIGN_POINTS} evaluations (the first design)")
@@ -530,7 +534,28 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
             break
         measure([x_new], "sequential")
     record.best_index = best_index(points)
+    _confirm(points[record.best_index], confirm_packings, evaluate_point, targets, scale, record, workers)
     return points, record
+
+
+def _confirm(best: Point, packings: int, evaluate_point: PointEvaluator, targets: dict[str, float],
+             scale: dict[str, float], record: SearchRecord, workers: int | None) -> None:
+    """Measure ``best`` on packings len(best.packings) .. packings-1 and update its figures."""
+    extra = list(range(len(best.packings), min(packings, MAX_PACKINGS)))
+    if not extra:
+        return
+    with ThreadPoolExecutor(max_workers=workers or len(extra)) as pool:
+        got = list(pool.map(lambda k: evaluate_point(best.parameters, k), extra))
+    best.packings += [{t: float(m[t]) for t in TARGETS} for m, _e in got]
+    best.evaluations += [e for _m, e in got]
+    best.measured = {t: float(np.mean([q[t] for q in best.packings])) for t in TARGETS}
+    best.misfit = misfit(best.measured, targets, scale)
+    best.errors = scaled_errors(best.measured, targets, scale)
+    best.settled = all(getattr(e, "settled", True) for e in best.evaluations)
+    best.within_tolerance = within_tolerance(best.measured, targets, scale) and best.settled
+    rec = best.to_record()
+    rec["confirmed_on_packings"] = len(best.packings)
+    record.evaluations[best.index] = rec
 
 
 def best_index(points: Sequence[Point]) -> int:
@@ -558,6 +583,7 @@ def search(material: Material, settings: CalibrationSettings, root: Path, slots:
            packings: int = DEFAULT_PACKINGS, method: str = DEFAULT_METHOD,
            transform: str = KC_TRANSFORM, stop_at_tolerance: bool = True,
            evaluator: PointEvaluator | None = None,
+           confirm_packings: int = DEFAULT_CONFIRM_PACKINGS,
            ) -> tuple[Evaluation, list[Evaluation], SearchRecord]:
     """The LIGGGHTS search: spend at most ``budget`` evaluations of ``packings`` packings.
 
@@ -571,7 +597,8 @@ def search(material: Material, settings: CalibrationSettings, root: Path, slots:
     ev_fn = evaluator or liggghts_evaluator(material, settings, root, slots, profile)
     points, record = run_search(ev_fn, bounds, targets, budget=budget, packings=packings,
                                 method=method, transform=transform,
-                                stop_at_tolerance=stop_at_tolerance, on_point=on_point)
+                                stop_at_tolerance=stop_at_tolerance, on_point=on_point,
+                                confirm_packings=confirm_packings)
     evals = [e for p in points for e in p.evaluations]
     return points[record.best_index].evaluations[0], evals, record
 
@@ -588,6 +615,7 @@ def tuned_provenance(record: SearchRecord, best: Evaluation, source: Path,
                 if 0 <= record.best_index < len(record.evaluations) else {})
     return {
         "tuned_by": "gslrun calibrate --search",
+        "rolling_model": best.material.rolling_model,
         "command": command,
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "from_material_file": str(source),
