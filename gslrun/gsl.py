@@ -133,6 +133,23 @@ def predicting_condition(target: WheelCondition, factors: ScalingFactors) -> Whe
     )
 
 
+def predicted_condition(test: WheelCondition, factors: ScalingFactors) -> WheelCondition:
+    """The target that ``test`` predicts under ``factors``: Eq. 4 read backwards.
+
+    The inverse of :func:`predicting_condition`, for a test that was run
+    first (a measured Earth test) and a target it stands for.
+    """
+    a, b, c = factors.alpha, factors.beta, factors.gamma
+    return WheelCondition(
+        gravity=test.gravity / a,
+        mass=test.mass / b,
+        diameter=test.diameter / c,
+        width=test.width * c ** 2 / b,
+        omega=test.omega * (c / a) ** 0.5,
+        theta=test.theta,
+    )
+
+
 def time_in_test(target_time: float, factors: ScalingFactors) -> float:
     """A target duration or instant expressed in the test's own time: divided by (alpha/gamma)^1/2."""
     return target_time * (1.0 / factors.time)

@@ -71,6 +71,21 @@ def test_round_trip_target_to_test_to_prediction_recovers_target_outputs(seed):
         assert predicted[name] == pytest.approx(value, rel=1e-12), name
 
 
+@pytest.mark.parametrize("seed", range(5))
+def test_predicted_condition_undoes_predicting_condition(seed):
+    """A measured test read backwards gives the target that would have asked for it."""
+    rng = random.Random(200 + seed)
+    factors = ScalingFactors(*(math.exp(rng.uniform(-2, 2)) for _ in range(3)))
+    target = moon_target(omega=rng.uniform(0.5, 10), theta_deg=rng.uniform(-20, 20))
+    back = gsl.predicted_condition(gsl.predicting_condition(target, factors), factors)
+    for name in ("gravity", "mass", "diameter", "width", "omega", "theta"):
+        assert getattr(back, name) == pytest.approx(getattr(target, name), rel=1e-12), name
+    # the paper's Earth test of the lunar wheel: omega' = sqrt(6) pi predicts omega = pi
+    earth = WheelCondition(9.81, 1.5, 0.15, 0.08, math.sqrt(6) * math.pi)
+    moon = gsl.predicted_condition(earth, ScalingFactors.earth_test(9.81 / 6))
+    assert (moon.gravity, moon.omega) == pytest.approx((9.81 / 6, math.pi))
+
+
 def test_slip_is_consistent_with_scaled_velocity_and_omega():
     """Eq. B.2: s = 1 - V/(omega D/2) is the same computed on either side."""
     factors = ScalingFactors(6, 0.5, 2)
