@@ -17,6 +17,7 @@ from typing import Callable, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from . import __version__, engine, gsl, procs, shipped
@@ -48,7 +49,8 @@ def reports_errors(func: Callable) -> Callable:
         try:
             return func(*args, **kwargs)
         except GslrunError as exc:
-            err.print(f"[bold red]error:[/] {exc}", markup=True, highlight=False, soft_wrap=True)
+            # the message is text, not markup: a unit such as 'h [mm]' must print as written
+            err.print(f"[bold red]error:[/] {escape(str(exc))}", markup=True, highlight=False, soft_wrap=True)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
             err.print("interrupted; finished cases are kept and a rerun resumes")
@@ -393,6 +395,124 @@ def compare_cmd(
     out.print(f"report: {report.folder / 'errors.md'}")
     for fig in report.figures:
         out.print(f"figure: {fig}")
+
+
+@command("predict")
+def predict_cmd(
+    measured_file: Path = typer.Argument(..., metavar="MEASURED", help="CSV of the measured test (format above)."),
+    target: Optional[str] = typer.Option(None, help="Target gravity: moon, mars, earth or m/s2; default: moon."),
+    gravity: Optional[str] = typer.Option(
+        None, help="The test's gravity (name or m/s2); default: earth; alpha x target with --alpha only."),
+    alpha: Optional[float] = typer.Option(None, help="Gravity factor: the test's gravity over the target's."),
+    beta: Optional[float] = typer.Option(None, help="Mass factor: the test's mass over the target's; default: 1."),
+    gamma: Optional[float] = typer.Option(None, help="Length factor: the test's wheel size over the target's; "
+                                                     "default: 1."),
+    omega: Optional[str] = typer.Option(None, help="The test's angular velocity, rad/s or a multiple of pi "
+                                                   "('2 pi'). Needed unless --study has one condition."),
+    theta: Optional[float] = typer.Option(None, help="Slope of the test (and the target), degrees, > 0 climbs; "
+                                                     "default: 0."),
+    mass: Optional[float] = typer.Option(None, help="The test's wheel mass, kg; default: 3.0."),
+    diameter: Optional[float] = typer.Option(None, help="The test's rim diameter, m; default: 0.15."),
+    width: Optional[float] = typer.Option(None, help="The test's wheel width, m; default: 0.08."),
+    grousers: Optional[int] = typer.Option(None, min=0, max=1000, help="Number of grousers; default: 24."),
+    study_file: Optional[Path] = typer.Option(
+        None, "--study", help="Take the factors, the target gravity and the wheel from this study's gsl method "
+                              "(then give none of --target, --gravity, --alpha, --beta, --gamma and the wheel)."),
+    against: Optional[Path] = typer.Option(
+        None, help="A direct run at the target, in the same format, to compare the prediction with."),
+    folder: Optional[Path] = typer.Option(None, "--out",
+                                          help="Report folder; default: runs/predict/<MEASURED's name>."),
+    plots: bool = typer.Option(True, "--plots/--no-plots", help="Write figures too."),
+) -> None:
+    """Predict a low-gravity run from a measured test by the GSL (Eq. 4); report it as compare does.
+
+    MEASURED is a CSV file: a header line naming the columns, then one sample
+    per line, cells separated by commas; blank lines and lines starting with #
+    are skipped. A unit may follow a name in square brackets, 'h \\[mm]';
+    without one a column is in its SI unit. Columns (t is required, then any
+    of the others; t is time, T torque):
+
+    t or time: time since the wheel started driving, s (or ms), increasing;
+    V or speed: travel speed, m/s (or cm/s, mm/s);
+    s or slip: slip ratio, - (or 1, %);
+    h or sinkage: sinkage, m (or cm, mm);
+    P or power: driving power, W (or mW, kW);
+    T or torque: driving torque, N m (or Nm, N*m, N.m, mN m).
+
+    Other columns are left out, and named. A bad file (no header, no time or
+    output column, a second column of one name, a unit of another quantity,
+    a cell that is not a finite number, a short row, time that does not
+    increase) is refused with its line and column, and nothing is written.
+
+    Writes prediction.csv (the predicted series, same format), errors.csv,
+    errors.md and timeseries_gsl_omega<k>pi.png; with --against also the
+    errors against the direct run and rmse_gsl.png.
+    """
+    from . import predict
+
+    test_options = {"--target": target, "--gravity": gravity, "--alpha": alpha, "--beta": beta,
+                    "--gamma": gamma, "--mass": mass, "--diameter": diameter, "--width": width,
+                    "--grousers": grousers}
+    if study_file is not None:
+        given = [name for name, value in test_options.items() if value is not None]
+        if given:
+            raise ConfigError(f"{', '.join(given)}: --study {study_file} sets them; give one or the other")
+        study = _load_study_or_folder(study_file)
+        setup = predict.setup_from_study(study, omega=omega, theta_deg=theta)
+    else:
+        setup = predict.setup_from_options(target=target, gravity=gravity, alpha=alpha, beta=beta, gamma=gamma,
+                                           mass=mass, diameter=diameter, width=width, n_grousers=grousers,
+                                           omega=omega, theta_deg=theta)
+    report = predict.predict_file(measured_file, setup, folder or Path("runs/predict") / measured_file.stem,
+                                  against=against, plots=plots)
+    for column in report.measured.ignored:
+        err.print(f"warning: {measured_file}: {column} is not an output gslrun maps; left out",
+                  highlight=False, markup=False, soft_wrap=True)
+    f, tgt = setup.factors, setup.target
+    out.print(f"GSL (alpha {f.alpha:.4g}, beta {f.beta:.4g}, gamma {f.gamma:.4g}): the test predicts "
+              f"g = {tgt.gravity:.4g} m/s2, M = {tgt.mass:.4g} kg, D = {tgt.diameter:.4g} m, "
+              f"omega = {tgt.omega:.4g} rad/s, theta = {tgt.theta_deg:+g} deg", highlight=False, markup=False)
+    table = Table()
+    with_errors = against is not None
+    for col in ("output", "unit", "steady predicted") + (("steady direct", "rmse raw", "rmse pitch-avg")
+                                                         if with_errors else ()):
+        table.add_column(col, justify="left" if col in ("output", "unit") else "right")
+    for _, row in report.table.iterrows():
+        cells = [row["steady_predicted"]] + ([row["steady_target"], row["rmse_raw"], row["rmse_pitch_avg"]]
+                                             if with_errors else [])
+        table.add_row(row["metric"], row["unit"], *(f"{v:.4g}" for v in cells))
+    out.print(table)
+    out.print(f"prediction: {report.folder / 'prediction.csv'}\nreport: {report.folder / 'errors.md'}",
+              highlight=False, markup=False)
+    for fig in report.figures:
+        out.print(f"figure: {fig}", highlight=False, markup=False)
+
+
+@command("export")
+def export_cmd(
+    target: Path = typer.Argument(..., help="A study YAML, or the output folder of a sweep."),
+    run: str = typer.Option(..., "--run", help="The run, as the sweep names it: 'gsl w=1pi th=+0 s1'."),
+    output_file: Optional[Path] = typer.Option(None, "-o", "--output-file",
+                                               help="Write here (replaced if it exists); default: stdout."),
+    output: Optional[Path] = typer.Option(
+        None, help="The sweep's output folder, as given to `sweep --output`; default: the study's."),
+) -> None:
+    """Write a finished run's series as a measured test (t, V, s, h, P, T in SI), for `gslrun predict`.
+
+    Only a run whose results verify against their checksums is written.
+    """
+    from .predict import export_run
+    from .workspace import atomic_write_text
+
+    text = export_run(_load_study_or_folder(target, output), run)
+    if output_file is None:
+        sys.stdout.write(text)
+        return
+    try:
+        atomic_write_text(output_file, text)
+    except OSError as exc:
+        raise ConfigError(f"-o {output_file}: cannot write: {exc.strerror or exc}") from None
+    out.print(f"exported: {output_file}", highlight=False, markup=False)
 
 
 @command("bench")

@@ -20,7 +20,7 @@ __all__ = ["METRICS", "UNITS", "STEADY_FRACTION", "map_to_target", "interpolate_
            "rmse", "steady_mean", "grouser_pitch_time", "compare_series", "seed_spread", "seed_mean"]
 
 METRICS = ("s", "h", "P", "V")
-UNITS = {"s": "-", "h": "m", "P": "W", "V": "m/s"}
+UNITS = {"s": "-", "h": "m", "P": "W", "V": "m/s", "T": "N m"}
 
 
 def map_to_target(series: pd.DataFrame, factors: gsl.ScalingFactors) -> pd.DataFrame:
@@ -80,14 +80,20 @@ def grouser_pitch_time(n_grousers: int, omega: float) -> float:
     return 2 * math.pi / (n_grousers * omega) if n_grousers else 0.0
 
 
-def compare_series(target: pd.DataFrame, prediction: pd.DataFrame, pitch_s: float) -> list[dict]:
-    """Errors of ``prediction`` (already in target units) against ``target``, per metric."""
-    on_grid = interpolate_onto(prediction, target["t"].to_numpy(float))
-    coverage = float(np.isfinite(on_grid["s"]).mean())
-    smooth_target = pitch_average(target, pitch_s) if pitch_s else target
-    smooth_pred = pitch_average(on_grid, pitch_s) if pitch_s else on_grid
+def compare_series(target: pd.DataFrame, prediction: pd.DataFrame, pitch_s: float,
+                   metrics=METRICS) -> list[dict]:
+    """Errors of ``prediction`` (already in target units) against ``target``, per metric.
+
+    ``metrics``: the columns compared (both frames have them); a measured
+    test may have only some of :data:`METRICS`, and torque ``T`` too.
+    """
+    metrics = tuple(metrics)
+    on_grid = interpolate_onto(prediction, target["t"].to_numpy(float), metrics)
+    coverage = float(np.isfinite(on_grid[metrics[0]]).mean())
+    smooth_target = pitch_average(target, pitch_s, metrics) if pitch_s else target
+    smooth_pred = pitch_average(on_grid, pitch_s, metrics) if pitch_s else on_grid
     rows = []
-    for metric in METRICS:
+    for metric in metrics:
         steady_t = steady_mean(target, metric)
         steady_p = steady_mean(on_grid, metric)
         scale = float(np.nanmax(np.abs(target[metric].to_numpy(float)))) or 1.0

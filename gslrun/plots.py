@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -39,33 +40,56 @@ def write_figures(study, table: pd.DataFrame, series, folder: Path) -> list[Path
     for method in methods:
         chosen = [(c, tgt, pred) for c, m, tgt, pred in series if m.name == method and c.seed == first_seed]
         for omega in sorted({c.condition.omega for c, _, _ in chosen}):
-            paths.append(_timeseries_figure(study, method, omega,
-                                            [x for x in chosen if x[0].condition.omega == omega], folder))
-        paths.append(_rmse_figure(study, method, table[table["method"] == method], folder))
+            items = [(c.condition.theta_deg, tgt, pred) for c, tgt, pred in chosen if c.condition.omega == omega]
+            paths.append(_timeseries_figure(study.name, study.target_gravity, method, omega, items, folder))
+        paths.append(_rmse_figure(study.name, method, table[table["method"] == method], folder))
     return paths
 
 
-def _timeseries_figure(study, method, omega, items, folder: Path) -> Path:
-    items = sorted(items, key=lambda x: x[0].condition.theta_deg)
+def single_run_figures(name: str, target_gravity: float, method: str, omega: float, theta_deg: float,
+                       target: pd.DataFrame | None, prediction: pd.DataFrame, table: pd.DataFrame,
+                       folder: Path) -> list[Path]:
+    """The figures of :func:`write_figures` for one prediction (``gslrun predict``).
+
+    ``target`` is the direct run to compare with, or None: then the time
+    series shows the prediction alone and there is no RMSE figure.
+    """
+    paths = [_timeseries_figure(name, target_gravity, method, omega, [(theta_deg, target, prediction)], folder)]
+    if target is not None:
+        paths.append(_rmse_figure(name, method, table, folder))
+    return paths
+
+
+def _timeseries_figure(name, target_gravity, method, omega, items, folder: Path) -> Path:
+    """Panels of METRICS (rows) per slope (columns); items are (theta_deg, target or None, prediction)."""
+    items = sorted(items, key=lambda x: x[0])
     ncols = len(items)
     fig, axes = plt.subplots(len(METRICS), ncols, figsize=(3.2 * ncols + 1, 2.3 * len(METRICS)),
                              sharex="col", squeeze=False)
-    for j, (case, target, prediction) in enumerate(items):
+    for j, (theta_deg, target, prediction) in enumerate(items):
         for i, metric in enumerate(METRICS):
             ax = axes[i][j]
-            ax.plot(target["t"], target[metric] * SCALE[metric], color="tab:red", lw=1.2,
-                    label=f"direct run, g={study.target_gravity:.3g} m/s$^2$")
-            ax.plot(prediction["t"], prediction[metric] * SCALE[metric], color="black", lw=1.0,
-                    ls="--", label="prediction")
+            if target is not None and metric in target:
+                ax.plot(target["t"], target[metric] * SCALE[metric], color="tab:red", lw=1.2,
+                        label=f"direct run, g={target_gravity:.3g} m/s$^2$")
+            if metric in prediction:
+                ax.plot(prediction["t"], prediction[metric] * SCALE[metric], color="black", lw=1.0,
+                        ls="--", label="prediction")
+            else:
+                ax.text(0.5, 0.5, "not measured", transform=ax.transAxes, ha="center", va="center",
+                        color="grey")
             if i == 0:
-                ax.set_title(f"$\\theta$ = {case.condition.theta_deg:+g}$^\\circ$")
+                ax.set_title(f"$\\theta$ = {theta_deg:+g}$^\\circ$")
             if j == 0:
                 ax.set_ylabel(LABELS[metric])
             if i == len(METRICS) - 1:
                 ax.set_xlabel("time since driving started [s]")
             ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=7, loc="best")
-    fig.suptitle(f"{study.name}: {METHOD_TITLES.get(method, method)}, $\\omega$ = {_omega_label(omega)}")
+    if axes[0][0].get_legend_handles_labels()[0]:
+        axes[0][0].legend(fontsize=7, loc="best")
+    # one column (a single slope, or gslrun predict) is narrow: the title wraps rather than spills
+    title = f"{name}: {METHOD_TITLES.get(method, method)}, $\\omega$ = {_omega_label(omega)}"
+    fig.suptitle(textwrap.fill(title, max(30, int(10 * (3.2 * ncols + 1)))))
     fig.tight_layout()
     path = folder / f"timeseries_{method}_omega{omega / math.pi:.3g}pi.png"
     fig.savefig(path, dpi=110)
@@ -73,7 +97,7 @@ def _timeseries_figure(study, method, omega, items, folder: Path) -> Path:
     return path
 
 
-def _rmse_figure(study, method, rows: pd.DataFrame, folder: Path) -> Path:
+def _rmse_figure(name, method, rows: pd.DataFrame, folder: Path) -> Path:
     fig, axes = plt.subplots(1, len(METRICS), figsize=(4 * len(METRICS), 3.4), squeeze=False)
     omegas = sorted(rows["omega"].unique())
     thetas = sorted(rows["theta_deg"].unique())
@@ -96,7 +120,7 @@ def _rmse_figure(study, method, rows: pd.DataFrame, folder: Path) -> Path:
         ax.set_ylabel("RMSE of " + LABELS[metric])
         ax.grid(alpha=0.3, axis="y")
     axes[0][0].legend(fontsize=7)
-    fig.suptitle(f"{study.name}: RMSE of the {METHOD_TITLES.get(method, method)}")
+    fig.suptitle(f"{name}: RMSE of the {METHOD_TITLES.get(method, method)}")
     fig.tight_layout()
     path = folder / f"rmse_{method}.png"
     fig.savefig(path, dpi=110)

@@ -1,4 +1,4 @@
-"""Units a material file may write, and their factors to the SI unit the code uses.
+"""Units a material file or a measured test may write, and their factors to the SI unit the code uses.
 
 A value with no unit is taken in the SI unit of its field. A unit the table
 does not know, or one of another quantity (kg/m3 on a friction coefficient),
@@ -15,8 +15,16 @@ QUANTITIES: dict[str, tuple[str, dict[str, float]]] = {
     "stress": ("Pa", {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "N/m2": 1.0, "N/m^2": 1.0}),
     "angle": ("deg", {"deg": 1.0, "degree": 1.0, "degrees": 1.0}),
     "dimensionless": ("1", {"1": 1.0, "-": 1.0}),
+    # the columns of a measured wheel test (gslrun.measured)
+    "time": ("s", {"s": 1.0, "ms": 1e-3}),
+    "length": ("m", {"m": 1.0, "cm": 1e-2, "mm": 1e-3}),
+    "velocity": ("m/s", {"m/s": 1.0, "cm/s": 1e-2, "mm/s": 1e-3}),
+    "ratio": ("-", {"-": 1.0, "1": 1.0, "%": 1e-2}),
+    "power": ("W", {"W": 1.0, "mW": 1e-3, "kW": 1e3}),
+    "torque": ("N m", {"N m": 1.0, "Nm": 1.0, "N*m": 1.0, "N.m": 1.0, "mN m": 1e-3}),
 }
-_NAMES = {"energy_density": "energy density", "dimensionless": "a dimensionless number"}
+_NAMES = {"energy_density": "energy density", "dimensionless": "a dimensionless number",
+          "ratio": "a ratio"}
 
 
 def to_si(value: float, unit: str | None, quantity: str) -> tuple[float, str]:

@@ -39,9 +39,10 @@ def test_the_wheel_carries_every_module_template_study_and_material(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     expected = {f"gslrun/{p.relative_to(ROOT / 'gslrun')}" for p in (ROOT / "gslrun").rglob("*.py")}
     expected |= {f"gslrun/templates/{p.name}" for p in (ROOT / "templates").glob("*.j2")}
-    expected |= {f"gslrun/studies/{p.relative_to(ROOT / 'studies')}" for p in (ROOT / "studies").rglob("*.yaml")}
+    expected |= {f"gslrun/studies/{p.relative_to(ROOT / 'studies')}" for pattern in ("*.yaml", "*.csv")
+                 for p in (ROOT / "studies").rglob(pattern)}
     assert {"gslrun/templates/doctor_probe.j2", "gslrun/studies/materials/fjs1.yaml",
-            "gslrun/studies/quick.yaml"} <= expected
+            "gslrun/studies/quick.yaml", "gslrun/studies/examples/predict-example-earth.csv"} <= expected
     assert expected <= names, sorted(expected - names)
     assert not any(n.startswith(("templates/", "studies/", "tests/")) for n in names)
 

@@ -1,0 +1,252 @@
+"""Predict a target run from a measured test with the scaling law, and report it as compare does.
+
+A rover team's Earth test (a single-wheel testbed, or a DEM run exported by
+:func:`export_run`) is a file of :mod:`gslrun.measured`. Its series maps to
+the target with Eq. 4 (:func:`gslrun.metrics.map_to_target`, the mapping
+``compare`` applies to a study's GSL tests), and the report has
+``compare``'s table and figures for that one run: ``errors.csv`` and
+``errors.md`` (steady values of the prediction; with a direct run at the
+target given, its RMSE and steady differences as well),
+``timeseries_gsl_omega<k>pi.png`` and, with a direct run,
+``rmse_gsl.png``; plus ``prediction.csv``, the predicted series in the
+measured format.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from . import gsl, integrity, measured, tables
+from .errors import ConfigError, ParseError
+from .metrics import METRICS, STEADY_FRACTION, UNITS, compare_series, grouser_pitch_time, map_to_target, steady_mean
+from .workspace import atomic_write_text
+
+METHOD = "gsl"
+#: The test's wheel unless told (the shipped studies' wheel: gslrun.study.WheelSection).
+DEFAULT_WHEEL = {"mass": 3.0, "diameter": 0.150, "width": 0.080, "n_grousers": 24}
+TABLE_COLUMNS = ["method", "omega", "theta_deg", "metric", "unit", "rmse_raw", "rmse_pitch_avg", "steady_target",
+                 "steady_predicted", "steady_diff", "signal_max_abs", "coverage"]
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What a prediction needs besides the data: the factors, the test and the target it stands for."""
+
+    factors: gsl.ScalingFactors
+    test: gsl.WheelCondition
+    target: gsl.WheelCondition
+    n_grousers: int
+    origin: str  # where the factors came from: "options" or the study file
+
+
+@dataclass
+class PredictionReport:
+    folder: Path
+    setup: Setup
+    prediction: pd.DataFrame
+    table: pd.DataFrame
+    figures: list[Path]
+    measured: measured.MeasuredTest
+
+
+def setup_from_options(*, target: str | float | None = None, gravity: str | float | None = None,
+                       alpha: float | None = None, beta: float | None = None, gamma: float | None = None,
+                       mass: float | None = None, diameter: float | None = None, width: float | None = None,
+                       n_grousers: int | None = None, omega: str | float | None = None,
+                       theta_deg: float | None = None) -> Setup:
+    """The setup from command-line values; None takes the default.
+
+    Target gravity: the Moon unless told. The test's gravity is Earth's
+    unless told, or ``alpha`` times the target's when only ``alpha`` is
+    given; given both, they must agree. The wheel is the shipped studies'
+    unless told; ``omega`` (the test's, rad/s) has no default.
+    """
+    g_target = gsl.parse_gravity("moon" if target is None else target)
+    if gravity is None:
+        g_test = gsl.EARTH_GRAVITY if alpha is None else alpha * g_target
+    else:
+        g_test = gsl.parse_gravity(gravity)
+    if alpha is None:
+        alpha = g_test / g_target
+    elif not math.isclose(alpha * g_target, g_test, rel_tol=1e-6):
+        raise ConfigError(f"--alpha {alpha:g} and --gravity {g_test:g} m/s2 disagree: alpha is the test's gravity "
+                          f"over the target's ({g_target:.4g} m/s2), here {g_test / g_target:.6g}; give one of them")
+    factors = gsl.ScalingFactors(alpha, 1.0 if beta is None else beta, 1.0 if gamma is None else gamma)
+    if omega is None:
+        raise ConfigError("--omega: give the test's angular velocity (rad/s, or a multiple of pi such as '2 pi')")
+    wheel = {**DEFAULT_WHEEL, **{k: v for k, v in (("mass", mass), ("diameter", diameter), ("width", width),
+                                                    ("n_grousers", n_grousers)) if v is not None}}
+    test = _condition(g_test, wheel["mass"], wheel["diameter"], wheel["width"], omega,
+                      0.0 if theta_deg is None else theta_deg)
+    return Setup(factors, test, gsl.predicted_condition(test, factors), int(wheel["n_grousers"]), "options")
+
+
+def setup_from_study(study, *, omega: str | float | None = None, theta_deg: float | None = None) -> Setup:
+    """The setup of a study's GSL method: its factors, its target gravity and wheel.
+
+    The test's omega and slope default to those of the GSL test of the
+    study's only condition; a study of several conditions needs them told.
+    """
+    method = next((m for m in study.methods if m.name == METHOD), None)
+    if method is None:
+        raise ConfigError(f"{study.path}: methods: no gsl method; predict maps a test by the GSL")
+    tests = {case.condition: case.tests[METHOD] for case in study.cases}
+    if omega is None and len(tests) > 1:
+        listed = ", ".join(sorted({f"{spec.omega:.6g}" for spec in tests.values()}))
+        raise ConfigError(f"--omega: {study.path} has {len(tests)} conditions; give the test's --omega "
+                          f"(rad/s; its GSL tests run at {listed}) and --theta")
+    case = study.cases[0]
+    spec = case.tests[METHOD]
+    if omega is None and theta_deg is None:  # the study's own condition, its target exactly as it ran
+        return Setup(method.factors, spec.condition, case.target.condition, spec.n_grousers, str(study.path))
+    omega_value = spec.omega if omega is None else omega
+    theta = (spec.theta_deg if len(tests) == 1 else 0.0) if theta_deg is None else theta_deg
+    test = _condition(spec.gravity, spec.mass, spec.diameter, spec.width, omega_value, theta)
+    return Setup(method.factors, test, gsl.predicted_condition(test, method.factors), spec.n_grousers,
+                 str(study.path))
+
+
+def _condition(gravity, mass, diameter, width, omega, theta_deg) -> gsl.WheelCondition:
+    from .study import parse_angular_velocity
+
+    try:
+        omega = parse_angular_velocity(omega)
+    except ValueError as err:
+        raise ConfigError(f"--omega: {err}") from None
+    try:
+        return gsl.WheelCondition(gravity, mass, diameter, width, omega, math.radians(theta_deg))
+    except gsl.ScalingError as err:
+        raise ConfigError(f"the test's wheel: {err}") from None
+
+
+def predict_series(test: measured.MeasuredTest, factors: gsl.ScalingFactors) -> pd.DataFrame:
+    """The target's series predicted from the measured test: Eq. 4 on values and time."""
+    return map_to_target(test.series, factors)
+
+
+def prediction_table(setup: Setup, prediction: pd.DataFrame, target: pd.DataFrame | None = None) -> pd.DataFrame:
+    """compare's table for one run: per output, the steady prediction; against a direct run, its errors."""
+    head = {"method": METHOD, "omega": setup.target.omega, "theta_deg": setup.target.theta_deg}
+    outputs = [m for m in (*METRICS, "T") if m in prediction]
+    if target is None:
+        rows = [{**head, "metric": m, "unit": UNITS[m], "steady_predicted": steady_mean(prediction, m)}
+                for m in outputs]
+    else:
+        common = [m for m in outputs if m in target]
+        if not common:
+            raise ConfigError(f"--against: the direct run has none of the predicted outputs ({', '.join(outputs)})")
+        pitch = grouser_pitch_time(setup.n_grousers, setup.target.omega)
+        rows = [{**head, **row} for row in compare_series(target, prediction, pitch, common)]
+    return pd.DataFrame(rows).reindex(columns=TABLE_COLUMNS)
+
+
+def predict_file(path: Path, setup: Setup, folder: Path, against: Path | None = None,
+                 plots: bool = True) -> PredictionReport:
+    """Read the measured test (and the direct run), map it, write the report in ``folder``.
+
+    Every file is read and checked before anything is written: a refused
+    input leaves no folder behind.
+    """
+    test = measured.read_measured(path)
+    direct = measured.read_measured(against) if against is not None else None
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"--out {folder}: exists and is not a folder")
+    prediction = predict_series(test, setup.factors)
+    table = prediction_table(setup, prediction, direct.series if direct else None)
+    figures: list[Path] = []
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(folder / "prediction.csv", measured.format_measured(prediction, _provenance(test, setup)))
+        atomic_write_text(folder / "errors.csv", table.to_csv(index=False))
+        atomic_write_text(folder / "errors.md", markdown_report(test, setup, table, direct))
+        if plots:
+            from . import plots as plots_mod
+
+            figures = plots_mod.single_run_figures(Path(test.source).stem, setup.target.gravity, METHOD,
+                                                   setup.target.omega, setup.target.theta_deg,
+                                                   direct.series if direct else None, prediction, table, folder)
+    except OSError as err:
+        raise ConfigError(f"--out {folder}: cannot write the report: {err.strerror or err}") from None
+    return PredictionReport(folder, setup, prediction, table, figures, test)
+
+
+def _provenance(test: measured.MeasuredTest, setup: Setup) -> list[str]:
+    f = setup.factors
+    return [f"predicted by gslrun predict from {test.source} (GSL, Eq. 4: alpha {f.alpha:.6g}, beta {f.beta:.6g}, "
+            f"gamma {f.gamma:.6g}, from {setup.origin})",
+            f"target: {_describe(setup.target)}", f"test: {_describe(setup.test)}"]
+
+
+def _describe(c: gsl.WheelCondition) -> str:
+    return (f"g {c.gravity:.6g} m/s2, M {c.mass:.6g} kg, D {c.diameter:.6g} m, B {c.width:.6g} m, "
+            f"omega {c.omega:.6g} rad/s, theta {c.theta_deg:+.6g} deg")
+
+
+def markdown_report(test: measured.MeasuredTest, setup: Setup, table: pd.DataFrame,
+                    direct: measured.MeasuredTest | None) -> str:
+    f = setup.factors
+    conditions = pd.DataFrame([
+        {"": name, "unit": unit, "test": getattr(setup.test, attr), "target": getattr(setup.target, attr)}
+        for name, unit, attr in (("gravity g", "m/s2", "gravity"), ("mass M", "kg", "mass"),
+                                 ("diameter D", "m", "diameter"), ("width B", "m", "width"),
+                                 ("omega", "rad/s", "omega"), ("theta", "deg", "theta_deg"))])
+    lines = [
+        f"# {Path(test.source).stem}: GSL prediction from a measured test",
+        "",
+        f"The measured test `{test.source}` mapped to the target with Eq. 4 (alpha {f.alpha:.6g}, "
+        f"beta {f.beta:.6g}, gamma {f.gamma:.6g}, from {setup.origin}): values and time, "
+        "as `gslrun compare` maps a study's GSL tests.",
+        "",
+        *tables.markdown(conditions, ["", "unit", "test", "target"]),
+        "",
+        f"Steady values are means over the last {STEADY_FRACTION:.0%} of the driving time.",
+    ]
+    if direct is None:
+        lines += ["No direct run at the target was given (`--against`): the prediction's steady values only.", ""]
+        cols = ["metric", "unit", "steady_predicted"]
+    else:
+        lines += [f"Compared with the direct run `{direct.source}` on its time grid. `rmse_raw` compares the "
+                  "series as they are; `rmse_pitch_avg` both after a centred moving average over one grouser "
+                  "pitch, 2 pi / (N omega).", ""]
+        cols = ["metric", "unit", "rmse_raw", "rmse_pitch_avg", "steady_target", "steady_predicted", "steady_diff"]
+    lines += tables.markdown(table, cols)
+    if test.ignored:
+        lines += ["", f"Columns of the measured file left out (not outputs gslrun maps): {', '.join(test.ignored)}."]
+    return "\n".join(lines) + "\n"
+
+
+# ---- a study's run as a measured test ------------------------------------------
+
+def export_run(study, label: str) -> str:
+    """The finished run ``label`` of ``study`` (as `gslrun sweep` names it) in the measured format.
+
+    The series is the verified ``series.csv`` compare reads, cut to the
+    measured columns, every number kept exactly; comment lines say which run.
+    """
+    from . import sweep
+    from .compare import parse_series
+
+    by_label = dict(study.runs())
+    if label not in by_label:
+        names = list(by_label)
+        more = f", ... ({len(names)} runs)" if len(names) > 12 else ""
+        raise ConfigError(f"--run {label!r}: no such run in {study.path}; its runs are: "
+                          f"{', '.join(names[:12])}{more}")
+    spec = by_label[label]
+    state = sweep.locate(study)[spec]
+    if state.status != sweep.Status.REUSED:
+        raise ConfigError(f"--run {label!r} [{state.key}]: {state.found.describe()}; run `gslrun sweep` first")
+    path = state.folder / "series.csv"
+    try:
+        series = parse_series(sweep.store_of(study).read(state.key, "series.csv"), path)
+    except (integrity.DamagedFile, ParseError) as err:
+        raise ConfigError(f"--run {label!r} [{state.key}]: damaged: {err}; `gslrun sweep` runs it again") from None
+    columns = [c for c in measured.COLUMNS if c in series.columns]
+    comments = [f"run {label!r} [{state.key}] of study {study.name} ({study.path}), exported by gslrun export",
+                f"condition: {_describe(spec.condition)}; {spec.n_grousers} grousers",
+                f"fidelity preset {study.fidelity.name}, seed {spec.seed}; t is the time since driving started"]
+    return measured.format_measured(series[columns], comments)
