@@ -177,6 +177,13 @@ def test_predict_with_some_outputs_and_the_study_options_refused_together(tmp_pa
     assert table["steady_predicted"].tolist() == pytest.approx([0.25, 0.0125])
     assert (tmp_path / "r" / "timeseries_gsl_omega1pi.png").is_file()
 
+    bad = tmp_path / "direct.csv"
+    bad.write_text("t,s\n0,0.1\n0.1,oops\n")
+    result = runner.invoke(app, ["predict", str(rig), "--omega", "7.7", "--against", str(bad),
+                                 "--out", str(tmp_path / "d")])
+    assert result.exit_code == 2 and "direct.csv: line 3, column 2 (s): 'oops' is not a number" in result.output
+    assert not (tmp_path / "d").exists()
+
     result = runner.invoke(app, ["predict", str(rig), "--study", str(STUDY), "--alpha", "6", "--gamma", "0.5",
                                  "--out", str(tmp_path / "s")])
     assert result.exit_code == 2
