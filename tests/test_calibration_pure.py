@@ -108,6 +108,29 @@ def test_bulk_density_result_from_stdout():
         bulk_density.read_result("nothing here", 0.002, 2890.0, 0.05)
 
 
+def _not_full(tops):
+    return ("calib: mould not full after 42 layers\n"
+            "calib: poured grains 900 top 0.10\n"
+            f"calib: wall cells top {' '.join(str(t) for t in tops)} rim 0.1\n"
+            "calib: result grains 800 mass 2.89 top 0.10\n")
+
+
+def test_a_mould_a_little_low_at_one_wall_cell_is_read_with_its_bound():
+    # one cell 4 mm below full over 1e-3 m2 of a 2e-3 m3 mould: at most 0.2 % empty
+    text = _not_full([0.099, 0.095, 0.099])
+    r = bulk_density.read_result(text, 0.002, 2890.0, 0.05, full_height=0.099, cell_area=1e-3)
+    assert r.wall_deficit == pytest.approx(0.004 * 1e-3 / 0.002)
+    assert r.bulk_density == pytest.approx(1445.0)
+
+
+def test_a_mould_left_low_is_refused_with_its_bound():
+    text = _not_full([0.09, 0.08, 0.099])  # 2.8 cm of cells empty over 1e-3 m2: 1.4 % of the volume
+    with pytest.raises(ParseError, match=r"not full.*1\.4 %"):
+        bulk_density.read_result(text, 0.002, 2890.0, 0.05, full_height=0.099, cell_area=1e-3)
+    with pytest.raises(ParseError, match="not full"):  # without the geometry: refused, as before
+        bulk_density.read_result(_not_full([0.099, 0.095]), 0.002, 2890.0, 0.05)
+
+
 # ---- settings -----------------------------------------------------------------
 
 def test_stresses_parse_and_need_three():
@@ -340,3 +363,35 @@ def test_a_packing_that_stalls_far_above_its_threshold_is_agitated(tmp_path):
     got = runner.agitated_cases([{"folder": str(calm)}, {"folder": str(wild)},
                                  {"folder": str(tmp_path / "gone")}], threshold=7.4e-9)
     assert list(got) == ["fill-wild"] and got["fill-wild"] == pytest.approx(8.65e-6 / 7.4e-9)
+
+
+# ---- a finished deck whose output was refused is read again, not run again ------------
+
+def test_a_refused_but_finished_case_is_read_again_without_running(tmp_path):
+    from gslrun.calibration import runner
+    from gslrun.engine import LaunchProfile
+    from gslrun.workspace import atomic_write_json, stable_hash
+
+    identity = {"test": "x"}
+    key = stable_hash({**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()})
+    folder = tmp_path / f"bulk-{key}"
+    folder.mkdir()
+    atomic_write_json(folder / runner.PARAMS,
+                      {**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()})
+
+    def build(_f):
+        raise AssertionError("the deck must not run again")
+
+    got = runner.run_case(tmp_path, "bulk", identity, build, lambda f: {}, runner.Slots(1), LaunchProfile(),
+                          reread=lambda f: {"value": 7})
+    assert got["value"] == 7 and got["reused"] and got["reread"]
+    assert (folder / runner.RESULT).is_file()
+    # a reader that still refuses means the case runs again
+    (folder / runner.RESULT).unlink()
+
+    def refuse(_f):
+        raise ParseError("still refused")
+
+    with pytest.raises(AssertionError, match="must not run again"):
+        runner.run_case(tmp_path, "bulk", identity, build, lambda f: {}, runner.Slots(1), LaunchProfile(),
+                        reread=refuse)

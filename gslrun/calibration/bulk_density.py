@@ -103,6 +103,9 @@ def context(material: Material, settings: CalibrationSettings, folder: Path) -> 
         "cell_zlo": g.height - 4 * d,
         # full: along the wall a grain's top reaches the rim (its centre within a radius of it)
         "full_height": g.height - 0.5 * d,
+        # the share of the cross-section each wall cell stands for: an eighth of
+        # the ring three grains wide inside the wall
+        "wall_cell_area": math.pi * (r_in**2 - (r_in - 3 * d) ** 2) / WALL_CELLS,
         "geometry": {**asdict(g), "volume": g.volume},
     }
 
@@ -133,6 +136,7 @@ class BulkDensityResult:
     mould_volume: float  # [m3]
     poured_grains: int
     layer_height: float  # [m] each pour layer starts this tall, one grain above the surface
+    wall_deficit: float = 0.0  # bound on the empty share of the mould along its wall (0: full)
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -141,12 +145,38 @@ class BulkDensityResult:
 _RESULT = re.compile(r"calib: result grains (\S+) mass (\S+) top (\S+)")
 _NOT_FULL = re.compile(r"calib: mould not full after")
 _POURED = re.compile(r"calib: poured grains (\S+) top (\S+)")
+_WALL_CELLS = re.compile(r"calib: wall cells top ((?:\S+ )+)rim (\S+)")
+
+#: A mould left low at its wall reads low by at most this share of its mass,
+#: or it is refused. Cohesive soils bridge over a pocket: k_c 5.6e5 J/m3 left
+#: one of 8 wall cells 3.6 mm low after 42 layers, a bound of 0.1 %.
+MAX_WALL_DEFICIT = 0.005
 
 
-def read_result(stdout: str, mould_volume: float, grain_density: float, layer_height: float) -> BulkDensityResult:
+def wall_deficit(stdout: str, full_height: float, cell_area: float, mould_volume: float) -> float:
+    """Upper bound on the share of the mould's volume left empty along its wall.
+
+    Each wall cell stands for ``cell_area`` of the mould's cross-section (an
+    eighth of a ring three grains wide at the wall); a cell whose top grain is
+    below ``full_height`` counts its whole area as empty down to that grain.
+    """
+    m = _WALL_CELLS.search(stdout)
+    if m is None:
+        raise ParseError("bulk density: the deck printed no wall cell heights")
+    tops = [float(v) for v in m.group(1).split()]
+    return sum(max(0.0, full_height - t) for t in tops) * cell_area / mould_volume
+
+
+def read_result(stdout: str, mould_volume: float, grain_density: float, layer_height: float,
+                full_height: float | None = None, cell_area: float | None = None) -> BulkDensityResult:
+    deficit = 0.0
     if _NOT_FULL.search(stdout):
-        raise ParseError("bulk density: the mould was not full at its wall after the last pour "
-                         "layer, so its mass would read low; nothing is reported")
+        if full_height is not None and cell_area is not None:
+            deficit = wall_deficit(stdout, full_height, cell_area, mould_volume)
+        if full_height is None or cell_area is None or deficit > MAX_WALL_DEFICIT:
+            bound = f" (up to {100 * deficit:.2g} % of its volume)" if deficit else ""
+            raise ParseError("bulk density: the mould was not full at its wall after the last pour "
+                             f"layer{bound}, so its mass would read low; nothing is reported")
     m = _RESULT.search(stdout)
     p = _POURED.search(stdout)
     if m is None or p is None:
@@ -161,4 +191,5 @@ def read_result(stdout: str, mould_volume: float, grain_density: float, layer_he
         mould_volume=mould_volume,
         poured_grains=int(float(p.group(1))),
         layer_height=layer_height,
+        wall_deficit=deficit,
     )

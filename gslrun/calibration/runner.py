@@ -25,7 +25,7 @@ from typing import Any, Callable
 
 from .. import decks
 from ..engine import CpuSampler, LaunchProfile, run_deck
-from ..errors import ParseError, SolverBlowUp
+from ..errors import GslrunError, ParseError, SolverBlowUp
 from ..materials import Material
 from ..workspace import atomic_write_json, read_json, stable_hash
 from . import bulk_density, direct_shear
@@ -70,7 +70,8 @@ def deck_fingerprint() -> str:
 
 def run_case(root: Path, kind: str, identity: dict[str, Any],
              build: Callable[[Path], Path], read: Callable[[Path], dict[str, Any]],
-             slots: Slots, profile: LaunchProfile, needs: tuple[str, ...] = ()) -> dict[str, Any]:
+             slots: Slots, profile: LaunchProfile, needs: tuple[str, ...] = (),
+             reread: Callable[[Path], dict[str, Any]] | None = None) -> dict[str, Any]:
     """Run (or reuse) one case; returns its result dict (with ``folder``).
 
     A finished case is reused when its params hash to its name and the files
@@ -97,6 +98,20 @@ def run_case(root: Path, kind: str, identity: dict[str, Any],
                 log.warning("%s: params do not match its name; running it again", folder)
         except (OSError, ValueError):
             log.warning("%s: unreadable params or result; running it again", folder)
+    elif reread is not None and (folder / PARAMS).is_file():
+        # A deck that ran to its end but whose output the reader refused (a
+        # reader since made wiser) is read again, not run again; ``reread``
+        # raises unless the deck's final line is there.
+        try:
+            if stable_hash(read_json(folder / PARAMS)) == key:
+                result = reread(folder)
+                result.update(folder=str(folder), wall_time_s=0.0, cpu_time_s=None, reread=True)
+                atomic_write_json(result_path, result)
+                log.info("read %s again from its finished output", folder.name)
+                result["reused"] = True
+                return result
+        except (OSError, ValueError, GslrunError) as exc:
+            log.info("%s: its output cannot be read again (%s); running it again", folder.name, exc)
     if folder.exists():
         shutil.rmtree(folder)
     folder.mkdir(parents=True)
@@ -135,10 +150,15 @@ def run_bulk_density(material: Material, settings: CalibrationSettings, root: Pa
     def read(folder: Path) -> dict[str, Any]:
         text = (folder / "stdout.txt").read_text(errors="replace")
         res = bulk_density.read_result(text, ctx["geometry"]["volume"], material.grain_density,
-                                       ctx["layer_height"])
+                                       ctx["layer_height"], ctx["full_height"], ctx["wall_cell_area"])
         return {"bulk_density": res.to_dict(), "timestep": ctx["timestep"]}
 
-    return run_case(root, "bulk", identity, build, read, slots, profile)
+    def reread(folder: Path) -> dict[str, Any]:
+        # context() only rewrites the same mould mesh; the deck is not run
+        ctx.update(bulk_density.context(material, settings, folder))
+        return read(folder)
+
+    return run_case(root, "bulk", identity, build, read, slots, profile, reread=reread)
 
 
 def _fill_identity(material: Material, settings: CalibrationSettings) -> dict[str, Any]:
