@@ -25,7 +25,7 @@ from typing import Any, Callable
 
 from .. import decks
 from ..engine import CpuSampler, LaunchProfile, run_deck
-from ..errors import GslrunError, ParseError, SolverBlowUp
+from ..errors import GslrunError, ParseError, SolverBlowUp, SolverError
 from ..materials import Material
 from ..workspace import atomic_write_json, read_json, stable_hash
 from . import bulk_density, direct_shear
@@ -279,9 +279,16 @@ def evaluate(material: Material, settings: CalibrationSettings, root: Path, slot
     start = time.perf_counter()
     root = Path(root)
     n = len(settings.normal_stresses)
+    threshold = settings.settle_threshold(material.grain_density)
+    # a specimen that never came to rest is no static soil: with its fill
+    # known to be agitated, no test of this point is worth running
+    known = _finished_fill(material, settings, root)
+    if known is not None:
+        _refuse_agitated(known, threshold)
     with ThreadPoolExecutor(max_workers=n + 2) as pool:
         bulk_f = pool.submit(run_bulk_density, material, settings, root, slots, profile)
         fill = run_fill(material, settings, root, slots, profile)
+        _refuse_agitated(fill, threshold)  # (the bulk test already running finishes first)
         shear_fs = [pool.submit(run_shear, material, settings, root, fill, s, slots, profile)
                     for s in settings.normal_stresses]
         shears = [f.result() for f in shear_fs]
@@ -310,6 +317,28 @@ def evaluate(material: Material, settings: CalibrationSettings, root: Path, slot
 # is agitated: mu 0.8, mu_r 0.45 epsd2, k_c 5.6e5 J/m3 stalled its fill at ~1200.
 AGITATED_RATIO = 100.0
 _STALLED = re.compile(r"^calib: stalled (\S+) at step \S+ ke/grain (\S+)", re.MULTILINE)
+
+
+class AgitatedPacking(SolverError):
+    """The shear specimen kept jittering instead of settling: nothing to measure."""
+
+
+def _finished_fill(material: Material, settings: CalibrationSettings, root: Path) -> dict[str, Any] | None:
+    """The fill case of this material if it has finished (its folder), else None."""
+    identity = {**_fill_identity(material, settings), "case_version": CASE_VERSION,
+                "templates": deck_fingerprint()}
+    folder = Path(root) / f"fill-{stable_hash(identity)}"
+    if (folder / RESULT).is_file() and (folder / direct_shear.SPECIMEN_FILE).is_file():
+        return {"folder": str(folder)}
+    return None
+
+
+def _refuse_agitated(fill: dict[str, Any], threshold: float) -> None:
+    found = agitated_cases([fill], threshold)
+    if found:
+        name, ratio = next(iter(found.items()))
+        raise AgitatedPacking(f"{name}: the shear specimen stalled at {ratio:.0f} times the settling "
+                              "threshold instead of coming to rest; no test of this point is run")
 
 
 def agitated_cases(cases: list[dict[str, Any]], threshold: float) -> dict[str, float]:
