@@ -197,6 +197,23 @@ def test_a_failed_point_is_recorded_and_the_search_goes_on():
     assert rec.evaluations[failed[0].index]["failed"]
 
 
+def test_a_proposal_that_failed_before_backs_off_towards_the_best_soil():
+    """The models never see a failed point, so they would propose it forever."""
+    from gslrun.errors import ParseError
+    world = _linear_world()
+    tried = []
+
+    def ev(p, packing):
+        tried.append(tuple(p[k] for k in search.PARAMETERS))
+        if p["sliding_friction"] > 0.75 and p["cohesion_energy_density"] > 0.2 * BOUNDS[2][1]:
+            raise ParseError("agitated")
+        return world(p, packing)
+
+    pts, rec = search.run_search(ev, BOUNDS, TARGETS, budget=9, stop_at_tolerance=False)
+    seq = [tuple(p.parameters.values()) for p in pts if p.stage == "sequential"]
+    assert len(set(seq)) == len(seq), "a failed point was proposed again"
+
+
 def test_a_search_whose_every_point_fails_says_so():
     from gslrun.errors import GslrunError, ParseError
 

@@ -532,7 +532,7 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
         if x_new is None:
             record.stopped_because = proposer.why or "the method proposed nothing new"
             break
-        measure([x_new], "sequential")
+        measure([away_from_failures(x_new, points)], "sequential")
     record.best_index = best_index(points)
     _confirm(points[record.best_index], confirm_packings, evaluate_point, targets, scale, record, workers)
     return points, record
@@ -556,6 +556,26 @@ def _confirm(best: Point, packings: int, evaluate_point: PointEvaluator, targets
     rec = best.to_record()
     rec["confirmed_on_packings"] = len(best.packings)
     record.evaluations[best.index] = rec
+
+
+def away_from_failures(x: np.ndarray, points: Sequence[Point], steps: int = 8) -> np.ndarray:
+    """``x``, or a point on the way from it to the best settled point when ``x``
+    was already tried and failed or jittered.
+
+    The models learn from settled soils only, so they propose the same unusable
+    point again; each failure there halves the step, a backtracking line search
+    towards the best soil measured.
+    """
+    bad = [np.asarray(p.unit) for p in points if not p.settled]
+    good = [p for p in points if p.settled]
+    if not bad or not good:
+        return x
+    anchor = np.asarray(min(good, key=lambda p: p.misfit).unit)
+    for _ in range(steps):
+        if all(np.max(np.abs(x - b)) > 1e-6 for b in bad):
+            return x
+        x = 0.5 * (x + anchor)
+    return x
 
 
 def best_index(points: Sequence[Point]) -> int:
