@@ -314,5 +314,13 @@ def dump_material(m: Material, path: Path, provenance: dict[str, Any] | None = N
     path = Path(path)
     if path.exists():
         raise ConfigError(f"{path}: exists already; a material file is never overwritten")
-    text = yaml.safe_dump(material_to_dict(m, provenance), sort_keys=False, allow_unicode=True)
+    text = yaml.dump(material_to_dict(m, provenance), Dumper=_PlainDumper, sort_keys=False,
+                     allow_unicode=True)
     atomic_write_text(path, text)
+
+
+class _PlainDumper(yaml.SafeDumper):
+    """Writes a value met twice in full: a material file is read by people, not only parsers."""
+
+    def ignore_aliases(self, data: Any) -> bool:
+        return True
