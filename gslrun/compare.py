@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import integrity, tables
+from . import cohesion_report, integrity, tables
 from .errors import ConfigError, ParseError
 from .metrics import (METRICS, STEADY_FRACTION, compare_series, grouser_pitch_time, map_to_target,
                       seed_mean, seed_spread)
@@ -131,6 +131,7 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     if not mean_table.empty:
         atomic_write_text(folder / "errors_seed_mean.csv", mean_table.to_csv(index=False))
     atomic_write_text(folder / "errors.md", markdown_table(table, study, missing, mean_table))
+    cohesion_report.write(study, done, folder)
     figures: list[Path] = []
     if plots:
         from . import plots as plots_mod

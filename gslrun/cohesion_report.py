@@ -1,0 +1,100 @@
+"""compare's cohesion table: the soil's cohesion over each run's ground pressure.
+
+The cohesion is the calibration's measured value (the material file's
+provenance, at its reference gravity), or its target when the soil was not
+calibrated. A soil whose cohesion scales with gravity is taken to carry
+c * g / g_ref under gravity g: that is what the paper's constant-adhesion
+model intends; an SJKR soil with k_c ~ g holds it only approximately (its
+contact areas also depend on the load), which the table does not measure.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from . import bond, tables
+from .errors import ConfigError
+from .metrics import steady_mean
+from .study import RunSpec, Study
+from .yamlio import load_yaml
+
+
+def calibrated_cohesion(study: Study) -> tuple[float, str]:
+    """(c [Pa] at the material's reference gravity, where the figure comes from)."""
+    data = load_yaml(study.material_path) or {}
+    prov = data.get("provenance") or {}
+    measured = (prov.get("best_measured") or {}).get("cohesion")
+    if measured is not None and math.isfinite(float(measured)):
+        n = len(prov.get("best_measured_packings") or [])
+        return float(measured), f"measured by the calibration (mean of {n} packings)"
+    target = ((data.get("targets") or {}).get("cohesion") or {}).get("value")
+    if target is not None:
+        return float(target), "the calibration target (the soil was not calibrated)"
+    return 0.0, "none given"
+
+
+def _row(role: str, spec: RunSpec, series: pd.DataFrame, c_ref: float, study: Study) -> dict[str, Any] | None:
+    mat = study.material
+    h = steady_mean(series, "h")
+    c = c_ref * (spec.gravity / mat.reference_gravity if mat.cohesion_scales_with_gravity else 1.0)
+    try:
+        p = bond.ground_pressure(spec.mass, spec.gravity, spec.width, spec.diameter, h)
+    except ConfigError:
+        return None  # no positive steady sinkage: no contact patch to speak of
+    return {"omega": spec.omega, "theta_deg": spec.theta_deg, "run": role, "seed": spec.seed,
+            "gravity": spec.gravity, "sinkage_mm": 1e3 * h, "ground_pressure_kpa": p / 1e3,
+            "cohesion_kpa": c / 1e3, "c_over_p": c / p,
+            # a physical cohesion keeps its Earth value under every gravity
+            "c_over_p_unscaled": c_ref / p}
+
+
+def cohesion_table(study: Study, done: dict[RunSpec, pd.DataFrame]) -> pd.DataFrame:
+    """Per condition: c / p of the target runs and of their GSL tests, means over seeds."""
+    c_ref, _ = calibrated_cohesion(study)
+    rows = []
+    for case in study.cases:
+        for role, spec in [("target", case.target)] + [(f"test {m}", s) for m, s in case.tests.items()
+                                                        if m == "gsl"]:
+            if spec in done:
+                row = _row(role, spec, done[spec], c_ref, study)
+                if row:
+                    rows.append(row)
+    if not rows:
+        return pd.DataFrame()
+    df = pd.DataFrame(rows)
+    keys = ["omega", "theta_deg", "run", "gravity"]
+    out = df.groupby(keys, sort=True).mean(numeric_only=True).reset_index()
+    out["seeds"] = df.groupby(keys, sort=True).size().to_numpy()
+    return out.drop(columns=["seed"])
+
+
+def markdown(study: Study, table: pd.DataFrame) -> str:
+    c_ref, source = calibrated_cohesion(study)
+    scales = study.material.cohesion_scales_with_gravity
+    lines = [f"# {study.name}: cohesion against ground pressure", "",
+             f"c = {c_ref / 1e3:.3g} kPa at {study.material.reference_gravity:g} m/s2 ({source}); "
+             + ("it scales with gravity in these runs (c g / g_ref). " if scales else
+                "it does not scale with gravity in these runs. ")
+             + "Ground pressure p = M g / (B sqrt(D h - h^2)), h the steady sinkage (gslrun/bond.py). "
+             "`c_over_p_unscaled` is the ratio a physical cohesion, the same under every gravity, "
+             "would give. Means over seeds.", ""]
+    lines += tables.markdown(table, ["omega", "theta_deg", "run", "gravity", "seeds", "sinkage_mm",
+                                     "ground_pressure_kpa", "cohesion_kpa", "c_over_p", "c_over_p_unscaled"],
+                             {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+    return "\n".join(lines) + "\n"
+
+
+def write(study: Study, done: dict[RunSpec, pd.DataFrame], folder: Path) -> pd.DataFrame:
+    from .workspace import atomic_write_text
+
+    table = cohesion_table(study, done)
+    if not table.empty:
+        atomic_write_text(folder / "cohesion.csv", table.to_csv(index=False))
+        atomic_write_text(folder / "cohesion.md", markdown(study, table))
+    return table
+
+
+__all__ = ["calibrated_cohesion", "cohesion_table", "markdown", "write"]

@@ -1,0 +1,40 @@
+"""compare's cohesion table on synthetic series (pure: no solver)."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from gslrun import bond, cohesion_report
+from gslrun.study import load_study
+
+
+def _series(h):
+    t = np.linspace(0, 1, 50)
+    return pd.DataFrame({"t": t, "s": 0.2, "h": h, "P": 1.0, "V": 0.05})
+
+
+def test_the_table_gives_c_over_p_for_target_and_test(write_study):
+    study = load_study(write_study())
+    done = {}
+    for case in study.cases:
+        done[case.target] = _series(0.01)
+        done[case.tests["gsl"]] = _series(0.01)
+    table = cohesion_report.cohesion_table(study, done)
+    c_ref, _ = cohesion_report.calibrated_cohesion(study)
+    assert set(table["run"]) == {"target", "test gsl"}
+    for _, row in table.iterrows():
+        spec = next(s for s in done if s.gravity == row["gravity"])
+        p = bond.ground_pressure(spec.mass, spec.gravity, spec.width, spec.diameter, 0.01)
+        scaled = c_ref * row["gravity"] / study.material.reference_gravity
+        assert row["c_over_p"] == pytest.approx(scaled / p)
+        assert row["c_over_p_unscaled"] == pytest.approx(c_ref / p)
+    # with the cohesion scaled by g, target and test share c / p; a fixed one does not
+    by_run = table.groupby("run").mean(numeric_only=True)
+    assert by_run.loc["target", "c_over_p"] == pytest.approx(by_run.loc["test gsl", "c_over_p"])
+    assert by_run.loc["target", "c_over_p_unscaled"] == pytest.approx(6 * by_run.loc["test gsl", "c_over_p_unscaled"])
+    assert "c_over_p" in cohesion_report.markdown(study, table)
+
+
+def test_a_run_without_sinkage_has_no_row(write_study):
+    study = load_study(write_study())
+    done = {case.target: _series(0.0) for case in study.cases}
+    assert cohesion_report.cohesion_table(study, done).empty
