@@ -1,4 +1,7 @@
-"""Pure parsers of the wheel deck's output, on canned text."""
+"""Pure parsers of the wheel deck's output, on the output of a real run (tests/data/)."""
+
+import json
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -9,77 +12,97 @@ from gslrun.errors import ParseError
 from gslrun.series import (RAW_COLUMNS, SERIES_COLUMNS, parse_log, parse_raw_series,
                            steady_summary, tidy_series)
 
-TITLE = " ".join(RAW_COLUMNS)
-DT = 1e-4
-OMEGA = 4.0
-D = 0.15
+DATA_DIR = Path(__file__).resolve().parent / "data"
+#: Output of a real tiny-preset wheel run and of one the deck stopped as a blow-up,
+#: written by tests/data/make_series_logs.py (run it again when the deck's output changes).
+RUN = json.loads((DATA_DIR / "wheel_run.json").read_text())
+SERIES_TEXT = (DATA_DIR / "wheel_series.txt").read_text()
+LOG_TEXT = (DATA_DIR / "wheel_log.txt").read_text()
+BLOWUP_LOG = (DATA_DIR / "wheel_blowup_log.txt").read_text()
+SURFACE = pd.read_csv(DATA_DIR / "wheel_surface.csv")
+DT, OMEGA, D = RUN["timestep"], RUN["omega"], RUN["diameter"]
+DRIVE_START = 3820  # GSLRUN_PHASE drive step=3820 in wheel_log.txt
 
 
-def _line(step, free, x, z, vx, fx=1.0, fz=30.0, ty=-2.0):
-    return f"{step} {free} {x} {z} {vx} 0 {fx} 0 {fz} 0 {ty} 0 {x} {z} 0.01 1000"
+def _data_lines(text):
+    return [ln for ln in text.splitlines()[1:] if ln.strip()]
 
 
-def canned_series():
-    lines = [TITLE]
-    for k in range(5):  # sinking: x held, sinking down
-        lines.append(_line(100 * k, 0, 0.2, 0.13 - 0.001 * k, 0.0))
-    # driving from step 400 at V = 0.15 (rim speed 0.3 -> s = 0.5)
-    for k in range(1, 11):
-        step = 400 + 100 * k
-        x = 0.2 + 0.15 * 100 * k * DT
-        fz = 60.0 if k == 1 else 30.0  # the doubled first line
-        lines.append(_line(step, 1, x, 0.125, 0.15, fz=fz))
-    lines.append("1600 1 0.4")  # torn last line of a killed run
-    return "\n".join(lines) + "\n"
+def _tidy(raw, **kw):
+    return tidy_series(raw, dt=DT, omega=OMEGA, diameter=D, surface_x=SURFACE["x"].to_numpy(),
+                       surface_z=SURFACE["z"].to_numpy(), **kw)
 
 
-def test_raw_series_parses_and_drops_torn_line():
-    raw = parse_raw_series(canned_series())
+def test_raw_series_reads_the_decks_table():
+    raw = parse_raw_series(SERIES_TEXT)
     assert list(raw.columns) == RAW_COLUMNS
-    assert len(raw) == 15
-    assert raw["step"].dtype == np.int64
+    assert len(raw) == len(_data_lines(SERIES_TEXT)) == 35
+    assert raw["step"].dtype == np.int64 and raw["step"].is_monotonic_increasing
+    # sinking (free 0) then driving (free 1), switching once, at the log's drive step
+    assert raw["free"].isin([0, 1]).all() and (raw["free"].diff().fillna(0) >= 0).all()
+    assert raw.loc[raw["free"] == 0, "step"].max() < DRIVE_START < raw.loc[raw["free"] == 1, "step"].min()
+    assert (raw["n_soil"] == RUN["n_grains"]).all()
+
+
+def test_raw_series_drops_the_torn_last_line_of_a_killed_run():
+    last = _data_lines(SERIES_TEXT)[-1]
+    torn = SERIES_TEXT + last[: len(last) // 2] + "\n"
+    assert parse_raw_series(torn).equals(parse_raw_series(SERIES_TEXT))
 
 
 def test_raw_series_rejects_wrong_title_and_empty():
-    with pytest.raises(ParseError):
-        parse_raw_series("step x z\n1 2 3\n")
+    title, rest = SERIES_TEXT.split("\n", 1)
+    with pytest.raises(ParseError, match="title"):
+        parse_raw_series(title.replace(" vz ", " vy ") + "\n" + rest)
     with pytest.raises(ParseError):
         parse_raw_series("")
-    with pytest.raises(ParseError):
-        parse_raw_series(TITLE + "\n")
+    with pytest.raises(ParseError, match="no data"):
+        parse_raw_series(title + "\n")
+
+
+def test_tidy_series_is_what_the_run_wrote():
+    """The parsers on the run's own output give the series.csv that run wrote."""
+    facts = parse_log(LOG_TEXT)
+    tidy = _tidy(parse_raw_series(SERIES_TEXT), drive_start_step=facts.drive_start_step)
+    written = pd.read_csv(DATA_DIR / "wheel_series.csv")
+    assert list(written.columns) == SERIES_COLUMNS and len(written) > 10
+    # (the surface file keeps 7 digits, series.csv 8: h agrees to a few nm)
+    pd.testing.assert_frame_equal(tidy[SERIES_COLUMNS], written, rtol=1e-7, atol=1e-8)
 
 
 def test_tidy_series_definitions():
-    raw = parse_raw_series(canned_series())
-    surf_x = np.array([0.0, 1.0])
-    surf_z = np.array([0.06, 0.06])  # flat settled surface at 60 mm
-    s = tidy_series(raw, dt=DT, omega=OMEGA, diameter=D, surface_x=surf_x, surface_z=surf_z,
-                    drive_start_step=400)
+    raw = parse_raw_series(SERIES_TEXT)
+    s = _tidy(raw, drive_start_step=DRIVE_START)
     assert list(s.columns) == SERIES_COLUMNS
-    # first drive line (doubled mesh force) dropped; t from drive start
-    assert len(s) == 9
-    assert s["t"].iloc[0] == pytest.approx(200 * DT)
-    assert (s["Fz"] == 30.0).all()
-    assert s["x"].iloc[0] == pytest.approx(0.15 * 200 * DT)  # travel since drive start
-    assert s["s"].iloc[0] == pytest.approx(1 - 0.15 / (OMEGA * D / 2))
-    # h = surface - (z - D/2) = 0.06 - (0.125 - 0.075) = 0.01
-    assert s["h"].iloc[0] == pytest.approx(0.01)
-    assert s["T"].iloc[0] == pytest.approx(2.0)  # -t_y
-    assert s["P"].iloc[0] == pytest.approx(2.0 * OMEGA)
+    drive = raw[raw["free"] == 1]
+    # the first drive line (the solver's doubled mesh forces of a run's first step) is dropped
+    kept = drive.iloc[1:].reset_index(drop=True)
+    assert len(s) == len(kept) == len(drive) - 1
+    assert s["t"].to_numpy() == pytest.approx((kept["step"] - DRIVE_START).to_numpy() * DT)
+    x0 = raw.loc[raw["free"] == 0, "x"].iloc[-1]  # where the wheel stood when it started to turn
+    assert s["x"].to_numpy() == pytest.approx((kept["x"] - x0).to_numpy())
+    assert s["V"].to_numpy() == pytest.approx(kept["vx"].to_numpy())
+    assert s["s"].to_numpy() == pytest.approx(1 - kept["vx"].to_numpy() / (OMEGA * D / 2))
+    surface = np.interp(kept["x"], SURFACE["x"], SURFACE["z"])
+    assert s["h"].to_numpy() == pytest.approx(surface - (kept["z"].to_numpy() - D / 2))
+    assert s["T"].to_numpy() == pytest.approx(-kept["ty"].to_numpy())
+    assert s["P"].to_numpy() == pytest.approx(-kept["ty"].to_numpy() * OMEGA)
+    assert s["Fz"].to_numpy() == pytest.approx(kept["fz"].to_numpy())
+    # a wheel that drives: it moved forward, slipped between 0 and 1 on average, and sank
+    assert s["x"].iloc[-1] > 0.02 and 0 < s["s"].mean() < 1 and s["h"].mean() > 0
 
 
-def test_tidy_series_finds_drive_start_from_free_flag():
-    raw = parse_raw_series(canned_series())
-    s = tidy_series(raw, dt=DT, omega=OMEGA, diameter=D, surface_x=np.array([0, 1.0]),
-                    surface_z=np.array([0.06, 0.06]))
-    assert s["t"].iloc[0] == pytest.approx(200 * DT)
+def test_tidy_series_anchors_t_at_the_last_sinking_line_without_the_logs_drive_step():
+    raw = parse_raw_series(SERIES_TEXT)
+    last_sink = int(raw.loc[raw["free"] == 0, "step"].iloc[-1])
+    second_drive = int(raw.loc[raw["free"] == 1, "step"].iloc[1])
+    assert _tidy(raw)["t"].iloc[0] == pytest.approx((second_drive - last_sink) * DT)
 
 
 def test_tidy_series_without_drive_is_a_parse_error():
-    text = "\n".join([TITLE] + [_line(100 * k, 0, 0.2, 0.13, 0.0) for k in range(3)])
-    with pytest.raises(ParseError):
-        tidy_series(parse_raw_series(text), dt=DT, omega=OMEGA, diameter=D,
-                    surface_x=np.array([0, 1.0]), surface_z=np.array([0.0, 0.0]))
+    sinking = "\n".join(ln for ln in SERIES_TEXT.splitlines() if ln.split()[1] != "1")
+    with pytest.raises(ParseError, match="driving"):
+        _tidy(parse_raw_series(sinking))
 
 
 def test_steady_summary_uses_the_late_window():
@@ -95,46 +118,29 @@ def test_steady_summary_uses_the_late_window():
     assert steady_summary(df, t_from=0.0)["s_mean"] > 0.5
 
 
-CANNED_LOG = """\
-LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)
-GSLRUN_HUB mass=3.00000000013971
-Loop time of 0.01 on 1 procs for 0 steps with 1001 atoms, finish time x
-GSLRUN_RAYLEIGH t_R=0.00077 dt=0.00019 fraction=0.25
-GSLRUN_PHASE sink step=5200
-    Step    Atoms        ke_soil          ts[1]          ts[2]          ts[3]             xh
-    5200     1001   0.0004676158          0.25    0.065841034    0.024353335     0.12850599
-    5300     1001   0.0004676158          0.25    0.065841034    0.034353335     0.12850599
-Loop time of 2.0 on 1 procs for 1000 steps with 1001 atoms, finish time x
-GSLRUN_SUNK step=6200 z=0.108 ke=0.0004
-GSLRUN_PHASE drive step=6200
-    Step    Atoms        ke_soil          ts[1]          ts[2]          ts[3]             xh
-    6200     1001   0.0004676158          0.25    0.065841034    0.124353335     0.12850599
-Loop time of 1.0 on 2 procs for 300 steps with 1001 atoms, finish time x
-Loop time of 1.0 on 2 procs for 300 steps with 1001 atoms, finish time x
-GSLRUN_STOP=end_of_bed
-GSLRUN_DONE step=6800 x=0.36 z=0.11 lost=2
-"""
-
-
 def test_parse_log_markers_phases_and_speed():
-    f = parse_log(CANNED_LOG)
+    f = parse_log(LOG_TEXT)
     assert f.complete and f.blowup is None and f.stop == "end_of_bed"
-    assert f.hub_mass == pytest.approx(3.0)
-    assert f.drive_start_step == 6200
-    assert f.done["lost"] == 2 and f.sunk["z"] == pytest.approx(0.108)
-    drive = f.phase_totals("drive")
-    assert drive["steps"] == 600
-    assert drive["particle_steps_per_s_per_core"] == pytest.approx(600 * 1001 / 2.0 / 2)
-    assert f.phase_totals("sink")["steps"] == 1000
-    assert f.rayleigh_measured == pytest.approx(0.25)
-    assert f.skin_ratio_max == pytest.approx(0.124353335)
+    assert f.hub_mass == pytest.approx(RUN["hub_mass"]) and f.hub_mass == pytest.approx(3.0)
+    assert f.drive_start_step == DRIVE_START
+    assert f.done["lost"] == 0 and f.done["step"] == 5120
+    assert f.sunk["step"] == DRIVE_START and f.sunk["z"] == pytest.approx(0.110334041448928)
+    # the deck runs in chunks; each "Loop time" line is one, counted in the phase it ran in
+    sink, drive = f.phase_totals("sink"), f.phase_totals("drive")
+    assert sink["steps"] == DRIVE_START - 3300 and drive["steps"] == 5120 - DRIVE_START
+    drive_loops = [r for r in f.runs if r[0] == "drive"]
+    assert drive["particle_steps_per_s_per_core"] == pytest.approx(
+        sum(r[3] * r[4] for r in drive_loops) / sum(r[1] for r in drive_loops))
+    assert f.rayleigh_measured == pytest.approx(RUN["rayleigh_fraction"])
+    assert f.skin_ratio_max == pytest.approx(0.128495315101045)  # the largest GSLRUN_TS skin
 
 
 def test_parse_log_blowup_and_truncation():
-    f = parse_log(CANNED_LOG.replace("GSLRUN_STOP=end_of_bed", "GSLRUN_BLOWUP=energy"))
-    assert f.blowup == "energy"
-    truncated = parse_log(CANNED_LOG.split("GSLRUN_STOP")[0])
-    assert not truncated.complete
+    f = parse_log(BLOWUP_LOG)
+    assert f.blowup == RUN["blowup_kind"] == "energy" and f.blowup_phase == "sink"
+    assert f.drive_start_step is None
+    truncated = parse_log(LOG_TEXT.split("GSLRUN_DONE")[0])  # a run killed before its end
+    assert not truncated.complete and truncated.stop == "end_of_bed"
 
 
 def test_seed_primes_are_distinct_primes_and_seed_dependent():
