@@ -36,12 +36,13 @@ class FolderBusy(GslrunError):
 
     exit_code = 6
 
-    def __init__(self, folder: Path, holder: dict) -> None:
+    def __init__(self, folder: Path, holder: dict, what: str = "sweep") -> None:
         self.folder = Path(folder)
         self.holder = holder
+        hint = ", or pass --wait to start when it does" if what == "sweep" else ""
         super().__init__(
-            f"{self.folder} is in use by another sweep ({procs.describe(holder)}). "
-            "Its finished runs are kept; wait for it to end, or pass --wait to start when it does.")
+            f"{self.folder} is in use by another {what} ({procs.describe(holder)}). "
+            f"Its finished runs are kept; wait for it to end{hint}.")
 
 
 _HELD: dict[Path, list] = {}  # lock path -> [fd, depth]
@@ -59,8 +60,11 @@ def holder(folder: Path) -> dict | None:
 
 @contextlib.contextmanager
 def hold(folder: Path, wait: bool = False, on_wait: Callable[[dict], None] | None = None,
-         poll_s: float = 0.5) -> Iterator[None]:
-    """Hold ``folder``'s lock for the block; raise :class:`FolderBusy` or wait."""
+         poll_s: float = 0.5, what: str = "sweep") -> Iterator[None]:
+    """Hold ``folder``'s lock for the block; raise :class:`FolderBusy` or wait.
+
+    ``what`` names the kind of writer (a sweep, a benchmark, a calibration) in the message.
+    """
     folder = Path(folder)
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -81,7 +85,7 @@ def hold(folder: Path, wait: bool = False, on_wait: Callable[[dict], None] | Non
                 _HELD[path][1] -= 1
         return
 
-    fd = _acquire(path, wait, on_wait, poll_s)
+    fd = _acquire(path, wait, on_wait, poll_s, what)
     with _HELD_LOCK:
         _HELD[path] = [fd, 1]
     try:
@@ -94,7 +98,7 @@ def hold(folder: Path, wait: bool = False, on_wait: Callable[[dict], None] | Non
         os.close(fd)  # releases the flock
 
 
-def _acquire(path: Path, wait: bool, on_wait, poll_s: float) -> int:
+def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str) -> int:
     told = False
     suspect = None  # a dead holder seen once; taken over if seen again
     while True:
@@ -122,7 +126,7 @@ def _acquire(path: Path, wait: bool, on_wait, poll_s: float) -> int:
                 continue
             os.close(fd)
             if not wait:
-                raise FolderBusy(path.parent, current or {}) from None
+                raise FolderBusy(path.parent, current or {}, what) from None
             if not told and on_wait is not None:
                 on_wait(current or {})
                 told = True

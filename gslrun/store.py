@@ -1,6 +1,11 @@
 """The case store: one folder per case, named by its key, and what became of it.
 
-Layout under a store's root (a sweep's output folder)::
+One store per output folder, for every kind of case gslrun keeps: a
+sweep's wheel runs (``<output>/runs/``), the benchmark's points
+(``<out>/runs/``) and the calibration's test cases (``<out>/cases/``, whose
+keys name their kind: ``fill-<hash>``); the settled beds keep the same
+rules in :mod:`gslrun.bedcache`, one lock per bed. Layout under a store's
+root (``runs/`` below is ``cases``, the store's case folder)::
 
     .gslrun.lock            who writes here now (gslrun.folderlock)
     runs/<key>/spec.json    the inputs the key hashes (re-checked on open)
@@ -98,9 +103,15 @@ def writes(what: str):
 
 
 class CaseStore:
-    def __init__(self, root: Path, cases: str = "runs") -> None:
+    """The cases under ``root/cases`` (``cases=""``: the case folders are in ``root`` itself).
+
+    ``what`` names the writer in a :class:`~gslrun.folderlock.FolderBusy` message.
+    """
+
+    def __init__(self, root: Path, cases: str = "runs", what: str = "sweep") -> None:
         self.root = Path(root)
-        self.cases = self.root / cases
+        self.cases = self.root / cases if cases else self.root
+        self.what = what
 
     def folder(self, key: str) -> Path:
         return self.cases / key
@@ -201,4 +212,4 @@ class CaseStore:
 
     def lock(self, wait: bool = False, on_wait=None):
         """Hold the store's lock (see :mod:`gslrun.folderlock`)."""
-        return folderlock.hold(self.root, wait=wait, on_wait=on_wait)
+        return folderlock.hold(self.root, wait=wait, on_wait=on_wait, what=self.what)

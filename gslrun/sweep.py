@@ -7,6 +7,11 @@ scene's templates and code). A run is reused only when its ``done.json``,
 written last, verifies against the files it lists; any other run (never
 started, failed, interrupted, killed mid-way or damaged) runs again, and a
 damaged one is named. One sweep at a time writes to an output folder.
+
+:func:`execute` is gslrun's one run loop (threads, Ctrl-C and SIGTERM, a
+full disk, the store's markers); a :class:`CaseKind` says what one case is.
+The sweep's wheel runs are one kind (:func:`wheel_cases`), the benchmark's
+points another (:mod:`gslrun.bench`).
 """
 from __future__ import annotations
 
@@ -56,7 +61,7 @@ class Status(str, enum.Enum):
 class RunState:
     key: str
     label: str
-    spec: RunSpec
+    spec: RunSpec  # a study's run; the benchmark's points put their WheelRunSpec here
     folder: Path
     fingerprint: str = ""
     status: Status = Status.PENDING
@@ -110,18 +115,21 @@ def scene_fingerprint() -> str:
     return stable_hash({"templates": texts, "version": SCENE_VERSION})
 
 
-def run_inputs(study: Study, spec: RunSpec, fingerprint: str) -> dict:
-    """Everything a run's result depends on, as plain data."""
-    return {
-        "run": dataclasses.asdict(spec),
-        "material": study.material.physics(),
-        "fidelity": study.fidelity.to_dict(),
-        "scene": fingerprint,
-    }
+def shared_inputs(study: Study, fingerprint: str) -> dict:
+    """The inputs every run of ``study`` shares (canonical: computed once per plan)."""
+    return canonical({"material": study.material.physics(), "fidelity": study.fidelity.to_dict(),
+                      "scene": fingerprint})
 
 
-def run_key(study: Study, spec: RunSpec, fingerprint: str | None = None) -> str:
-    return stable_hash(run_inputs(study, spec, fingerprint or scene_fingerprint()))
+def run_inputs(study: Study, spec: RunSpec, fingerprint: str, shared: dict | None = None) -> dict:
+    """Everything a run's result depends on, as plain data: what its key hashes."""
+    return {"run": dataclasses.asdict(spec), **(shared if shared is not None else shared_inputs(study, fingerprint))}
+
+
+def run_key(study: Study, spec: RunSpec, fingerprint: str | None = None, shared: dict | None = None) -> str:
+    """The store's key of a run: the one formula (compare and the CLI ask :func:`locate`)."""
+    fingerprint = fingerprint or scene_fingerprint()
+    return stable_hash(run_inputs(study, spec, fingerprint, shared))
 
 
 def store_of(study: Study) -> CaseStore:
@@ -136,12 +144,11 @@ def locate(study: Study) -> dict[RunSpec, "RunState"]:
     """
     fingerprint = scene_fingerprint()
     store = store_of(study)
-    shared = canonical({"material": study.material.physics(), "fidelity": study.fidelity.to_dict(),
-                        "scene": fingerprint})
+    shared = shared_inputs(study, fingerprint)
     by_key: dict[str, RunState] = {}
     found: dict[RunSpec, RunState] = {}
     for label, spec in study.runs():
-        key = stable_hash({"run": dataclasses.asdict(spec), **shared})
+        key = run_key(study, spec, fingerprint, shared)
         state = by_key.get(key)
         if state is None:
             state = RunState(key, label, spec, store.folder(key), fingerprint)
@@ -190,6 +197,36 @@ def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,
 Listener = Callable[[RunState, list[RunState]], None]
 
 
+@dataclass(frozen=True)
+class CaseKind:
+    """What :func:`execute` needs to know about one kind of case."""
+
+    #: what the case's spec.json records (its key's inputs and a label)
+    inputs: Callable[[RunState], dict]
+    #: runs the case into ``state.folder`` (made by the store); returns its
+    #: metadata, with the solver's share of the time as ``solver_wall_s``
+    run: Callable[[RunState, engine.LaunchProfile], dict]
+    #: the result files done.json vouches for (those of them the run wrote)
+    results: tuple[str, ...] = RESULT_FILES
+    #: where the runs settle their beds (stale settle folders there are removed first)
+    bed_cache: Path | None = None
+    #: work of a case, to start the costliest first (default: its simulated time)
+    cost: Callable[[RunState], float] | None = None
+
+
+def wheel_cases(study: Study, write_vtk: bool = False) -> CaseKind:
+    """A study's wheel runs as a kind of case."""
+    def run(state: RunState, profile: engine.LaunchProfile) -> dict:
+        meta = execute_run(study, state, profile, write_vtk)  # looked up here: tests stand in for it
+        if not (state.folder / "series.csv").is_file():
+            raise StoreError(f"{state.folder}: the run left no series.csv")
+        return meta
+
+    return CaseKind(inputs=lambda state: {"label": state.label,
+                                          **run_inputs(study, state.spec, state.fingerprint)},
+                    run=run, results=RESULT_FILES, bed_cache=bed_cache_dir(study))
+
+
 def sweep(study: Study, jobs: int | None = None, ranks: int = 1, timeout_s: float | None = None,
           on_change: Listener | None = None, write_vtk: bool = False,
           states: list[RunState] | None = None, wait_for_lock: bool = False) -> SweepSummary:
@@ -203,19 +240,36 @@ def sweep(study: Study, jobs: int | None = None, ranks: int = 1, timeout_s: floa
     start = time.perf_counter()
     store = store_of(study)
     with store.lock(wait=wait_for_lock):
-        bedcache.remove_stale_temps(bed_cache_dir(study))
         states = states if states is not None else plan(study)
-        return _run_all(study, store, states, jobs, ranks, timeout_s, on_change, write_vtk, start)
+        return execute(store, states, wheel_cases(study, write_vtk), jobs, ranks, timeout_s, on_change,
+                       start=start)
 
 
-def _run_all(study, store, states, jobs, ranks, timeout_s, on_change, write_vtk, start) -> SweepSummary:
+def execute(store: CaseStore, states: list[RunState], kind: CaseKind, jobs: int | None = None,
+            ranks: int = 1, timeout_s: float | None = None, on_change: Listener | None = None,
+            wait_for_lock: bool = False, start: float | None = None) -> SweepSummary:
+    """Run the pending ``states`` of ``store``, ``jobs`` at a time, under the store's lock.
+
+    What each case is comes from ``kind``; the rest (the store's markers, the
+    retry rule, Ctrl-C and SIGTERM, a full disk) is the same for every kind,
+    as :func:`sweep` describes.
+    """
+    start = time.perf_counter() if start is None else start
+    with store.lock(wait=wait_for_lock):
+        if kind.bed_cache is not None:
+            bedcache.remove_stale_temps(kind.bed_cache)
+        return _run_all(store, states, kind, jobs, ranks, timeout_s, on_change, start)
+
+
+def _run_all(store, states, kind: CaseKind, jobs, ranks, timeout_s, on_change, start) -> SweepSummary:
     todo = [s for s in states if s.status == Status.PENDING]
     for state in todo:
         if state.warning:
             log.warning("%s", state.warning)
     # Longest first, so the pool drains evenly. Two runs needing the same
     # bed wait for each other in gslrun.bedcache, which settles it once.
-    todo.sort(key=lambda s: -s.simulated_time)
+    cost = kind.cost or (lambda s: s.simulated_time)
+    todo.sort(key=lambda s: -cost(s))
     jobs = max(1, jobs or os.cpu_count() or 1)
     profile = engine.LaunchProfile(ranks=ranks, timeout_s=timeout_s)
     notify = on_change or (lambda state, all_states: None)
@@ -237,13 +291,10 @@ def _run_all(study, store, states, jobs, ranks, timeout_s, on_change, write_vtk,
         state.status, state.started = Status.RUNNING, time.perf_counter()
         notify(state, states)
         try:
-            store.begin(state.key, {"label": state.label,
-                                    **run_inputs(study, state.spec, state.fingerprint)})
-            meta = execute_run(study, state, profile, write_vtk)
+            store.begin(state.key, kind.inputs(state))
+            meta = kind.run(state, profile)
             state.wall_s = time.perf_counter() - state.started
-            if not (state.folder / "series.csv").is_file():
-                raise StoreError(f"{state.folder}: the run left no series.csv")
-            store.finish(state.key, RESULT_FILES, {"label": state.label, "wall_s": state.wall_s})
+            store.finish(state.key, kind.results, {"label": state.label, "wall_s": state.wall_s})
         except Interrupted as exc:
             _interrupted(state, exc)
         except (GslrunError, OSError) as exc:
