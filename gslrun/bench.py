@@ -1,16 +1,23 @@
 """Runtime against error: fidelity knobs, presets, GSL error, stability.
 
-Every point is one real wheel run in a folder keyed by the hash of its
-inputs (rerunning the benchmark reuses finished points). Errors are taken
-against the finest scene of the same condition (the ``reference`` preset,
-or the tiny scene at a small time step in ``--quick`` mode); the metrics
-are in :mod:`gslrun.scoring`, the Pareto figure in :mod:`gslrun.plots`.
+What runs is a plan (data: :mod:`gslrun.benchplan`, the shipped ones in
+``studies/benchmarks/plans/``). Every point is one real wheel run, a case
+of the benchmark's store (:mod:`gslrun.store`: ``<out>/runs/<key>/``,
+checksums in ``done.json``, one lock per folder) run by the sweep's
+executor (:func:`gslrun.sweep.execute`), so a rerun reuses what finished
+and verifies, and reruns what failed, was interrupted or is damaged. A
+blow-up is a result of the benchmark (the stability section looks for
+them): it is kept as the point's ``outcome.json``, not retried. Errors are
+taken against the finest scene of the same condition (the plan's
+``reference``); the metrics are in :mod:`gslrun.scoring`, the Pareto figure
+in :mod:`gslrun.plots`.
 """
 from __future__ import annotations
 
 import dataclasses
+import io
+import json
 import logging
-import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,33 +25,23 @@ from typing import Callable, Iterable
 
 import pandas as pd
 
-from . import gsl, scoring, tables
+from . import gsl, integrity, scoring, sweep, tables, wheel_run
+from .benchplan import (BenchPlan, Condition, Durations, earth_condition, earth_test,  # noqa: F401 (re-exported)
+                        full_plan, load_plan, parse_candidate, quick_plan, target_condition,
+                        with_candidates)
 from .engine import LaunchProfile
-from .errors import ConfigError, GslrunError
+from .errors import SolverBlowUp
 from .fidelity import Fidelity, get_fidelity
 from .geometry import WheelGeometry
 from .materials import Material
-from .workspace import atomic_write_json, atomic_write_text, read_json, stable_hash
-from .yamlio import parse_assignments
+from .store import SPEC, CaseState, CaseStore, Check, StoreError
+from .workspace import atomic_write_json, atomic_write_text, stable_hash
 
 log = logging.getLogger(__name__)
 
-MOON = gsl.GRAVITY_BY_NAME["moon"]
-
-
-@dataclass(frozen=True)
-class Condition:
-    name: str
-    gravity: float
-    omega: float
-    theta_deg: float
-
-
-CONDITIONS = {
-    "reference": Condition("reference", MOON, math.pi, 0.0),
-    "climbing": Condition("climbing", MOON, math.pi, 10.0),
-    "fast": Condition("fast", MOON, 2 * math.pi, 0.0),
-}
+#: A point's result files: a finished run's, or the outcome of one that blew up.
+OUTCOME = "outcome.json"
+RESULT_FILES = (wheel_run.SERIES_CSV, wheel_run.META_JSON, "surface.csv", OUTCOME, SPEC)
 
 
 @dataclass(frozen=True)
@@ -58,12 +55,6 @@ class Variant:
     bed_length: float | None = None
 
 
-@dataclass(frozen=True)
-class Durations:
-    sink: float = 0.4
-    drive: float = 1.5
-
-
 @dataclass
 class Point:
     variant: Variant
@@ -74,6 +65,7 @@ class Point:
     seed: int = 1
     start_shift: float = 0.0  # m: a replica on the same bed (see REPLICA_SHIFT)
     status: str = "pending"
+    key: str | None = None  # the store's key (see point_key)
     folder: Path | None = None
     meta: dict = field(default_factory=dict)
     series: pd.DataFrame | None = None
@@ -85,28 +77,14 @@ class Point:
         return gsl.ScalingFactors(alpha=self.gravity / self.condition.gravity)
 
 
-#: The knob steps of the full benchmark (each moved alone from the base).
-KNOB_STEPS = {
-    "particle_radius": (0.006,),
-    "youngs_modulus": (5e6, 2e7),
-    "rayleigh_fraction": (0.1, 0.3),
-    "bed_width_factor": (1.5,),
-    "bed_depth_factor": (0.3,),
-    "output_interval": (0.01,),
-    "rolling_model": ("epsd2", "none"),
-    "freeze_beyond": (None, 1.0, 0.5),  # None: the whole bed integrated
-    "stiffness_scales_with_gravity": (True,),
-}
-
 #: Replica k of a point starts the wheel k * REPLICA_SHIFT further along the
 #: same bed.  A run is chaotic: identical decks but for omega's tenth digit
 #: gave 9.7 and 12.7 mm of sinkage, so every accuracy claim needs the spread.
 REPLICA_SHIFT = 0.002
 
 
-def knob_variants(base: Fidelity, material: Material, steps: dict[str, Iterable] | None = None) -> list[Variant]:
-    """``base`` and each knob moved on its own (the rest kept at ``base``)."""
-    steps = steps or KNOB_STEPS
+def knob_variants(base: Fidelity, material: Material, steps: dict[str, Iterable]) -> list[Variant]:
+    """``base`` and each knob moved on its own (the rest kept at ``base``): ``steps`` from a plan."""
     variants = [Variant(base.name, "preset", base, material)]
     for knob, values in steps.items():
         for value in values:
@@ -126,27 +104,13 @@ def preset_variants(names: Iterable[str], material: Material) -> list[Variant]:
     return [Variant(n, "preset", get_fidelity(n), material) for n in names]
 
 
-def target_condition(condition: Condition, wheel: WheelGeometry) -> gsl.WheelCondition:
-    """A benchmark condition with the benchmark's wheel, as the scaling law sees it."""
-    return gsl.WheelCondition(condition.gravity, wheel.mass, wheel.diameter, wheel.width,
-                              condition.omega, math.radians(condition.theta_deg))
-
-
-def earth_test(condition: Condition, wheel: WheelGeometry) -> gsl.WheelCondition:
-    """The Earth-gravity test that predicts ``condition`` by the scaling law (alpha = 9.81 / g)."""
-    return gsl.predicting_test(target_condition(condition, wheel),
-                               gsl.ScalingFactors.earth_test(condition.gravity)).condition
-
-
 def point_spec(point: Point, wheel: WheelGeometry):
     """The wheel run of a point; a GSL test point runs in its own (scaled) time."""
-    from .wheel_run import WheelRunSpec
-
     v, d = point.variant, point.durations
     times = gsl.predicting_test(target_condition(point.condition, wheel), point.factors,
                                 times={"sink": d.sink, "drive": d.drive,
                                        "output_interval": v.fidelity.output_interval}).times
-    return WheelRunSpec(
+    return wheel_run.WheelRunSpec(
         gravity=point.gravity, theta_deg=point.condition.theta_deg, omega=point.omega,
         wheel=wheel, material=v.material, fidelity=v.fidelity,
         sink_time=times["sink"], drive_time=times["drive"],
@@ -154,50 +118,64 @@ def point_spec(point: Point, wheel: WheelGeometry):
         seed=point.seed, start_shift=point.start_shift)
 
 
-def estimated_cost(point: Point, wheel: WheelGeometry) -> float:
-    """Grain-steps a point will take, roughly: to start the longest first."""
-    spec = point_spec(point, wheel)
+def estimated_cost(spec) -> float:
+    """Grain-steps a point's run will take, roughly: to start the longest first."""
     fid, mat = spec.fidelity, spec.material
-    dims = fid.bed_dims(wheel, spec.omega, spec.drive_time)
+    dims = fid.bed_dims(spec.wheel, spec.omega, spec.drive_time, spec.bed_length)
     grains = dims.length * dims.width * dims.depth / fid.particle_radius ** 3
     return grains * (spec.sink_time + spec.drive_time) / fid.timestep(mat.grain_density, mat.poisson_ratio)
 
 
-def run_point(point: Point, out: Path, bed_cache: Path, profile: LaunchProfile,
-              wheel: WheelGeometry, run: bool = True) -> Point:
-    """Run (or reuse) one point; a failure is recorded in the point, not raised.
+def point_key(spec, fingerprint: str) -> str:
+    """A point's key in the store: its run's inputs and the scene's code, as a sweep's run."""
+    return stable_hash({"inputs": spec.inputs(), "scene": fingerprint})
 
-    With ``run=False`` only finished points are read; the rest are "not run".
-    """
-    from .sweep import scene_fingerprint
-    from .wheel_run import run_wheel
 
-    spec = point_spec(point, wheel)
-    # the scene's code is part of a point's identity, as in a sweep
-    key = stable_hash({"inputs": spec.inputs(), "scene": scene_fingerprint()})
-    folder = out / "points" / key
-    point.folder = folder
-    done, failed = folder / "done.json", folder / "failed.json"
-    if failed.is_file():  # a blow-up is a result of the benchmark: kept, not retried
-        record = read_json(failed)
-        point.status, point.error = record["status"], record["message"]
-        return point
-    if not done.is_file() and not run:
-        point.status = "not run"
-        return point
-    if not done.is_file():
+def point_label(point: Point) -> str:
+    extra = (f" seed {point.seed}" if point.seed != 1 else "") + (
+        f" shift {point.start_shift * 1e3:g} mm" if point.start_shift else "")
+    return f"{point.variant.name} / {point.condition.name} g={point.gravity:.4g}{extra}"
+
+
+def point_cases(bed_cache: Path) -> sweep.CaseKind:
+    """The benchmark's points as a kind of case for the sweep's executor."""
+    def run(state: sweep.RunState, profile: LaunchProfile) -> dict:
         try:
-            run_wheel(spec, folder, bed_cache, profile)
-        except GslrunError as exc:
-            point.status, point.error = "failed", str(exc).splitlines()[0]
-            kind = getattr(exc, "kind", None)
-            if kind:
-                point.status = f"blow-up: {kind}"
-            atomic_write_json(failed, {"key": key, "status": point.status, "message": point.error})
+            result = wheel_run.run_wheel(state.spec, state.folder.resolve(), bed_cache, profile)
+        except SolverBlowUp as exc:  # what the stability section looks for: a result, kept
+            atomic_write_json(state.folder / OUTCOME, {"status": f"blow-up: {exc.kind}",
+                                                       "message": str(exc).splitlines()[0]})
+            return {"solver_wall_s": 0.0}
+        walls = result.metadata.get("wall_time_s", {})
+        return {"solver_wall_s": float(walls.get("bed", 0.0)) + float(walls.get("wheel_deck", 0.0))}
+
+    return sweep.CaseKind(
+        inputs=lambda state: {"label": state.label, "inputs": state.spec.inputs(), "scene": state.fingerprint},
+        run=run, results=RESULT_FILES, bed_cache=bed_cache, cost=lambda state: estimated_cost(state.spec))
+
+
+def read_point(store: CaseStore, point: Point, check: Check) -> Point:
+    """Fill ``point`` from what the store holds for it, every file verified first."""
+    point.folder = store.folder(point.key)
+    point.meta, point.series, point.error = {}, None, None
+    if check.state is CaseState.FAILED:
+        point.status, point.error = "failed", check.detail
+        return point
+    if check.state is not CaseState.DONE:
+        point.status = "not run"
+        point.error = None if check.state is CaseState.MISSING else check.describe()
+        return point
+    try:
+        if OUTCOME in check.record["files"]:
+            outcome = json.loads(store.read(point.key, OUTCOME))
+            point.status, point.error = outcome["status"], outcome.get("message")
             return point
-        atomic_write_json(done, {"key": key})
-    point.meta = read_json(folder / "meta.json")
-    point.series = pd.read_csv(folder / "series.csv")
+        point.meta = json.loads(store.read(point.key, wheel_run.META_JSON))
+        point.series = pd.read_csv(io.BytesIO(store.read(point.key, wheel_run.SERIES_CSV)))
+    except (integrity.DamagedFile, ValueError, KeyError) as err:
+        point.meta, point.series = {}, None
+        point.status, point.error = "not run", f"damaged: {err}"
+        return point
     point.status = "ok"
     return point
 
@@ -205,19 +183,54 @@ def run_point(point: Point, out: Path, bed_cache: Path, profile: LaunchProfile,
 Listener = Callable[[str], None]
 
 
-def run_points(points: list[Point], jobs: int, on_done: Listener | None = None, **kwargs) -> None:
-    """Run points ``jobs`` at a time (threads: each waits on its own solver)."""
-    from concurrent.futures import ThreadPoolExecutor
+def run_points(points: list[Point], out: Path, wheel: WheelGeometry, jobs: int = 1,
+               profile: LaunchProfile = LaunchProfile(), on_progress: Listener | None = None,
+               run: bool = True) -> sweep.SweepSummary | None:
+    """Run (or, with ``run=False``, only read) the points through the store; fill them in.
 
-    def one(p: Point) -> None:
-        run_point(p, **kwargs)
-        if on_done:
-            wall = scoring.point_row(p)["wall_s"]
-            on_done(f"{time.strftime('%H:%M:%S')} {p.status:<18} {p.variant.name} / {p.condition.name} "
-                    f"g={p.gravity:.4g}" + (f" ({wall:.0f} s)" if wall else ""))
+    Points with one key are one run. Holds ``out``'s lock throughout.
+    """
+    store = CaseStore(out, what="benchmark")
+    fingerprint = sweep.scene_fingerprint()
+    summary = None
+    with store.lock():
+        states: dict[str, sweep.RunState] = {}
+        for p in points:
+            spec = point_spec(p, wheel)
+            p.key = point_key(spec, fingerprint)
+            if p.key not in states:
+                state = sweep.RunState(p.key, point_label(p), spec, store.folder(p.key), fingerprint)
+                state.found = store.check(p.key)
+                if state.found.reusable:
+                    state.status = sweep.Status.REUSED
+                states[p.key] = state
+        if run:
+            say = on_progress or (lambda msg: None)
+            pending = sum(s.status == sweep.Status.PENDING for s in states.values())
+            say(f"{len(states)} distinct wheel runs ({len(states) - pending} done already), "
+                f"{jobs} at a time, costliest first")
 
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        list(pool.map(one, points))
+            def changed(state: sweep.RunState, _all) -> None:
+                if state.status in (sweep.Status.DONE, sweep.Status.FAILED):
+                    outcome = "failed" if state.status == sweep.Status.FAILED else _outcome(state.folder)
+                    say(f"{time.strftime('%H:%M:%S')} {outcome:<18} {state.label}"
+                        + (f" ({state.wall_s:.0f} s)" if state.wall_s else ""))
+
+            summary = sweep.execute(store, list(states.values()), point_cases(out / "beds"), jobs=jobs,
+                                    ranks=profile.ranks, timeout_s=profile.timeout_s, on_change=changed)
+            if summary.stopped:
+                raise StoreError(summary.stopped, disk_full=True)
+        checks = {key: store.check(key) for key in states}
+    for p in points:
+        read_point(store, p, checks[p.key])
+    return summary
+
+
+def _outcome(folder: Path) -> str:
+    try:
+        return json.loads((folder / OUTCOME).read_text())["status"]
+    except (OSError, ValueError, KeyError):
+        return "ok"
 
 
 def write_table(rows: list[dict], path_stem: Path, title: str, notes: list[str]) -> None:
@@ -238,105 +251,17 @@ def write_table(rows: list[dict], path_stem: Path, title: str, notes: list[str])
 SECTIONS = ("knobs", "presets", "gsl", "stability", "spread")
 
 
-@dataclass(frozen=True)
-class BenchPlan:
-    """What a benchmark runs: a base scene, its reference, conditions, knobs."""
-
-    base: str
-    reference: Fidelity
-    conditions: tuple[Condition, ...]  # the first is where knobs and the reference run
-    durations: Durations
-    knob_steps: dict | None
-    presets: tuple[str, ...]
-    dt_fractions: tuple[float, ...]
-    stiffnesses: tuple[float, ...]
-    stability_durations: Durations
-    stability_condition: Condition | None = None  # default: the first condition
-    replicas: int = 1  # runs per scene in the spread section (start shifts on one bed)
-    spread: tuple[tuple[str, dict], ...] = ()  # (name, changes to the base) scored with replicas
-    seeds: tuple[int, ...] = ()  # bed seeds of the base scene in the spread section
-
-
-def _earth_condition(name: str, condition: Condition) -> Condition:
-    """The Earth-gravity test of ``condition`` (by the scaling law), as a condition of its own."""
-    test = earth_test(condition, WheelGeometry())
-    return Condition(name, test.gravity, test.omega, condition.theta_deg)
-
-
-def full_plan() -> BenchPlan:
-    """What this 2-core machine affords in about an hour: one reference run (the
-    finest scene, at the reference condition), every knob there, the presets
-    and their GSL error at three conditions, the stability sweeps at Earth g."""
-    ref = CONDITIONS["reference"]
-    return BenchPlan(
-        base="standard", reference=get_fidelity("reference"),
-        conditions=tuple(CONDITIONS.values()), durations=Durations(0.4, 1.0),
-        knob_steps=None, presets=("quick", "standard"),
-        dt_fractions=(0.05, 0.1, 0.2, 0.3, 0.45, 0.7, 1.0, 1.5),
-        stiffnesses=(2e6, 5e6, 1e7, 2e7, 5e7, 1e8),
-        stability_durations=Durations(0.2, 0.4),
-        stability_condition=_earth_condition("reference-earth", ref),
-        replicas=4,
-        # changes to the base (the standard preset): its old bed, the frozen
-        # far field off and wider, and E ~ g
-        spread=(("standard", {}),
-                ("standard, old bed 2 B x 0.4 D, nothing frozen",
-                 {"bed_width_factor": 2.0, "bed_depth_factor": 0.4, "freeze_beyond": None}),
-                ("standard, nothing frozen", {"freeze_beyond": None}),
-                ("standard, frozen beyond 1 D", {"freeze_beyond": 1.0}),
-                ("standard, E ~ g", {"stiffness_scales_with_gravity": True})),
-        seeds=(1, 2, 3, 4),
-    )
-
-
-def parse_candidate(text: str, base: Fidelity) -> tuple[str, dict]:
-    """``"NAME: field=value, field=value"`` as a spread candidate (name, changes).
-
-    Values are read as YAML scalars (``1e7``, ``true``, ``null``) and checked
-    against the fidelity's fields, so a typo is an error naming the field.
-    """
-    name, sep, rest = text.partition(":")
-    name = name.strip()
-    if not sep or not name or not rest.strip():
-        raise ConfigError(f"--try {text!r}: expected 'NAME: field=value[, field=value ...]'")
-    changes = parse_assignments(rest.split(","), where=f"--try {name}")
-    base.with_named_changes(changes, where=f"--try {name}")  # raises on a bad field or value
-    return name, changes
-
-
-def with_candidates(plan: BenchPlan, candidates: Iterable[tuple[str, dict]]) -> BenchPlan:
-    """``plan`` with more scenes in its spread section (each run ``plan.replicas`` times)."""
-    extra = tuple(candidates)
-    taken = {name for name, _ in plan.spread} | {plan.reference.name}
-    clash = [name for name, _ in extra if name in taken]
-    if clash:
-        raise ConfigError(f"--try: the name {clash[0]!r} is already a scene of the benchmark")
-    return dataclasses.replace(plan, spread=plan.spread + extra)
-
-
-def quick_plan() -> BenchPlan:
-    """Tiny scenes, short runs: the whole pipeline in about a minute."""
-    moon = Condition("quick", MOON, math.pi, 0.0)
-    tiny = get_fidelity("tiny")
-    return BenchPlan(
-        base="tiny", reference=dataclasses.replace(tiny, name="tiny-fine", rayleigh_fraction=0.1),
-        conditions=(moon,), durations=Durations(0.2, 0.4),
-        knob_steps={"rayleigh_fraction": (0.35,)}, presets=("tiny",),
-        dt_fractions=(0.25, 3.0), stiffnesses=(), stability_durations=Durations(0.1, 0.2),
-        replicas=2, spread=(("tiny", {}),), seeds=(1, 2),
-    )
-
-
 def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS, jobs: int = 1,
               wheel: WheelGeometry = WheelGeometry(), profile: LaunchProfile = LaunchProfile(),
               on_progress: Listener | None = None, run: bool = True) -> dict[str, Path]:
     """Run the chosen sections; write tables, plots and a summary. Returns written files.
 
-    All points of all sections go into one pool, the costliest first, each
-    distinct run once; then every section is scored from the finished points.
+    All points of all sections go to the sweep's executor at once, the
+    costliest first, each distinct run once; then every section is scored
+    from the finished points. With ``run=False`` nothing runs: the tables
+    are written from what the store holds (the rest is "not run").
     """
     out.mkdir(parents=True, exist_ok=True)
-    say = on_progress or (lambda msg: None)
     start = time.perf_counter()
     first = plan.conditions[0]
     base = get_fidelity(plan.base)
@@ -384,10 +309,7 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     if "spread" in sections:
         wanted += [p for ps in replicas.values() for p in ps] + seeded
     todo = list({id(p): p for p in wanted}.values())
-    todo.sort(key=lambda p: -estimated_cost(p, wheel))
-    say(f"{len(todo)} distinct wheel runs, {jobs} at a time, costliest first")
-    run_points(todo, jobs, out=out, bed_cache=out / "beds", profile=profile, wheel=wheel, run=run,
-               on_done=say if run else None)
+    run_points(todo, out, wheel, jobs=jobs, profile=profile, on_progress=on_progress, run=run)
 
     written: dict[str, Path] = {}
     n = wheel.n_grousers

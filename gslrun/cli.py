@@ -517,7 +517,11 @@ def export_cmd(
 
 @command("bench")
 def bench_cmd(
-    quick: bool = typer.Option(False, "--quick", help="Tiny scenes at Earth gravity: the pipeline in about a minute."),
+    quick: bool = typer.Option(False, "--quick", help="The shipped quick plan: tiny scenes, the pipeline in about "
+                                                      "a minute."),
+    plan_file: Optional[Path] = typer.Option(
+        None, "--plan", help="A benchmark plan (YAML, like the shipped studies/benchmarks/plans/full.yaml). "
+                             "Default: the shipped full plan."),
     section: list[str] = typer.Option(
         None, "--section", "-s",
         help="Run only these sections (repeatable): knobs, presets, gsl, stability, spread. Default: all."),
@@ -535,8 +539,9 @@ def bench_cmd(
 ) -> None:
     """Benchmark runtime against error: fidelity knobs, presets, GSL error, stability.
 
-    Every point is a real wheel run, kept under --out and reused by a rerun.
-    Prints where the tables (Markdown and CSV) and the Pareto plot went.
+    Every point is a real wheel run, kept under --out (verified, reused by a
+    rerun; one benchmark at a time per folder). Prints where the tables
+    (Markdown and CSV) and the Pareto plot went.
     """
     from . import bench
     from .materials import load_material
@@ -547,7 +552,10 @@ def bench_cmd(
         raise ConfigError(f"--section: unknown {', '.join(unknown)}; choose from {', '.join(bench.SECTIONS)}")
     if not report_only:
         _check_solver(ranks=1)
-    plan = bench.quick_plan() if quick else bench.full_plan()
+    if quick and plan_file is not None:
+        raise ConfigError("--quick and --plan: give one of them")
+    plan = bench.load_plan(plan_file) if plan_file is not None else (
+        bench.quick_plan() if quick else bench.full_plan())
     if candidate:
         from .fidelity import get_fidelity
 

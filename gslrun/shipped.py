@@ -44,10 +44,14 @@ def material_path(name: str = DEFAULT_MATERIAL) -> Path:
     return path
 
 
+#: Folders of shipped YAML files that are not studies: materials and benchmark plans.
+NOT_STUDIES = ("materials", "plans")
+
+
 def examples() -> dict[str, Path]:
-    """The shipped example studies by name (their file's stem), materials left out."""
+    """The shipped example studies by name (their file's stem), materials and benchmark plans left out."""
     root = shipped_dir("studies")
-    files = sorted(p for p in root.rglob("*.yaml") if "materials" not in p.relative_to(root).parts)
+    files = sorted(p for p in root.rglob("*.yaml") if not set(NOT_STUDIES) & set(p.relative_to(root).parts))
     return {p.stem: p for p in files}
 
 

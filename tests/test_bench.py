@@ -34,7 +34,8 @@ def test_knob_variants_move_one_knob_at_a_time():
     from conftest import FJS1
 
     base = get_fidelity("standard")
-    variants = bench.knob_variants(base, load_material(FJS1))
+    variants = bench.knob_variants(base, load_material(FJS1), bench.full_plan().knob_steps)
+    assert len(variants) > 10
     assert variants[0].fidelity == base
     for v in variants[1:]:
         changed = [f.name for f in dataclasses.fields(base) if getattr(v.fidelity, f.name) != getattr(base, f.name)]
@@ -78,7 +79,7 @@ def test_report_only_runs_nothing_and_marks_missing_points(tmp_path):
 
     written = bench.run_bench(load_material(FJS1), tmp_path, bench.quick_plan(),
                               sections=("knobs", "stability"), run=False)
-    assert not (tmp_path / "points").exists()
+    assert not (tmp_path / "runs").exists()
     knobs = pd.read_csv(written["knobs"].with_suffix(".csv"))
     assert (knobs["status"] == "not run").all()
 
@@ -138,3 +139,68 @@ def test_a_candidate_from_the_command_line_is_checked_and_joins_the_spread_secti
             bench.parse_candidate(bad, base)
     with pytest.raises(ConfigError, match="already a scene"):
         bench.with_candidates(plan, [("standard", {})])
+
+
+def test_the_shipped_plans_are_data_and_load():
+    from gslrun import benchplan, shipped
+
+    full, quick = bench.full_plan(), bench.quick_plan()
+    assert full.base == "standard" and full.reference == get_fidelity("reference")
+    assert [c.name for c in full.conditions] == ["reference", "climbing", "fast"]
+    assert full.conditions[2].omega == pytest.approx(2 * math.pi)
+    # the stability condition is the scaling law's Earth test of the reference condition
+    earth = full.stability_condition
+    assert earth.gravity == pytest.approx(9.81) and earth.omega == pytest.approx(math.pi * math.sqrt(6))
+    assert full.knob_steps["freeze_beyond"] == (None, 1.0, 0.5) and len(full.spread) == 5
+    assert quick.reference.name == "tiny-fine" and quick.reference.rayleigh_fraction == 0.1
+    assert quick.stability_condition is None and quick.dt_fractions == (0.25, 3.0)
+    # plans are not example studies (the example "quick" is studies/quick.yaml)
+    assert "full" not in shipped.examples()
+    assert shipped.examples()["quick"].parent.name == "studies"
+    assert benchplan.plan_path("full").parent.name == "plans"
+
+
+@pytest.mark.parametrize("change, says", [
+    ({"base": "huge"}, "base: unknown fidelity preset 'huge'"),
+    ({"knobs": {"particle_radiu": [0.006]}}, "knobs.particle_radiu: not a fidelity field"),
+    ({"knobs": {"youngs_modulus": [-5.0]}}, "knobs.youngs_modulus: must lie in"),
+    ({"knobs": {"rolling_model": ["sticky"]}}, "knobs.rolling_model: must be one of"),
+    ({"presets": ["tiny", "fast"]}, "presets[1]: unknown fidelity preset 'fast'"),
+    ({"reference": {"preset": "tiny", "rayleigh_fraction": "small"}}, "reference.rayleigh_fraction"),
+    ({"conditions": [{"name": "a", "gravity": "moon", "omega": "pi"},
+                     {"name": "a", "gravity": "moon", "omega": "2 pi"}]}, "'a' is given twice"),
+    ({"conditions": [{"name": "a", "gravity": "moon", "omega": ".nan"}]}, "conditions.0.omega"),
+    ({"stability": {"condition": {"name": "e", "earth_test_of": "nowhere"},
+                    "durations": {"sink": 0.1, "drive": 0.2}}}, "stability.condition.earth_test_of: 'nowhere'"),
+    ({"spread": {"scenes": [{"name": "x", "changes": {"freeze_beyond": "far"}}]}},
+     "spread.scenes[0].changes.freeze_beyond"),
+    ({"spread": {"replicas": True}}, "spread.replicas"),
+    ({"durations": {"sink": 0.2}}, "durations.drive: required field is missing"),
+    ({"sections": ["knobs"]}, "sections: unknown key"),
+])
+def test_a_bad_plan_is_refused_naming_the_file_and_the_field(tmp_path, change, says):
+    import yaml
+
+    from gslrun import benchplan
+
+    data = yaml.safe_load(benchplan.plan_path("quick").read_text())
+    data.update(change)
+    path = tmp_path / "plan.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError) as info:
+        benchplan.load_plan(path)
+    assert str(path) in str(info.value) and says in str(info.value), str(info.value)
+
+
+def test_the_bench_command_takes_a_plan_file(tmp_path):
+    from typer.testing import CliRunner
+
+    from gslrun.cli import app
+
+    bad = tmp_path / "plan.yaml"
+    bad.write_text("base: tiny\n")
+    result = CliRunner().invoke(app, ["bench", "--plan", str(bad), "--report-only", "--out", str(tmp_path / "b")])
+    assert result.exit_code != 0 and "reference: required field is missing" in result.output
+    assert "Traceback" not in result.output
+    both = CliRunner().invoke(app, ["bench", "--plan", str(bad), "--quick", "--report-only"])
+    assert both.exit_code != 0 and "give one of them" in both.output

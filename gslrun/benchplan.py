@@ -1,0 +1,276 @@
+"""What a benchmark runs, as data: a plan file (YAML) and its checked form.
+
+A plan names a base scene and a reference scene, the conditions the scenes
+run at, the knobs to move one at a time, the presets to score, the
+stability sweeps and the spread section. The shipped plans are
+``studies/benchmarks/plans/full.yaml`` (``gslrun bench``) and ``quick.yaml``
+(``gslrun bench --quick``); ``gslrun bench --plan FILE`` reads another.
+Every bad field is a :class:`~gslrun.errors.ConfigError` naming the file
+and the field, before any run starts.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+import pydantic
+
+from . import gsl, shipped
+from .errors import ConfigError
+from .fidelity import Fidelity, get_fidelity
+from .geometry import WheelGeometry
+from .materials import ROLLING_MODELS
+from .schema_errors import config_error
+from .schema_types import Seed, Text, count, real
+from .study import Gravity, Omega, Slope
+from .yamlio import load_yaml, parse_assignments
+
+MOON = gsl.GRAVITY_BY_NAME["moon"]
+#: Knobs that are the material's, not the fidelity's (moved on the material).
+MATERIAL_KNOBS = ("rolling_model",)
+
+
+@dataclass(frozen=True)
+class Condition:
+    name: str
+    gravity: float
+    omega: float
+    theta_deg: float
+
+
+@dataclass(frozen=True)
+class Durations:
+    sink: float = 0.4
+    drive: float = 1.5
+
+
+@dataclass(frozen=True)
+class BenchPlan:
+    """What a benchmark runs: a base scene, its reference, conditions, knobs."""
+
+    base: str
+    reference: Fidelity
+    conditions: tuple[Condition, ...]  # the first is where knobs and the reference run
+    durations: Durations
+    knob_steps: dict
+    presets: tuple[str, ...]
+    dt_fractions: tuple[float, ...]
+    stiffnesses: tuple[float, ...]
+    stability_durations: Durations
+    stability_condition: Condition | None = None  # default: the first condition
+    replicas: int = 1  # runs per scene in the spread section (start shifts on one bed)
+    spread: tuple[tuple[str, dict], ...] = ()  # (name, changes to the base) scored with replicas
+    seeds: tuple[int, ...] = ()  # bed seeds of the base scene in the spread section
+    source: Path | None = None  # the plan file
+
+
+# ---- the file's schema -------------------------------------------------------------
+
+class _Strict(pydantic.BaseModel):
+    model_config = pydantic.ConfigDict(extra="forbid")
+
+
+class ConditionItem(_Strict):
+    name: Text
+    gravity: Gravity
+    omega: Omega
+    theta_deg: Slope = 0.0
+
+
+class EarthTestItem(_Strict):
+    """The Earth-gravity test of a listed condition, by the scaling law (alpha = 9.81 / g)."""
+
+    name: Text
+    earth_test_of: Text
+
+
+class DurationsItem(_Strict):
+    sink: real(gt=0, le=100)  # s of the target's time
+    drive: real(gt=0, le=100)
+
+
+class SceneItem(pydantic.BaseModel):
+    """A preset and changes to its fields (``{preset: tiny, rayleigh_fraction: 0.1}``), renamed by ``name``."""
+
+    model_config = pydantic.ConfigDict(extra="allow")
+    preset: Text
+    name: Text | None = None
+
+
+class StabilitySection(_Strict):
+    condition: ConditionItem | EarthTestItem | None = None  # default: the first condition
+    durations: DurationsItem
+    dt_fractions: list[real(gt=0, le=5)] = []
+    stiffnesses: list[real(gt=0, le=1e12)] = []
+
+
+class SpreadScene(_Strict):
+    name: Text
+    changes: dict[str, Any] = {}
+
+
+class SpreadSection(_Strict):
+    replicas: count(ge=1, le=100) = 1
+    seeds: list[Seed] = []
+    scenes: list[SpreadScene] = []
+
+
+class PlanFile(_Strict):
+    base: Text
+    reference: SceneItem
+    conditions: list[ConditionItem] = pydantic.Field(min_length=1)
+    durations: DurationsItem
+    knobs: dict[str, list[Any]] = {}
+    presets: list[Text] = []
+    stability: StabilitySection
+    spread: SpreadSection = SpreadSection()
+
+
+# ---- reading a plan -------------------------------------------------------------
+
+def plan_path(name: str) -> Path:
+    """A shipped plan by name (``full``, ``quick``)."""
+    path = shipped.shipped_dir("studies") / "benchmarks" / "plans" / f"{name}.yaml"
+    if not path.is_file():
+        raise ConfigError(f"no shipped benchmark plan {name!r} (in {path.parent})")
+    return path
+
+
+def load_plan(path: Path) -> BenchPlan:
+    """The plan in ``path``, every field checked."""
+    path = Path(path)
+    try:
+        parsed = PlanFile.model_validate(load_yaml(path))
+    except pydantic.ValidationError as err:
+        raise config_error(err, path) from None
+    where = str(path)
+    base = _preset(parsed.base, f"{where}: base")
+    reference = _scene(parsed.reference, f"{where}: reference")
+    conditions = tuple(Condition(c.name, c.gravity, c.omega, c.theta_deg) for c in parsed.conditions)
+    names = [c.name for c in conditions]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"{where}: conditions: the name {_first_repeat(names)!r} is given twice")
+    for i, preset in enumerate(parsed.presets):
+        _preset(preset, f"{where}: presets[{i}]")
+    knobs = {knob: tuple(_knob_value(base, knob, value, f"{where}: knobs") for value in values)
+             for knob, values in parsed.knobs.items()}
+    stab = parsed.stability
+    stability_condition = _stability_condition(stab.condition, conditions, f"{where}: stability.condition")
+    spread = []
+    for i, scene in enumerate(parsed.spread.scenes):
+        base.with_named_changes(scene.changes, where=f"{where}: spread.scenes[{i}].changes")
+        spread.append((scene.name, dict(scene.changes)))
+    scene_names = [name for name, _ in spread] + [reference.name]
+    if len(set(scene_names)) != len(scene_names):
+        raise ConfigError(f"{where}: spread.scenes: the name {_first_repeat(scene_names)!r} is given twice "
+                          "(the reference's name counts too)")
+    return BenchPlan(
+        base=parsed.base, reference=reference, conditions=conditions,
+        durations=Durations(parsed.durations.sink, parsed.durations.drive),
+        knob_steps=knobs, presets=tuple(parsed.presets),
+        dt_fractions=tuple(stab.dt_fractions), stiffnesses=tuple(stab.stiffnesses),
+        stability_durations=Durations(stab.durations.sink, stab.durations.drive),
+        stability_condition=stability_condition,
+        replicas=parsed.spread.replicas, spread=tuple(spread), seeds=tuple(parsed.spread.seeds),
+        source=path)
+
+
+def full_plan() -> BenchPlan:
+    return load_plan(plan_path("full"))
+
+
+def quick_plan() -> BenchPlan:
+    return load_plan(plan_path("quick"))
+
+
+def _preset(name: str, where: str) -> Fidelity:
+    try:
+        return get_fidelity(name)
+    except ConfigError as err:
+        raise ConfigError(f"{where}: {err}") from None
+
+
+def _scene(item: SceneItem, where: str) -> Fidelity:
+    fid = _preset(item.preset, f"{where}.preset")
+    fid = fid.with_named_changes(dict(item.model_extra or {}), where=where)
+    return dataclasses.replace(fid, name=item.name) if item.name else fid
+
+
+def _knob_value(base: Fidelity, knob: str, value: Any, where: str) -> Any:
+    if knob in MATERIAL_KNOBS:
+        if value not in ROLLING_MODELS:
+            raise ConfigError(f"{where}.{knob}: must be one of {', '.join(ROLLING_MODELS)}, got {value!r}")
+        return value
+    base.with_named_changes({knob: value}, where=where)  # names where.knob
+    return value
+
+
+def _stability_condition(item, conditions: tuple[Condition, ...], where: str) -> Condition | None:
+    if item is None:
+        return None
+    if isinstance(item, ConditionItem):
+        return Condition(item.name, item.gravity, item.omega, item.theta_deg)
+    by_name = {c.name: c for c in conditions}
+    if item.earth_test_of not in by_name:
+        raise ConfigError(f"{where}.earth_test_of: {item.earth_test_of!r} is not one of the conditions "
+                          f"({', '.join(by_name)})")
+    return earth_condition(item.name, by_name[item.earth_test_of])
+
+
+def _first_repeat(names: list[str]) -> str:
+    seen = set()
+    for n in names:
+        if n in seen:
+            return n
+        seen.add(n)
+    return ""
+
+
+# ---- conditions and the scaling law ------------------------------------------------------
+
+def target_condition(condition: Condition, wheel: WheelGeometry) -> gsl.WheelCondition:
+    """A benchmark condition with the benchmark's wheel, as the scaling law sees it."""
+    return gsl.WheelCondition(condition.gravity, wheel.mass, wheel.diameter, wheel.width,
+                              condition.omega, math.radians(condition.theta_deg))
+
+
+def earth_test(condition: Condition, wheel: WheelGeometry) -> gsl.WheelCondition:
+    """The Earth-gravity test that predicts ``condition`` by the scaling law (alpha = 9.81 / g)."""
+    return gsl.predicting_test(target_condition(condition, wheel),
+                               gsl.ScalingFactors.earth_test(condition.gravity)).condition
+
+
+def earth_condition(name: str, condition: Condition) -> Condition:
+    """The Earth-gravity test of ``condition`` (by the scaling law), as a condition of its own."""
+    test = earth_test(condition, WheelGeometry())
+    return Condition(name, test.gravity, test.omega, condition.theta_deg)
+
+
+# ---- candidates from the command line ------------------------------------------------------
+
+def parse_candidate(text: str, base: Fidelity) -> tuple[str, dict]:
+    """``"NAME: field=value, field=value"`` as a spread candidate (name, changes).
+
+    Values are read as YAML scalars (``1e7``, ``true``, ``null``) and checked
+    against the fidelity's fields, so a typo is an error naming the field.
+    """
+    name, sep, rest = text.partition(":")
+    name = name.strip()
+    if not sep or not name or not rest.strip():
+        raise ConfigError(f"--try {text!r}: expected 'NAME: field=value[, field=value ...]'")
+    changes = parse_assignments(rest.split(","), where=f"--try {name}")
+    base.with_named_changes(changes, where=f"--try {name}")  # raises on a bad field or value
+    return name, changes
+
+
+def with_candidates(plan: BenchPlan, candidates: Iterable[tuple[str, dict]]) -> BenchPlan:
+    """``plan`` with more scenes in its spread section (each run ``plan.replicas`` times)."""
+    extra = tuple(candidates)
+    taken = {name for name, _ in plan.spread} | {plan.reference.name}
+    clash = [name for name, _ in extra if name in taken]
+    if clash:
+        raise ConfigError(f"--try: the name {clash[0]!r} is already a scene of the benchmark")
+    return dataclasses.replace(plan, spread=plan.spread + extra)
