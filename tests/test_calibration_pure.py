@@ -324,16 +324,21 @@ def test_calibrate_command_plain_and_search_write_reports(monkeypatch, tmp_path)
     assert (tmp_path / "search" / "reachable.png").exists()
 
 
-def test_a_finished_case_is_reused_only_with_the_files_later_cases_need(tmp_path):
+def test_an_archived_case_of_an_older_gslrun_is_reused_only_with_the_files_later_cases_need(tmp_path):
+    """docs/calibration/standard-search/cases holds case folders of the code before
+    the store (params.json and result.json, no specimens): a search resumes from them."""
     from gslrun.calibration import runner
     from gslrun.workspace import atomic_write_json, stable_hash
 
     identity = {"test": "shear_fill", "x": 1}
     full = {**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()}
     folder = tmp_path / f"fill-{stable_hash(full)}"
-    folder.mkdir()
-    atomic_write_json(folder / runner.PARAMS, full)
-    atomic_write_json(folder / runner.RESULT, {"specimen": "specimen.data", "folder": "/elsewhere"})
+
+    def archive():
+        folder.mkdir(exist_ok=True)
+        atomic_write_json(folder / runner.LEGACY_PARAMS, full)
+        atomic_write_json(folder / runner.RESULT, {"specimen": "specimen.data", "folder": "/elsewhere"})
+        (folder / "stdout.txt").write_text("LIGGGHTS\n")
 
     class Ran(Exception):
         pass
@@ -341,15 +346,17 @@ def test_a_finished_case_is_reused_only_with_the_files_later_cases_need(tmp_path
     def build(_folder):
         raise Ran
 
+    archive()
     args = (tmp_path, "fill", identity, build, lambda f: {}, runner.Slots(1), None)
     with pytest.raises(Ran):  # an archived result without its specimen runs again
         runner.run_case(*args, needs=("specimen.data",))
-    folder.mkdir(exist_ok=True)
-    atomic_write_json(folder / runner.PARAMS, full)
-    atomic_write_json(folder / runner.RESULT, {"specimen": "specimen.data", "folder": "/elsewhere"})
+    archive()
     (folder / "specimen.data").write_text("atoms\n")
     got = runner.run_case(*args, needs=("specimen.data",))
     assert got["reused"] and got["folder"] == str(folder)  # where it is now
+    # adopted: from now on its files carry checksums like any case of the store
+    done = json.loads((folder / "done.json").read_text())
+    assert {"spec.json", "params.json", "result.json", "stdout.txt", "specimen.data"} <= set(done["files"])
 
 
 def test_a_packing_that_stalls_far_above_its_threshold_is_agitated(tmp_path):

@@ -27,7 +27,7 @@ from ..options import positive_seconds
 from ..study_checks import check_output_dir
 from ..workspace import stable_hash
 from . import report
-from .runner import Evaluation, Slots, evaluate
+from .runner import Evaluation, Slots, evaluate, lock
 from .search import (DEFAULT_BUDGET, DEFAULT_METHOD, DEFAULT_PACKINGS, MAX_PACKINGS, METHODS, Point,
                      fmt_params, search as run_search, tuned_material, tuned_provenance)
 from .settings import parse_stresses, settings_for
@@ -124,66 +124,68 @@ def calibrate_command(
     start = time.perf_counter()
     extra: dict = {}
 
-    packing_evs: list[Evaluation] | None = None
-    if not search:
-        packings = packings or PLAIN_PACKINGS
-        typer.echo(f"calibrating {mat.name} at fidelity {settings.fidelity.name}: "
-                   f"{len(settings.normal_stresses)} shear tests + bulk density, {packings} packing(s), "
-                   f"{jobs} LIGGGHTS runs at a time")
-        with ThreadPoolExecutor(max_workers=packings) as pool:
-            packing_evs = list(pool.map(
-                lambda k: evaluate(mat, dataclasses.replace(settings, seed_offset=k), cases, slots, profile),
-                range(packings)))
-        ev = packing_evs[0]
-    else:
-        packings = packings or DEFAULT_PACKINGS
-        typer.echo(f"searching {mat.name} at fidelity {settings.fidelity.name}: budget {budget} "
-                   f"evaluations x {packings} packing{'s' if packings > 1 else ''}, method {method}, "
-                   f"{jobs} LIGGGHTS runs at a time")
-
-        def progress(pt: Point) -> None:
-            if pt.failed:
-                typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} FAILED (left out of the models): "
-                           f"{pt.failed}")
-                return
-            m = pt.measured
-            spread = ""
-            if len(pt.packings) > 1:
-                sp = pt.spread()
-                spread = (f" [spread {sp['min_bulk_density']:.0f} kg/m3, {sp['cohesion'] / 1e3:.2f} kPa, "
-                          f"{sp['friction_angle']:.1f} deg]")
-            typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} -> bulk {m['min_bulk_density']:.0f} kg/m3, "
-                       f"c {m['cohesion'] / 1e3:.2f} kPa, phi {m['friction_angle']:.1f} deg{spread}"
-                       + (" within tolerance" if pt.within_tolerance else "")
-                       + ("" if pt.settled else " AGITATED: a packing jittered instead of settling "
-                          "(left out of the models)")
-                       + (" (reused)" if pt.reused else f" ({pt.wall_time_s:.0f} s)"))
-
-        ev, _all, record = run_search(mat, settings, cases, slots, budget, profile, on_point=progress,
-                                      packings=packings, method=method,
-                                      stop_at_tolerance=stop_at_tolerance)
-        typer.echo(f"  stopped: {record.stopped_because}; best #{record.best_index}")
-        tuned = tuned_material(mat, ev)
-        key = stable_hash(tuned.physics(), length=8)
-        tuned_path = out / f"{material.stem}-tuned-{settings.fidelity.name}-{key}.yaml"
-        if tuned_path.resolve() == material.resolve():
-            raise ConfigError(f"{tuned_path}: would overwrite the input material file")
-        if tuned_path.exists():
-            typer.echo(f"tuned material already written by an earlier run: {tuned_path}")
+    # one calibration at a time in a folder: a second one says who holds it
+    with lock(cases):
+        packing_evs: list[Evaluation] | None = None
+        if not search:
+            packings = packings or PLAIN_PACKINGS
+            typer.echo(f"calibrating {mat.name} at fidelity {settings.fidelity.name}: "
+                       f"{len(settings.normal_stresses)} shear tests + bulk density, {packings} packing(s), "
+                       f"{jobs} LIGGGHTS runs at a time")
+            with ThreadPoolExecutor(max_workers=packings) as pool:
+                packing_evs = list(pool.map(
+                    lambda k: evaluate(mat, dataclasses.replace(settings, seed_offset=k), cases, slots, profile),
+                    range(packings)))
+            ev = packing_evs[0]
         else:
-            dump_material(tuned, tuned_path, tuned_provenance(record, ev, material, settings, command))
-        extra = {"search": record.to_dict(), "tuned_material": str(tuned_path)}
-        # the best point's packings (same contact parameters, another seed_offset)
-        packing_evs = [e for e in _all if e.material == ev.material]
+            packings = packings or DEFAULT_PACKINGS
+            typer.echo(f"searching {mat.name} at fidelity {settings.fidelity.name}: budget {budget} "
+                       f"evaluations x {packings} packing{'s' if packings > 1 else ''}, method {method}, "
+                       f"{jobs} LIGGGHTS runs at a time")
 
-    rep = report.write(ev, out, command, {**extra, "total_wall_time_s": time.perf_counter() - start},
-                       packings=packing_evs)
-    for row in rep["comparison"]:
-        tgt = "-" if row["target"] is None else f"{row['target']:.4g}"
-        err = "" if row["relative_error"] is None else f" ({100 * row['relative_error']:+.0f} %)"
-        flag = " [target assumed]" if row["assumed"] else ""
-        spread = f" (spread {row['spread']:.3g} over {len(row['packings'])})" if len(row["packings"]) > 1 else ""
-        typer.echo(f"  {row['label']:<28} {row['measured']:10.4g} {row['unit']:<6}{spread} target {tgt}{err}{flag}")
-    typer.echo(f"report: {out / 'report.md'} ({time.perf_counter() - start:.0f} s)")
-    if search:
-        typer.echo(f"tuned material: {extra['tuned_material']}")
+            def progress(pt: Point) -> None:
+                if pt.failed:
+                    typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} FAILED (left out of the models): "
+                               f"{pt.failed}")
+                    return
+                m = pt.measured
+                spread = ""
+                if len(pt.packings) > 1:
+                    sp = pt.spread()
+                    spread = (f" [spread {sp['min_bulk_density']:.0f} kg/m3, {sp['cohesion'] / 1e3:.2f} kPa, "
+                              f"{sp['friction_angle']:.1f} deg]")
+                typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} -> bulk {m['min_bulk_density']:.0f} kg/m3, "
+                           f"c {m['cohesion'] / 1e3:.2f} kPa, phi {m['friction_angle']:.1f} deg{spread}"
+                           + (" within tolerance" if pt.within_tolerance else "")
+                           + ("" if pt.settled else " AGITATED: a packing jittered instead of settling "
+                              "(left out of the models)")
+                           + (" (reused)" if pt.reused else f" ({pt.wall_time_s:.0f} s)"))
+
+            ev, _all, record = run_search(mat, settings, cases, slots, budget, profile, on_point=progress,
+                                          packings=packings, method=method,
+                                          stop_at_tolerance=stop_at_tolerance)
+            typer.echo(f"  stopped: {record.stopped_because}; best #{record.best_index}")
+            tuned = tuned_material(mat, ev)
+            key = stable_hash(tuned.physics(), length=8)
+            tuned_path = out / f"{material.stem}-tuned-{settings.fidelity.name}-{key}.yaml"
+            if tuned_path.resolve() == material.resolve():
+                raise ConfigError(f"{tuned_path}: would overwrite the input material file")
+            if tuned_path.exists():
+                typer.echo(f"tuned material already written by an earlier run: {tuned_path}")
+            else:
+                dump_material(tuned, tuned_path, tuned_provenance(record, ev, material, settings, command))
+            extra = {"search": record.to_dict(), "tuned_material": str(tuned_path)}
+            # the best point's packings (same contact parameters, another seed_offset)
+            packing_evs = [e for e in _all if e.material == ev.material]
+
+        rep = report.write(ev, out, command, {**extra, "total_wall_time_s": time.perf_counter() - start},
+                           packings=packing_evs)
+        for row in rep["comparison"]:
+            tgt = "-" if row["target"] is None else f"{row['target']:.4g}"
+            err = "" if row["relative_error"] is None else f" ({100 * row['relative_error']:+.0f} %)"
+            flag = " [target assumed]" if row["assumed"] else ""
+            spread = f" (spread {row['spread']:.3g} over {len(row['packings'])})" if len(row["packings"]) > 1 else ""
+            typer.echo(f"  {row['label']:<28} {row['measured']:10.4g} {row['unit']:<6}{spread} target {tgt}{err}{flag}")
+        typer.echo(f"report: {out / 'report.md'} ({time.perf_counter() - start:.0f} s)")
+        if search:
+            typer.echo(f"tuned material: {extra['tuned_material']}")

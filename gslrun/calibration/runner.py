@@ -1,18 +1,29 @@
-"""Run the calibration tests for one material: hashed case folders, in parallel.
+"""Run the calibration tests for one material: cases in the case store, in parallel.
 
-Each test run is a case folder named ``<kind>-<hash>`` where the hash covers
-everything that determines its result (material physics, settings, the
-test's own parameters). ``params.json`` holds those inputs, ``result.json``
-is written last and atomically: a folder with a ``result.json`` whose params
-hash matches is done and is not run again (resume); a folder without one is
-run again from scratch.
+Each test run is a case of :mod:`gslrun.store` in ``<out>/cases/``, named
+``<kind>-<hash>`` where the hash covers everything that determines its
+result (material physics, settings, the test's own parameters, the
+calibration templates and :data:`CASE_VERSION`). The store's rules hold:
+``spec.json`` holds those inputs, ``done.json`` is written last with the
+sizes and checksums of ``spec.json``, ``result.json``, the log and the files
+later cases read (a fill's specimen), and a case is reused only when they
+all verify. A case that failed, was interrupted, was killed mid-way or is
+damaged runs again, and the warning names it.
+
+Case folders written before the store (``params.json`` and ``result.json``,
+no ``done.json``) keep their keys: one whose ``params.json`` hashes to its
+name, whose ``result.json`` reads and which has its log and the files later
+cases need is adopted once (its ``done.json`` written from the files as
+they are) and reused from then on; any other is run again.
 
 At most ``jobs`` LIGGGHTS processes run at once (one semaphore shared by all
-evaluations of a search), each on ``profile.ranks`` MPI ranks.
+evaluations of a search), each on ``profile.ranks`` MPI ranks. One
+calibration at a time writes to a cases folder (:func:`lock`).
 """
 
 from __future__ import annotations
 
+import json
 import logging
 import re
 import shutil
@@ -24,9 +35,10 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .. import decks
-from ..engine import CpuSampler, LaunchProfile, run_deck
-from ..errors import GslrunError, ParseError, SolverBlowUp, SolverError
+from ..engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck
+from ..errors import GslrunError, Interrupted, ParseError, SolverBlowUp, SolverError
 from ..materials import Material
+from ..store import SPEC, CaseState, CaseStore, StoreError
 from ..workspace import atomic_write_json, read_json, stable_hash
 from . import bulk_density, direct_shear
 from .mohr_coulomb import MohrCoulombFit, fit
@@ -34,8 +46,10 @@ from .settings import CalibrationSettings
 
 log = logging.getLogger(__name__)
 
-PARAMS = "params.json"
 RESULT = "result.json"
+#: The inputs file of case folders written before the store (now ``spec.json``).
+LEGACY_PARAMS = "params.json"
+PARAMS = LEGACY_PARAMS
 LOST_GRAIN_LIMIT = 0.01  # a test that loses more than 1 % of its grains is a blow-up
 # Bump when a template or a reader changes what a case produces: old case
 # folders then no longer match and are run again.
@@ -68,66 +82,158 @@ def deck_fingerprint() -> str:
     return stable_hash({name: (root / name).read_text() for name in names})
 
 
+def store_of(root: Path) -> CaseStore:
+    """The case store of a cases folder: the case folders sit in it directly."""
+    return CaseStore(Path(root), cases="", what="calibration")
+
+
+def lock(root: Path, wait: bool = False):
+    """Hold the cases folder's lock: one calibration at a time writes there."""
+    return store_of(root).lock(wait=wait)
+
+
+_KEY_LOCKS: dict[str, threading.Lock] = {}
+_KEY_LOCKS_LOCK = threading.Lock()
+
+
+def _key_lock(folder: Path) -> threading.Lock:
+    """One thread at a time per case (two evaluations may ask for one case)."""
+    with _KEY_LOCKS_LOCK:
+        return _KEY_LOCKS.setdefault(str(Path(folder).resolve()), threading.Lock())
+
+
+def case_key(kind: str, identity: dict[str, Any]) -> tuple[str, dict[str, Any]]:
+    """The key of a case (its folder's name) and the inputs it hashes."""
+    full = {**identity, "case_version": CASE_VERSION, "templates": deck_fingerprint()}
+    return f"{kind}-{stable_hash(full)}", full
+
+
 def run_case(root: Path, kind: str, identity: dict[str, Any],
              build: Callable[[Path], Path], read: Callable[[Path], dict[str, Any]],
              slots: Slots, profile: LaunchProfile, needs: tuple[str, ...] = (),
              reread: Callable[[Path], dict[str, Any]] | None = None) -> dict[str, Any]:
-    """Run (or reuse) one case; returns its result dict (with ``folder``).
+    """Run (or reuse) one case; returns its result dict (with ``folder`` and ``reused``).
 
-    A finished case is reused when its params hash to its name and the files
-    in ``needs`` (what later cases read from it) are there; a case folder
-    restored without them (an archive of results) runs again.
+    A case is reused when the store verifies it (see the module's notes) and
+    the files in ``needs`` (what later cases read from it) are among its
+    verified files; a case folder restored without them (an archive of
+    results) runs again. A case that fails is recorded as failed (and runs
+    again next time) and its error raised. With ``reread``, a case whose
+    deck ran to its end but whose output the reader refused (a reader since
+    made wiser) is read again rather than run again: ``reread`` raises
+    unless the deck's final line is there.
     """
-    identity = {**identity, "case_version": CASE_VERSION, "templates": deck_fingerprint()}
-    key = stable_hash(identity)
-    folder = Path(root) / f"{kind}-{key}"
-    result_path = folder / RESULT
-    if result_path.exists():
-        try:
-            params = read_json(folder / PARAMS)
-            missing = [n for n in needs if not (folder / n).is_file()]
-            if stable_hash(params) == key and not missing:
-                result = read_json(result_path)
-                result["reused"] = True
-                result["folder"] = str(folder)  # where it is now, if it was moved
-                log.info("reusing %s", folder.name)
+    store = store_of(root)
+    key, inputs = case_key(kind, identity)
+    folder = store.folder(key)
+    with _key_lock(folder):
+        legacy = _adopt_legacy(store, key, needs)
+        check = store.check(key)
+        missing = [n for n in needs if n not in check.record.get("files", {})] if check.reusable else []
+        if check.reusable and not missing:
+            result = json.loads(store.read(key, RESULT))
+            result["reused"] = True
+            result["folder"] = str(folder)  # where it is now, if it was moved
+            log.info("reusing %s", folder.name)
+            return result
+        if reread is not None and check.state in (CaseState.FAILED, CaseState.STARTED):
+            result = _read_again(store, key, reread, needs)
+            if result is not None:
                 return result
-            if missing:
-                log.warning("%s: finished but without %s; running it again", folder, ", ".join(missing))
-            else:
-                log.warning("%s: params do not match its name; running it again", folder)
-        except (OSError, ValueError):
-            log.warning("%s: unreadable params or result; running it again", folder)
-    elif reread is not None and (folder / PARAMS).is_file():
-        # A deck that ran to its end but whose output the reader refused (a
-        # reader since made wiser) is read again, not run again; ``reread``
-        # raises unless the deck's final line is there.
-        try:
-            if stable_hash(read_json(folder / PARAMS)) == key:
-                result = reread(folder)
-                result.update(folder=str(folder), wall_time_s=0.0, cpu_time_s=None, reread=True)
-                atomic_write_json(result_path, result)
-                log.info("read %s again from its finished output", folder.name)
-                result["reused"] = True
-                return result
-        except (OSError, ValueError, GslrunError) as exc:
-            log.info("%s: its output cannot be read again (%s); running it again", folder.name, exc)
-    if folder.exists():
-        shutil.rmtree(folder)
-    folder.mkdir(parents=True)
-    atomic_write_json(folder / PARAMS, identity)
-    deck = build(folder)
-    with slots:
-        log.info("running %s", folder.name)
-        with CpuSampler(folder) as cpu:
-            run = run_deck(deck, folder, profile)
-    result = read(folder)
-    result["wall_time_s"] = run.wall_time_s
-    result["cpu_time_s"] = cpu.cpu_s  # the solver's own CPU: comparable on a shared machine
-    result["folder"] = str(folder)
-    atomic_write_json(result_path, result)
+        if legacy:
+            log.warning("%s: %s; running it again", folder, legacy)
+        elif missing:
+            log.warning("%s: finished but without %s; running it again", folder, ", ".join(missing))
+        elif check.state is not CaseState.MISSING:
+            log.warning("%s: %s; running it again", folder, check.describe())
+        return _run(store, key, inputs, build, read, slots, profile, needs)
+
+
+def _run(store: CaseStore, key: str, inputs: dict[str, Any], build, read, slots: Slots,
+         profile: LaunchProfile, needs: tuple[str, ...]) -> dict[str, Any]:
+    folder = store.begin(key, inputs)
+    try:
+        deck = build(folder)
+        with slots:
+            log.info("running %s", folder.name)
+            with CpuSampler(folder) as cpu:
+                run = run_deck(deck, folder, profile)
+        result = read(folder)
+        result["wall_time_s"] = run.wall_time_s
+        result["cpu_time_s"] = cpu.cpu_s  # the solver's own CPU: comparable on a shared machine
+        result["folder"] = str(folder)
+        atomic_write_json(folder / RESULT, result)
+        store.finish(key, (SPEC, RESULT, STDOUT_NAME, *needs), {"kind": key.split("-")[0]})
+    except (Interrupted, KeyboardInterrupt) as exc:
+        _mark(store.interrupt, key, f"stopped: {exc}")
+        raise
+    except (GslrunError, OSError) as exc:
+        _mark(store.fail, key, str(exc))
+        raise
     result["reused"] = False
     return result
+
+
+def _read_again(store: CaseStore, key: str, reread, needs: tuple[str, ...]) -> dict[str, Any] | None:
+    """The result of a finished deck whose output was refused, read again; None if it cannot be."""
+    folder = store.folder(key)
+    try:
+        if (folder / SPEC).is_file():
+            store.open(key)  # its spec.json belongs to it
+        elif stable_hash(read_json(folder / LEGACY_PARAMS)) == key.split("-", 1)[1]:
+            atomic_write_json(folder / SPEC, {"key": key, **read_json(folder / LEGACY_PARAMS)})
+        else:
+            return None
+        result = reread(folder)
+        result.update(folder=str(folder), wall_time_s=0.0, cpu_time_s=None, reread=True)
+        atomic_write_json(folder / RESULT, result)
+        store.finish(key, (SPEC, LEGACY_PARAMS, RESULT, STDOUT_NAME, *needs), {"kind": key.split("-")[0],
+                                                                             "reread": True})
+    except (OSError, ValueError, GslrunError) as exc:
+        log.info("%s: its output cannot be read again (%s); running it again", folder.name, exc)
+        return None
+    log.info("read %s again from its finished output", folder.name)
+    result["reused"] = True
+    return result
+
+
+def _mark(how, key: str, text: str) -> None:
+    """Record a case as failed or interrupted; a full disk must not hide the case's own error."""
+    try:
+        how(key, text)
+    except StoreError as err:
+        log.error("%s", err)
+
+
+def _adopt_legacy(store: CaseStore, key: str, needs: tuple[str, ...]) -> str | None:
+    """Adopt a finished case folder written before the store, if it is one.
+
+    Only a folder without any marker of the store whose ``params.json``
+    hashes to its name (the key re-checked, as signac does), whose
+    ``result.json`` reads, and which holds its log and ``needs``: its
+    ``spec.json`` and ``done.json`` are written from the files as they are.
+    Returns why a folder of an older gslrun cannot be adopted (it then runs
+    again), or None.
+    """
+    folder = store.folder(key)
+    if not (folder / LEGACY_PARAMS).is_file() or store.check(key).state is not CaseState.STARTED:
+        return None
+    files = (STDOUT_NAME, *needs)
+    try:
+        params = read_json(folder / LEGACY_PARAMS)
+        result = read_json(folder / RESULT)
+    except (OSError, ValueError) as err:
+        return f"a case of an older gslrun whose params or result do not read ({err})"
+    if not isinstance(params, dict) or stable_hash(params) != key.split("-", 1)[1]:
+        return f"a case of an older gslrun whose {LEGACY_PARAMS} does not hash to its name"
+    absent = [n for n in files if not (folder / n).is_file()]
+    if not isinstance(result, dict) or absent:
+        return f"a case of an older gslrun without {', '.join(absent) or 'a readable result'}"
+    atomic_write_json(folder / SPEC, {"key": key, **params})
+    store.finish(key, (SPEC, LEGACY_PARAMS, RESULT, *files),
+                 {"kind": key.split("-")[0], "adopted": "a case folder of an older gslrun, without checksums"})
+    log.info("%s: adopted (a case of an older gslrun: its params hash to its name)", folder.name)
+    return None
 
 
 # ---- the three kinds of case ---------------------------------------------------
@@ -324,12 +430,14 @@ class AgitatedPacking(SolverError):
 
 
 def _finished_fill(material: Material, settings: CalibrationSettings, root: Path) -> dict[str, Any] | None:
-    """The fill case of this material if it has finished (its folder), else None."""
-    identity = {**_fill_identity(material, settings), "case_version": CASE_VERSION,
-                "templates": deck_fingerprint()}
-    folder = Path(root) / f"fill-{stable_hash(identity)}"
-    if (folder / RESULT).is_file() and (folder / direct_shear.SPECIMEN_FILE).is_file():
-        return {"folder": str(folder)}
+    """The fill case of this material if the store holds it finished (its folder), else None."""
+    store = store_of(root)
+    key, _ = case_key("fill", _fill_identity(material, settings))
+    with _key_lock(store.folder(key)):
+        _adopt_legacy(store, key, (direct_shear.SPECIMEN_FILE,))
+        check = store.check(key)
+    if check.reusable and direct_shear.SPECIMEN_FILE in check.record.get("files", {}):
+        return {"folder": str(store.folder(key))}
     return None
 
 
