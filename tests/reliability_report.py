@@ -32,6 +32,7 @@ FAULT_TESTS = {
     "orphans": ["test_orphans.py"],
     "two sweeps in one folder": ["test_lock.py"],
     "faults (segfault, disk full) not handled": ["test_faults.py"],
+    "bench and calibration stores": ["test_case_stores.py"],
 }
 
 
