@@ -195,6 +195,8 @@ class CaseStore:
             files = integrity.manifest(folder, names)
             done = {**record, "schema": SCHEMA, "key": key, "files": files}
             atomic_write_json(folder / DONE, done)
+            for stale in (FAILED, INTERRUPTED):  # an earlier attempt's (a case read again)
+                (folder / stale).unlink(missing_ok=True)
         return done
 
     def fail(self, key: str, error: str) -> None:

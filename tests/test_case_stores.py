@@ -183,15 +183,16 @@ def fake_solver(monkeypatch):
     return ran
 
 
-def _case(tmp_path, kind="fill", value=1.0, needs=("specimen.data",), read=None):
-    def build(folder):
-        deck = folder / "deck.in"
-        deck.write_text("# stand-in\n")
-        return deck
+def _build(folder):
+    deck = folder / "deck.in"
+    deck.write_text("# stand-in\n")
+    return deck
 
+
+def _case(tmp_path, kind="fill", value=1.0, needs=("specimen.data",), read=None, reread=None):
     read = read or (lambda folder: {"measured": value})
-    return calib.run_case(tmp_path / "cases", kind, {"test": kind, "x": 1}, build, read,
-                          calib.Slots(1), None, needs=needs)
+    return calib.run_case(tmp_path / "cases", kind, {"test": kind, "x": 1}, _build, read,
+                          calib.Slots(1), None, needs=needs, reread=reread)
 
 
 def test_a_calibration_case_records_checksums_and_is_reused(tmp_path, fake_solver):
@@ -241,6 +242,35 @@ def test_a_failed_calibration_case_is_recorded_and_runs_again(tmp_path, fake_sol
         again = _case(tmp_path)
     assert not again["reused"] and len(fake_solver) == 2
     assert any("failed" in r.getMessage() and "no specimen" in r.getMessage() for r in caplog.records)
+
+
+def test_a_finished_deck_whose_output_was_refused_is_read_again_and_then_verified(tmp_path, fake_solver):
+    def broken(folder):
+        raise ParseError(f"{folder}: the mould is not full")
+
+    with pytest.raises(ParseError):
+        _case(tmp_path, kind="bulk", needs=(), read=broken)
+    folder = tmp_path / "cases" / fake_solver[0]
+    got = _case(tmp_path, kind="bulk", needs=(), read=broken, reread=lambda f: {"measured": 5.0})
+    assert got["reread"] and got["reused"] and got["measured"] == 5.0 and len(fake_solver) == 1
+    assert not (folder / "failed.json").exists()
+    assert {"spec.json", "result.json", "stdout.txt"} == set(json.loads((folder / "done.json").read_text())["files"])
+    assert _case(tmp_path, kind="bulk", needs=())["measured"] == 5.0 and len(fake_solver) == 1
+    damage(folder / "stdout.txt", "halved")  # from now on a damaged log is a damaged case
+    assert _case(tmp_path, kind="bulk", needs=(), value=6.0)["measured"] == 6.0 and len(fake_solver) == 2
+
+
+def test_an_evaluation_asks_the_store_whether_its_fill_is_finished(tmp_path, fake_solver):
+    from gslrun.calibration.settings import settings_for
+
+    material, settings = load_material(FJS1), settings_for("tiny", (4.0e3, 8.0e3, 16.0e3))
+    root = tmp_path / "cases"
+    assert calib._finished_fill(material, settings, root) is None
+    fill = calib.run_case(root, "fill", calib._fill_identity(material, settings), _build,
+                          lambda f: {"specimen": "specimen.data"}, calib.Slots(1), None, needs=("specimen.data",))
+    assert calib._finished_fill(material, settings, root) == {"folder": fill["folder"]}
+    damage(Path(fill["folder"]) / "stdout.txt", "torn")  # its log tells whether it is agitated
+    assert calib._finished_fill(material, settings, root) is None
 
 
 def test_a_calibration_case_killed_mid_way_runs_again(tmp_path, fake_solver):
