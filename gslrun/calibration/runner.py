@@ -179,7 +179,9 @@ def _read_again(store: CaseStore, key: str, reread, needs: tuple[str, ...]) -> d
     folder = store.folder(key)
     try:
         if (folder / SPEC).is_file():
-            store.open(key)  # its spec.json belongs to it
+            spec = read_json(store.open(key) / SPEC)  # its spec.json belongs to it
+            if stable_hash({k: v for k, v in spec.items() if k != "key"}) != key.split("-", 1)[1]:
+                return None
         elif stable_hash(read_json(folder / LEGACY_PARAMS)) == key.split("-", 1)[1]:
             atomic_write_json(folder / SPEC, {"key": key, **read_json(folder / LEGACY_PARAMS)})
         else:
