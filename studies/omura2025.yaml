@@ -20,6 +20,6 @@ durations:        # in the target's time; every test time follows the scaling la
   sink: 0.4       # s, wheel settles under its weight without turning
   drive: 1.5      # s of driving
 fidelity: standard
-seeds: [1]
+seeds: [1, 2, 3]   # independent packings and wheel drops; means over seeds carry their spread
 methods:
   gsl: {alpha: 6, beta: 1, gamma: 1}
