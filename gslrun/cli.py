@@ -272,29 +272,34 @@ def sweep_cmd(
     from .study import load_study
     from .workspace import atomic_write_text
 
+    from . import seeding
+
     _log_warnings()
     study = load_study(study_file, output_dir=output)
     _warn(study)
     jobs = jobs or (os.cpu_count() or 1)
     if dry_run:
-        states = sweep_mod.plan(study)
+        states = sweep_mod.plan(seeding.realised(study))
         out.print(_status_table(states, jobs))
         for s in states:
             if s.warning:
                 err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
         out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
                   f"output: {study.output_dir}")
+        if study.seed_precision is not None:
+            policy = study.seed_precision
+            out.print(f"seeds are added per condition, up to {policy.max}, until 2 SE of the steady GSL slip "
+                      f"difference is at most {policy.precision:g}", highlight=False)
         return
-    if any(s.status.value == "pending" for s in sweep_mod.plan(study)):
+    if any(s.status.value == "pending" for s in sweep_mod.plan(seeding.realised(study))):
         _check_solver(ranks)  # once, before any folder is made
     store = sweep_mod.store_of(study)
     on_wait = (lambda holder: err.print(
         f"waiting: {study.output_dir} is in use by another sweep ({procs.describe(holder)})",
         highlight=False, markup=False))
-    with store.lock(wait=wait, on_wait=on_wait):
-        states = sweep_mod.plan(study)  # after the lock: what another sweep finished counts
-        atomic_write_text(study.output_dir / "study.yaml", _resolved_study_text(study))
-        run = functools.partial(sweep_mod.sweep, study, jobs=jobs, ranks=ranks, timeout_s=timeout,
+
+    def one_round(round_study, states):
+        run = functools.partial(sweep_mod.sweep, round_study, jobs=jobs, ranks=ranks, timeout_s=timeout,
                                 write_vtk=vtk, states=states)
         if out.is_terminal:  # a live table
             with Live(_status_table(states, jobs), console=out, refresh_per_second=1) as live:
@@ -304,6 +309,18 @@ def sweep_cmd(
             summary = run(on_change=lambda state, all_states: out.print(
                 _progress_line(state, all_states, jobs), highlight=False, markup=False))
             out.print(_status_table(states, jobs))
+        return summary
+
+    precise = None
+    with store.lock(wait=wait, on_wait=on_wait):
+        atomic_write_text(study.output_dir / "study.yaml", _resolved_study_text(study))
+        if study.seed_precision is None:
+            summary = one_round(study, sweep_mod.plan(study))  # planned after the lock: what another sweep finished counts
+        else:  # rounds of seeds, each planned after the one before
+            precise = seeding.sweep_to_precision(study, lambda s: one_round(s, sweep_mod.plan(s)))
+            summary = precise.summary
+    if precise is not None:
+        _print_seeds(precise)
     for s in summary.runs:
         if s.status.value == "failed":
             err.print(f"[bold red]failed:[/] {s.label}\n{s.error}", highlight=False)
@@ -320,6 +337,24 @@ def sweep_cmd(
         raise typer.Exit(7)
     if not summary.ok:
         raise typer.Exit(4)
+
+
+def _print_seeds(precise) -> None:
+    """The seeds each condition got and whether its precision was reached."""
+    policy = precise.study.seed_precision
+    table = Table(title=f"seeds per condition: 2 SE of the steady GSL slip difference, target {policy.precision:g} "
+                        f"({precise.rounds} round(s))")
+    for col in ("condition", "seeds", "pairs", "s diff", "2 SE", "reached"):
+        table.add_column(col, justify="left" if col == "condition" else "right")
+    for c in precise.conditions:
+        reached = "yes" if c.reached else ("no: max seeds" if c.capped else "no")
+        table.add_row(c.condition.label, str(len(c.seeds)), str(c.n), _number(c.mean),
+                      _number(c.half_width, signed=False), reached)
+    out.print(table)
+
+
+def _number(value: float, signed: bool = True) -> str:
+    return (f"{value:+.3g}" if signed else f"{value:.3g}") if math.isfinite(value) else "-"
 
 
 def _log_warnings() -> None:
@@ -387,6 +422,24 @@ def compare_cmd(
     for (method, metric), row in summary.iterrows():
         table.add_row(method, metric, *(f"{v:.3g}" for v in row.to_numpy()))
     out.print(table)
+    steady = report.steady
+    if steady is not None and not steady.empty:
+        slip = steady[steady["metric"] == "s"]
+        table = Table(title=f"{study.name}: steady slip difference (prediction - target) with 2 SE, "
+                            "next to the pitch-averaged RMSE")
+        for col in ("method", "omega rad/s", "theta deg", "seeds", "RMSE", "s diff", "2 SE", "steady runs"):
+            table.add_column(col, justify="left" if col == "method" else "right")
+        for _, row in slip.iterrows():
+            table.add_row(row["method"], f"{row['omega']:.4g}", f"{row['theta_deg']:+g}", str(row["seeds"]),
+                          f"{row['rmse_pitch_avg']:.3g}", _number(row["steady_diff"]),
+                          _number(row["steady_diff_2se"], signed=False),
+                          f"{row['targets_steady'] + row['predictions_steady']}/{2 * row['seeds']}")
+        out.print(table)
+    if report.seeds:
+        reached = sum(c.reached for c in report.seeds)
+        out.print(f"seeds: {reached} of {len(report.seeds)} conditions reached the precision "
+                  f"{study.seed_precision.precision:g}; n per condition: "
+                  + ", ".join(f"{c.condition.label}: {len(c.seeds)}" for c in report.seeds), highlight=False)
     if report.missing:
         for line in report.missing:
             err.print(f"left out: {line}", highlight=False, markup=False, soft_wrap=True)
@@ -614,8 +667,13 @@ def wheel_run_cmd(
     spec = WheelRunSpec(gravity=gravity, theta_deg=theta, omega=omega, wheel=wheel,
                         material=load_material(material or shipped.material_path()), fidelity=fid, sink_time=sink, drive_time=drive,
                         output_interval=interval or fid.output_interval, seed=seed, write_vtk=vtk)
+    from .sweep import record_steady_state
+
     result = run_wheel(spec, case, beds, engine.LaunchProfile(ranks=ranks))
-    print(json.dumps(run_summary(result), indent=1))
+    steady = record_steady_state(result, wheel.n_grousers, omega)["steady_state"]
+    reached = {m: {"steady": steady[m]["steady"], "t_steady": steady[m]["t_steady"]}
+               for m in ("s", "h", "P") if m in steady}
+    print(json.dumps({**run_summary(result), "steady_state": reached}, indent=1))
 
 
 def _register_calibrate() -> None:

@@ -16,8 +16,8 @@ import pandas as pd
 
 from . import cohesion_report, integrity, tables
 from .errors import ConfigError, ParseError
-from .metrics import (METRICS, STEADY_FRACTION, compare_series, grouser_pitch_time, map_to_target,
-                      seed_mean, seed_spread)
+from .metrics import (METRICS, PRECISION_SE, STEADY_FRACTION, compare_series, difference_over_seeds,
+                      grouser_pitch_time, map_to_target, seed_mean, seed_spread)
 from .study import Case, Method, RunSpec, Study
 from .workspace import atomic_write_text
 
@@ -28,6 +28,8 @@ class ComparisonReport:
     folder: Path
     figures: list[Path]
     missing: list[str]
+    steady: pd.DataFrame | None = None  # steady differences per condition, over its seeds
+    seeds: list | None = None  # seeding.ConditionSeeds per condition, for a study with a precision
 
 
 def parse_series(data: bytes, path: Path) -> pd.DataFrame:
@@ -72,6 +74,9 @@ def read_series(study: Study) -> tuple[dict[RunSpec, pd.DataFrame], list[str]]:
 
 def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     """Compare every method with the target runs of ``study``; write the report."""
+    from . import seeding
+
+    study = seeding.realised(study)  # a precision's seeds: those run so far
     done, missing = read_series(study)
     if not done:
         listed = "".join(f"\n  {line}" for line in missing[:20])
@@ -124,23 +129,60 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
             mean_rows.append({"method": method_name, "omega": condition.omega,
                               "theta_deg": condition.theta_deg, "seeds": len(runs), **row})
     mean_table = pd.DataFrame(mean_rows)
+    steady_table = steady_differences(table)
+    seeds = seeding.evaluate(study, done) if study.seed_precision is not None else None
 
     folder = study.output_dir / "report"
     folder.mkdir(parents=True, exist_ok=True)
     atomic_write_text(folder / "errors.csv", table.to_csv(index=False))
+    atomic_write_text(folder / "steady_differences.csv", steady_table.to_csv(index=False))
     if not mean_table.empty:
         atomic_write_text(folder / "errors_seed_mean.csv", mean_table.to_csv(index=False))
-    atomic_write_text(folder / "errors.md", markdown_table(table, study, missing, mean_table))
+    if seeds is not None:
+        atomic_write_text(folder / "seeds.csv", pd.DataFrame([c.to_dict() for c in seeds]).to_csv(index=False))
+    atomic_write_text(folder / "errors.md", markdown_table(table, study, missing, mean_table, steady_table, seeds))
     cohesion_report.write(study, done, folder)
     figures: list[Path] = []
     if plots:
         from . import plots as plots_mod
         figures = plots_mod.write_figures(study, table, series_for_plots, folder)
-    return ComparisonReport(table, folder, figures, missing)
+    return ComparisonReport(table, folder, figures, missing, steady_table, seeds)
+
+
+def steady_differences(table: pd.DataFrame) -> pd.DataFrame:
+    """Per method, condition and metric: the steady difference over the seeds with its SEs, next to the RMSE.
+
+    ``steady_diff`` is the mean over the seeds of prediction minus target;
+    ``steady_diff_se`` its standard error across seeds (with one seed, the
+    pair's batch-means SE) and ``steady_diff_se_within`` the batch-means SE
+    of the mean (:func:`gslrun.metrics.difference_over_seeds`). ``steady``
+    counts the runs whose steady state was reached (targets / predictions)
+    and ``target_t_steady_max`` is the latest time a target reached it
+    (empty when one did not).
+    """
+    rows = []
+    keys = ["method", "omega", "theta_deg", "metric"]
+    for (method, omega, theta, metric), group in table.groupby(keys, sort=False):
+        stats = difference_over_seeds(group["steady_diff"], group["steady_diff_se"])
+        t_steady = pd.to_numeric(group["target_t_steady"], errors="coerce")
+        rows.append({
+            "method": method, "omega": omega, "theta_deg": theta, "metric": metric,
+            "unit": group["unit"].iloc[0], "seeds": len(group),
+            "rmse_pitch_avg": float(group["rmse_pitch_avg"].mean()),
+            "steady_target": float(group["steady_target"].mean()),
+            "steady_predicted": float(group["steady_predicted"].mean()),
+            "steady_diff": stats["mean"], "steady_diff_se": stats["se"],
+            "steady_diff_se_within": stats["se_within"], f"steady_diff_{PRECISION_SE:g}se": stats["half_width"],
+            "targets_steady": int(group["target_steady"].astype(bool).sum()),
+            "predictions_steady": int(group["predicted_steady"].astype(bool).sum()),
+            "target_t_steady_max": float(t_steady.max()) if t_steady.notna().all() else math.nan,
+        })
+    return pd.DataFrame(rows)
 
 
 def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
-                   mean_table: pd.DataFrame | None = None) -> str:
+                   mean_table: pd.DataFrame | None = None, steady_table: pd.DataFrame | None = None,
+                   seeds: list | None = None) -> str:
     lines = [
         f"# {study.name}: prediction errors",
         "",
@@ -149,11 +191,16 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
         "target run's time grid. `rmse_raw` compares the series as simulated;",
         "`rmse_pitch_avg` compares both after a centred moving average over one",
         "grouser pitch, 2 pi / (N omega), which removes the grouser ripple.",
-        f"Steady values are means over the last {STEADY_FRACTION:.0%} of the driving time.",
+        f"Steady values are means over the last {STEADY_FRACTION:.0%} of the driving time;",
+        "`steady_diff_se` is the standard error of their difference from batch means over whole",
+        "grouser pitches of both runs. `target_steady` and `predicted_steady` say whether each run",
+        "reached steady state: its last two quarter-windows agree within their noise",
+        "(docs/wheel-scene.md, \"Steady state, measured\").",
         "",
     ]
     cols = ["method", "omega", "theta_deg", "seed", "metric", "unit", "rmse_raw", "rmse_pitch_avg",
-            "steady_target", "steady_predicted", "steady_diff"]
+            "steady_target", "steady_predicted", "steady_diff", "steady_diff_se", "target_steady",
+            "predicted_steady"]
     if "seed_rmse_pitch_avg" in table:
         cols += ["seed_rmse_pitch_avg", "seed_steady_std"]
     lines += tables.markdown(table, cols, {"omega": lambda v: f"{v / math.pi:.3g} pi"})
@@ -164,6 +211,30 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
         lines += tables.markdown(mean_table, ["method", "omega", "theta_deg", "seeds", "metric", "unit", "rmse_raw",
                                               "rmse_pitch_avg", "steady_target", "steady_predicted", "steady_diff"],
                                  {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+    if steady_table is not None and not steady_table.empty:
+        half = f"steady_diff_{PRECISION_SE:g}se"
+        lines += ["", "## Steady differences", "",
+                  "Per condition: the mean over its seeds of the steady difference (prediction minus target), "
+                  "its standard error across seeds (one seed: the pair's batch-means SE), the batch-means SE "
+                  f"of the mean, and {PRECISION_SE:g} times the larger of the two; next to the mean "
+                  "pitch-averaged RMSE. `targets_steady` / `predictions_steady`: runs that reached steady "
+                  "state; `target_t_steady_max`: the latest time a target reached it (empty: one did not).", ""]
+        lines += tables.markdown(steady_table, ["method", "omega", "theta_deg", "metric", "unit", "seeds",
+                                                "rmse_pitch_avg", "steady_target", "steady_predicted",
+                                                "steady_diff", "steady_diff_se", "steady_diff_se_within", half,
+                                                "targets_steady", "predictions_steady", "target_t_steady_max"],
+                                 {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+    if seeds:
+        from .seeding import status_lines
+
+        policy = study.seed_precision
+        reached = sum(c.reached for c in seeds)
+        lines += ["", "## Seeds per condition", "",
+                  f"`seeds: {{precision: {policy.precision:g}, min: {policy.min}, max: {policy.max}}}`: seeds "
+                  f"are added to a condition until {PRECISION_SE:g} SE of its steady GSL slip difference is at "
+                  f"most the precision, or it has max seeds. {reached} of {len(seeds)} conditions reached it.",
+                  ""]
+        lines += status_lines(seeds)
     if missing:
         lines += ["", f"Runs without a usable result ({len(missing)}, left out):", *[f"- {m}" for m in missing]]
     return "\n".join(lines) + "\n"

@@ -3,7 +3,9 @@
 Arithmetic on DataFrames (``t`` plus output columns), no I/O. Every error is
 computed over the whole driving time, transient included, on the target
 run's time grid; steady values come from the one steady window of
-:mod:`gslrun.series`, which the runs' own summaries use too.
+:mod:`gslrun.series`, which the runs' own summaries use too. Whether a
+series reached steady state, and the noise of its steady mean, come from
+:mod:`gslrun.steady`.
 """
 from __future__ import annotations
 
@@ -13,11 +15,12 @@ import math
 import numpy as np
 import pandas as pd
 
-from . import gsl
+from . import gsl, steady
 from .series import STEADY_FRACTION, steady_window
 
 __all__ = ["METRICS", "UNITS", "STEADY_FRACTION", "map_to_target", "interpolate_onto", "pitch_average",
-           "rmse", "steady_mean", "grouser_pitch_time", "compare_series", "seed_spread", "seed_mean"]
+           "rmse", "steady_mean", "grouser_pitch_time", "compare_series", "seed_spread", "seed_mean",
+           "steady_difference", "difference_over_seeds", "PRECISION_SE"]
 
 METRICS = ("s", "h", "P", "V")
 UNITS = {"s": "-", "h": "m", "P": "W", "V": "m/s", "T": "N m"}
@@ -97,6 +100,8 @@ def compare_series(target: pd.DataFrame, prediction: pd.DataFrame, pitch_s: floa
         steady_t = steady_mean(target, metric)
         steady_p = steady_mean(on_grid, metric)
         scale = float(np.nanmax(np.abs(target[metric].to_numpy(float)))) or 1.0
+        state_t = steady.steady_state(target["t"], target[metric], pitch_s, metric)
+        state_p = steady.steady_state(on_grid["t"], on_grid[metric], pitch_s, metric)
         rows.append({
             "metric": metric,
             "unit": UNITS[metric],
@@ -105,10 +110,64 @@ def compare_series(target: pd.DataFrame, prediction: pd.DataFrame, pitch_s: floa
             "steady_target": steady_t,
             "steady_predicted": steady_p,
             "steady_diff": steady_p - steady_t,
+            # batch-means standard errors of the steady means (gslrun.steady); the
+            # two runs are independent, so their variances add
+            "steady_target_se": state_t.se,
+            "steady_predicted_se": state_p.se,
+            "steady_diff_se": math.hypot(state_t.se, state_p.se),
+            "target_steady": state_t.steady,
+            "predicted_steady": state_p.steady,
+            "target_t_steady": state_t.t_steady,
+            "predicted_t_steady": state_p.t_steady,
             "signal_max_abs": scale,
             "coverage": coverage,
         })
     return rows
+
+
+def steady_difference(target: pd.DataFrame, prediction: pd.DataFrame, metric: str, pitch_s: float) -> tuple[float, float]:
+    """Steady ``metric`` of ``prediction`` (in target units) minus the target's, and its batch-means SE.
+
+    The same numbers as :func:`compare_series`'s ``steady_diff`` and
+    ``steady_diff_se``, for one metric.
+    """
+    on_grid = interpolate_onto(prediction, target["t"].to_numpy(float), columns=(metric,))
+    se_t = steady.steady_state(target["t"], target[metric], pitch_s, metric).se
+    se_p = steady.steady_state(on_grid["t"], on_grid[metric], pitch_s, metric).se
+    return steady_mean(on_grid, metric) - steady_mean(target, metric), math.hypot(se_t, se_p)
+
+
+#: The half-width a precision is asked of: this many standard errors.
+PRECISION_SE = 2.0
+
+
+def difference_over_seeds(diffs, within_se) -> dict:
+    """A condition's steady difference over its seeds, with its standard errors.
+
+    ``diffs`` are the seeds' steady differences (prediction minus target),
+    ``within_se`` their batch-means standard errors (``steady_diff_se``);
+    pairs with a non-finite difference are left out.
+
+    - ``se``: across seeds, std(diffs) / sqrt(n), when there are two or
+      more; the batch-means SE of the one pair when there is one.
+    - ``se_within``: the batch-means SE of the mean, sqrt(sum se_i^2) / n.
+      It misses the seed-to-seed part of the noise (the packing), so it is
+      a lower bound of the true SE.
+    - ``half_width``: :data:`PRECISION_SE` times the larger of the two, so
+      that two or three seeds that agree by luck do not pass for precise.
+    """
+    d = np.asarray(diffs, float)
+    e = np.asarray(within_se, float)
+    ok = np.isfinite(d)
+    d, e = d[ok], e[ok]
+    n = len(d)
+    if n == 0:
+        return {"n": 0, "mean": math.nan, "se": math.nan, "se_within": math.nan, "half_width": math.nan}
+    se_within = float(math.sqrt(np.sum(e ** 2)) / n) if np.isfinite(e).all() else math.nan
+    se = float(d.std(ddof=1) / math.sqrt(n)) if n >= 2 else se_within
+    both = [v for v in (se, se_within) if math.isfinite(v)]
+    return {"n": n, "mean": float(d.mean()), "se": se, "se_within": se_within,
+            "half_width": PRECISION_SE * max(both) if both else math.nan}
 
 
 def seed_spread(targets: list[pd.DataFrame], pitch_s: float) -> dict[str, dict[str, float]]:

@@ -8,10 +8,11 @@ import pydantic
 from .errors import ConfigError
 
 
-def config_error(err: pydantic.ValidationError, source: Path | str) -> ConfigError:
+def config_error(err: pydantic.ValidationError, source: Path | str, prefix: str = "") -> ConfigError:
+    """One message for all of ``err``; ``prefix`` names the section a nested model was checked for."""
     lines = []
     for item in err.errors():
-        field = ".".join(str(part) for part in item["loc"]) or "(top level)"
+        field = ".".join(str(part) for part in ((prefix,) if prefix else ()) + tuple(item["loc"])) or "(top level)"
         message = item["msg"]
         if item["type"] == "extra_forbidden":
             message = "unknown key"

@@ -148,6 +148,23 @@ class FidelitySection(pydantic.BaseModel):
     preset: Text = "standard"
 
 
+#: Most seeds a precision may add to one condition (seeds.max).
+MAX_SEEDS_PER_CONDITION = 1000
+#: Seeds a condition starts with when ``seeds.min`` is not given: two seeds
+#: give a spread with one degree of freedom, three with two.
+DEFAULT_MIN_SEEDS = 3
+
+
+class SeedsPrecisionSection(_Strict):
+    """``seeds: {precision: 0.01, max: 12}``: seeds are added to a condition until
+    the 2-SE half-width of its steady GSL slip difference is at most ``precision``."""
+
+    precision: real(gt=0, le=1)  # slip, dimensionless
+    max: count(ge=1, le=MAX_SEEDS_PER_CONDITION)
+    min: count(ge=1, le=MAX_SEEDS_PER_CONDITION) | None = None  # None: 3, or max if smaller
+
+
+
 class StudyFile(_Strict):
     name: Annotated[Text, pydantic.AfterValidator(_study_name)]
     material: Text
@@ -222,6 +239,17 @@ class Case:
 
 
 @dataclass(frozen=True)
+class SeedPrecision:
+    """A study's ``seeds: {precision, max, min}``: seeds 1, 2, ... per condition, at least
+    ``min`` and at most ``max``, until the steady GSL slip difference is known to
+    ``precision`` (2 SE). :mod:`gslrun.seeding` adds them."""
+
+    precision: float
+    min: int
+    max: int
+
+
+@dataclass(frozen=True)
 class Study:
     name: str
     path: Path
@@ -234,6 +262,33 @@ class Study:
     output_dir: Path
     raw: dict[str, Any] = field(compare=False, repr=False, default_factory=dict)
     warnings: tuple[str, ...] = ()  # inputs that are allowed but suspect (a slope beyond repose)
+    #: ``seeds: {precision: ...}``: ``cases`` then hold the first ``min`` seeds,
+    #: and :func:`gslrun.seeding.realised` the seeds run so far
+    seed_precision: SeedPrecision | None = None
+
+    @property
+    def conditions(self) -> list[Condition]:
+        """The study's conditions, in study order."""
+        return list(dict.fromkeys(case.condition for case in self.cases))
+
+    def seeds_of(self, condition: Condition) -> list[int]:
+        return [case.seed for case in self.cases if case.condition == condition]
+
+    def with_seeds(self, seeds: dict[Condition, list[int]]) -> "Study":
+        """The same study with these seeds per condition (a condition left out keeps its own).
+
+        A seed changes only the bed's packing, so the runs of a new seed are
+        those of the condition's first case with the seed replaced.
+        """
+        first = {}
+        for case in self.cases:
+            first.setdefault(case.condition, case)
+        cases = []
+        for condition, case in first.items():
+            for seed in seeds.get(condition, self.seeds_of(condition)):
+                cases.append(Case(condition, seed, replace(case.target, seed=seed),
+                                  {name: replace(spec, seed=seed) for name, spec in case.tests.items()}))
+        return replace(self, cases=tuple(cases))
 
     def runs(self) -> list[tuple[str, RunSpec]]:
         """Every distinct run as (label, spec), in study order.
@@ -253,8 +308,9 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     """Read, validate and expand a study file. Nothing runs."""
     path = Path(path)
     raw = load_yaml(path)
+    data, precision = _seed_form(raw, path)
     try:
-        parsed = StudyFile.model_validate(raw)
+        parsed = StudyFile.model_validate(data)
     except pydantic.ValidationError as err:
         raise config_error(err, path) from None
 
@@ -265,6 +321,9 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
 
     fidelity = _fidelity(parsed.fidelity, path)
     methods = _methods(parsed, path)
+    if precision is not None and not any(m.name == "gsl" for m in methods):
+        raise ConfigError(f"{path}: seeds.precision: is the precision of the steady GSL slip difference, "
+                          "but methods has no gsl")
     conditions = _conditions(parsed.conditions)
     if len(set(conditions)) != len(conditions):
         raise ConfigError(f"{path}: conditions: the same (omega, theta) is listed twice")
@@ -291,7 +350,42 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
         out, field = Path("runs") / parsed.name, f"{path}: name"
     study_checks.check_output_dir(out, field)
     return Study(parsed.name, path, material_path, material, fidelity, target_g,
-                 tuple(methods), tuple(cases), out, raw, tuple(warnings))
+                 tuple(methods), tuple(cases), out, raw, tuple(warnings), precision)
+
+
+def _seed_form(raw: Any, path: Path) -> tuple[Any, SeedPrecision | None]:
+    """The file's ``seeds`` as the list the schema checks, and the precision it asks for.
+
+    Three forms: a list of seeds (as they are), a count N (seeds 1 .. N), or
+    ``{precision, max, min}`` (seeds 1 .. min to start with).
+    """
+    if not isinstance(raw, dict) or "seeds" not in raw:
+        return raw, None
+    value = raw["seeds"]
+    if isinstance(value, dict):
+        try:
+            section = SeedsPrecisionSection.model_validate(value)
+        except pydantic.ValidationError as err:
+            raise config_error(err, path, prefix="seeds") from None
+        least = section.min if section.min is not None else min(DEFAULT_MIN_SEEDS, section.max)
+        if least > section.max:
+            raise ConfigError(f"{path}: invalid content\n  seeds.min: {least} is more than seeds.max "
+                              f"({section.max})")
+        return {**raw, "seeds": list(range(1, least + 1))}, SeedPrecision(section.precision, least, section.max)
+    if isinstance(value, int) and not isinstance(value, bool):
+        if not 1 <= value <= MAX_SEEDS_PER_CONDITION:
+            raise ConfigError(f"{path}: invalid content\n  seeds: a count of seeds (seeds 1 .. N) must lie in "
+                              f"1 .. {MAX_SEEDS_PER_CONDITION}, got {value}")
+        return {**raw, "seeds": list(range(1, value + 1))}, None
+    if not isinstance(value, list):
+        raise ConfigError(f"{path}: invalid content\n  seeds: give a list of seeds ([1, 2, 3]), a count "
+                          f"(3: seeds 1 .. 3) or a precision ({{precision: 0.01, max: 12}}), got {_shown(value)}")
+    return raw, None
+
+
+def _shown(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _roles(cases: list[Case]):

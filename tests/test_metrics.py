@@ -121,3 +121,35 @@ def test_a_runs_summary_and_the_comparison_share_one_steady_window():
                        "Fx": 0.0, "Fz": 30.0})
     assert metrics.steady_mean(df, "s") == pytest.approx(series_mod.steady_summary(df)["s_mean"], rel=1e-12)
     assert metrics.STEADY_FRACTION == series_mod.STEADY_FRACTION
+
+
+def test_compare_reports_the_steady_difference_with_its_batch_means_se():
+    """Two independent noisy runs: the SE of the difference is the two SEs added in quadrature,
+    and each run says it reached steady state."""
+    rng = np.random.default_rng(11)
+    t = np.arange(2, 301) * 0.005
+    pitch = metrics.grouser_pitch_time(24, math.pi)
+    target = series(t, s=0.30 + 0.02 * rng.standard_normal(len(t)), h=0.01 + 0 * t, P=1 + 0 * t, V=0.1 + 0 * t)
+    pred = series(t, s=0.32 + 0.02 * rng.standard_normal(len(t)), h=0.01 + 0 * t, P=1 + 0 * t, V=0.1 + 0 * t)
+    row = {r["metric"]: r for r in metrics.compare_series(target, pred, pitch)}["s"]
+    assert row["steady_diff_se"] == pytest.approx(math.hypot(row["steady_target_se"], row["steady_predicted_se"]))
+    n = 144  # the last half's 8 whole pitches of 1/12 s at 5 ms
+    assert row["steady_diff_se"] == pytest.approx(0.02 * math.sqrt(2 / n), rel=0.5)
+    assert abs(row["steady_diff"] - 0.02) < 3 * row["steady_diff_se"]
+    assert row["target_steady"] and row["predicted_steady"]
+    diff, se = metrics.steady_difference(target, pred, "s", pitch)
+    assert (diff, se) == (pytest.approx(row["steady_diff"]), pytest.approx(row["steady_diff_se"]))
+
+
+def test_difference_over_seeds_uses_the_spread_across_seeds_and_never_less_than_within():
+    one = metrics.difference_over_seeds([0.03], [0.01])
+    assert one["n"] == 1 and one["se"] == pytest.approx(0.01) and one["half_width"] == pytest.approx(0.02)
+    many = metrics.difference_over_seeds([0.01, 0.03, 0.05, math.nan], [0.001, 0.001, 0.001, 0.001])
+    assert many["n"] == 3 and many["mean"] == pytest.approx(0.03)
+    assert many["se"] == pytest.approx(np.std([0.01, 0.03, 0.05], ddof=1) / math.sqrt(3))
+    assert many["se_within"] == pytest.approx(math.sqrt(3) * 0.001 / 3)
+    assert many["half_width"] == pytest.approx(2 * many["se"])
+    # seeds that agree by luck: the batch-means SE is the floor of the half-width
+    lucky = metrics.difference_over_seeds([0.02, 0.02], [0.01, 0.01])
+    assert lucky["se"] == pytest.approx(0.0) and lucky["half_width"] == pytest.approx(2 * math.sqrt(2) * 0.01 / 2)
+    assert metrics.difference_over_seeds([], [])["n"] == 0

@@ -1,0 +1,224 @@
+"""Seeds where the noise is: ``seeds: {precision: 0.01, max: 12, min: 3}``.
+
+A layer above the sweep. Each condition starts with seeds 1 .. min; after
+every round of runs the steady GSL slip difference of each condition (its
+seeds' mean, :func:`gslrun.metrics.difference_over_seeds`) is read from the
+store, and a condition whose 2-SE half-width is still above the precision
+gets more seeds, up to ``max``. One round runs the new seeds of every
+condition together (``run_round``, by default :func:`gslrun.sweep.sweep`),
+so conditions run in parallel; the sweep itself, its executor and its store
+are not touched here.
+
+Resume: the seeds a study has ever started in its output folder count as
+planned (:func:`realised`), so a second sweep starts where the first
+stopped, reuses every finished run and goes on adding seeds by the same
+rule; ``compare`` reads the same seeds.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import asdict, dataclass, field, replace
+from typing import Callable
+
+import pandas as pd
+
+from .metrics import PRECISION_SE, difference_over_seeds, grouser_pitch_time, map_to_target, steady_difference
+from .study import Condition, RunSpec, Study
+
+log = logging.getLogger(__name__)
+
+#: The method and the steady quantity a precision is asked of.
+METHOD, METRIC = "gsl", "s"
+
+
+@dataclass(frozen=True)
+class ConditionSeeds:
+    """Where one condition stands: its seeds and what their steady GSL slip difference says."""
+
+    condition: Condition
+    seeds: tuple[int, ...]  # planned (run, or to run)
+    n: int  # pairs (target and GSL test both finished) with a steady difference
+    mean: float  # mean steady slip difference, GSL prediction minus target
+    se: float  # across seeds (n >= 2), else the pair's batch-means SE
+    se_within: float  # batch-means SE of the mean
+    half_width: float  # PRECISION_SE x the larger SE
+    precision: float
+    max_seeds: int
+
+    @property
+    def reached(self) -> bool:
+        return math.isfinite(self.half_width) and self.half_width <= self.precision
+
+    @property
+    def capped(self) -> bool:
+        return len(self.seeds) >= self.max_seeds
+
+    @property
+    def done(self) -> bool:
+        return self.reached or self.capped
+
+    def to_dict(self) -> dict:
+        row = asdict(self)
+        row.pop("condition")
+        return {"omega": self.condition.omega, "theta_deg": self.condition.theta_deg,
+                **row, "seeds": " ".join(str(s) for s in self.seeds), "reached": self.reached,
+                "capped": self.capped}
+
+
+def evaluate(study: Study, series: dict[RunSpec, pd.DataFrame]) -> list[ConditionSeeds]:
+    """Each condition's steady GSL slip difference over its finished seeds."""
+    policy = study.seed_precision
+    method = next(m for m in study.methods if m.name == METHOD)
+    found = []
+    for condition in study.conditions:
+        diffs, ses = [], []
+        cases = [c for c in study.cases if c.condition == condition]
+        for case in cases:
+            target, test = series.get(case.target), series.get(case.tests[METHOD])
+            if target is None or test is None:
+                continue
+            pitch = grouser_pitch_time(case.target.n_grousers, case.target.omega)
+            diff, se = steady_difference(target, map_to_target(test, method.factors), METRIC, pitch)
+            diffs.append(diff)
+            ses.append(se)
+        stats = difference_over_seeds(diffs, ses)
+        found.append(ConditionSeeds(condition, tuple(c.seed for c in cases), stats["n"], stats["mean"],
+                                    stats["se"], stats["se_within"], stats["half_width"],
+                                    policy.precision, policy.max))
+    return found
+
+
+def seeds_to_add(status: ConditionSeeds) -> int:
+    """How many seeds a condition gets next round (0: it is done).
+
+    The half-width falls as 1 / sqrt(n), so n (h / precision)^2 pairs would
+    reach the precision; a round adds what that estimate asks for, at least
+    one seed and at most as many as the condition has (a noisy estimate
+    from few seeds does not overshoot far), and never beyond ``max``.
+    """
+    if status.done:
+        return 0
+    room = status.max_seeds - len(status.seeds)
+    if status.n == 0 or not math.isfinite(status.half_width):
+        want = 1
+    else:
+        want = math.ceil(status.n * (status.half_width / status.precision) ** 2 - 1e-9) - status.n
+    return max(1, min(want, len(status.seeds), room))
+
+
+def next_seeds(statuses: list[ConditionSeeds]) -> dict[Condition, list[int]]:
+    """The new seeds of every condition that needs more: the lowest numbers it has not used."""
+    extra = {}
+    for status in statuses:
+        count = seeds_to_add(status)
+        if not count:
+            continue
+        used, new, seed = set(status.seeds), [], 1
+        while len(new) < count:
+            if seed not in used:
+                new.append(seed)
+            seed += 1
+        extra[status.condition] = new
+    return extra
+
+
+def realised(study: Study) -> Study:
+    """The study with the seeds planned so far: 1 .. min, and every seed up to max that
+    any run of the condition has started in the output folder (finished, failed or
+    interrupted). A study without a precision is returned as it is."""
+    policy = study.seed_precision
+    if policy is None:
+        return study
+    from . import store, sweep
+
+    every = study.with_seeds({c: list(range(1, policy.max + 1)) for c in study.conditions})
+    located = sweep.locate(every)
+    seeds = {}
+    for condition in study.conditions:
+        chosen = set(study.seeds_of(condition))
+        for case in every.cases:
+            if case.condition != condition or case.seed in chosen:
+                continue
+            runs = [case.target, *case.tests.values()]
+            if any(located[spec].found.state != store.CaseState.MISSING for spec in runs):
+                chosen.add(case.seed)
+        seeds[condition] = sorted(chosen)
+    return study.with_seeds(seeds)
+
+
+@dataclass
+class PrecisionSweep:
+    """What a sweep to a precision did: its rounds, every run, and where each condition stands."""
+
+    study: Study  # with the seeds planned at the end
+    rounds: int
+    summary: "object"  # a merged gslrun.sweep.SweepSummary
+    conditions: list[ConditionSeeds] = field(default_factory=list)
+
+
+RoundRunner = Callable[[Study], "object"]  # runs a study's pending runs, returns a SweepSummary
+
+
+def sweep_to_precision(study: Study, run_round: RoundRunner | None = None) -> PrecisionSweep:
+    """Run rounds of the sweep until every condition reached the precision or its cap.
+
+    ``run_round(study)`` runs what is pending of a study (the CLI passes the
+    sweep with its progress display; default :func:`gslrun.sweep.sweep`).
+    The first round is every seed planned so far (:func:`realised`: a resumed
+    sweep reruns what failed or was interrupted, as a sweep does); each later
+    round holds only the new seeds of the conditions that need more.
+    A round that stops early (a full disk) ends the loop; Ctrl-C propagates
+    from the sweep as it does without a precision.
+    """
+    from . import sweep
+    from .compare import read_series
+
+    run_round = run_round or sweep.sweep
+    current = realised(study)
+    this_round = current  # the first round: every planned seed (what is done is reused)
+    by_key: dict[str, object] = {}
+    wall = solver = overhead = 0.0
+    stopped = None
+    rounds = 0
+    statuses: list[ConditionSeeds] = []
+    while True:
+        rounds += 1
+        summary = run_round(this_round)
+        for state in summary.runs:
+            by_key[state.key] = state
+        wall += summary.wall_s
+        solver += summary.solver_s
+        overhead += summary.overhead_s
+        series, _ = read_series(current)
+        statuses = evaluate(current, series)
+        if summary.stopped:
+            stopped = summary.stopped
+            break
+        extra = next_seeds(statuses)
+        if not extra:
+            break
+        log.info("round %d: %s", rounds, "; ".join(
+            f"{c.label}: +{len(s)} seed(s)" for c, s in extra.items()))
+        current = current.with_seeds({c: list(current.seeds_of(c)) + s for c, s in extra.items()})
+        # later rounds run only their new seeds: a run that failed in this sweep is not tried again
+        this_round = replace(current, cases=tuple(c for c in current.cases
+                                                  if c.seed in extra.get(c.condition, ())))
+    merged = sweep.SweepSummary(list(by_key.values()), wall, solver, overhead, stopped)
+    return PrecisionSweep(current, rounds, merged, statuses)
+
+
+def status_lines(statuses: list[ConditionSeeds]) -> list[str]:
+    """The seeds table as Markdown lines."""
+    from . import tables
+
+    if not statuses:
+        return []
+    frame = pd.DataFrame([s.to_dict() for s in statuses])
+    frame["n_seeds"] = [len(s.seeds) for s in statuses]
+    frame["reached"] = ["yes" if s.reached else "no" for s in statuses]
+    frame["capped"] = ["yes" if s.capped else "" for s in statuses]
+    frame = frame.rename(columns={"mean": "steady_s_diff", "half_width": f"{PRECISION_SE:g}_se"})
+    return tables.markdown(frame, ["omega", "theta_deg", "n_seeds", "n", "steady_s_diff", "se", "se_within",
+                                   f"{PRECISION_SE:g}_se", "precision", "reached", "capped"],
+                           {"omega": lambda v: f"{v / math.pi:.3g} pi"})

@@ -1,0 +1,142 @@
+"""Seeds where the noise is (gslrun.seeding): the planner, and the loop above the sweep.
+
+The solver is replaced by a stand-in that writes a series whose steady slip
+is set by the seed, so the answers are known; tests/test_seeding_solver.py
+runs the real binary.
+"""
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from gslrun import seeding, sweep
+from gslrun.cli import app
+from gslrun.errors import SolverError
+from gslrun.study import Condition, load_study
+
+#: Seed-to-seed scatter of the steady slip, per slope: the steep condition is the noisy one.
+SCATTER = {0.0: 0.002, 10.0: 0.03}
+
+
+def fake_execute(calls, fail=()):
+    """Each run: a flat slip, 0.2 plus a scatter fixed by (seed, gravity, slope), and a little noise."""
+    def execute(study, state, profile, write_vtk=False):
+        spec = state.spec
+        calls.append(state.label)
+        if (spec.seed, spec.gravity > 5) in fail:
+            raise SolverError(f"made to fail: {state.label}", folder=state.folder)
+        rng = np.random.default_rng([spec.seed, int(spec.gravity * 100), int(spec.theta_deg) + 100])
+        t = np.arange(1, round(spec.drive_time / spec.output_interval) + 1) * spec.output_interval
+        s = 0.2 + SCATTER[spec.theta_deg] * rng.standard_normal() + 1e-4 * rng.standard_normal(len(t))
+        state.folder.mkdir(parents=True, exist_ok=True)
+        pd.DataFrame({"t": t, "s": s, "h": 0.01, "P": 1.0, "V": 0.1}).to_csv(state.folder / "series.csv", index=False)
+        return {"solver_wall_s": 0.0}
+    return execute
+
+
+def status(n_seeds=3, n=3, half_width=0.04, precision=0.02, max_seeds=12):
+    return seeding.ConditionSeeds(Condition(math.pi, 0.0), tuple(range(1, n_seeds + 1)), n, 0.0, half_width / 2,
+                                  half_width / 4, half_width, precision, max_seeds)
+
+
+def test_seeds_to_add_follows_one_over_sqrt_n_within_bounds():
+    assert seeding.seeds_to_add(status(half_width=0.019)) == 0  # reached
+    assert seeding.seeds_to_add(status(n_seeds=12, n=12)) == 0  # capped
+    # 0.04 at n = 3 wants 12 pairs for 0.02; one round at most doubles the seeds
+    assert seeding.seeds_to_add(status(half_width=0.04)) == 3
+    assert seeding.seeds_to_add(status(n_seeds=6, n=6, half_width=0.0225)) == 2  # 6 x 1.27 = 7.6 -> 8
+    assert seeding.seeds_to_add(status(n_seeds=10, n=10, half_width=0.1)) == 2  # the cap
+    assert seeding.seeds_to_add(status(n=0, half_width=math.nan)) == 1  # nothing finished: one more
+
+
+def test_next_seeds_are_the_lowest_numbers_not_used():
+    gaps = seeding.ConditionSeeds(Condition(math.pi, 0.0), (1, 2, 5), 3, 0.0, 0.02, 0.01, 0.04, 0.02, 12)
+    assert seeding.next_seeds([gaps, status(half_width=0.01)]) == {Condition(math.pi, 0.0): [3, 4, 6]}
+
+
+def grid_study(write_study, tmp_path, seeds):
+    return load_study(write_study({"seeds": seeds, "durations": {"sink": 0.2, "drive": 1.5}}),
+                      output_dir=tmp_path / "out")
+
+
+def test_the_noisy_condition_gets_more_seeds_and_both_run_in_parallel_rounds(write_study, tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(sweep, "execute_run", fake_execute(calls))
+    study = grid_study(write_study, tmp_path, {"precision": 0.02, "max": 8, "min": 2})
+    rounds = []
+    done = seeding.sweep_to_precision(study, lambda s: rounds.append(s) or sweep.sweep(s, jobs=2))
+    quiet, steep = done.conditions
+    assert quiet.condition.theta_deg == 0 and steep.condition.theta_deg == 10
+    assert len(quiet.seeds) == 2 and quiet.reached  # scatter 0.002: done after min seeds
+    assert len(steep.seeds) > 2  # scatter 0.03: 2 SE = 0.06 / sqrt(n) needs about 9 seeds
+    assert steep.reached or steep.capped
+    assert done.rounds == len(rounds) >= 2
+    # the first round holds both conditions' seeds, at once
+    assert {c.condition.theta_deg for c in rounds[0].cases} == {0.0, 10.0}
+    assert done.summary.ok and len(calls) == 2 * (len(quiet.seeds) + len(steep.seeds))
+    assert {c.seed for c in done.study.cases if c.condition == steep.condition} == set(steep.seeds)
+
+
+def test_a_second_sweep_resumes_with_every_seed_already_run(write_study, tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(sweep, "execute_run", fake_execute(calls))
+    study = grid_study(write_study, tmp_path, {"precision": 0.02, "max": 8, "min": 2})
+    first = seeding.sweep_to_precision(study, lambda s: sweep.sweep(s, jobs=2))
+    n_calls = len(calls)
+    again = seeding.sweep_to_precision(study, lambda s: sweep.sweep(s, jobs=2))
+    assert len(calls) == n_calls and again.rounds == 1  # all reused, nothing more asked for
+    assert [c.seeds for c in again.conditions] == [c.seeds for c in first.conditions]
+    assert sweep.plan(seeding.realised(study)) and all(
+        s.status == sweep.Status.REUSED for s in sweep.plan(seeding.realised(study)))
+
+
+def test_a_failed_pair_is_tried_once_per_sweep_and_the_cap_holds(write_study, tmp_path, monkeypatch):
+    calls = []
+    # seed 2's Earth test always fails: its pair never counts
+    monkeypatch.setattr(sweep, "execute_run", fake_execute(calls, fail={(2, True)}))
+    study = grid_study(write_study, tmp_path, {"precision": 1e-6, "max": 3, "min": 2})
+    done = seeding.sweep_to_precision(study, lambda s: sweep.sweep(s, jobs=2))
+    for c in done.conditions:
+        assert c.seeds == (1, 2, 3) and c.n == 2 and c.capped and not c.reached
+    assert not done.summary.ok
+    assert sum("gsl" in c and "s2" in c for c in calls) == 2  # once per condition, not once per round
+
+
+def test_a_precision_study_loads_with_min_seeds(write_study):
+    study = load_study(write_study({"seeds": {"precision": 0.01, "max": 12}}))
+    assert study.seed_precision.precision == 0.01 and study.seed_precision.max == 12
+    assert sorted({c.seed for c in study.cases}) == [1, 2, 3]  # min defaults to 3
+    assert sorted({c.seed for c in load_study(write_study({"seeds": 4})).cases}) == [1, 2, 3, 4]
+
+
+def test_with_seeds_changes_only_the_seed(write_study):
+    study = load_study(write_study())
+    cond = study.conditions[0]
+    more = study.with_seeds({cond: [1, 7]})
+    cases = [c for c in more.cases if c.condition == cond]
+    assert [c.seed for c in cases] == [1, 7]
+    assert cases[1].target == cases[0].target.__class__(**{**cases[0].target.__dict__, "seed": 7})
+    assert len(more.cases) == len(study.cases) + 1  # the other condition kept its seed
+
+
+def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, monkeypatch):
+    monkeypatch.setattr(sweep, "execute_run", fake_execute([]))
+    path = write_study({"seeds": {"precision": 0.02, "max": 4, "min": 2}, "durations": {"sink": 0.2, "drive": 1.5}})
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["sweep", str(path), "--output", str(out), "-j", "2"])
+    assert result.exit_code == 0, result.output
+    assert "seeds per condition" in result.output and "max seeds" in result.output
+    dry = CliRunner().invoke(app, ["sweep", str(path), "--output", str(out), "--dry-run"])
+    assert dry.exit_code == 0 and "0 done already" not in dry.output and "up to 4" in dry.output
+    report = CliRunner().invoke(app, ["compare", str(out), "--no-plots"])
+    assert report.exit_code == 0, report.output
+    assert "1 of 2 conditions reached the precision" in report.output
+    seeds = pd.read_csv(out / "report" / "seeds.csv")
+    assert seeds["reached"].tolist() == [True, False] and seeds["n"].tolist() == [2, 4]
+    text = (out / "report" / "errors.md").read_text()
+    assert "## Seeds per condition" in text and "## Steady differences" in text
+    steady = pd.read_csv(out / "report" / "steady_differences.csv")
+    slip = steady[steady["metric"] == "s"]
+    assert slip["seeds"].tolist() == [2, 4] and (slip["steady_diff_se"] > 0).all()
