@@ -163,6 +163,32 @@ def doctor() -> None:
         raise typer.Exit(3)
 
 
+@command("presets")
+def presets_cmd(
+    markdown: bool = typer.Option(False, "--markdown", help="Print a Markdown table (as in docs/resolution.md)."),
+    sinkage: Optional[float] = typer.Option(
+        None, help="Sinkage h for the contact patch, m; default: the reference preset's measured 13.3 mm."),
+) -> None:
+    """List the fidelity presets: grain DIAMETER, stiffness, time step, bed, and how fine each is
+    against the paper's wheel (grouser height and width in grains, grains under the contact patch)."""
+    from .resolution import PATCH_SINKAGE, markdown_lines, patch_note, preset_table
+
+    h = PATCH_SINKAGE if sinkage is None else sinkage
+    table = preset_table(sinkage=h)
+    lines = markdown_lines(table)
+    if markdown:
+        print("\n".join(lines))
+    else:
+        view = Table(title="Fidelity presets (gslrun/fidelity.py, gslrun/paper_scene.py)")
+        header = [c.strip() for c in lines[0].strip("|").split("|")]
+        for col in header:
+            view.add_column(col, justify="left" if col in ("preset", "use") else "right")
+        for line in lines[2:]:
+            view.add_row(*[c.strip() for c in line.strip("|").split("|")])
+        out.print(view)
+    out.print(patch_note(sinkage=h), highlight=False, markup=False, soft_wrap=True)
+
+
 @command("init")
 def init_cmd(
     folder: Path = typer.Argument(..., help="Folder for the new study (made if missing)."),
@@ -209,30 +235,57 @@ def _check_solver(ranks: int) -> None:
     engine.LaunchProfile(ranks=ranks).command(Path("deck.in"))
 
 
-def _status_table(states, jobs: int) -> Table:
+def _status_table(states, jobs: int, estimates=None) -> Table:
+    """The runs and their states; with ``estimates`` (gslrun.estimate), their cost instead of wall times."""
     from .sweep import Status, eta_seconds
 
     colours = {Status.PENDING: "dim", Status.RUNNING: "yellow", Status.DONE: "green",
                Status.REUSED: "cyan", Status.FAILED: "bold red", Status.INTERRUPTED: "magenta"}
     now = time.perf_counter()
     table = Table(expand=False)
+    cost = ("grains", "steps", "MB/rank", "core-h") if estimates else ("wall s",)
     for col in ("run", "g m/s2", "M kg", "omega rad/s", "theta deg", "sink s", "drive s",
-                "status", "wall s"):
+                "status", *cost):
         table.add_column(col, justify="left" if col in ("run", "status") else "right",
                          no_wrap=col == "run")
-    for s in states:
+    for i, s in enumerate(states):
         wall = s.wall_s if s.wall_s is not None else (now - s.started if s.started else None)
+        if estimates:
+            e = estimates[i]
+            cells = (f"{e.grains:,}", f"{e.steps:,}", f"{e.memory_mb_per_rank:,.0f}", f"{e.core_hours:.3g}")
+        else:
+            cells = ("" if wall is None else f"{wall:.0f}",)
         table.add_row(
             s.label, f"{s.spec.gravity:.4g}", f"{s.spec.mass:.4g}",
             f"{s.spec.omega:.4g}", f"{s.spec.theta_deg:+g}", f"{s.spec.sink_time:.3g}",
             f"{s.spec.drive_time:.3g}",
-            f"[{colours[s.status]}]{s.status.value}[/]", "" if wall is None else f"{wall:.0f}",
+            f"[{colours[s.status]}]{s.status.value}[/]", *cells,
         )
     eta = eta_seconds(states, jobs)
     done = sum(s.status.value in ("done", "reused", "failed") for s in states)
     table.caption = f"{done}/{len(states)} finished; " + (
         f"about {eta / 60:.1f} min left" if eta is not None else "estimating time left after the first run")
     return table
+
+
+def _estimate_summary(states, costs, ranks: int) -> str:
+    """Total cost of the runs still to do, and of settling their beds, at ``ranks`` ranks per run."""
+    from .estimate import source_line
+
+    todo = [c for s, c in zip(states, costs) if s.status.value != "reused"]
+    beds = {c.bed.key: c.bed for c in todo}
+    run_h = sum(c.core_hours for c in todo)
+    lo, hi = sum(b.core_hours_min for b in beds.values()), sum(b.core_hours_max for b in beds.values())
+    lines = [f"estimate at {ranks} rank(s) per run: {len(todo)} runs to do, {run_h:.3g} core-hours "
+             f"({run_h / ranks:.3g} h of wall time one after another on {ranks} rank(s) each); "
+             f"{len(beds)} beds to settle if not cached "
+             f"({lo:.3g}-{hi:.3g} core-hours):"]
+    for b in beds.values():
+        lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m at g = {b.gravity:.4g}: "
+                     f"{b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
+                     f"{b.core_hours_min:.3g}-{b.core_hours_max:.3g} core-hours")
+    lines.append(source_line())
+    return "\n".join(lines)
 
 
 def _progress_line(state, states, jobs: int) -> str:
@@ -277,13 +330,17 @@ def sweep_cmd(
     _warn(study)
     jobs = jobs or (os.cpu_count() or 1)
     if dry_run:
+        from . import estimate
+
         states = sweep_mod.plan(study)
-        out.print(_status_table(states, jobs))
+        costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=ranks)
+        out.print(_status_table(states, jobs, costs))
         for s in states:
             if s.warning:
                 err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
         out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
                   f"output: {study.output_dir}")
+        out.print(_estimate_summary(states, costs, ranks), highlight=False, markup=False, soft_wrap=True)
         return
     if any(s.status.value == "pending" for s in sweep_mod.plan(study)):
         _check_solver(ranks)  # once, before any folder is made

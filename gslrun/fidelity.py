@@ -1,6 +1,8 @@
 """Fidelity presets: how fine (and how expensive) a wheel scene is.
 
-A preset fixes the DEM grain (radius, a small polydispersity), the softened
+A preset fixes the DEM grain (its mean RADIUS, ``particle_radius``; the
+diameter is twice that, and docs and tables state grains as diameters, as
+the paper does; a small polydispersity), the softened
 Young's modulus, the time step as a fraction of the Rayleigh time, the bed's
 cross-section relative to the wheel, the margins that size the bed length
 from the travel a run can reach, and the default output interval.
@@ -10,7 +12,8 @@ LIGGGHTS' ``fix check/timestep/gran`` (its ``f_ts[1]`` must equal
 :meth:`Fidelity.rayleigh_fraction`).
 
 Coarse graining is by hand: the grain is far larger than FJS-1's (about
-0.1 mm); hertz + history is self-similar under that scaling, cohesion and
+0.23 mm in diameter: the paper's 3.5 mm parcel is its mean grain scaled up
+15 times, see gslrun/paper_scene.py); hertz + history is self-similar under that scaling, cohesion and
 rolling resistance are not exactly, so a material should be calibrated at
 the preset's grain size (see ``gslrun calibrate``).
 """
@@ -47,7 +50,7 @@ class BedDims:
 @dataclass(frozen=True)
 class Fidelity:
     name: str
-    particle_radius: float  # mean grain radius [m]
+    particle_radius: float  # mean grain RADIUS [m]; the grain's diameter is twice this
     polydispersity: float  # radii r(1-p), r, r(1+p) in volume shares 1:2:1
     youngs_modulus: float  # [Pa], softened
     rayleigh_fraction: float  # dt / t_Rayleigh (smallest grain)
@@ -247,7 +250,9 @@ DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond"})
 
 # Figures measured on this machine are in docs/wheel-scene.md.
 PRESETS: dict[str, Fidelity] = {
-    # Test scenes: a few thousand grains, seconds per run.
+    # Grain sizes below are diameters d = 2 * particle_radius; the paper's
+    # parcel is 3.5 mm in diameter (gslrun/paper_scene.py, the `paper` preset).
+    # Test scenes: d = 13 mm, a few thousand grains, seconds per run.
     "tiny": Fidelity(
         name="tiny",
         particle_radius=0.0065,
@@ -262,7 +267,7 @@ PRESETS: dict[str, Fidelity] = {
         end_margin_factor=0.3,
         settle_time=0.4,
     ),
-    # The demo: coarse but shows every trend in minutes.
+    # The demo (d = 12 mm): coarse but shows every trend in minutes.
     "quick": Fidelity(
         name="quick",
         particle_radius=0.006,
@@ -274,7 +279,7 @@ PRESETS: dict[str, Fidelity] = {
         output_interval=0.01,
         max_bed_length=1.6,
     ),
-    # Studies.  The reference's bed cross-section (2.5 B x 0.5 D): the
+    # Studies (d = 10 mm, 2.9 times the paper's parcel).  The reference's bed cross-section (2.5 B x 0.5 D): the
     # narrower 2 B x 0.4 D bed slipped 0.09 more than the reference (mean of 4
     # runs each); the frozen far field pays for the extra grains
     # (docs/benchmarks.md, "Spread of repeated runs").
@@ -290,7 +295,8 @@ PRESETS: dict[str, Fidelity] = {
         max_bed_length=2.0,
         freeze_beyond=0.5,
     ),
-    # Finest affordable: the paper's ~3.5 mm grains, stiffer, bigger bed.
+    # Finest run on this machine: d = 7 mm (radius 3.5 mm), TWICE the paper's
+    # 3.5 mm-diameter parcel (8 times fewer grains per volume); stiffer, bigger bed.
     "reference": Fidelity(
         name="reference",
         particle_radius=0.0035,

@@ -1,0 +1,162 @@
+"""What a study's runs will cost: grains, steps, memory and core-hours, before running them.
+
+An estimate, from solver throughput measured on the machine this tool was
+developed on (:data:`MEASURED`, with its date and command), not from the
+machine it runs on. Used by ``gslrun sweep --dry-run``.
+
+- Grains: a bed holds the grains ``fix insert/pack`` puts in its fill
+  region, fill_fraction x fill region volume / mean grain volume (the fill
+  region is fill_height_ratio times the bed's depth; the mean is taken over
+  grain numbers). Against measured beds: docs/cluster.md.
+- Steps: the run's sink-in and driving time over the time step, as the
+  wheel deck counts them. A bed is settled once for all the runs that share
+  it, in ``chunks`` of about 0.05 s until quiet (between the minimum and the
+  maximum the bed deck allows).
+- Core-hours at R ranks: particle-steps / (particle-steps per CPU second at
+  1 rank x parallel efficiency at R); the efficiency is the one measured at
+  2 ranks for every R >= 2 (assumed: nothing beyond 2 ranks was measured).
+  Every grain is counted, as LIGGGHTS does: with a frozen far field the
+  runs go faster than this (an upper bound for those presets).
+- Memory per rank: a fixed part plus a part per grain owned, from the peak
+  resident memory of runs of 5 k and 110 k grains; ghost grains at the
+  ranks' faces are left out (thin slabs of a long box have few).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .bed import BedSpec, settle_context
+from .fidelity import BedDims, Fidelity
+from .geometry import WheelGeometry
+from .study import RunSpec, Study
+
+__all__ = ["MEASURED", "Measured", "RunEstimate", "BedEstimate", "grains_in", "estimate_runs"]
+
+
+@dataclass(frozen=True)
+class Measured:
+    """Solver figures measured on one machine, and how."""
+
+    psteps_per_cpu_s: float  # particle-steps per CPU second, 1 rank
+    efficiency_2: float  # CPU per particle-step at 1 rank / the same at 2 ranks
+    memory_base_mb: float  # resident memory of one rank with no grains [MB]
+    memory_kb_per_grain: float  # and per grain it owns [kB]
+    date: str
+    command: str
+    scene: str
+    machine: str
+
+
+#: Measured with tests/mpi_scaling.py (docs/cluster.md, "Throughput and MPI
+#: scaling on this machine"), which prints every figure here.
+MEASURED = Measured(
+    psteps_per_cpu_s=2.0e6,
+    efficiency_2=0.9,
+    memory_base_mb=40.0,
+    memory_kb_per_grain=1.0,
+    date="2026-12-15",
+    command="nice -n 19 .venv/bin/python tests/mpi_scaling.py",
+    scene="the paper preset's grain on a 0.9 x 0.2 x 0.03 m bed segment",
+    machine="2-core Intel Xeon, loaded by a calibration search",
+)
+
+
+@dataclass(frozen=True)
+class BedEstimate:
+    key: str
+    dims: BedDims
+    gravity: float
+    grains: int
+    steps_min: int
+    steps_max: int
+    core_hours_min: float
+    core_hours_max: float
+
+
+@dataclass(frozen=True)
+class RunEstimate:
+    label: str
+    grains: int
+    steps: int
+    memory_mb_per_rank: float
+    core_hours: float
+    wall_hours: float
+    bed: BedEstimate
+
+
+def mean_grain_volume(fid: Fidelity) -> float:
+    """Mean volume of a grain [m3]: the preset's weights are shares of MASS
+    (LIGGGHTS' particledistribution/discrete), so small grains are more numerous."""
+    volumes = [4.0 / 3.0 * math.pi * r ** 3 for r in fid.radii]
+    return 1.0 / sum(w / v for w, v in zip(fid.radius_weights, volumes))
+
+
+def grains_in(fid: Fidelity, dims: BedDims) -> int:
+    """Grains a settled bed of ``dims`` holds, about (see the module's notes)."""
+    solid = fid.fill_fraction * fid.fill_height_ratio * dims.length * dims.width * dims.depth
+    return int(round(solid / mean_grain_volume(fid)))
+
+
+def efficiency(ranks: int, measured: Measured = MEASURED) -> float:
+    return 1.0 if ranks <= 1 else measured.efficiency_2
+
+
+def core_hours(particle_steps: float, ranks: int, measured: Measured = MEASURED) -> float:
+    return particle_steps / (measured.psteps_per_cpu_s * efficiency(ranks, measured)) / 3600.0
+
+
+def memory_per_rank(grains: int, ranks: int, measured: Measured = MEASURED) -> float:
+    return measured.memory_base_mb + measured.memory_kb_per_grain * grains / max(1, ranks) / 1024.0
+
+
+def _steps(duration: float, dt: float) -> int:
+    return max(1, int(math.ceil(duration / dt - 1e-9)))
+
+
+def _bed_spec(study: Study, run: RunSpec) -> BedSpec:
+    from .wheel_run import WheelRunSpec, bed_spec_for
+
+    wheel = WheelGeometry(diameter=run.diameter, width=run.width, n_grousers=run.n_grousers,
+                          grouser_height=run.grouser_height, grouser_thickness=run.grouser_thickness,
+                          mass=run.mass)
+    return bed_spec_for(WheelRunSpec(
+        gravity=run.gravity, theta_deg=run.theta_deg, omega=run.omega, wheel=wheel,
+        material=study.material, fidelity=study.fidelity, sink_time=run.sink_time,
+        drive_time=run.drive_time, output_interval=run.output_interval, seed=run.seed))
+
+
+def _bed(spec: BedSpec, ranks: int, measured: Measured) -> BedEstimate:
+    ctx = settle_context(spec)
+    grains = grains_in(spec.fidelity, spec.dims)
+    # one chunk inserts, then min_chunks..max_chunks chunks settle (templates/bed_settle.j2)
+    lo = (1 + ctx["min_chunks"]) * ctx["chunk_steps"]
+    hi = (1 + ctx["max_chunks"]) * ctx["chunk_steps"]
+    return BedEstimate(spec.key(), spec.dims, spec.gravity, grains, lo, hi,
+                       core_hours(grains * lo, ranks, measured), core_hours(grains * hi, ranks, measured))
+
+
+def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
+                  measured: Measured = MEASURED) -> list[RunEstimate]:
+    """The cost of each of ``runs`` (label, spec) of ``study`` at ``ranks`` MPI ranks."""
+    fid, mat = study.fidelity, study.material
+    beds: dict[str, BedEstimate] = {}
+    out = []
+    for label, run in runs:
+        spec = _bed_spec(study, run)
+        key = spec.key()
+        bed = beds.get(key) or beds.setdefault(key, _bed(spec, ranks, measured))
+        dt = fid.timestep(mat.grain_density, mat.poisson_ratio, run.gravity)
+        steps = (_steps(run.sink_time, dt) if run.sink_time > 0 else 1) + _steps(run.drive_time, dt)
+        hours = core_hours(bed.grains * steps, ranks, measured)
+        out.append(RunEstimate(label, bed.grains, steps, memory_per_rank(bed.grains, ranks, measured),
+                               hours, hours / max(1, ranks), bed))
+    return out
+
+
+def source_line(measured: Measured = MEASURED) -> str:
+    """Where the estimate comes from, for the output that shows it."""
+    return (f"estimate from {measured.psteps_per_cpu_s / 1e6:.2g} M particle-steps per CPU second on 1 rank "
+            f"and {100 * measured.efficiency_2:.0f} % parallel efficiency at 2 ranks (taken for any R >= 2), "
+            f"measured {measured.date} on {measured.machine} ({measured.scene}; `{measured.command}`; "
+            "docs/cluster.md); your machine's speed differs")

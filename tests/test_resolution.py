@@ -1,0 +1,102 @@
+"""Preset figures against the wheel (issue #14.1) and the cost estimate of a sweep (issue #15.5); no solver."""
+import math
+
+import pytest
+from typer.testing import CliRunner
+
+from gslrun import estimate
+from gslrun.cli import app
+from gslrun.errors import ConfigError
+from gslrun.fidelity import BedDims, get_fidelity
+from gslrun.geometry import WheelGeometry
+from gslrun.paper_scene import PAPER_GRAIN_DIAMETER
+from gslrun.resolution import PATCH_SINKAGE, contact_length, preset_row, preset_table
+
+runner = CliRunner()
+WHEEL = WheelGeometry()  # the paper's: D 150 mm, B 80 mm, grousers 8.5 mm
+
+
+def test_grain_sizes_are_diameters():
+    rows = preset_table().set_index("preset")
+    assert rows.loc["reference", "grain_diameter"] == pytest.approx(7e-3)  # radius 3.5 mm
+    assert rows.loc["standard", "grain_diameter"] == pytest.approx(10e-3)
+    assert rows.loc["paper", "grain_diameter"] == pytest.approx(PAPER_GRAIN_DIAMETER)
+    assert rows.loc["reference", "over_paper_grain"] == pytest.approx(2.0)
+    assert list(rows.index) == ["tiny", "quick", "standard", "reference", "paper"]  # coarsest first
+
+
+def test_the_papers_wheel_in_paper_grains():
+    # the issue's figures: a grouser about 2.4 parcels tall, the wheel 23 wide
+    row = preset_row(get_fidelity("paper"), WHEEL)
+    assert row["grouser_over_d"] == pytest.approx(0.0085 / 0.0035)
+    assert row["width_over_d"] == pytest.approx(0.08 / 0.0035)
+    standard = preset_row(get_fidelity("standard"), WHEEL)
+    assert standard["grouser_over_d"] < 1  # shorter than one grain
+
+
+def test_contact_patch_from_the_sinkage_geometry():
+    r = WHEEL.radius
+    assert contact_length(WHEEL, r) == pytest.approx(r * math.pi / 2)  # sunk to the axle: a quarter rim
+    small = 1e-4
+    assert contact_length(WHEEL, small) == pytest.approx(math.sqrt(2 * r * small), rel=1e-3)
+    row = preset_row(get_fidelity("reference"), WHEEL, PATCH_SINKAGE)
+    assert row["grains_under_patch"] == pytest.approx(WHEEL.width * contact_length(WHEEL, PATCH_SINKAGE) / 0.007**2)
+    # halving the grain puts four times as many under the patch
+    assert preset_row(get_fidelity("paper"), WHEEL)["grains_under_patch"] == pytest.approx(
+        4 * row["grains_under_patch"])
+    for bad in (0.0, -0.01, 0.2):
+        with pytest.raises(ConfigError, match="sinkage"):
+            contact_length(WHEEL, bad)
+
+
+def test_presets_command_prints_the_table():
+    result = runner.invoke(app, ["presets", "--markdown"])
+    assert result.exit_code == 0, result.output
+    assert "| reference | 7.0 mm ± 10 % | 2.00 |" in result.output
+    assert "| paper | 3.5 mm ± 10 % | 1.00 |" in result.output
+    assert "R arccos(1 - h/R)" in result.output
+    bad = runner.invoke(app, ["presets", "--sinkage", "1"])
+    assert bad.exit_code == 2 and "sinkage" in bad.output and "Traceback" not in bad.output
+
+
+def test_grain_count_estimate_matches_measured_beds():
+    # beds settled on this machine: the standard's 0.65 m bed (docs/wheel-scene.md) and the
+    # 2-rank smoke slice of tests/test_paper_scene.py
+    assert estimate.grains_in(get_fidelity("standard"), BedDims(0.65, 0.2, 0.075)) == pytest.approx(8926, rel=0.03)
+    from gslrun.paper_scene import segment
+
+    assert estimate.grains_in(segment(0.26, 0.0105, width=0.08), BedDims(0.26, 0.094, 0.0105)) == pytest.approx(
+        5453, rel=0.03)
+
+
+def test_cost_per_rank_count():
+    m = estimate.MEASURED
+    assert estimate.core_hours(3.6e9, 1) == pytest.approx(3.6e9 / m.psteps_per_cpu_s / 3600)
+    assert estimate.core_hours(3.6e9, 8) == pytest.approx(estimate.core_hours(3.6e9, 1) / m.efficiency_2)
+    assert estimate.memory_per_rank(1_000_000, 4) < estimate.memory_per_rank(1_000_000, 1)
+
+
+def test_dry_run_prints_grains_steps_memory_and_core_hours(write_study, tmp_path):
+    study = write_study({"fidelity": "paper", "conditions": {"grid": {"omega": ["pi"], "theta_deg": [0]}}})
+    result = runner.invoke(app, ["sweep", str(study), "--dry-run", "--ranks", "16", "--output", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    for word in ("grains", "steps", "MB/rank", "core-h", "estimate at 16 rank(s)", "measured", "tests/mpi_scaling.py"):
+        assert word in result.output
+    assert "2.4 x 0.2 x 0.3 m" in result.output  # the paper's box
+    assert not (tmp_path / "o").exists()
+
+
+def test_dry_run_estimate_counts_grains_and_steps_of_the_runs(write_study, tmp_path):
+    from gslrun.study import load_study
+    from gslrun.sweep import plan
+
+    study = load_study(write_study({"fidelity": "paper"}), output_dir=tmp_path / "o")
+    states = plan(study)
+    costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=2)
+    fid, mat = study.fidelity, study.material
+    for state, cost in zip(states, costs):
+        dt = fid.timestep(mat.grain_density, mat.poisson_ratio, state.spec.gravity)
+        assert cost.steps == pytest.approx((state.spec.sink_time + state.spec.drive_time) / dt, abs=2)
+        assert cost.grains == estimate.grains_in(fid, BedDims(2.4, 0.2, 0.3)) > 2_500_000
+        assert cost.wall_hours == pytest.approx(cost.core_hours / 2)
+    assert len({c.bed.key for c in costs}) == 2  # one bed per gravity
