@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 APT_PACKAGES := liggghts liggghts-doc openmpi-bin
 JOBS   ?= $(shell nproc)
 
-.PHONY: install apt venv test test-fast demo bench reliability clean
+.PHONY: install apt venv test test-fast demo bench reliability scaling clean
 
 install: apt venv
 
@@ -46,6 +46,11 @@ bench: install
 # silent drops, damaged results believed, orphans (all must be 0).
 reliability: install
 	$(BIN)/python tests/reliability_report.py
+
+# Solver throughput, memory and 1 against 2 MPI ranks on the paper's grain
+# (docs/cluster.md, gslrun/estimate.py); tens of minutes, best on a quiet machine.
+scaling: install
+	nice -n 19 $(BIN)/python tests/mpi_scaling.py
 
 clean:
 	rm -rf $(VENV) runs
