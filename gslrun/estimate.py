@@ -13,10 +13,12 @@ machine it runs on. Used by ``gslrun sweep --dry-run``.
   it, in ``chunks`` of about 0.05 s until quiet (between the minimum and the
   maximum the bed deck allows).
 - Core-hours at R ranks: particle-steps / (particle-steps per CPU second at
-  1 rank x parallel efficiency at R); the efficiency is the one measured at
-  2 ranks for every R >= 2 (assumed: nothing beyond 2 ranks was measured).
-  Every grain is counted, as LIGGGHTS does: with a frozen far field the
-  runs go faster than this (an upper bound for those presets).
+  1 rank x parallel efficiency at R). The efficiency is the one measured
+  at 2 ranks, taken for every R >= 2; where none was measured on a quiet
+  machine (``efficiency_2`` None) it is taken as 1, which makes the figure
+  a lower bound for R >= 2. Every grain is counted, as LIGGGHTS does: with
+  a frozen far field the runs go faster than this (an upper bound for those
+  presets).
 - Memory per rank: a fixed part plus a part per grain owned, from the peak
   resident memory of runs of 5 k and 110 k grains; ghost grains at the
   ranks' faces are left out (thin slabs of a long box have few).
@@ -39,7 +41,7 @@ class Measured:
     """Solver figures measured on one machine, and how."""
 
     psteps_per_cpu_s: float  # particle-steps per CPU second, 1 rank
-    efficiency_2: float  # CPU per particle-step at 1 rank / the same at 2 ranks
+    efficiency_2: float | None  # CPU per particle-step at 1 rank / the same at 2 ranks; None: not measured
     memory_base_mb: float  # resident memory of one rank with no grains [MB]
     memory_kb_per_grain: float  # and per grain it owns [kB]
     date: str
@@ -48,17 +50,28 @@ class Measured:
     machine: str
 
 
-#: Measured with tests/mpi_scaling.py (docs/cluster.md, "Throughput and MPI
-#: scaling on this machine"), which prints every figure here.
+#: Measured 2026-12-15 on this project's 2-core machine while a calibration
+#: search and other sessions' runs held it (load average 15 on 2 cores), so
+#: CPU caches were shared and the figure is likely low. Throughput: one
+#: wheel deck on 1 rank, the paper grain on a bed segment, 5,464 grains,
+#: 14,155 steps in 35.2 CPU s (the command below; docs/cluster.md).
+#: Memory: peak resident memory per rank, 43.7 MB with 2,732 grains per rank
+#: (that scene on 2 ranks) and 118 MB with 57,800 (a 115,643-grain bed
+#: settling on 2 ranks, tests/mpi_scaling.py). The 2-rank efficiency could
+#: not be measured on this loaded machine (docs/cluster.md): ``make scaling``
+#: measures it on a quiet one.
 MEASURED = Measured(
-    psteps_per_cpu_s=2.0e6,
-    efficiency_2=0.9,
+    psteps_per_cpu_s=2.2e6,
+    efficiency_2=None,
     memory_base_mb=40.0,
-    memory_kb_per_grain=1.0,
+    memory_kb_per_grain=1.35,
     date="2026-12-15",
-    command="nice -n 19 .venv/bin/python tests/mpi_scaling.py",
-    scene="the paper preset's grain on a 0.9 x 0.2 x 0.03 m bed segment",
-    machine="2-core Intel Xeon, loaded by a calibration search",
+    command=("gslrun wheel-run --fidelity paper --set end_margin_factor=0.05 --set max_bed_length=0.26 "
+             "--set min_bed_length_factor=1.7333333 --set bed_depth_factor=0.07 --set bed_width_factor=1 "
+             "--set settle_time=0.05 --set settle_ke_per_grain=1e-3 --gravity 9.81 --sink 0.02 --drive 0.2 "
+             "--ranks 1 --case C --beds B"),
+    scene="the paper grain on a 0.26 x 0.094 x 0.0105 m bed, 5,464 grains, 1 rank",
+    machine="a 2-core Intel Xeon under load",
 )
 
 
@@ -99,7 +112,9 @@ def grains_in(fid: Fidelity, dims: BedDims) -> int:
 
 
 def efficiency(ranks: int, measured: Measured = MEASURED) -> float:
-    return 1.0 if ranks <= 1 else measured.efficiency_2
+    if ranks <= 1 or measured.efficiency_2 is None:
+        return 1.0
+    return measured.efficiency_2
 
 
 def core_hours(particle_steps: float, ranks: int, measured: Measured = MEASURED) -> float:
@@ -156,7 +171,12 @@ def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
 
 def source_line(measured: Measured = MEASURED) -> str:
     """Where the estimate comes from, for the output that shows it."""
-    return (f"estimate from {measured.psteps_per_cpu_s / 1e6:.2g} M particle-steps per CPU second on 1 rank "
-            f"and {100 * measured.efficiency_2:.0f} % parallel efficiency at 2 ranks (taken for any R >= 2), "
-            f"measured {measured.date} on {measured.machine} ({measured.scene}; `{measured.command}`; "
-            "docs/cluster.md); your machine's speed differs")
+    if measured.efficiency_2 is None:
+        scaling = ("parallel efficiency not measured on a quiet machine: taken as 100 %, so the core-hours "
+                   "at R >= 2 ranks are a lower bound")
+    else:
+        scaling = f"{100 * measured.efficiency_2:.0f} % parallel efficiency measured at 2 ranks, taken for any R >= 2"
+    return (f"estimate from {measured.psteps_per_cpu_s / 1e6:.3g} M particle-steps per CPU second on 1 rank, "
+            f"measured {measured.date} on {measured.machine} ({measured.scene}; the command: "
+            f"gslrun/estimate.py, docs/cluster.md); {scaling}; memory {measured.memory_base_mb:g} MB + "
+            f"{measured.memory_kb_per_grain:g} kB per grain per rank; your machine's speed differs")

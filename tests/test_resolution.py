@@ -1,4 +1,5 @@
 """Preset figures against the wheel (issue #14.1) and the cost estimate of a sweep (issue #15.5); no solver."""
+import dataclasses
 import math
 
 import pytest
@@ -72,7 +73,10 @@ def test_grain_count_estimate_matches_measured_beds():
 def test_cost_per_rank_count():
     m = estimate.MEASURED
     assert estimate.core_hours(3.6e9, 1) == pytest.approx(3.6e9 / m.psteps_per_cpu_s / 3600)
-    assert estimate.core_hours(3.6e9, 8) == pytest.approx(estimate.core_hours(3.6e9, 1) / m.efficiency_2)
+    assert estimate.core_hours(3.6e9, 8) == pytest.approx(
+        estimate.core_hours(3.6e9, 1) / (m.efficiency_2 or 1.0))
+    assert estimate.core_hours(3.6e9, 8, dataclasses.replace(m, efficiency_2=0.5)) == pytest.approx(
+        2 * estimate.core_hours(3.6e9, 1))
     assert estimate.memory_per_rank(1_000_000, 4) < estimate.memory_per_rank(1_000_000, 1)
 
 
@@ -80,7 +84,7 @@ def test_dry_run_prints_grains_steps_memory_and_core_hours(write_study, tmp_path
     study = write_study({"fidelity": "paper", "conditions": {"grid": {"omega": ["pi"], "theta_deg": [0]}}})
     result = runner.invoke(app, ["sweep", str(study), "--dry-run", "--ranks", "16", "--output", str(tmp_path / "o")])
     assert result.exit_code == 0, result.output
-    for word in ("grains", "steps", "MB/rank", "core-h", "estimate at 16 rank(s)", "measured", "tests/mpi_scaling.py"):
+    for word in ("grains", "steps", "MB/rank", "core-h", "estimate at 16 rank(s)", "measured 2026-12-15", "docs/cluster.md"):
         assert word in result.output
     assert "2.4 x 0.2 x 0.3 m" in result.output  # the paper's box
     assert not (tmp_path / "o").exists()
