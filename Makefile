@@ -3,6 +3,8 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 APT_PACKAGES := liggghts liggghts-doc openmpi-bin
+# a single-node Slurm for the `slurm` tests (tests/slurm/start.sh starts it)
+APT_PACKAGES += slurmctld slurmd slurm-client munge
 JOBS   ?= $(shell nproc)
 
 .PHONY: install apt venv test test-fast demo bench reliability clean

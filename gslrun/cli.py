@@ -209,15 +209,16 @@ def _check_solver(ranks: int) -> None:
     engine.LaunchProfile(ranks=ranks).command(Path("deck.in"))
 
 
-def _status_table(states, jobs: int) -> Table:
+def _status_table(states, jobs: int | None) -> Table:
     from .sweep import Status, eta_seconds
 
-    colours = {Status.PENDING: "dim", Status.RUNNING: "yellow", Status.DONE: "green",
+    colours = {Status.PENDING: "dim", Status.QUEUED: "blue", Status.RUNNING: "yellow", Status.DONE: "green",
                Status.REUSED: "cyan", Status.FAILED: "bold red", Status.INTERRUPTED: "magenta"}
     now = time.perf_counter()
     table = Table(expand=False)
+    batch = any(s.job for s in states)  # a batch executor: each run's job id
     for col in ("run", "g m/s2", "M kg", "omega rad/s", "theta deg", "sink s", "drive s",
-                "status", "wall s"):
+                "status", *(("job",) if batch else ()), "wall s"):
         table.add_column(col, justify="left" if col in ("run", "status") else "right",
                          no_wrap=col == "run")
     for s in states:
@@ -226,9 +227,10 @@ def _status_table(states, jobs: int) -> Table:
             s.label, f"{s.spec.gravity:.4g}", f"{s.spec.mass:.4g}",
             f"{s.spec.omega:.4g}", f"{s.spec.theta_deg:+g}", f"{s.spec.sink_time:.3g}",
             f"{s.spec.drive_time:.3g}",
-            f"[{colours[s.status]}]{s.status.value}[/]", "" if wall is None else f"{wall:.0f}",
+            f"[{colours[s.status]}]{s.status.value}[/]", *((s.job or "",) if batch else ()),
+            "" if wall is None else f"{wall:.0f}",
         )
-    eta = eta_seconds(states, jobs)
+    eta = eta_seconds(states, _at_once(states, jobs))
     done = sum(s.status.value in ("done", "reused", "failed") for s in states)
     table.caption = f"{done}/{len(states)} finished; " + (
         f"about {eta / 60:.1f} min left" if eta is not None else "estimating time left after the first run")
@@ -239,32 +241,61 @@ def _progress_line(state, states, jobs: int) -> str:
     from .sweep import eta_seconds
 
     finished = sum(s.status.value in ("done", "reused", "failed") for s in states)
-    eta = eta_seconds(states, jobs)
+    eta = eta_seconds(states, _at_once(states, jobs))
     wall = f" in {state.wall_s:.0f} s" if state.wall_s is not None else ""
+    job = f" (job {state.job})" if state.job else ""
     left = f"; about {eta / 60:.1f} min left" if eta is not None else ""
     return (f"{time.strftime('%H:%M:%S')} [{finished}/{len(states)}] {state.status.value:<7} "
-            f"{state.label}{wall}{left}")
+            f"{state.label}{job}{wall}{left}")
+
+
+def _at_once(states, jobs: int | None) -> int:
+    """Runs at once: ``jobs``, or (None: a batch system decides) as many as run now."""
+    if jobs:
+        return jobs
+    return max(1, sum(s.status.value == "running" for s in states))
 
 
 @command("sweep")
 def sweep_cmd(
     study_file: Path = typer.Argument(..., help="Study YAML (see studies/)."),
     jobs: int = typer.Option(0, "--jobs", "-j", min=0, max=MAX_JOBS, help="Runs at once; 0: one per core."),
-    ranks: int = typer.Option(1, min=1, max=MAX_JOBS, help="MPI ranks per run."),
-    dry_run: bool = typer.Option(False, "--dry-run", help="List the runs and exit; run nothing."),
+    ranks: Optional[int] = typer.Option(None, min=1, max=MAX_JOBS,
+                                        help="MPI ranks per run (default 1, or the cluster profile's)."),
+    dry_run: bool = typer.Option(False, "--dry-run",
+                                 help="List the runs (with --executor slurm: the jobs and their sbatch "
+                                      "options) and exit; run nothing."),
     timeout: Optional[float] = typer.Option(None, callback=positive_seconds, help="Wall-time limit per solver call, s."),
     vtk: bool = typer.Option(False, "--vtk", help="Also write particle and wheel VTK files for ParaView."),
     output: Optional[Path] = typer.Option(None, help="Output folder; default runs/<study name>."),
     wait: bool = typer.Option(False, "--wait",
                               help="If another sweep is writing to the output folder, wait for it to end "
                                    "(default: say who holds it and exit with code 6)."),
+    executor: str = typer.Option("local", "--executor", metavar="local|slurm",
+                                 help="local: run on this machine (default). slurm: one Slurm job per run "
+                                      "and per bed to settle (docs/cluster.md)."),
+    cluster: Optional[Path] = typer.Option(None, "--cluster", metavar="PROFILE.yaml",
+                                           help="Slurm settings from a profile file (docs/cluster.md); "
+                                                "the options below override it."),
+    partition: Optional[str] = typer.Option(None, help="Slurm partition of every job."),
+    account: Optional[str] = typer.Option(None, help="Slurm account charged for the jobs."),
+    time_limit: Optional[str] = typer.Option(None, "--time", metavar="LIMIT",
+                                             help="Slurm time limit of each job: minutes or [D-]HH:MM:SS "
+                                                  "(default 60 min)."),
+    cpus_per_rank: Optional[int] = typer.Option(None, min=1, max=1024,
+                                                help="CPUs per MPI rank (sbatch --cpus-per-task; default 1)."),
+    sbatch_args: list[str] = typer.Option(None, "--sbatch", metavar="--NAME=VALUE",
+                                          help="Another sbatch option for every job (repeatable), "
+                                               "e.g. --sbatch=--qos=short."),
 ) -> None:
     """Run every case of a study: direct target runs and one test per method.
 
     Finished runs are kept, keyed by a hash of their inputs and checked
     against their recorded checksums: a rerun resumes, a changed parameter
     reruns only what it touches, and a damaged result is named and rerun.
-    One sweep at a time writes to an output folder.
+    One sweep at a time writes to an output folder. With --executor slurm
+    each run and each bed to settle is a Slurm job; the results land in
+    the same folders, so either executor resumes the other's sweep.
     """
     from rich.live import Live
 
@@ -273,9 +304,14 @@ def sweep_cmd(
     from .workspace import atomic_write_text
 
     _log_warnings()
+    batch = _batch_executor(executor, cluster, timeout, ranks=ranks, partition=partition, account=account,
+                            time=time_limit, cpus_per_rank=cpus_per_rank, sbatch=sbatch_args or None)
+    ranks = ranks or 1
+    if batch and jobs:
+        raise ConfigError("--jobs: with --executor slurm, Slurm decides how many runs go at once")
     study = load_study(study_file, output_dir=output)
     _warn(study)
-    jobs = jobs or (os.cpu_count() or 1)
+    jobs = None if batch else (jobs or (os.cpu_count() or 1))
     if dry_run:
         states = sweep_mod.plan(study)
         out.print(_status_table(states, jobs))
@@ -284,8 +320,10 @@ def sweep_cmd(
                 err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
         out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
                   f"output: {study.output_dir}")
+        if batch:
+            _print_jobs(batch, study, states)
         return
-    if any(s.status.value == "pending" for s in sweep_mod.plan(study)):
+    if batch is None and any(s.status.value == "pending" for s in sweep_mod.plan(study)):
         _check_solver(ranks)  # once, before any folder is made
     store = sweep_mod.store_of(study)
     on_wait = (lambda holder: err.print(
@@ -295,7 +333,7 @@ def sweep_cmd(
         states = sweep_mod.plan(study)  # after the lock: what another sweep finished counts
         atomic_write_text(study.output_dir / "study.yaml", _resolved_study_text(study))
         run = functools.partial(sweep_mod.sweep, study, jobs=jobs, ranks=ranks, timeout_s=timeout,
-                                write_vtk=vtk, states=states)
+                                write_vtk=vtk, states=states, executor=batch)
         if out.is_terminal:  # a live table
             with Live(_status_table(states, jobs), console=out, refresh_per_second=1) as live:
                 summary = run(on_change=lambda state, all_states: live.update(_status_table(all_states, jobs)))
@@ -320,6 +358,47 @@ def sweep_cmd(
         raise typer.Exit(7)
     if not summary.ok:
         raise typer.Exit(4)
+
+
+def _batch_executor(name: str, profile: Optional[Path], timeout: Optional[float], **options):
+    """The executor named by --executor (None: the local one), with its settings checked."""
+    given = sorted(f"--{k.replace('_', '-')}" for k, v in options.items() if v is not None and k != "ranks")
+    if name == "local":
+        if profile is not None or given:
+            raise ConfigError(f"{', '.join(['--cluster'] * (profile is not None) + given)}: "
+                              "only with --executor slurm")
+        return None
+    if name != "slurm":
+        raise ConfigError(f"--executor: unknown executor {name!r}; choose local or slurm")
+    from .cluster import load_settings
+    from .slurm_sweep import SlurmExecutor
+
+    return SlurmExecutor(load_settings(profile, **options), timeout_s=timeout)
+
+
+def _print_jobs(executor, study, states) -> None:
+    """The Slurm jobs a sweep would submit, with their sbatch options."""
+    jobs = executor.plan_jobs(study, states)
+    if not jobs:
+        out.print("no Slurm job to submit: every run is done")
+        return
+    common = executor.settings.sbatch_options()
+    table = Table(title=f"{len(jobs)} Slurm jobs", expand=False)
+    for col in ("job name", "does", "sbatch options of its own"):
+        table.add_column(col, no_wrap=col == "job name")
+    for job in jobs:
+        what = (f"settles the bed of {len(job.runs)} run(s)" if job.kind == "bed" else job.runs[0].label)
+        own = {k: v for k, v in executor.sbatch_options(job).items() if k not in common and k != "job-name"}
+        table.add_row(job.name, what, " ".join(_flag(k, v) for k, v in own.items()))
+    out.print(table)
+    out.print("sbatch options of every job: " + " ".join(_flag(k, v) for k, v in common.items()),
+              highlight=False, markup=False, soft_wrap=True)
+    out.print(f"in each job: {executor.solver_command()}; job files in {executor.job_folder(study)}",
+              highlight=False, markup=False, soft_wrap=True)
+
+
+def _flag(name: str, value) -> str:
+    return f"--{name}" if value is True else f"--{name}={value}"
 
 
 def _log_warnings() -> None:

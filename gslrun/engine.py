@@ -28,21 +28,32 @@ _ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?:.*$", re.MULTILINE)
 
 @dataclass(frozen=True)
 class LaunchProfile:
-    """How to start the solver: binary, MPI ranks, wall-time limit."""
+    """How to start the solver: binary, MPI ranks and their launcher, wall-time limit.
+
+    ``launcher`` starts the ranks when there are several: ``mpirun``
+    (OpenMPI's; inside a Slurm allocation it takes the allocation's hosts),
+    or ``srun`` (Slurm's, inside an allocation only; the site's MPI plugin,
+    e.g. ``--mpi=pmix``, goes in ``launcher_args``).
+    """
 
     ranks: int = 1
     timeout_s: float | None = None
     binary: str = "liggghts"
     mpirun: str = "mpirun"
+    launcher: str = "mpirun"
+    launcher_args: tuple[str, ...] = ()
 
     def command(self, deck: Path) -> list[str]:
         binary = find_executable(self.binary, "LIGGGHTS")
         # Line-buffered stdout: the binary prints its ERROR line with buffered
         # stdio and then calls MPI_Abort, which would lose it.
         cmd = [find_executable("stdbuf", "stdbuf (coreutils)"), "-oL"]
-        if self.ranks > 1:
+        if self.ranks > 1 and self.launcher == "srun":
+            cmd += [find_executable("srun", "srun (Slurm)"), "--ntasks", str(self.ranks),
+                    "--kill-on-bad-exit=1", *self.launcher_args]
+        elif self.ranks > 1:
             cmd += [find_executable(self.mpirun, "mpirun (OpenMPI)"),
-                    "--allow-run-as-root", "--oversubscribe", "-np", str(self.ranks)]
+                    "--allow-run-as-root", "--oversubscribe", "-np", str(self.ranks), *self.launcher_args]
         cmd += [binary, "-in", str(deck), "-log", LOG_NAME]
         return cmd
 

@@ -209,7 +209,11 @@ class CaseStore:
         folder = self.folder(key)
         with writes(folder / name):
             folder.mkdir(parents=True, exist_ok=True)
-            (folder / DONE).unlink(missing_ok=True)
+            # the latest verdict is the one that counts (a batch job may
+            # have recorded an interruption its sweep then calls a failure)
+            for other in (DONE, FAILED, INTERRUPTED):
+                if other != name:
+                    (folder / other).unlink(missing_ok=True)
             atomic_write_json(folder / name, {"key": key, **record})
 
     def lock(self, wait: bool = False, on_wait=None):

@@ -26,7 +26,7 @@ import time
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Protocol
 
 from . import bedcache, engine
 from .decks import templates_dir
@@ -50,6 +50,7 @@ SCENE_VERSION = 1
 
 class Status(str, enum.Enum):
     PENDING = "pending"
+    QUEUED = "queued"  # submitted to a batch system, waiting there
     RUNNING = "running"
     DONE = "done"
     REUSED = "reused"
@@ -69,6 +70,7 @@ class RunState:
     wall_s: float | None = None
     error: str | None = None
     found: Check = field(default_factory=lambda: Check(CaseState.MISSING))  # what the store held
+    job: str | None = None  # the batch job that runs it (an executor other than the local one)
 
     @property
     def warning(self) -> str | None:
@@ -173,20 +175,27 @@ def bed_cache_dir(study: Study) -> Path:
     return (Path(env) if env else study.output_dir.parent / "beds").resolve()
 
 
-def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,
-                write_vtk: bool = False) -> dict:
-    """Run one wheel case into its folder (made by the store); return its metadata."""
+def wheel_spec(study: Study, state: RunState, write_vtk: bool = False):
+    """The :class:`gslrun.wheel_run.WheelRunSpec` of one run of ``study``."""
     from . import geometry, wheel_run
 
     s = state.spec
     wheel = geometry.WheelGeometry(
         diameter=s.diameter, width=s.width, n_grousers=s.n_grousers,
         grouser_height=s.grouser_height, grouser_thickness=s.grouser_thickness, mass=s.mass)
-    spec = wheel_run.WheelRunSpec(
+    return wheel_run.WheelRunSpec(
         gravity=s.gravity, theta_deg=s.theta_deg, omega=s.omega, wheel=wheel,
         material=study.material, fidelity=study.fidelity,
         sink_time=s.sink_time, drive_time=s.drive_time, output_interval=s.output_interval,
         seed=s.seed, write_vtk=write_vtk)
+
+
+def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,
+                write_vtk: bool = False) -> dict:
+    """Run one wheel case into its folder (made by the store); return its metadata."""
+    from . import wheel_run
+
+    spec = wheel_spec(study, state, write_vtk)
     result = wheel_run.run_wheel(spec, state.folder.resolve(), bed_cache_dir(study), profile)
     walls = result.metadata.get("wall_time_s", {})
     # time in LIGGGHTS (and waiting for a bed another run settles): the rest is ours
@@ -227,22 +236,51 @@ def wheel_cases(study: Study, write_vtk: bool = False) -> CaseKind:
                     run=run, results=RESULT_FILES, bed_cache=bed_cache_dir(study))
 
 
+class Executor(Protocol):
+    """Where and how the pending runs of a sweep run: this machine, or a batch system.
+
+    ``run`` runs the PENDING ``states``, sets each one's status (and wall
+    time, error) as it goes, calls ``on_change`` on every change, and
+    returns the summary. Results go into ``store`` (the study's case store)
+    whoever runs them, so a later sweep resumes whatever executor made them.
+    """
+
+    def run(self, study: Study, store: CaseStore, states: list[RunState], on_change: Listener | None,
+            write_vtk: bool, start: float) -> SweepSummary: ...
+
+
+@dataclass(frozen=True)
+class LocalExecutor:
+    """Runs on this machine: ``jobs`` runs at once, each LIGGGHTS on ``ranks`` MPI ranks (the default)."""
+
+    jobs: int | None = None
+    ranks: int = 1
+    timeout_s: float | None = None
+
+    def run(self, study, store, states, on_change, write_vtk, start) -> SweepSummary:
+        return execute(store, states, wheel_cases(study, write_vtk), self.jobs, self.ranks, self.timeout_s,
+                       on_change, start=start)
+
+
 def sweep(study: Study, jobs: int | None = None, ranks: int = 1, timeout_s: float | None = None,
           on_change: Listener | None = None, write_vtk: bool = False,
-          states: list[RunState] | None = None, wait_for_lock: bool = False) -> SweepSummary:
+          states: list[RunState] | None = None, wait_for_lock: bool = False,
+          executor: Executor | None = None) -> SweepSummary:
     """Run every run of ``study`` not done yet; failures are recorded, others go on.
 
     Holds the output folder's lock throughout (:class:`gslrun.folderlock.FolderBusy`
     if another sweep has it, unless ``wait_for_lock``). Ctrl-C or SIGTERM stops
     the solvers, records the runs under way as interrupted and re-raises
     KeyboardInterrupt; a full disk stops the sweep with ``summary.stopped`` set.
+    ``executor`` runs the runs (default: :class:`LocalExecutor` with ``jobs``,
+    ``ranks`` and ``timeout_s``).
     """
     start = time.perf_counter()
     store = store_of(study)
+    executor = executor or LocalExecutor(jobs, ranks, timeout_s)
     with store.lock(wait=wait_for_lock):
         states = states if states is not None else plan(study)
-        return execute(store, states, wheel_cases(study, write_vtk), jobs, ranks, timeout_s, on_change,
-                       start=start)
+        return executor.run(study, store, states, on_change, write_vtk, start)
 
 
 def execute(store: CaseStore, states: list[RunState], kind: CaseKind, jobs: int | None = None,
@@ -380,7 +418,7 @@ def eta_seconds(states: list[RunState], jobs: int) -> float | None:
     now = time.perf_counter()
     left = 0.0
     for s in states:
-        if s.status == Status.PENDING:
+        if s.status in (Status.PENDING, Status.QUEUED):
             left += rate * s.simulated_time
         elif s.status == Status.RUNNING and s.started is not None:
             left += max(0.0, rate * s.simulated_time - (now - s.started))

@@ -1,0 +1,210 @@
+"""Cluster settings for a sweep on Slurm: a small profile file and CLI options.
+
+A profile is a YAML mapping checked like a study file (an unknown key, a
+wrong type or an impossible value is one message naming the field)::
+
+    partition: compute        # sbatch --partition
+    account: my-project       # sbatch --account
+    time: "04:00:00"          # the time limit of each job: minutes, [D-]HH:MM[:SS] or MM:SS
+    ranks: 4                  # MPI ranks of each run (sbatch --ntasks)
+    cpus_per_rank: 1          # sbatch --cpus-per-task
+    nodes: 1                  # sbatch --nodes
+    mem: 8G                   # sbatch --mem (per node); default: the site's
+    launcher: mpirun          # how LIGGGHTS starts inside the allocation: mpirun or srun
+    launcher_args: []         # extra arguments to it, e.g. ["--mpi=pmix"] for srun
+    sbatch: ["--qos=normal"]  # any other sbatch option, as --name=value or --flag
+    setup: ["module load openmpi"]   # shell lines run in the job before Python starts
+    python: null              # the Python that runs a job; default: this gslrun's own
+    poll_s: 15                # seconds between two looks at the queue
+
+Options given on the command line win over the profile's; the profile's win
+over these defaults.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import pydantic
+
+from .errors import ConfigError
+from .schema_errors import config_error
+from .schema_types import Text, count, real
+from .yamlio import load_yaml
+
+#: sbatch options gslrun sets itself (from the fields above, or per job).
+RESERVED = {"partition", "account", "time", "ntasks", "ntasks-per-node", "cpus-per-task", "nodes",
+            "mem", "job-name", "output", "error", "dependency", "kill-on-invalid-dep", "array",
+            "signal", "open-mode", "wrap"}
+_SBATCH_ARG = re.compile(r"^--([a-z][a-z0-9-]*)(?:=(.+))?$")
+_TIME = re.compile(r"^(?:(\d+)-)?(\d+)(?::(\d+))?(?::(\d+))?$")
+_MEM = re.compile(r"^\d+[KMGT]?$")
+
+
+def time_minutes(value: Any) -> int:
+    """A Slurm time limit as whole minutes (rounded up).
+
+    Accepts a number of minutes or sbatch's forms: ``MM``, ``MM:SS``,
+    ``HH:MM:SS``, ``D-HH``, ``D-HH:MM``, ``D-HH:MM:SS``.
+    """
+    if isinstance(value, bool):
+        raise ValueError(f"expected a time limit, got {value!r}")
+    if isinstance(value, int):
+        minutes = value
+    elif isinstance(value, str):
+        match = _TIME.match(value.strip())
+        if not match:
+            raise ValueError(f"{value!r} is not a Slurm time limit (minutes, HH:MM:SS or D-HH:MM:SS)")
+        days, first, second, third = match.groups()
+        parts = [int(p) for p in (first, second, third) if p is not None]
+        if days is not None:  # D-HH[:MM[:SS]]
+            hours, mins, secs = (parts + [0, 0])[:3]
+            seconds = ((int(days) * 24 + hours) * 60 + mins) * 60 + secs
+        elif len(parts) == 1:  # MM
+            seconds = parts[0] * 60
+        elif len(parts) == 2:  # MM:SS
+            seconds = parts[0] * 60 + parts[1]
+        else:  # HH:MM:SS
+            seconds = (parts[0] * 60 + parts[1]) * 60 + parts[2]
+        minutes = -(-seconds // 60)
+    else:
+        raise ValueError(f"expected a time limit (minutes, or a string such as '04:00:00'), got {value!r}")
+    if minutes < 1:
+        raise ValueError(f"a time limit must be at least one minute, got {value!r}")
+    if minutes > 365 * 24 * 60:
+        raise ValueError(f"a time limit of more than a year ({value!r}) is surely a typo")
+    return minutes
+
+
+def _sbatch_arg(text: str) -> str:
+    match = _SBATCH_ARG.match(text.strip())
+    if not match:
+        raise ValueError(f"{text!r} is not an sbatch option: write it as --name=value or --flag")
+    if match.group(1) in RESERVED:
+        raise ValueError(f"{text!r}: --{match.group(1)} is set by gslrun (use the profile's own field, "
+                         "or leave it to gslrun)")
+    return text.strip()
+
+
+def _mem(text: str) -> str:
+    if not _MEM.match(text):
+        raise ValueError(f"{text!r} is not an sbatch memory size such as 4000, 8G or 512M")
+    return text
+
+
+def _line(text: str) -> str:
+    if "\n" in text:
+        raise ValueError("one shell line per item")
+    return text
+
+
+TimeLimit = Annotated[int, pydantic.BeforeValidator(time_minutes)]
+SbatchArg = Annotated[Text, pydantic.AfterValidator(_sbatch_arg)]
+Mem = Annotated[Text, pydantic.AfterValidator(_mem)]
+Line = Annotated[Text, pydantic.AfterValidator(_line)]
+
+
+class ClusterFile(pydantic.BaseModel):
+    """The profile file's schema; every field may be left out."""
+
+    model_config = pydantic.ConfigDict(extra="forbid")
+    partition: Text | None = None
+    account: Text | None = None
+    time: TimeLimit | None = None
+    ranks: count(ge=1, le=100_000) | None = None
+    cpus_per_rank: count(ge=1, le=1024) | None = None
+    nodes: count(ge=1, le=10_000) | None = None
+    mem: Mem | None = None
+    launcher: Literal["mpirun", "srun"] | None = None
+    launcher_args: list[Text] | None = None
+    sbatch: list[SbatchArg] | None = None
+    setup: list[Line] | None = None
+    python: Text | None = None
+    poll_s: real(gt=0, le=3600) | None = None
+
+
+@dataclass(frozen=True)
+class SlurmSettings:
+    """What every job of a sweep asks Slurm for, and how it starts LIGGGHTS."""
+
+    partition: str | None = None
+    account: str | None = None
+    time_min: int = 60
+    ranks: int = 1
+    cpus_per_rank: int = 1
+    nodes: int = 1
+    mem: str | None = None
+    launcher: str = "mpirun"
+    launcher_args: tuple[str, ...] = ()
+    sbatch: tuple[str, ...] = ()
+    setup: tuple[str, ...] = ()
+    python: str | None = None
+    poll_s: float = 15.0
+
+    @property
+    def time_text(self) -> str:
+        """The time limit as sbatch prints it, D-HH:MM:SS or HH:MM:SS."""
+        days, rest = divmod(self.time_min, 24 * 60)
+        hours, minutes = divmod(rest, 60)
+        clock = f"{hours:02d}:{minutes:02d}:00"
+        return f"{days}-{clock}" if days else clock
+
+    def sbatch_options(self) -> dict[str, str | bool]:
+        """The sbatch options of one job (without its name, logs and dependency), by option name."""
+        options: dict[str, str | bool] = {}
+        if self.partition:
+            options["partition"] = self.partition
+        if self.account:
+            options["account"] = self.account
+        options["time"] = self.time_text
+        options["nodes"] = str(self.nodes)
+        options["ntasks"] = str(self.ranks)
+        options["cpus-per-task"] = str(self.cpus_per_rank)
+        if self.mem:
+            options["mem"] = self.mem
+        for arg in self.sbatch:
+            name, eq, value = arg[2:].partition("=")
+            options[name] = value if eq else True
+        return options
+
+
+def load_settings(profile: Path | None = None, **options: Any) -> SlurmSettings:
+    """The settings of a profile file (if any) with the command line's ``options`` over them.
+
+    ``options`` take the profile's field names; a None leaves the field to
+    the profile or the default. Both are checked by the same schema, so an
+    error names the field and where it came from.
+    """
+    merged: dict[str, Any] = {}
+    if profile is not None:
+        raw = load_yaml(Path(profile))
+        merged.update(_checked(raw, str(profile)).model_dump(exclude_none=True))
+    for name, value in options.items():
+        if value is None or value == [] or value == ():
+            continue
+        flag = "--" + name.replace("_", "-")
+        try:
+            checked = ClusterFile.model_validate({name: list(value) if isinstance(value, tuple) else value})
+        except pydantic.ValidationError as err:
+            reasons = "; ".join(str(config_error(err, flag)).splitlines()[1:]).strip()
+            raise ConfigError(f"{flag}: {reasons.split(': ', 1)[-1]}") from None
+        merged.update(checked.model_dump(exclude_none=True))
+    for name in ("launcher_args", "sbatch", "setup"):
+        if name in merged:
+            merged[name] = tuple(merged[name])
+    if "time" in merged:
+        merged["time_min"] = merged.pop("time")
+    settings = SlurmSettings(**merged)
+    if settings.ranks % settings.nodes:
+        raise ConfigError(f"ranks ({settings.ranks}) must be a multiple of nodes ({settings.nodes}), "
+                          "so every node runs as many ranks")
+    return settings
+
+
+def _checked(raw: dict, source: str) -> ClusterFile:
+    try:
+        return ClusterFile.model_validate(raw)
+    except pydantic.ValidationError as err:
+        raise config_error(err, source) from None

@@ -1,0 +1,135 @@
+"""What a Slurm job of a sweep runs, on its compute node: settle one bed, or run one case.
+
+submitit pickles these functions with their arguments and calls them in
+the job. Each one writes its outcome where the sweep (or any later sweep)
+reads it, so the outcome survives the sweep that submitted the job:
+
+- a run writes its case folder through the case store (``spec.json`` first,
+  then ``done.json``, ``failed.json`` with the error and the log tail, or
+  ``interrupted.json`` when Slurm signalled it), exactly as a local run;
+- a bed goes into the bed cache as :mod:`gslrun.bedcache` lays it out,
+  settled in a temp folder and moved into place.
+
+Any failure is also written to ``<job folder>/<job id>_gslrun_error.txt``
+and raised again, so Slurm records the job as FAILED.
+
+No file lock is taken across nodes: the sweep submits one job per bed and
+one per run, and a run's job starts only after its bed's job succeeded
+(``--dependency=afterok``); a run that finds its bed missing fails rather
+than settle it itself.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import time
+from pathlib import Path
+
+from . import bedcache, engine
+from .bed import BedSpec
+from .errors import GslrunError, Interrupted, SolverError
+from .store import StoreError
+
+
+class JobSignalled(Interrupted):
+    """Slurm signalled the job: scancel, the time limit, or preemption."""
+
+
+def settle_bed(spec: BedSpec, cache: Path, profile: engine.LaunchProfile) -> dict:
+    """Settle the bed of ``spec`` into ``cache`` unless a verified one is there; return its record."""
+    _signals_as_errors()
+    cache = Path(cache)
+    key = spec.key()
+    final = cache / f"bed-{key}"
+    try:
+        if bedcache.check(final, key) is None:
+            return {"bed": key, "settled": False}
+        cache.mkdir(parents=True, exist_ok=True)
+        if final.exists():
+            import shutil
+
+            shutil.rmtree(final)
+        start = time.perf_counter()
+        # bedcache's settle without its per-key flock: this job is the only
+        # writer of this bed (the sweep submits one job per key), and the
+        # shared filesystem of a cluster may not support flock
+        bedcache._settle(spec, cache, final, profile)
+        problem = bedcache.check(final, key)
+        if problem is not None:
+            raise SolverError(f"bed cache entry {final} does not verify after settling: {problem}", folder=final)
+        return {"bed": key, "settled": True, "wall_s": time.perf_counter() - start}
+    except BaseException as exc:
+        _write_error(exc)
+        raise
+
+
+def run_case(study, state, profile: engine.LaunchProfile, write_vtk: bool = False) -> dict:
+    """Run one case of ``study`` into its folder of the case store; return its done record."""
+    from . import sweep, wheel_run
+
+    _signals_as_errors()
+    store = sweep.store_of(study)
+    job = os.environ.get("SLURM_JOB_ID", "?")
+    start = time.perf_counter()
+    try:
+        store.begin(state.key, {"label": state.label, **sweep.run_inputs(study, state.spec, state.fingerprint)})
+        bspec = wheel_run.bed_spec_for(sweep.wheel_spec(study, state, write_vtk))
+        cache = sweep.bed_cache_dir(study)
+        problem = bedcache.check(cache / f"bed-{bspec.key()}", bspec.key())
+        if problem is not None:
+            raise SolverError(f"the bed this run needs is not in the bed cache {cache} ({problem}); "
+                              "the sweep's bed job should have settled it: run the sweep again")
+        meta = sweep.execute_run(study, state, profile, write_vtk)
+        wall = time.perf_counter() - start
+        if not (state.folder / "series.csv").is_file():
+            raise StoreError(f"{state.folder}: the run left no series.csv")
+        return store.finish(state.key, sweep.RESULT_FILES,
+                            {"label": state.label, "wall_s": wall,
+                             "solver_wall_s": float(meta.get("solver_wall_s", wall)),
+                             "executor": "slurm", "slurm_job": job})
+    except (KeyboardInterrupt, Interrupted) as exc:
+        _record(store.interrupt, state.key, f"Slurm job {job} was signalled before the run finished "
+                                            f"(scancel, its time limit or preemption): {exc}")
+        _write_error(exc)
+        raise
+    except BaseException as exc:
+        _record(store.fail, state.key, f"{exc}" if isinstance(exc, GslrunError)
+                else f"{type(exc).__name__}: {exc} (in Slurm job {job})")
+        _write_error(exc)
+        raise
+
+
+def error_file(folder: Path, job_id: str) -> Path:
+    """Where a job of the submitit folder ``folder`` leaves the text of its failure."""
+    return Path(folder) / f"{job_id}_gslrun_error.txt"
+
+
+def _record(what, *args) -> None:
+    try:
+        what(*args)
+    except StoreError:
+        pass  # the disk is full or gone: the sweep sees a case without a marker and says so
+
+
+def _write_error(exc: BaseException) -> None:
+    folder, job = os.environ.get("SUBMITIT_FOLDER"), os.environ.get("SLURM_JOB_ID")
+    if not folder or not job:
+        return
+    text = str(exc) or type(exc).__name__
+    try:
+        error_file(Path(folder), job).write_text(text + "\n")
+    except OSError:
+        pass
+
+
+def _signals_as_errors() -> None:
+    """SIGTERM (scancel, the time limit) stops the run as an interruption.
+
+    submitit ignores SIGTERM in its jobs (it waits for its own warning
+    signal, SIGUSR2); Slurm's SIGTERM must stop LIGGGHTS and leave an
+    ``interrupted.json`` before the SIGKILL that follows.
+    """
+    def handler(signum, frame):
+        raise JobSignalled(f"got {signal.Signals(signum).name}")
+
+    signal.signal(signal.SIGTERM, handler)
