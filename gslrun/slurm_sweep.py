@@ -323,14 +323,17 @@ class _Tracker:
             self._store_failure(state, state.error)
         self.notify(state, self.states)
 
-    def _no_verdict(self, job: PlannedJob, info: slurm_queue.JobInfo, check) -> str:
-        what = {"CANCELLED": "was cancelled (scancel, or by the administrator)",
-                "TIMEOUT": f"reached its time limit ({self.settings.time_text})",
-                "OUT_OF_MEMORY": "ran out of memory (ask for more with --mem)",
+    def _ended(self, info: slurm_queue.JobInfo) -> str:
+        """What became of a job, in words."""
+        return {"CANCELLED": "was cancelled (scancel, or by the administrator)",
+                "TIMEOUT": f"reached its time limit ({self.settings.time_text}; ask for more with --time)",
+                "OUT_OF_MEMORY": "ran out of memory (ask for more with the profile's mem)",
                 "NODE_FAIL": "lost its node", "PREEMPTED": "was preempted",
                 "BOOT_FAIL": "could not boot its node", "DEADLINE": "reached its deadline",
                 slurm_queue.GONE: "ended (Slurm no longer lists it)"}.get(info.state, f"ended {info.describe()}")
-        lines = [f"Slurm job {job.job_id} {what} before the run finished"
+
+    def _no_verdict(self, job: PlannedJob, info: slurm_queue.JobInfo, check) -> str:
+        lines = [f"Slurm job {job.job_id} {self._ended(info)} before the run finished"
                  + (f" [{info.describe()}]" if info.state != slurm_queue.GONE else "")]
         if check.state is not CaseState.MISSING:
             lines.append(f"the case folder says: {check.describe()}")
@@ -345,9 +348,13 @@ class _Tracker:
             log.info("bed %s settled by Slurm job %s", job.key, job.job_id)
             return
         error = _read(slurm_jobs.error_file(self.folder, job.job_id)).strip()
-        reason = error or "\n".join([f"the job {info.describe()} and left no bed ({problem})",
-                                     *_log_tails(self.folder, job.job_id, None)])
-        message = f"its bed could not be settled (Slurm job {job.job_id}, {info.describe()}): {reason}"
+        if info.state == "FAILED" and error:  # the settle failed, and said why
+            message = f"its bed could not be settled (Slurm job {job.job_id}): {error}"
+        else:
+            message = "\n".join([f"its bed could not be settled: Slurm job {job.job_id} {self._ended(info)} "
+                                  f"[{info.describe()}] and left no bed ({problem})"
+                                  + (f"; the job said: {error.splitlines()[0]}" if error else ""),
+                                  *_log_tails(self.folder, job.job_id, None)])
         dropped = []
         for other in self.jobs:
             if other.bed is job and not other.ended:

@@ -22,13 +22,43 @@ def earth_test_of_moon(omega: float = math.pi, wheel: WheelGeometry = WheelGeome
 EARTH_OMEGA = earth_test_of_moon().condition.omega
 
 
+SLURM_START = ROOT / "tests" / "slurm" / "start.sh"
+
+
 def pytest_collection_modifyitems(config, items):
-    if shutil.which("liggghts"):
-        return
-    skip = pytest.mark.skip(reason="LIGGGHTS not installed: run `make install`")
-    for item in items:
-        if "solver" in item.keywords:
-            item.add_marker(skip)
+    missing = []
+    if not shutil.which("liggghts"):
+        missing.append(("solver", "LIGGGHTS not installed: run `make install`"))
+    if not (shutil.which("slurmctld") and shutil.which("slurmd") and shutil.which("munged")):
+        missing.append(("slurm", "Slurm not installed: run `make install` (Debian slurmctld slurmd munge)"))
+    for marker, reason in missing:
+        skip = pytest.mark.skip(reason=reason)
+        for item in items:
+            if marker in item.keywords:
+                item.add_marker(skip)
+
+
+@pytest.fixture(scope="session")
+def slurm():
+    """The single-node Slurm of tests/slurm/start.sh, started if it is not up; yields SLURM_CONF.
+
+    Installed but failing to start is a failure, not a skip: `make test`
+    installs it, so a cluster that does not come up is a bug to see.
+    """
+    import os
+    import subprocess
+
+    done = subprocess.run(["bash", str(SLURM_START)], capture_output=True, text=True, timeout=180)
+    if done.returncode != 0:
+        pytest.fail(f"tests/slurm/start.sh failed:\n{done.stdout}{done.stderr}")
+    conf = done.stdout.strip().splitlines()[-1].removeprefix("export SLURM_CONF=")
+    before = os.environ.get("SLURM_CONF")
+    os.environ["SLURM_CONF"] = conf
+    yield conf
+    if before is None:
+        os.environ.pop("SLURM_CONF", None)
+    else:
+        os.environ["SLURM_CONF"] = before
 
 
 @pytest.fixture

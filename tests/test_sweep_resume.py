@@ -161,3 +161,16 @@ def test_fingerprint_ignores_comments_and_docstrings_but_not_code():
     other = 'def f(x):\n    """Doc."""\n    return x + 2\n'
     assert code_only(code) == code_only(same)
     assert code_only(code) != code_only(other)
+
+
+def test_the_latest_marker_of_a_case_is_the_one_that_counts(tmp_path):
+    # a batch job records an interruption; its sweep then calls it a failure
+    from gslrun.store import CaseState, CaseStore
+
+    store = CaseStore(tmp_path)
+    store.begin("k", {})
+    store.interrupt("k", "signalled")
+    store.fail("k", "Slurm job 7 reached its time limit")
+    check = store.check("k")
+    assert check.state is CaseState.FAILED and "time limit" in check.detail
+    assert not (store.folder("k") / "interrupted.json").exists()

@@ -1,0 +1,121 @@
+"""Cluster settings and the Slurm dry run: checked input, the jobs a sweep would submit.
+
+No Slurm is needed here (tests/test_slurm.py submits to a real one).
+"""
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from gslrun import engine
+from gslrun.cli import app
+from gslrun.cluster import load_settings, time_minutes
+from gslrun.errors import ConfigError
+
+runner = CliRunner()
+
+
+@pytest.mark.parametrize("text, minutes", [
+    (90, 90), ("90", 90), ("30:30", 31), ("1:00:00", 60), ("04:00:00", 240), ("1-00", 1440),
+    ("1-12:30", 2190), ("2-00:00:01", 2881)])
+def test_time_limits_in_sbatch_forms(text, minutes):
+    assert time_minutes(text) == minutes
+
+
+@pytest.mark.parametrize("text", ["", "abc", "1:2:3:4", "0", True, 1.5, "-5"])
+def test_bad_time_limits_are_refused(text):
+    with pytest.raises(ValueError):
+        time_minutes(text)
+
+
+def test_a_profile_with_command_line_options_over_it(tmp_path):
+    profile = tmp_path / "site.yaml"
+    profile.write_text(yaml.safe_dump({"partition": "compute", "account": "rover", "time": "12:00:00",
+                                       "ranks": 8, "cpus_per_rank": 2, "sbatch": ["--qos=long", "--exclusive"],
+                                       "setup": ["module load openmpi"]}))
+    settings = load_settings(profile, ranks=4, partition="debug")
+    options = settings.sbatch_options()
+    assert options == {"partition": "debug", "account": "rover", "time": "12:00:00", "nodes": "1",
+                       "ntasks": "4", "cpus-per-task": "2", "qos": "long", "exclusive": True}
+    assert settings.setup == ("module load openmpi",)
+
+
+@pytest.mark.parametrize("content, named", [
+    ({"partion": "x"}, "partion: unknown key"),
+    ({"ranks": 0}, "ranks:"),
+    ({"ranks": "4"}, "ranks:"),
+    ({"time": "soon"}, "time: 'soon' is not a Slurm time limit"),
+    ({"sbatch": ["qos=long"]}, "sbatch.0: 'qos=long' is not an sbatch option"),
+    ({"sbatch": ["--ntasks=3"]}, "--ntasks is set by gslrun"),
+    ({"mem": "lots"}, "mem: 'lots' is not an sbatch memory size"),
+    ({"launcher": "aprun"}, "launcher:"),
+    ({"poll_s": 0}, "poll_s:"),
+])
+def test_a_bad_profile_names_the_file_and_the_field(tmp_path, content, named):
+    profile = tmp_path / "site.yaml"
+    profile.write_text(yaml.safe_dump(content))
+    with pytest.raises(ConfigError) as err:
+        load_settings(profile)
+    assert str(profile) in str(err.value) and named in str(err.value)
+
+
+def test_ranks_must_fill_the_nodes_evenly():
+    with pytest.raises(ConfigError, match=r"ranks \(6\) must be a multiple of nodes \(4\)"):
+        load_settings(None, ranks=6, nodes=4)
+
+
+def test_bad_cluster_options_are_named(write_study):
+    study = write_study()
+    result = runner.invoke(app, ["sweep", str(study), "--executor", "slurm", "--time", "later", "--dry-run"])
+    assert result.exit_code == 2 and "--time: 'later' is not a Slurm time limit" in result.output
+    result = runner.invoke(app, ["sweep", str(study), "--partition", "compute", "--dry-run"])
+    assert result.exit_code == 2 and "--partition: only with --executor slurm" in result.output
+    result = runner.invoke(app, ["sweep", str(study), "--executor", "pbs", "--dry-run"])
+    assert result.exit_code == 2 and "--executor: unknown executor 'pbs'" in result.output
+    result = runner.invoke(app, ["sweep", str(study), "--executor", "slurm", "-j", "2", "--dry-run"])
+    assert result.exit_code == 2 and "Slurm decides" in result.output
+
+
+def test_the_dry_run_lists_the_jobs_and_their_sbatch_options(write_study, tmp_path, monkeypatch):
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
+    study = write_study()  # 2 conditions x (target, GSL test): 4 runs on 2 beds (lunar, Earth gravity)
+    profile = tmp_path / "site.yaml"
+    profile.write_text(yaml.safe_dump({"partition": "compute", "ranks": 4, "time": "02:00:00"}))
+    result = runner.invoke(app, ["sweep", str(study), "--executor", "slurm", "--cluster", str(profile),
+                                 "--account", "rover", "--sbatch=--qos=short", "--dry-run",
+                                 "--output", str(tmp_path / "out")])
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "6 Slurm jobs" in text
+    assert ("sbatch options of every job: --partition=compute --account=rover --time=02:00:00 --nodes=1 "
+            "--ntasks=4 --cpus-per-task=1 --qos=short") in text
+    assert "in each job: mpirun -np 4 liggghts" in text
+    assert text.count("settles the bed of 2 run(s)") == 2
+    assert text.count("--dependency=afterok:<t.bed.") == 4 and text.count("--kill-on-invalid-dep=yes") == 4
+    assert not (tmp_path / "out" / "slurm").exists(), "a dry run submits nothing"
+
+
+def test_a_bed_in_the_cache_needs_no_job(write_study, tmp_path, monkeypatch):
+    from gslrun import sweep
+    from gslrun.slurm_sweep import SlurmExecutor
+    from gslrun.study import load_study
+
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
+    study = load_study(write_study(), output_dir=tmp_path / "out")
+    executor = SlurmExecutor(load_settings(None))
+    states = sweep.plan(study)
+    assert [j.kind for j in executor.plan_jobs(study, states)] == ["bed", "bed", "run", "run", "run", "run"]
+    states[0].status = sweep.Status.REUSED  # a finished run is not submitted
+    runs = [j for j in executor.plan_jobs(study, states) if j.kind == "run"]
+    assert [j.runs[0].label for j in runs] == [s.label for s in states[1:]]
+
+
+@pytest.mark.skipif(not shutil.which("srun"), reason="srun not installed")
+def test_srun_launches_the_ranks_inside_an_allocation():
+    profile = engine.LaunchProfile(ranks=4, launcher="srun", launcher_args=("--mpi=pmix",))
+    cmd = profile.command(Path("deck.in"))
+    assert cmd[2].endswith("srun") and cmd[3:7] == ["--ntasks", "4", "--kill-on-bad-exit=1", "--mpi=pmix"]
+    assert "mpirun" not in " ".join(cmd)
+    assert engine.LaunchProfile(ranks=1, launcher="srun").command(Path("deck.in"))[2].endswith("liggghts")

@@ -1,0 +1,219 @@
+"""Sweeps through a real Slurm: the single-node cluster of tests/slurm/start.sh.
+
+slurmctld, slurmd and munged are Debian's; every job runs the real
+LIGGGHTS binary on the tiny preset with 2 MPI ranks. With 2 CPUs on the
+node, one 2-rank job runs at a time. Every run drives at lunar gravity on
+one bed (the GSL method with alpha = 1 asks for no Earth test): the first
+test's bed job settles it, the others reuse it (one bed cache for the module).
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import FJS1, ROOT
+
+pytestmark = [pytest.mark.solver, pytest.mark.slurm]
+
+GSLRUN = [sys.executable, "-m", "gslrun.cli"]
+STUDY = {
+    "material": "materials/fjs1.yaml",
+    "target": {"gravity": "moon"},
+    "durations": {"sink": 0.05, "drive": 0.1},
+    "fidelity": {"preset": "tiny", "settle_time": 0.2},
+}
+
+
+@pytest.fixture(scope="module")
+def beds(tmp_path_factory):
+    return tmp_path_factory.mktemp("beds")
+
+
+@pytest.fixture
+def cluster(slurm, beds, tmp_path, monkeypatch):
+    """A study folder, a cluster profile (2 ranks, polling every half second) and the environment.
+
+    Afterwards every job the test's sweeps submitted is cancelled, whatever
+    became of the sweep (a failed test must not leave the queue busy).
+    """
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(beds))
+    (tmp_path / "materials").mkdir()
+    (tmp_path / "materials" / "fjs1.yaml").write_text(FJS1.read_text())
+    profile = tmp_path / "cluster.yaml"
+    profile.write_text(yaml.safe_dump({"ranks": 2, "time": 5, "poll_s": 0.5}))
+    yield tmp_path
+    ids = [e["job"] for path in tmp_path.glob("runs/*/slurm/jobs.json")
+           for e in json.loads(path.read_text()).values()]
+    if ids:
+        subprocess.run(["scancel", *ids], capture_output=True)
+
+
+def write_study(folder: Path, name: str, conditions: dict, methods: dict, drive: float = 0.1) -> Path:
+    """A study at the tiny preset; drives up to 0.5 s share one bed (its length is the minimum)."""
+    path = folder / f"{name}.yaml"
+    path.write_text(yaml.safe_dump({"name": name, **STUDY, "conditions": conditions, "methods": methods,
+                                    "durations": {"sink": 0.05, "drive": drive}}))
+    return path
+
+
+def gslrun(*args, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
+    """Run gslrun; past ``timeout`` it gets SIGTERM (a sweep then cancels its jobs), not SIGKILL."""
+    proc = subprocess.Popen([*GSLRUN, *map(str, args)], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        stdout, stderr = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.terminate()
+        stdout, stderr = proc.communicate(timeout=120)
+        raise AssertionError(f"gslrun {' '.join(map(str, args))} took over {timeout} s:\n{stdout}{stderr}")
+    return subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr)
+
+
+def start_sweep(study: Path, cwd: Path) -> subprocess.Popen:
+    # SIGINT as at a terminal, even where the test runner ignores it
+    return subprocess.Popen([*GSLRUN, "sweep", str(study), "--executor", "slurm", "--cluster", "cluster.yaml"],
+                            cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+
+
+def journal(out: Path) -> dict:
+    return json.loads((out / "slurm" / "jobs.json").read_text())
+
+
+def squeue(job_ids) -> dict[str, str]:
+    text = subprocess.run(["squeue", "--noheader", "--states=all", "--format=%i %T", "--jobs",
+                           ",".join(job_ids)], capture_output=True, text=True).stdout
+    return dict(line.split() for line in text.splitlines() if line.strip())
+
+
+def wait_for(condition, timeout: float, what: str):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = condition()
+        if found:
+            return found
+        time.sleep(0.2)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def running_run(out: Path) -> tuple[str, str] | None:
+    """(key, job id) of a run whose job runs LIGGGHTS now."""
+    if not (out / "slurm" / "jobs.json").is_file():
+        return None
+    runs = {entry["job"]: key for key, entry in journal(out).items() if entry["kind"] == "run"}
+    for job, state in squeue(list(runs)).items():
+        if state == "RUNNING" and (out / "runs" / runs[job] / "stdout.txt").is_file():
+            return runs[job], job
+    return None
+
+
+def test_a_study_of_four_runs_with_two_ranks_each(cluster):
+    study = write_study(cluster, "four", {"grid": {"omega": ["pi"], "theta_deg": [0, 5, 10, 15]}},
+                        {"gsl": {"alpha": 1}})
+    result = gslrun("sweep", study, "--executor", "slurm", "--cluster", "cluster.yaml", cwd=cluster)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "4 run, 0 reused, 0 failed" in result.stdout
+    out = cluster / "runs" / "four"
+    jobs = journal(out)
+    beds = {key: e["job"] for key, e in jobs.items() if e["kind"] == "bed"}
+    runs = {key: e["job"] for key, e in jobs.items() if e["kind"] == "run"}
+    assert len(beds) == 1 and len(runs) == 4, "a job for the bed they share, and one per run"
+    for key, job in runs.items():
+        folder = out / "runs" / key
+        done = json.loads((folder / "done.json").read_text())
+        assert done["executor"] == "slurm" and done["slurm_job"] == job
+        log = (folder / "log.liggghts").read_text()
+        assert "2 by 1 by 1 MPI processor grid" in log and " on 2 procs " in log
+        assert json.loads((folder / "meta.json").read_text())["ranks"] == 2
+        # each run waited for the job that settled its bed, and the bed was not settled again
+        script = (out / "slurm" / f"{job}_submission.sh").read_text()
+        bed_key = json.loads((folder / "meta.json").read_text())["bed"]["key"]
+        assert f"--dependency=afterok:{beds[bed_key]}" in script
+        assert "--ntasks=2" in script
+    assert not [s for s in squeue([*beds.values(), *runs.values()]).values() if s in ("PENDING", "RUNNING")]
+
+    # the results are the store's: a local sweep reuses them, compare reads them
+    again = gslrun("sweep", study, cwd=cluster)
+    assert again.returncode == 0 and "0 run, 4 reused" in again.stdout, again.stdout + again.stderr
+    report = gslrun("compare", study, "--no-plots", cwd=cluster)
+    assert report.returncode == 0, report.stdout + report.stderr
+    assert (out / "report" / "errors.csv").is_file()
+
+
+def test_a_failing_run_is_reported_and_the_others_go_on(cluster, monkeypatch):
+    # the wheel deck of the slope run asks LIGGGHTS for a command it does not know
+    templates = cluster / "templates"
+    templates.mkdir()
+    for path in (ROOT / "templates").glob("*.j2"):
+        text = path.read_text()
+        if path.name == "wheel_drive.j2":
+            text = text.replace('print "GSLRUN_PHASE drive',
+                                '{% if theta_deg > 2 %}not_a_liggghts_command{% endif %}\nprint "GSLRUN_PHASE drive')
+        (templates / path.name).write_text(text)
+    monkeypatch.setenv("GSLRUN_TEMPLATES", str(templates))
+    study = write_study(cluster, "fails", {"grid": {"omega": ["pi"], "theta_deg": [0, 5]}}, {"gsl": {"alpha": 1}})
+    result = gslrun("sweep", study, "--executor", "slurm", "--cluster", "cluster.yaml", cwd=cluster)
+    assert result.returncode == 4, result.stdout + result.stderr
+    assert "1 run, 0 reused, 1 failed" in result.stdout
+    assert "failed: target w=1pi th=+5 s1" in result.stderr
+    assert "not_a_liggghts_command" in result.stderr and "log tail" in result.stderr
+    out = cluster / "runs" / "fails"
+    runs = {e["name"]: key for key, e in journal(out).items() if e["kind"] == "run"}
+    assert not [n for n in runs if ".bed." in n], "the beds of the first test are reused"
+    failed = out / "runs" / runs["fails.run.target_w=1pi_th=+5_s1"]
+    record = json.loads((failed / "failed.json").read_text())
+    assert "Unknown command" in record["error"] and "log tail" in record["error"]
+    assert (out / "runs" / runs["fails.run.target_w=1pi_th=+0_s1"] / "done.json").is_file()
+
+
+def test_resume_after_scancel_of_a_running_job(cluster):
+    study = write_study(cluster, "resume", {"grid": {"omega": ["pi"], "theta_deg": [0, 10]}}, {"gsl": {"alpha": 1}},
+                        drive=0.3)
+    out = cluster / "runs" / "resume"
+    sweep = start_sweep(study, cluster)
+    try:
+        key, job = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
+        subprocess.run(["scancel", job], check=True)
+        stdout, stderr = sweep.communicate(timeout=120)
+    finally:
+        sweep.kill()
+    assert sweep.returncode == 4, stdout + stderr
+    assert "1 run, 0 reused, 1 failed" in stdout
+    assert f"Slurm job {job} was cancelled" in stderr
+    record = json.loads((out / "runs" / key / "failed.json").read_text())
+    assert "was cancelled" in record["error"]
+
+    again = gslrun("sweep", study, "--executor", "slurm", "--cluster", "cluster.yaml", cwd=cluster)
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert "1 run, 1 reused, 0 failed" in again.stdout
+    assert (out / "runs" / key / "done.json").is_file()
+
+
+def test_ctrl_c_of_the_sweep_cancels_its_jobs(cluster):
+    study = write_study(cluster, "stop", {"grid": {"omega": ["pi"], "theta_deg": [0, 15]}}, {"gsl": {"alpha": 1}},
+                        drive=0.3)
+    out = cluster / "runs" / "stop"
+    sweep = start_sweep(study, cluster)
+    try:
+        key, job = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
+        sweep.send_signal(signal.SIGINT)
+        stdout, stderr = sweep.communicate(timeout=90)
+    finally:
+        sweep.kill()
+    assert sweep.returncode == 130, stdout + stderr
+    ids = [e["job"] for e in journal(out).values()]
+    assert len(ids) == 2
+    cancelled = stderr.split("Slurm job(s) of this sweep that had not ended:")[-1].split()
+    assert "stopping: cancelled the" in stderr and job in cancelled, stderr
+    assert not [s for s in squeue(ids).values() if s in ("PENDING", "RUNNING", "COMPLETING")]
+    assert (out / "runs" / key / "interrupted.json").is_file()
+    for other in journal(out):  # the one queued behind it, unless it ran already
+        folder = out / "runs" / other
+        assert (folder / "interrupted.json").is_file() != (folder / "done.json").is_file()
+    assert "interrupted; finished cases are kept" in stderr
