@@ -119,3 +119,13 @@ def test_srun_launches_the_ranks_inside_an_allocation():
     assert cmd[2].endswith("srun") and cmd[3:7] == ["--ntasks", "4", "--kill-on-bad-exit=1", "--mpi=pmix"]
     assert "mpirun" not in " ".join(cmd)
     assert engine.LaunchProfile(ranks=1, launcher="srun").command(Path("deck.in"))[2].endswith("liggghts")
+
+
+def test_the_profile_in_docs_cluster_md_is_valid(tmp_path):
+    text = (Path(__file__).resolve().parent.parent / "docs" / "cluster.md").read_text()
+    block = text.split("```yaml\n", 1)[1].split("```", 1)[0]
+    profile = tmp_path / "site.yaml"
+    profile.write_text(block)
+    settings = load_settings(profile)
+    assert settings.ranks == 4 and settings.time_min == 240 and settings.partition == "compute"
+    assert settings.sbatch_options()["constraint"] == "skylake"
