@@ -13,14 +13,19 @@ reads it, so the outcome survives the sweep that submitted the job:
 Any failure is also written to ``<job folder>/<job id>_gslrun_error.txt``
 and raised again, so Slurm records the job as FAILED.
 
-No file lock is taken across nodes: the sweep submits one job per bed and
-one per run, and a run's job starts only after its bed's job succeeded
+No file lock is relied on across nodes: the sweep submits one job per bed
+and one per run, and a run's job starts only after its bed's job succeeded
 (``--dependency=afterok``); a run that finds its bed missing fails rather
-than settle it itself.
+than settle it itself. (A bed job still takes the bed cache's flock where
+the filesystem has one, for a local sweep that shares the cache.)
 """
 from __future__ import annotations
 
+import contextlib
+import errno
+import fcntl
 import os
+import shutil
 import signal
 import time
 from pathlib import Path
@@ -45,15 +50,13 @@ def settle_bed(spec: BedSpec, cache: Path, profile: engine.LaunchProfile) -> dic
         if bedcache.check(final, key) is None:
             return {"bed": key, "settled": False}
         cache.mkdir(parents=True, exist_ok=True)
-        if final.exists():
-            import shutil
-
-            shutil.rmtree(final)
-        start = time.perf_counter()
-        # bedcache's settle without its per-key flock: this job is the only
-        # writer of this bed (the sweep submits one job per key), and the
-        # shared filesystem of a cluster may not support flock
-        bedcache._settle(spec, cache, final, profile)
+        with _lock_if_possible(cache / f".bed-{key}.lock"):
+            if bedcache.check(final, key) is None:  # a local sweep sharing the cache settled it
+                return {"bed": key, "settled": False}
+            if final.exists():
+                shutil.rmtree(final)
+            start = time.perf_counter()
+            bedcache._settle(spec, cache, final, profile)
         problem = bedcache.check(final, key)
         if problem is not None:
             raise SolverError(f"bed cache entry {final} does not verify after settling: {problem}", folder=final)
@@ -97,6 +100,30 @@ def run_case(study, state, profile: engine.LaunchProfile, write_vtk: bool = Fals
                 else f"{type(exc).__name__}: {exc} (in Slurm job {job})")
         _write_error(exc)
         raise
+
+
+@contextlib.contextmanager
+def _lock_if_possible(path: Path):
+    """The bed cache's per-key flock where the filesystem has flock; nothing where it has not.
+
+    Nothing relies on it across nodes (this job is the bed's only writer:
+    the sweep submits one job per key). It is taken so that a local sweep
+    sharing the cache neither settles the same bed at the same time nor
+    takes this job's temp folder for one a dead process left.
+    """
+    try:
+        handle = open(path, "a+")
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+    except OSError as err:
+        if err.errno not in (errno.ENOSYS, errno.EOPNOTSUPP, errno.ENOLCK, errno.EINVAL):
+            raise
+        yield  # e.g. Lustre mounted without flock
+        return
+    try:
+        yield
+    finally:
+        fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+        handle.close()
 
 
 def error_file(folder: Path, job_id: str) -> Path:

@@ -149,7 +149,8 @@ class SlurmExecutor:
         jobs = self.plan_jobs(study, states)
         if not jobs:
             return SweepSummary(states, time.perf_counter() - start)
-        slurm_queue.command("squeue")
+        for name in ("sbatch", "squeue", "scancel"):
+            slurm_queue.command(name)
         folder = self.job_folder(study)
         folder.mkdir(parents=True, exist_ok=True)
         previous = sweep._sigterm_as_interrupt()

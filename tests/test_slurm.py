@@ -8,6 +8,7 @@ test's bed job settles it, the others reuse it (one bed cache for the module).
 """
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -22,6 +23,9 @@ from conftest import FJS1, ROOT
 pytestmark = [pytest.mark.solver, pytest.mark.slurm]
 
 GSLRUN = [sys.executable, "-m", "gslrun.cli"]
+#: How much longer than on a quiet 2-core machine things may take (a busy
+#: developer's machine runs these niced behind other work: set it to 10).
+PATIENCE = float(os.environ.get("GSLRUN_SLURM_TEST_PATIENCE", "1"))
 STUDY = {
     "material": "materials/fjs1.yaml",
     "target": {"gravity": "moon"},
@@ -46,7 +50,7 @@ def cluster(slurm, beds, tmp_path, monkeypatch):
     (tmp_path / "materials").mkdir()
     (tmp_path / "materials" / "fjs1.yaml").write_text(FJS1.read_text())
     profile = tmp_path / "cluster.yaml"
-    profile.write_text(yaml.safe_dump({"ranks": 2, "time": 5, "poll_s": 0.5}))
+    profile.write_text(yaml.safe_dump({"ranks": 2, "time": 30, "poll_s": 0.5}))
     yield tmp_path
     ids = [e["job"] for path in tmp_path.glob("runs/*/slurm/jobs.json")
            for e in json.loads(path.read_text()).values()]
@@ -62,15 +66,16 @@ def write_study(folder: Path, name: str, conditions: dict, methods: dict, drive:
     return path
 
 
-def gslrun(*args, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
+def gslrun(*args, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
     """Run gslrun; past ``timeout`` it gets SIGTERM (a sweep then cancels its jobs), not SIGKILL."""
     proc = subprocess.Popen([*GSLRUN, *map(str, args)], cwd=cwd, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
+    timeout *= PATIENCE
     try:
         stdout, stderr = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         proc.terminate()
-        stdout, stderr = proc.communicate(timeout=120)
+        stdout, stderr = proc.communicate(timeout=120 * PATIENCE)
         raise AssertionError(f"gslrun {' '.join(map(str, args))} took over {timeout} s:\n{stdout}{stderr}")
     return subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr)
 
@@ -93,7 +98,7 @@ def squeue(job_ids) -> dict[str, str]:
 
 
 def wait_for(condition, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
+    deadline = time.monotonic() + timeout * PATIENCE
     while time.monotonic() < deadline:
         found = condition()
         if found:
@@ -180,7 +185,7 @@ def test_resume_after_scancel_of_a_running_job(cluster):
     try:
         key, job = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
         subprocess.run(["scancel", job], check=True)
-        stdout, stderr = sweep.communicate(timeout=120)
+        stdout, stderr = sweep.communicate(timeout=120 * PATIENCE)
     finally:
         sweep.kill()
     assert sweep.returncode == 4, stdout + stderr
@@ -195,15 +200,16 @@ def test_resume_after_scancel_of_a_running_job(cluster):
     assert (out / "runs" / key / "done.json").is_file()
 
 
-def test_ctrl_c_of_the_sweep_cancels_its_jobs(cluster):
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
+def test_stopping_the_sweep_cancels_its_jobs(cluster, stop):
     study = write_study(cluster, "stop", {"grid": {"omega": ["pi"], "theta_deg": [0, 15]}}, {"gsl": {"alpha": 1}},
                         drive=0.3)
     out = cluster / "runs" / "stop"
     sweep = start_sweep(study, cluster)
     try:
         key, job = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
-        sweep.send_signal(signal.SIGINT)
-        stdout, stderr = sweep.communicate(timeout=90)
+        sweep.send_signal(stop)
+        stdout, stderr = sweep.communicate(timeout=90 * PATIENCE)
     finally:
         sweep.kill()
     assert sweep.returncode == 130, stdout + stderr
@@ -217,3 +223,27 @@ def test_ctrl_c_of_the_sweep_cancels_its_jobs(cluster):
         folder = out / "runs" / other
         assert (folder / "interrupted.json").is_file() != (folder / "done.json").is_file()
     assert "interrupted; finished cases are kept" in stderr
+
+
+def test_a_sweep_killed_outright_leaves_its_jobs_to_the_next_one(cluster):
+    study = write_study(cluster, "adopt", {"grid": {"omega": ["pi"], "theta_deg": [0, 20]}}, {"gsl": {"alpha": 1}},
+                        drive=0.3)
+    out = cluster / "runs" / "adopt"
+    first = start_sweep(study, cluster)
+    try:
+        wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
+        first.kill()  # SIGKILL: no chance to cancel anything
+        first.communicate(timeout=30 * PATIENCE)
+    finally:
+        first.kill()
+    submitted = sorted(e["job"] for e in journal(out).values())
+    alive = [j for j, state in squeue(submitted).items() if state in ("PENDING", "RUNNING")]
+    assert alive, "the jobs outlive the sweep that submitted them"
+    second = gslrun("sweep", study, "--executor", "slurm", "--cluster", "cluster.yaml", cwd=cluster)
+    assert second.returncode == 0, second.stdout + second.stderr
+    # the first run may have ended before the second sweep looked: then it is reused
+    assert re.search(r"runs: (2 run, 0 reused|1 run, 1 reused), 0 failed", second.stdout), second.stdout
+    assert all((out / "runs" / key / "done.json").is_file() for key in journal(out))
+    for job in alive:
+        assert f"following Slurm job {job}" in second.stderr
+    assert sorted(e["job"] for e in journal(out).values()) == submitted, "nothing was submitted twice"

@@ -18,7 +18,7 @@ export SLURM_CONF=$CONF
 
 say() { echo "start.sh: $*" >&2; }
 
-for bin in munged slurmctld slurmd sinfo; do
+for bin in munged munge slurmctld slurmd sinfo; do
   command -v "$bin" >/dev/null || { say "$bin not found: run 'make apt' (Debian slurmctld slurmd slurm-client munge)"; exit 1; }
 done
 
@@ -71,21 +71,22 @@ PartitionName=debug Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
 CONF
 
 # munge: Debian's package made the key; the daemon runs as its own user
-if ! pgrep -x munged >/dev/null; then
+if ! munge -n >/dev/null 2>&1; then
   install -d -o munge -g munge -m 0755 /run/munge
   install -d -o munge -g munge -m 0700 /var/lib/munge /var/log/munge
   [ -s /etc/munge/munge.key ] || { say "no /etc/munge/munge.key (reinstall munge)"; exit 1; }
   runuser -u munge -- /usr/sbin/munged
 fi
 
-# (re)start the Slurm daemons on this configuration
+# (re)start the Slurm daemons on this configuration; -c: a test cluster
+# starts with an empty queue, not with the jobs of an earlier machine's run
 for daemon in slurmctld slurmd; do
   if [ -f "$DIR/$daemon.pid" ] && kill -0 "$(cat "$DIR/$daemon.pid")" 2>/dev/null; then
     kill "$(cat "$DIR/$daemon.pid")" || true
     sleep 1
   fi
 done
-slurmctld -f "$CONF"
+slurmctld -c -f "$CONF"
 slurmd -f "$CONF"
 
 for _ in $(seq 1 60); do
