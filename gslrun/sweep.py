@@ -197,7 +197,7 @@ def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,
 
     spec = wheel_spec(study, state, write_vtk)
     result = wheel_run.run_wheel(spec, state.folder.resolve(), bed_cache_dir(study), profile)
-    metadata = record_steady_state(result, s.n_grousers, s.omega)
+    metadata = record_steady_state(result, state.spec.n_grousers, state.spec.omega)
     walls = metadata.get("wall_time_s", {})
     # time in LIGGGHTS (and waiting for a bed another run settles): the rest is ours
     solver = float(walls.get("bed", 0.0)) + float(walls.get("wheel_deck", 0.0))
