@@ -34,12 +34,13 @@ def test_knob_variants_move_one_knob_at_a_time():
     from conftest import FJS1
 
     base = get_fidelity("standard")
-    variants = bench.knob_variants(base, load_material(FJS1), bench.full_plan().knob_steps)
+    material = load_material(FJS1)
+    variants = bench.knob_variants(base, material, bench.full_plan().knob_steps)
     assert len(variants) > 10
     assert variants[0].fidelity == base
     for v in variants[1:]:
         changed = [f.name for f in dataclasses.fields(base) if getattr(v.fidelity, f.name) != getattr(base, f.name)]
-        changed += ["rolling_model"] if v.material.rolling_model != "cdt" else []
+        changed += ["rolling_model"] if v.material.rolling_model != material.rolling_model else []
         assert changed == [v.knob], v.name
 
 

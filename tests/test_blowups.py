@@ -39,7 +39,7 @@ MESH_LOST = "Mesh (id wheel): Mesh elements have been lost / left the domain"
 def _spec(omega=OMEGA, mass=3.0, fidelity=None, drive=0.6, **kw):
     fid = fidelity or get_fidelity("tiny")
     return WheelRunSpec(gravity=G, theta_deg=0.0, omega=omega, wheel=WheelGeometry(mass=mass),
-                        material=load_material(ROOT / "studies" / "materials" / "fjs1.yaml"),
+                        material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
                         fidelity=fid, sink_time=0.25, drive_time=drive,
                         output_interval=fid.output_interval, bed_length=BED_LENGTH, **kw)
 

@@ -1,5 +1,7 @@
 """A real sweep of two runs at the tiny preset, then compare: files, finite errors."""
 import math
+import shutil
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -16,6 +18,9 @@ def test_sweep_then_compare_on_the_real_binary(write_study, tmp_path, monkeypatc
     out = tmp_path / "out"
     study = write_study({"conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
                          "durations": {"sink": 0.2, "drive": 0.5}})
+    # The error bounds below were set on the untuned soil; the calibrated one
+    # sinks the tiny preset's wheel ~6 mm, half a grain, where h is mostly noise.
+    shutil.copy(Path(__file__).parent / "data" / "fjs1-untuned.yaml", study.parent / "materials" / "fjs1.yaml")
     result = runner.invoke(app, ["sweep", str(study), "--output", str(out), "--jobs", "2"])
     assert result.exit_code == 0, result.output
     assert "2 run, 0 reused, 0 failed" in result.output

@@ -19,7 +19,7 @@ knobs:                    # each value moved alone from the base
   bed_width_factor: [1.5]
   bed_depth_factor: [0.3]
   output_interval: [0.01]
-  rolling_model: [epsd2, none]       # the material's, not the fidelity's
+  rolling_model: [cdt, none]         # the material's (the shipped FJS-1 is epsd2), not the fidelity's
   freeze_beyond: [null, 1.0, 0.5]    # null: the whole bed integrated
   stiffness_scales_with_gravity: [true]
 presets: [quick, standard]           # scored at every condition, with their GSL tests
