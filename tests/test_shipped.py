@@ -60,7 +60,7 @@ def test_init_from_another_example_and_name(elsewhere):
     raw = yaml.safe_load((elsewhere / "paper" / "study.yaml").read_text())
     assert raw["name"] == "moon-2026" and raw["conditions"]["grid"]["theta_deg"] == [-10, -5, 0, 5, 10]
     dry = runner.invoke(app, ["sweep", "paper/study.yaml", "--dry-run"])
-    assert dry.exit_code == 0 and "20 runs" in dry.output, dry.output
+    assert dry.exit_code == 0 and "60 runs" in dry.output, dry.output  # 10 conditions x 2 runs x 3 seeds
 
 
 def test_init_from_a_benchmark_example_copies_the_material_it_names(elsewhere):
