@@ -124,10 +124,9 @@ def test_shipped_studies_load():
     from conftest import STUDIES
 
     paper = load_study(STUDIES / "omura2025.yaml")
-    assert len(paper.cases) == 10 and len(paper.runs()) == 20
+    assert len(paper.cases) == 30 and len(paper.runs()) == 60  # 10 conditions x 3 seeds
     quick = load_study(STUDIES / "quick.yaml")
     assert quick.fidelity.name == "quick" and len(quick.runs()) >= 2
     before = load_study(STUDIES / "benchmarks" / "omura2025-before.yaml")
     assert before.fidelity.freeze_beyond is None and not before.fidelity.stiffness_scales_with_gravity
-    # the same cases as the paper study, only the scene differs
-    assert [c.condition for c in before.cases] == [c.condition for c in paper.cases]
+    assert sorted({c.condition for c in before.cases}, key=repr) == sorted({c.condition for c in paper.cases}, key=repr)

@@ -62,7 +62,9 @@ def test_material_change_reruns_everything(write_study, tmp_path, monkeypatch):
     out = tmp_path / "out"
     sweep.sweep(load_study(path, output_dir=out), jobs=1)
     material = path.parent / "materials" / "fjs1.yaml"
-    material.write_text(material.read_text().replace("value: 0.7,", "value: 0.71,"))
+    text = material.read_text()
+    assert "value: 0.45\n" in text  # the rolling friction of the shipped soil
+    material.write_text(text.replace("value: 0.45\n", "value: 0.46\n", 1))
     summary = sweep.sweep(load_study(path, output_dir=out), jobs=1)
     assert summary.count(sweep.Status.DONE) == 4
 

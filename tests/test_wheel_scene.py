@@ -33,7 +33,7 @@ PROFILE = LaunchProfile(ranks=1, timeout_s=300)
 def _spec(theta, **kw):
     fid = get_fidelity("tiny")
     return WheelRunSpec(gravity=G, theta_deg=theta, omega=OMEGA, wheel=WheelGeometry(),
-                        material=load_material(ROOT / "studies" / "materials" / "fjs1.yaml"),
+                        material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
                         fidelity=fid, sink_time=SINK, drive_time=DRIVE,
                         output_interval=fid.output_interval, **kw)
 
