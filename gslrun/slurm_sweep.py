@@ -142,9 +142,6 @@ class SlurmExecutor:
 
     def run(self, study, store, states, on_change, write_vtk, start) -> SweepSummary:
         notify = on_change or (lambda state, all_states: None)
-        for state in states:
-            if state.status == Status.PENDING and state.warning:
-                log.warning("%s", state.warning)
         study = _absolute(study)
         jobs = self.plan_jobs(study, states)
         if not jobs:
@@ -157,6 +154,9 @@ class SlurmExecutor:
         tracker = _Tracker(self, study, store, states, notify, folder)
         try:
             tracker.adopt(jobs)
+            for job in jobs:  # a run whose job an earlier sweep left running is not run again
+                if job.kind == "run" and not job.adopted and job.runs[0].warning:
+                    log.warning("%s", job.runs[0].warning)
             tracker.submit(jobs, write_vtk)
             tracker.follow()
         except BaseException:
