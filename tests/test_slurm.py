@@ -231,19 +231,30 @@ def test_a_sweep_killed_outright_leaves_its_jobs_to_the_next_one(cluster):
     out = cluster / "runs" / "adopt"
     first = start_sweep(study, cluster)
     try:
-        wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
+        key, running = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
         first.kill()  # SIGKILL: no chance to cancel anything
         first.communicate(timeout=30 * PATIENCE)
     finally:
         first.kill()
     submitted = sorted(e["job"] for e in journal(out).values())
-    alive = [j for j, state in squeue(submitted).items() if state in ("PENDING", "RUNNING")]
-    assert alive, "the jobs outlive the sweep that submitted them"
-    second = gslrun("sweep", study, "--executor", "slurm", "--cluster", "cluster.yaml", cwd=cluster)
-    assert second.returncode == 0, second.stdout + second.stderr
-    # the first run may have ended before the second sweep looked: then it is reused
-    assert re.search(r"runs: (2 run, 0 reused|1 run, 1 reused), 0 failed", second.stdout), second.stdout
-    assert all((out / "runs" / key / "done.json").is_file() for key in journal(out))
-    for job in alive:
-        assert f"following Slurm job {job}" in second.stderr
+    (queued,) = [e["job"] for e in journal(out).values() if e["kind"] == "run" and e["job"] != running]
+    # the queued job waits (held) until the next sweep has said it follows it
+    subprocess.run(["scontrol", "hold", queued], check=True, capture_output=True)
+    second = subprocess.Popen([*GSLRUN, "sweep", str(study), "--executor", "slurm", "--cluster", "cluster.yaml"],
+                              cwd=cluster, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    said = []
+    try:
+        for line in second.stderr:  # the sweep says whom it follows before it waits for them
+            said.append(line)
+            if f"following Slurm job {queued}" in line:
+                break
+        subprocess.run(["scontrol", "release", queued], check=True, capture_output=True)
+        stdout, rest = second.communicate(timeout=300 * PATIENCE)
+    finally:
+        subprocess.run(["scontrol", "release", queued], capture_output=True)
+        second.kill()
+    stderr = "".join(said) + rest
+    assert second.returncode == 0, stdout + stderr
+    assert f"following Slurm job {queued}" in stderr and "0 failed" in stdout
+    assert all((out / "runs" / k / "done.json").is_file() for k, e in journal(out).items() if e["kind"] == "run")
     assert sorted(e["job"] for e in journal(out).values()) == submitted, "nothing was submitted twice"
