@@ -52,6 +52,9 @@ JOURNAL = "jobs.json"
 PASSED_ENV = ("GSLRUN_BED_CACHE", "GSLRUN_TEMPLATES")
 #: After cancelling, how long to wait for the jobs to end before marking their runs interrupted.
 CANCEL_WAIT_S = 60.0
+#: How long a job Slurm calls ended may take to write its run's marker (after
+#: SIGTERM it writes interrupted.json and exits) before the sweep writes its own.
+LAST_WORD_S = 15.0
 #: How long squeue may keep failing before the sweep gives up (its jobs are left alone).
 QUEUE_PATIENCE_S = 600.0
 
@@ -69,6 +72,7 @@ class PlannedJob:
     job_id: str | None = None
     adopted: bool = False          # submitted by an earlier sweep, still alive
     ended: bool = False
+    ended_seen: float | None = None  # when squeue first called it ended
 
     @property
     def dependency(self) -> str | None:
@@ -304,12 +308,18 @@ class _Tracker:
             state.status = Status.QUEUED
             self.notify(state, self.states)
         elif not info.alive:
-            self._run_ended(job, info)
+            check = self.store.check(state.key)
+            if check.state is CaseState.STARTED:
+                # Slurm calls a cancelled job ended while its processes still
+                # handle the signal: give the job its last word first
+                job.ended_seen = job.ended_seen or time.monotonic()
+                if time.monotonic() - job.ended_seen < LAST_WORD_S:
+                    return
+            self._run_ended(job, info, check)
 
-    def _run_ended(self, job: PlannedJob, info: slurm_queue.JobInfo) -> None:
+    def _run_ended(self, job: PlannedJob, info: slurm_queue.JobInfo, check) -> None:
         job.ended = True
         state = job.runs[0]
-        check = self.store.check(state.key)
         if check.state is CaseState.DONE:
             state.status = Status.DONE
             state.wall_s = float(check.record.get("wall_s") or _since(state.started) or 0.0)
