@@ -296,6 +296,20 @@ def allow_launches() -> None:
         _REFUSING[0] = False
 
 
+def solver_processes(folder: str | Path):
+    """(pid, /proc/<pid>) of each ``liggghts`` process whose working folder is ``folder``."""
+    folder = str(Path(folder).resolve())
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            if os.readlink(entry / "cwd") != folder or "liggghts" not in (entry / "comm").read_text():
+                continue
+        except OSError:
+            continue
+        yield int(entry.name), entry
+
+
 class CpuSampler:
     """CPU time of the LIGGGHTS processes running in ``folder``.
 
@@ -338,17 +352,10 @@ class CpuSampler:
                 return
 
     def _sample(self) -> None:
-        for entry in Path("/proc").iterdir():
-            if not entry.name.isdigit():
-                continue
+        for pid, proc in solver_processes(self.folder):
             try:
-                if os.readlink(entry / "cwd") != self.folder:
-                    continue
-                stat = (entry / "stat").read_text()
+                stat = (proc / "stat").read_text()
             except OSError:
-                continue
-            name = stat[stat.index("(") + 1:stat.rindex(")")]
-            if "liggghts" not in name:
-                continue
+                continue  # it ended between the listing and the read
             fields = stat[stat.rindex(")") + 2:].split()
-            self.seen[int(entry.name)] = (int(fields[11]) + int(fields[12])) / self._tick
+            self.seen[pid] = (int(fields[11]) + int(fields[12])) / self._tick

@@ -34,7 +34,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
-from gslrun.engine import LaunchProfile  # noqa: E402
+from gslrun.engine import LaunchProfile, solver_processes  # noqa: E402
 from gslrun.geometry import WheelGeometry  # noqa: E402
 from gslrun.materials import load_material  # noqa: E402
 from gslrun.paper_scene import segment  # noqa: E402
@@ -65,20 +65,13 @@ class PeakRss:
 
     def _loop(self) -> None:
         while not self._stop.wait(self.interval):
-            for entry in Path("/proc").iterdir():
-                if not entry.name.isdigit():
-                    continue
+            for pid, proc in solver_processes(self.folder):
                 try:
-                    if os.readlink(entry / "cwd") != self.folder:
-                        continue
-                    status = (entry / "status").read_text()
+                    m = re.search(r"VmHWM:\s+(\d+) kB", (proc / "status").read_text())
                 except OSError:
                     continue
-                if "\nName:\tliggghts" not in "\n" + status:
-                    continue
-                m = re.search(r"VmHWM:\s+(\d+) kB", status)
                 if m:
-                    self.peaks[int(entry.name)] = max(self.peaks.get(int(entry.name), 0.0), int(m.group(1)) / 1024)
+                    self.peaks[pid] = max(self.peaks.get(pid, 0.0), int(m.group(1)) / 1024)
 
 
 def one_run(fid, out: Path, ranks: int, label: str, sink: float, drive: float) -> dict:
