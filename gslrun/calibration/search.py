@@ -359,6 +359,15 @@ class Point:
     settled: bool = True  # False: a packing jittered instead of settling (runner.agitated_cases)
     failed: str = ""  # why a test of this point did not finish ("" when all did)
 
+    def score(self, targets: dict[str, float], scale: dict[str, float]) -> None:
+        """Means, errors and verdicts from the packings measured so far."""
+        self.measured = {t: float(np.mean([q[t] for q in self.packings])) for t in TARGETS}
+        self.misfit = misfit(self.measured, targets, scale)
+        self.errors = scaled_errors(self.measured, targets, scale)
+        self.settled = all(getattr(e, "settled", True) for e in self.evaluations)
+        # an agitated packing describes no static soil: never a match
+        self.within_tolerance = within_tolerance(self.measured, targets, scale) and self.settled
+
     def spread(self) -> dict[str, float]:
         """max - min over the packings, per quantity (0 for one packing)."""
         if not self.packings:
@@ -489,20 +498,15 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
                 if on_point:
                     on_point(pt)
                 continue
-            per = [{t: float(m[t]) for t in TARGETS} for m, _e in got]
             evs = [e for _m, e in got]
-            mean = {t: float(np.mean([q[t] for q in per])) for t in TARGETS}
             pt = Point(index=len(points), parameters=p, unit=[float(v) for v in to_unit(p, bounds, transform)],
-                       measured=mean, packings=per, evaluations=evs,
-                       misfit=misfit(mean, targets, scale), errors=scaled_errors(mean, targets, scale),
-                       # an agitated packing describes no static soil: never a match
-                       within_tolerance=(within_tolerance(mean, targets, scale)
-                                         and all(getattr(e, "settled", True) for e in evs)),
-                       settled=all(getattr(e, "settled", True) for e in evs),
+                       measured={}, packings=[{t: float(m[t]) for t in TARGETS} for m, _e in got],
+                       evaluations=evs, misfit=math.inf, errors={}, within_tolerance=False,
                        # the packings run side by side: the slowest is the point's elapsed time
                        wall_time_s=(max(float(getattr(e, "wall_time_s", 0.0)) for e in evs)
                                     if all(hasattr(e, "wall_time_s") for e in evs) else wall),
                        reused=all(bool(getattr(e, "reused", False)) for e in evs), stage=stage)
+            pt.score(targets, scale)
             points.append(pt)
             record.evaluations.append(pt.to_record())
             if on_point:
@@ -548,11 +552,7 @@ def _confirm(best: Point, packings: int, evaluate_point: PointEvaluator, targets
         got = list(pool.map(lambda k: evaluate_point(best.parameters, k), extra))
     best.packings += [{t: float(m[t]) for t in TARGETS} for m, _e in got]
     best.evaluations += [e for _m, e in got]
-    best.measured = {t: float(np.mean([q[t] for q in best.packings])) for t in TARGETS}
-    best.misfit = misfit(best.measured, targets, scale)
-    best.errors = scaled_errors(best.measured, targets, scale)
-    best.settled = all(getattr(e, "settled", True) for e in best.evaluations)
-    best.within_tolerance = within_tolerance(best.measured, targets, scale) and best.settled
+    best.score(targets, scale)
     rec = best.to_record()
     rec["confirmed_on_packings"] = len(best.packings)
     record.evaluations[best.index] = rec
