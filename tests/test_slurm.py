@@ -8,7 +8,6 @@ test's bed job settles it, the others reuse it (one bed cache for the module).
 """
 import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -177,17 +176,25 @@ def test_a_failing_run_is_reported_and_the_others_go_on(cluster, monkeypatch):
     assert (out / "runs" / runs["fails.run.target_w=1pi_th=+0_s1"] / "done.json").is_file()
 
 
+def interrupt_a_run(study, cluster, out, act, wait_s):
+    """Start a Slurm sweep of ``study``, wait for one of its runs' LIGGGHTS, call
+    ``act(sweep, job)``; return (sweep, run key, job id, stdout, stderr) once the sweep ends."""
+    sweep = start_sweep(study, cluster)
+    try:
+        key, job = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
+        act(sweep, job)
+        stdout, stderr = sweep.communicate(timeout=wait_s * PATIENCE)
+    finally:
+        sweep.kill()
+    return sweep, key, job, stdout, stderr
+
+
 def test_resume_after_scancel_of_a_running_job(cluster):
     study = write_study(cluster, "resume", {"grid": {"omega": ["pi"], "theta_deg": [0, 10]}}, {"gsl": {"alpha": 1}},
                         drive=0.3)
     out = cluster / "runs" / "resume"
-    sweep = start_sweep(study, cluster)
-    try:
-        key, job = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
-        subprocess.run(["scancel", job], check=True)
-        stdout, stderr = sweep.communicate(timeout=120 * PATIENCE)
-    finally:
-        sweep.kill()
+    sweep, key, job, stdout, stderr = interrupt_a_run(
+        study, cluster, out, lambda _sweep, job: subprocess.run(["scancel", job], check=True), 120)
     assert sweep.returncode == 4, stdout + stderr
     assert "1 run, 0 reused, 1 failed" in stdout
     assert f"Slurm job {job} was cancelled" in stderr
@@ -205,13 +212,8 @@ def test_stopping_the_sweep_cancels_its_jobs(cluster, stop):
     study = write_study(cluster, "stop", {"grid": {"omega": ["pi"], "theta_deg": [0, 15]}}, {"gsl": {"alpha": 1}},
                         drive=0.3)
     out = cluster / "runs" / "stop"
-    sweep = start_sweep(study, cluster)
-    try:
-        key, job = wait_for(lambda: running_run(out), 120, "a run's LIGGGHTS to start")
-        sweep.send_signal(stop)
-        stdout, stderr = sweep.communicate(timeout=90 * PATIENCE)
-    finally:
-        sweep.kill()
+    sweep, key, job, stdout, stderr = interrupt_a_run(
+        study, cluster, out, lambda sweep, _job: sweep.send_signal(stop), 90)
     assert sweep.returncode == 130, stdout + stderr
     ids = [e["job"] for e in journal(out).values()]
     assert len(ids) == 2
