@@ -99,7 +99,7 @@ provenance:
   rolling_model: epsd2
   command: gslrun calibrate --material studies/materials/fjs1-search-epsd2.yaml --fidelity
     standard --search --budget 9 --jobs 2 --out runs/calibration/fjs1-epsd2-search
-  date: '2026-12-15T02:18:57Z'
+  date: '2026-12-15T03:33:02Z'
   from_material_file: studies/materials/fjs1-search-epsd2.yaml
   fidelity: standard
   grain_radius_m: 0.005
@@ -115,19 +115,19 @@ provenance:
   evaluations_spent: 9
   stopped_because: budget spent
   best_index: 2
-  best_measured: &id001
+  best_measured:
     min_bulk_density: 1521.5430494179936
     cohesion: 549.4151740077278
     friction_angle: 37.00821744001672
   packings: 1
-  best_measured_packings: &id002
+  best_measured_packings:
   - min_bulk_density: 1513.7973161498717
     cohesion: 406.7108345219128
     friction_angle: 38.374495167522504
   - min_bulk_density: 1529.2887826861158
     cohesion: 692.119513493543
     friction_angle: 35.64193971251095
-  best_spread: &id003
+  best_spread:
     min_bulk_density: 15.491466536244161
     cohesion: 285.4086789716302
     friction_angle: 2.732555455011557
@@ -148,7 +148,7 @@ provenance:
       cohesion: 1930.3373606269404
       friction_angle: 31.155344169018633
     misfit: 68.2986509853207
-    wall_time_s: 0.09123509199889668
+    wall_time_s: 0.2018951530008053
     reused: true
     packings: 1
     settled: false
@@ -185,7 +185,7 @@ provenance:
       cohesion: 467.64086353646917
       friction_angle: 31.37992910920101
     misfit: 45.17281391448037
-    wall_time_s: 0.08497020799950405
+    wall_time_s: 0.1977559939987259
     reused: true
     packings: 1
     settled: true
@@ -217,14 +217,26 @@ provenance:
       sliding_friction: 0.4
       rolling_friction: 0.45
       cohesion_energy_density: 62500.0
-    measured: *id001
+    measured:
+      min_bulk_density: 1521.5430494179936
+      cohesion: 549.4151740077278
+      friction_angle: 37.00821744001672
     misfit: 20.583098694638906
-    wall_time_s: 0.08026915800110146
+    wall_time_s: 0.20586939100030577
     reused: true
     packings: 2
     settled: true
-    measured_packings: *id002
-    spread: *id003
+    measured_packings:
+    - min_bulk_density: 1513.7973161498717
+      cohesion: 406.7108345219128
+      friction_angle: 38.374495167522504
+    - min_bulk_density: 1529.2887826861158
+      cohesion: 692.119513493543
+      friction_angle: 35.64193971251095
+    spread:
+      min_bulk_density: 15.491466536244161
+      cohesion: 285.4086789716302
+      friction_angle: 2.732555455011557
     std:
       min_bulk_density: 10.954121038302723
       cohesion: 201.8144123103341
@@ -286,7 +298,7 @@ provenance:
       cohesion: 1267.1536683657412
       friction_angle: 32.5670603232399
     misfit: 72.47632635577162
-    wall_time_s: 0.08052146200134302
+    wall_time_s: 0.17918655999892508
     reused: true
     packings: 1
     settled: true
@@ -358,8 +370,8 @@ provenance:
       cohesion: 1378.9007323954218
       friction_angle: 33.46603260234816
     misfit: 66.78214422097649
-    wall_time_s: 706.3233764020006
-    reused: false
+    wall_time_s: 0.04381688600187772
+    reused: true
     packings: 1
     settled: true
     measured_packings:
@@ -395,8 +407,8 @@ provenance:
       cohesion: 352.85532757526755
       friction_angle: 40.621862788152015
     misfit: 22.044113418760467
-    wall_time_s: 732.8356778129983
-    reused: false
+    wall_time_s: 0.04769543799920939
+    reused: true
     packings: 1
     settled: true
     measured_packings:
@@ -432,8 +444,8 @@ provenance:
       cohesion: 573.999558107835
       friction_angle: 42.540665509335454
     misfit: 23.140545528008758
-    wall_time_s: 561.8937304709998
-    reused: false
+    wall_time_s: 0.060010192999470746
+    reused: true
     packings: 1
     settled: true
     measured_packings:
