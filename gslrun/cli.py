@@ -277,14 +277,16 @@ def _estimate_summary(states, costs, ranks: int) -> str:
     beds = {c.bed.key: c.bed for c in todo}
     run_h = sum(c.core_hours for c in todo)
     lo, hi = sum(b.core_hours_min for b in beds.values()), sum(b.core_hours_max for b in beds.values())
-    lines = [f"estimate at {ranks} rank(s) per run: {len(todo)} runs to do, {run_h:.3g} core-hours "
-             f"({run_h / ranks:.3g} h of wall time one after another on {ranks} rank(s) each); "
-             f"{len(beds)} beds to settle if not cached "
-             f"({lo:.3g}-{hi:.3g} core-hours):"]
+    def h(x: float) -> str:
+        return f"{x:,.0f}" if x >= 100 else f"{x:.3g}"
+
+    lines = [f"estimate at {ranks} rank(s) per run: {len(todo)} runs to do, {h(run_h)} core-hours "
+             f"({h(run_h / ranks)} h of wall time one after another on {ranks} rank(s) each); "
+             f"{len(beds)} beds to settle if not cached ({h(lo)}-{h(hi)} core-hours):"]
     for b in beds.values():
-        lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m at g = {b.gravity:.4g}: "
-                     f"{b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
-                     f"{b.core_hours_min:.3g}-{b.core_hours_max:.3g} core-hours")
+        lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}, "
+                     f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
+                     f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours")
     lines.append(source_line())
     return "\n".join(lines)
 

@@ -50,28 +50,24 @@ class Measured:
     machine: str
 
 
-#: Measured 2026-12-15 on this project's 2-core machine while a calibration
-#: search and other sessions' runs held it (load average 15 on 2 cores), so
-#: CPU caches were shared and the figure is likely low. Throughput: one
-#: wheel deck on 1 rank, the paper grain on a bed segment, 5,464 grains,
-#: 14,155 steps in 35.2 CPU s (the command below; docs/cluster.md).
-#: Memory: peak resident memory per rank, 43.7 MB with 2,732 grains per rank
-#: (that scene on 2 ranks) and 118 MB with 57,800 (a 115,643-grain bed
-#: settling on 2 ranks, tests/mpi_scaling.py). The 2-rank efficiency could
-#: not be measured on this loaded machine (docs/cluster.md): ``make scaling``
-#: measures it on a quiet one.
+#: Measured 2026-12-15 03:11-03:27 UTC with tests/mpi_scaling.py (``make
+#: scaling``) on this project's 2-core machine, nearly quiet by then (load
+#: average 1.6-2.8, mostly these runs): the paper grain on a 0.9 x 0.2 x
+#: 0.03 m bed segment, 115,643 grains, the wheel deck for 966 steps, twice
+#: at each rank count (docs/cluster.md, "Throughput and MPI scaling").
+#: Throughput: 2.34 and 2.24 M particle-steps per CPU second on 1 rank.
+#: Efficiency: 49.0 and 51.1 s wall on 1 rank, 25.4 and 25.5 s on 2 ranks,
+#: a speedup of 1.97. Memory: peak resident memory of a rank, 192.8 MB with
+#: 115,643 grains (1 rank) and 117.0 MB with 57,822 (2 ranks).
 MEASURED = Measured(
-    psteps_per_cpu_s=2.2e6,
-    efficiency_2=None,
-    memory_base_mb=40.0,
-    memory_kb_per_grain=1.35,
+    psteps_per_cpu_s=2.29e6,
+    efficiency_2=0.98,
+    memory_base_mb=41.0,
+    memory_kb_per_grain=1.34,
     date="2026-12-15",
-    command=("gslrun wheel-run --fidelity paper --set end_margin_factor=0.05 --set max_bed_length=0.26 "
-             "--set min_bed_length_factor=1.7333333 --set bed_depth_factor=0.07 --set bed_width_factor=1 "
-             "--set settle_time=0.05 --set settle_ke_per_grain=1e-3 --gravity 9.81 --sink 0.02 --drive 0.2 "
-             "--ranks 1 --case C --beds B"),
-    scene="the paper grain on a 0.26 x 0.094 x 0.0105 m bed, 5,464 grains, 1 rank",
-    machine="a 2-core Intel Xeon under load",
+    command="nice -n 19 .venv/bin/python tests/mpi_scaling.py",
+    scene="the paper grain on a 0.9 x 0.2 x 0.03 m bed, 115,643 grains",
+    machine="a 2-core Intel Xeon, nearly quiet",
 )
 
 
@@ -80,6 +76,7 @@ class BedEstimate:
     key: str
     dims: BedDims
     gravity: float
+    seed: int
     grains: int
     steps_min: int
     steps_max: int
@@ -147,7 +144,7 @@ def _bed(spec: BedSpec, ranks: int, measured: Measured) -> BedEstimate:
     # one chunk inserts, then min_chunks..max_chunks chunks settle (templates/bed_settle.j2)
     lo = (1 + ctx["min_chunks"]) * ctx["chunk_steps"]
     hi = (1 + ctx["max_chunks"]) * ctx["chunk_steps"]
-    return BedEstimate(spec.key(), spec.dims, spec.gravity, grains, lo, hi,
+    return BedEstimate(spec.key(), spec.dims, spec.gravity, spec.seed, grains, lo, hi,
                        core_hours(grains * lo, ranks, measured), core_hours(grains * hi, ranks, measured))
 
 
