@@ -372,6 +372,7 @@ def sweep_cmd(
         from . import estimate
 
         states = sweep_mod.plan(seeding.realised(study))
+        ranks = batch.settings.ranks if batch else ranks  # a profile's ranks per job count too
         costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=ranks)
         out.print(_status_table(states, jobs, costs))
         for s in states:

@@ -104,3 +104,15 @@ def test_dry_run_estimate_counts_grains_and_steps_of_the_runs(write_study, tmp_p
         assert cost.grains == estimate.grains_in(fid, BedDims(2.4, 0.2, 0.3)) > 2_500_000
         assert cost.wall_hours == pytest.approx(cost.core_hours / 2)
     assert len({c.bed.key for c in costs}) == 2  # one bed per gravity
+
+
+def test_dry_run_on_slurm_estimates_at_the_profiles_ranks(write_study, tmp_path, monkeypatch):
+    import yaml
+
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
+    profile = tmp_path / "site.yaml"
+    profile.write_text(yaml.safe_dump({"partition": "compute", "ranks": 4}))
+    result = runner.invoke(app, ["sweep", str(write_study()), "--executor", "slurm", "--cluster", str(profile),
+                                 "--dry-run", "--output", str(tmp_path / "out")])
+    assert result.exit_code == 0, result.output
+    assert "estimate at 4 rank(s) per run" in result.output and "--ntasks=4" in result.output
