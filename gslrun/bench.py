@@ -25,7 +25,7 @@ from typing import Callable, Iterable
 
 import pandas as pd
 
-from . import gsl, integrity, scoring, sweep, tables, wheel_run
+from . import frozen_cost, gsl, integrity, scoring, sweep, tables, wheel_run
 from .benchplan import (BenchPlan, Condition, Durations, earth_condition, earth_test,  # noqa: F401 (re-exported)
                         full_plan, load_plan, parse_candidate, quick_plan, target_condition,
                         with_candidates)
@@ -248,7 +248,7 @@ def write_table(rows: list[dict], path_stem: Path, title: str, notes: list[str])
 
 # ---- the benchmark as a whole ----------------------------------------------------
 
-SECTIONS = ("knobs", "presets", "gsl", "stability", "spread")
+SECTIONS = ("knobs", "presets", "gsl", "stability", "spread", "frozen")
 
 
 def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS, jobs: int = 1,
@@ -295,6 +295,13 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     base_variant = Variant(plan.base, "preset", base, material)
     seeded = [point(base_variant, first, first.gravity, first.omega, seed=sd) for sd in plan.seeds]
 
+    unfrozen = point(Variant("nothing frozen", "frozen", dataclasses.replace(base, freeze_beyond=None), material),
+                     first, first.gravity, first.omega)
+    frozen = [point(Variant(f"frozen beyond {w:g} D, {'parked' if parked else 'resident'}", "frozen",
+                            dataclasses.replace(base, freeze_beyond=w, park_far_field=parked), material),
+                    first, first.gravity, first.omega)
+              for w in plan.frozen_windows for parked in (True, False)]
+
     wanted: list[Point] = []
     if {"knobs", "presets", "gsl"} & set(sections):
         wanted += list(refs.values())
@@ -308,6 +315,8 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
         wanted += stability
     if "spread" in sections:
         wanted += [p for ps in replicas.values() for p in ps] + seeded
+    if "frozen" in sections and frozen:
+        wanted += [unfrozen] + frozen
     todo = list({id(p): p for p in wanted}.values())
     run_points(todo, out, wheel, jobs=jobs, profile=profile, on_progress=on_progress, run=run)
 
@@ -355,6 +364,15 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
                      "rmse_s_between_runs: mean pairwise RMSE of the pitch-averaged slip series, the floor "
                      "under an RMSE between two single runs."])
         written["spread"] = out / "spread.md"
+    if "frozen" in sections and frozen:
+        rows = frozen_cost.frozen_cost_rows(frozen, unfrozen)
+        write_table(rows, out / "frozen_cost", "What frozen soil costs",
+                    [f"Condition `{first.name}`, base `{plan.base}`, one bed. cost_vs_active_only: solver CPU per "
+                     "step over what the run's mean active grains cost at the nothing-frozen run's CPU per "
+                     "grain-step (1: frozen soil is free). frozen_cost_share: a frozen grain's cost as a share "
+                     "of an active one's. parked: only a shell of frozen grains is in the scene "
+                     "(see gslrun/wheel_run.py, freeze_window); resident: every frozen grain is."])
+        written["frozen"] = out / "frozen_cost.md"
     atomic_write_json(out / "bench.json", {
         "sections": list(sections), "wall_s": time.perf_counter() - start, "jobs": jobs,
         "reference": _describe(refs[first.name]) if refs[first.name].status == "ok" else None,

@@ -64,6 +64,7 @@ class BenchPlan:
     replicas: int = 1  # runs per scene in the spread section (start shifts on one bed)
     spread: tuple[tuple[str, dict], ...] = ()  # (name, changes to the base) scored with replicas
     seeds: tuple[int, ...] = ()  # bed seeds of the base scene in the spread section
+    frozen_windows: tuple[float, ...] = ()  # freeze_beyond values [D] of the frozen-cost section
     source: Path | None = None  # the plan file
 
 
@@ -118,6 +119,12 @@ class SpreadSection(_Strict):
     scenes: list[SpreadScene] = []
 
 
+class FrozenSection(_Strict):
+    """The frozen-soil cost: the base scene with these windows, parked and resident."""
+
+    windows: list[real(gt=0, le=100)] = []  # freeze_beyond, wheel diameters
+
+
 class PlanFile(_Strict):
     base: Text
     reference: SceneItem
@@ -127,6 +134,7 @@ class PlanFile(_Strict):
     presets: list[Text] = []
     stability: StabilitySection
     spread: SpreadSection = SpreadSection()
+    frozen: FrozenSection = FrozenSection()
 
 
 # ---- reading a plan -------------------------------------------------------------
@@ -175,7 +183,7 @@ def load_plan(path: Path) -> BenchPlan:
         stability_durations=Durations(stab.durations.sink, stab.durations.drive),
         stability_condition=stability_condition,
         replicas=parsed.spread.replicas, spread=tuple(spread), seeds=tuple(parsed.spread.seeds),
-        source=path)
+        frozen_windows=tuple(parsed.frozen.windows), source=path)
 
 
 def full_plan() -> BenchPlan:

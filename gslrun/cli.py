@@ -715,7 +715,7 @@ def bench_cmd(
                              "Default: the shipped full plan."),
     section: list[str] = typer.Option(
         None, "--section", "-s",
-        help="Run only these sections (repeatable): knobs, presets, gsl, stability, spread. Default: all."),
+        help="Run only these sections (repeatable): knobs, presets, gsl, stability, spread, frozen. Default: all."),
     folder: Path = typer.Option(Path("runs/bench"), "--out", help="Folder for points, tables and plots."),
     material: Optional[Path] = typer.Option(
         None, help="Material file. Default: the shipped FJS-1 (studies/materials/fjs1.yaml)."),

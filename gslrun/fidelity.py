@@ -79,6 +79,12 @@ class Fidelity:
     # are not computed; the window follows the wheel between deck chunks.
     # None integrates the whole bed.  See docs/benchmarks.md for its cost.
     freeze_beyond: float | None = None
+    # Parked far field: frozen soil more than a thin shell away from the window
+    # is taken out of the scene (ahead: written to slab files, read back when
+    # the window reaches it; behind: deleted), so that the solver's cost follows
+    # the active soil. False keeps every frozen grain resident (the layout
+    # before 2026-12-15, kept for the benchmark). Only with freeze_beyond.
+    park_far_field: bool = True
 
     def __post_init__(self) -> None:
         problems = field_problems(asdict(self))
@@ -221,8 +227,9 @@ def field_problems(values: dict) -> list[tuple[str, str]]:
             problems.append((name, f"must be a finite number, got {value!r}"))
         elif not within(value, interval):
             problems.append((name, f"must lie in {interval}, got {value!r}"))
-    if not isinstance(values.get("stiffness_scales_with_gravity"), bool):
-        problems.append(("stiffness_scales_with_gravity", "must be true or false"))
+    for flag in ("stiffness_scales_with_gravity", "park_far_field"):
+        if not isinstance(values.get(flag), bool):
+            problems.append((flag, "must be true or false"))
     return problems
 
 
@@ -246,7 +253,7 @@ def _field_value(name: str, value, annotation: str):
 
 
 # Read by the wheel deck only; changing them must not settle a new bed.
-DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond"})
+DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond", "park_far_field"})
 
 # Figures measured on this machine are in docs/wheel-scene.md.
 PRESETS: dict[str, Fidelity] = {

@@ -173,6 +173,7 @@ class LogFacts:
     skin_ratio_max: float | None = None  # f_ts[3]: displacement per step / skin
     complete: bool = False
     active_counts: list = field(default_factory=list)  # grains in the frozen far field's window, per update
+    resident_counts: list = field(default_factory=list)  # soil grains in the scene (active + frozen), per update
 
     def phase_totals(self, phase: str) -> dict:
         runs = [r for r in self.runs if r[0] == phase]
@@ -224,6 +225,8 @@ def parse_log(text: str) -> LogFacts:
             facts.sunk = {k: _num(v) for k, v in kv.items()}
         elif name == "WINDOW":
             facts.active_counts.append(int(_num(kv.get("active", "nan"))))
+            if "resident" in kv:
+                facts.resident_counts.append(int(_num(kv["resident"])))
         elif name == "HUB":
             facts.hub_mass = _num(kv.get("mass", "nan"))
     facts.rayleigh_measured, facts.skin_ratio_max = _timestep_check(text)

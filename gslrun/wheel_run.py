@@ -197,7 +197,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
         "z_max": min(z0 + 0.5 * wheel.diameter, box["zhi"] - r_out - 0.1 * wheel.diameter),
         "x_min": r_out + 0.5 * fid.max_radius,
         "x_stop": length - fid.start_x(wheel),  # the same clear margin as at the start
-        "freeze": freeze_window(fid, wheel, v_rim, chunk_steps * dt),
+        "freeze": freeze_window(fid, wheel, v_rim, chunk_steps * dt, x0, length),
         "write_vtk": spec.write_vtk,
         "vtk_every": max(1, int(round(max(spec.output_interval, 0.02) / dt))),
         # for the record
@@ -205,16 +205,39 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
     }
 
 
-def freeze_window(fid, wheel: WheelGeometry, v_rim: float, chunk_time: float) -> dict | None:
-    """Distances behind and ahead of the axle kept active (None: the whole bed).
+def freeze_window(fid, wheel: WheelGeometry, v_rim: float, chunk_time: float,
+                  x_start: float, length: float) -> dict | None:
+    """The frozen far field: the window kept active around the axle, and where
+    the soil beyond it is parked (None: the whole bed is active).
 
     Ahead, the window also holds the travel one chunk can reach at the rim
     speed plus the travel margin, so the wheel never meets frozen soil.
+    With ``park_far_field``, only a frozen shell of ``shell`` (two of the
+    largest grains: what a window grain can touch) stays on each side. The
+    soil ahead is parked in slabs, each read back once the window's front
+    plus its shell reaches it; the soil behind the rear shell is deleted.
     """
     if fid.freeze_beyond is None:
         return None
     reach = wheel.outer_radius + fid.freeze_beyond * wheel.diameter
-    return {"behind": reach, "ahead": reach + v_rim * chunk_time * (1.0 + fid.travel_margin)}
+    step = v_rim * chunk_time * (1.0 + fid.travel_margin)
+    window = {"behind": reach, "ahead": reach + step}
+    if not fid.park_far_field:
+        return {**window, "park": None}
+    shell = 4.0 * fid.max_radius
+    # a slab holds at least one chunk's advance: one read per update at most
+    width = max(step, shell)
+    first = x_start + window["ahead"] + shell
+    edges = []
+    lo = first
+    while lo < length:
+        edges.append(lo)
+        lo += width
+    if len(edges) > 1 and length - edges[-1] < 0.5 * width:
+        edges.pop()  # no thin last slab (it may hold no grain)
+    slabs = [{"index": i + 1, "lo": e, "hi": (edges[i + 1] if i + 1 < len(edges) else None)}
+             for i, e in enumerate(edges)]
+    return {**window, "park": {"shell": shell, "slab_width": width, "slabs": slabs}}
 
 
 def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
@@ -259,6 +282,9 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
         except SolverError as err:
             _raise_if_blowup(err, case_dir, bed, ctx)
             raise
+        finally:
+            for parked in case_dir.glob("park*.dump"):
+                parked.unlink()  # the parked far field's slabs: scratch, the bed holds them
     log_text = run.stdout_path.read_text(errors="replace")
     facts = parse_log(log_text)
     log_tail = tail(run.stdout_path)
@@ -314,7 +340,7 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
         # per CPU-second of the solver processes: independent of other load on the machine
         "solver_cpu_time_s": cpu.cpu_s,
         "particle_steps_per_cpu_s": (_all_particle_steps(facts) / cpu.cpu_s) if cpu.cpu_s else None,
-        "frozen_far_field": _window_record(ctx["freeze"], facts.active_counts, bed.n_grains),
+        "frozen_far_field": _window_record(ctx["freeze"], facts, bed.n_grains),
         "mesh": {k: report[k] for k in ("n_triangles", "min_angle_deg", "max_neighbours", "degenerate")},
         "ranks": profile.ranks,
         "steady": steady,
@@ -328,12 +354,22 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     return WheelResult(series=series, metadata=meta, case_dir=case_dir)
 
 
-def _window_record(freeze: dict | None, active_counts: list, n_grains: int) -> dict | None:
+def _window_record(freeze: dict | None, facts, n_grains: int) -> dict | None:
     if freeze is None:
         return None
-    mean_active = float(np.mean(active_counts)) if active_counts else math.nan
-    return {**freeze, "updates": len(active_counts), "mean_active_grains": mean_active,
-            "mean_active_fraction": mean_active / n_grains if n_grains else math.nan}
+    active = facts.active_counts
+    mean_active = float(np.mean(active)) if active else math.nan
+    record = {"behind": freeze["behind"], "ahead": freeze["ahead"], "updates": len(active),
+              "mean_active_grains": mean_active,
+              "mean_active_fraction": mean_active / n_grains if n_grains else math.nan,
+              "parked": freeze["park"] is not None}
+    if freeze["park"] is not None:
+        resident = facts.resident_counts
+        mean_resident = float(np.mean(resident)) if resident else math.nan
+        record.update({"shell": freeze["park"]["shell"], "slab_width": freeze["park"]["slab_width"],
+                       "slabs": len(freeze["park"]["slabs"]), "mean_resident_grains": mean_resident,
+                       "mean_resident_fraction": mean_resident / n_grains if n_grains else math.nan})
+    return record
 
 
 def _all_particle_steps(facts) -> int:

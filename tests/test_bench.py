@@ -50,8 +50,8 @@ def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
     from conftest import FJS1
 
     written = bench.run_bench(load_material(FJS1), tmp_path, bench.quick_plan(),
-                              sections=("knobs", "gsl", "stability", "spread"))
-    for name in ("knobs", "pareto", "gsl", "stability", "spread"):
+                              sections=("knobs", "gsl", "stability", "spread", "frozen"))
+    for name in ("knobs", "pareto", "gsl", "stability", "spread", "frozen"):
         assert written[name].is_file(), name
     import pandas as pd
 
@@ -71,6 +71,13 @@ def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
     # a shifted start and another bed seed each give a different run
     assert spread.loc["tiny", "s_sd"] > 0 and spread.loc["tiny (bed seeds)", "h_sd"] > 0
     assert spread.loc["tiny", "noise_h"] > 0 and math.isfinite(spread.loc["tiny", "err_h"])
+    frozen = pd.read_csv(tmp_path / "frozen_cost.csv").set_index("layout")
+    assert (frozen["status"] == "ok").all()
+    assert set(frozen.index) == {"nothing frozen", "parked", "resident"}
+    assert frozen.loc["nothing frozen", "cost_vs_active_only"] == pytest.approx(1.0)
+    # parked: fewer grains in the scene than frozen-but-resident, the same active window
+    assert frozen.loc["parked", "resident_share"] < frozen.loc["resident", "resident_share"] == pytest.approx(1.0)
+    assert frozen.loc["parked", "active_share"] == pytest.approx(frozen.loc["resident", "active_share"], rel=0.05)
 
 
 def test_report_only_runs_nothing_and_marks_missing_points(tmp_path):

@@ -94,3 +94,33 @@ def test_wheel_run_set_reads_values_as_a_study_file_does():
     assert fid.youngs_modulus == 2e7 and fid.freeze_beyond is None
     with pytest.raises(ConfigError, match="--set fidelity.youngs_modulus: expected a number"):
         _with_overrides(get_fidelity("standard"), ["youngs_modulus=stiff"])
+
+
+def test_parked_far_field_slabs_tile_the_bed_ahead_of_the_window():
+    import dataclasses
+
+    from gslrun.wheel_run import freeze_window
+
+    fid = get_fidelity("standard")
+    wheel = WheelGeometry()
+    x0, length = 0.16, 1.3
+    win = freeze_window(fid, wheel, v_rim=0.5, chunk_time=0.05, x_start=x0, length=length)
+    park = win["park"]
+    slabs = park["slabs"]
+    assert park["shell"] == pytest.approx(4 * fid.max_radius)  # two of the largest grains
+    assert slabs[0]["lo"] == pytest.approx(x0 + win["ahead"] + park["shell"])
+    assert slabs[-1]["hi"] is None  # the last slab runs to the far wall
+    for a, b in zip(slabs, slabs[1:]):
+        assert a["hi"] == pytest.approx(b["lo"])  # contiguous: no grain left out
+        assert a["hi"] - a["lo"] >= park["shell"] - 1e-12
+    assert length - slabs[-1]["lo"] >= 0.5 * park["slab_width"]
+    # a slab is at least one chunk's advance of the window
+    assert park["slab_width"] >= 0.5 * 0.05 * (1 + fid.travel_margin) - 1e-12
+    resident = freeze_window(dataclasses.replace(fid, park_far_field=False), wheel, 0.5, 0.05, x0, length)
+    assert resident["park"] is None and resident["ahead"] == win["ahead"]
+    assert freeze_window(dataclasses.replace(fid, freeze_beyond=None), wheel, 0.5, 0.05, x0, length) is None
+
+
+def test_park_far_field_must_be_a_flag():
+    with pytest.raises(ConfigError, match="park_far_field"):
+        get_fidelity("standard").with_named_changes({"park_far_field": 1.0})

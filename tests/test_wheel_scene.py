@@ -220,3 +220,13 @@ def test_frozen_far_field_follows_the_wheel_and_keeps_the_weight_balance(tmp_pat
     assert meta["grains_lost"] == 0
     assert res.steady["Fz_mean"] == pytest.approx(WheelGeometry().mass * G, rel=0.10)
     assert res.steady["V_mean"] > 0 and -1 <= res.steady["s_mean"] <= 1
+    # parked far field (the default): only the window and its shells are in
+    # the scene; slabs come back ahead, soil behind is deleted, none is lost
+    assert window["parked"]
+    assert window["mean_active_fraction"] < window["mean_resident_fraction"] < 1.0
+    residents = [int(line.split("resident=")[1].split()[0]) for line in log.splitlines()
+                 if line.startswith("GSLRUN_WINDOW")]
+    assert max(residents) < meta["particle_count"]
+    assert "atoms added" in log, "the wheel must have reached a parked slab"
+    assert any(b < a for a, b in zip(residents, residents[1:])), "soil behind the wheel must be deleted"
+    assert not list(res.case_dir.glob("park*.dump")), "the slab files are scratch"

@@ -20,3 +20,5 @@ spread:
   seeds: [1, 2]
   scenes:
     - {name: tiny}
+frozen:
+  windows: [0.3]
