@@ -8,6 +8,7 @@ included, on the target run's time grid.
 from __future__ import annotations
 
 import io
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -72,12 +73,39 @@ def read_series(study: Study) -> tuple[dict[RunSpec, pd.DataFrame], list[str]]:
     return series, missing
 
 
+def read_sink_ends(study: Study) -> dict[RunSpec, dict]:
+    """Each finished run's sink-in record from its verified ``meta.json`` (``{}`` when it has none)."""
+    from . import sweep
+
+    store = sweep.store_of(study)
+    found: dict[RunSpec, dict] = {}
+    for spec, state in sweep.locate(study).items():
+        if state.status != sweep.Status.REUSED:
+            continue
+        try:
+            found[spec] = json.loads(store.read(state.key, "meta.json")).get("sink") or {}
+        except (integrity.DamagedFile, ValueError, AttributeError):
+            found[spec] = {}
+    return found
+
+
+def _sink_columns(target: dict, test: dict, time_factor: float) -> dict:
+    """When the target and the test began to drive, in target time, and whether each had settled."""
+    def end(record: dict, factor: float) -> float:
+        value = record.get("end_time")
+        return float(value) * factor if isinstance(value, (int, float)) else math.nan
+
+    return {"target_sink_end": end(target, 1.0), "predicted_sink_end": end(test, time_factor),
+            "target_settled": target.get("settled"), "predicted_settled": test.get("settled")}
+
+
 def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     """Compare every method with the target runs of ``study``; write the report."""
     from . import seeding
 
     study = seeding.realised(study)  # a precision's seeds: those run so far
     done, missing = read_series(study)
+    sinks = read_sink_ends(study)
     if not done:
         listed = "".join(f"\n  {line}" for line in missing[:20])
         more = f"\n  ... and {len(missing) - 20} more" if len(missing) > 20 else ""
@@ -99,9 +127,10 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
             if spec not in done:
                 continue
             prediction = map_to_target(done[spec], method.factors)
+            sink = _sink_columns(sinks.get(case.target, {}), sinks.get(spec, {}), method.factors.time)
             for row in compare_series(target, prediction, pitch):
                 rows.append({"method": method.name, "omega": case.condition.omega,
-                             "theta_deg": case.condition.theta_deg, "seed": case.seed, **row})
+                             "theta_deg": case.condition.theta_deg, "seed": case.seed, **row, **sink})
             series_for_plots.append((case, method, target, prediction))
             pairs.setdefault((case.condition, method.name), []).append((target, prediction))
 
@@ -195,12 +224,14 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
         "`steady_diff_se` is the standard error of their difference from batch means over whole",
         "grouser pitches of both runs. `target_steady` and `predicted_steady` say whether each run",
         "reached steady state: its last two quarter-windows agree within their noise",
-        "(docs/wheel-scene.md, \"Steady state, measured\").",
+        "(docs/wheel-scene.md, \"Steady state, measured\"). `target_sink_end` and",
+        "`predicted_sink_end`: when each run began to drive, in target time (the test's mapped",
+        "by the GSL); each sink-in ends when its wheel has settled, or at the cap.",
         "",
     ]
     cols = ["method", "omega", "theta_deg", "seed", "metric", "unit", "rmse_raw", "rmse_pitch_avg",
             "steady_target", "steady_predicted", "steady_diff", "steady_diff_se", "target_steady",
-            "predicted_steady"]
+            "predicted_steady", "target_sink_end", "predicted_sink_end"]
     if "seed_rmse_pitch_avg" in table:
         cols += ["seed_rmse_pitch_avg", "seed_steady_std"]
     lines += tables.markdown(table, cols, {"omega": lambda v: f"{v / math.pi:.3g} pi"})

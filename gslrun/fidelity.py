@@ -79,6 +79,19 @@ class Fidelity:
     # are not computed; the window follows the wheel between deck chunks.
     # None integrates the whole bed.  See docs/benchmarks.md for its cost.
     freeze_beyond: float | None = None
+    # The sink-in ends when the wheel has settled (docs/wheel-scene.md, "Phases"):
+    # over a check of sink_check_time sqrt(D/g), the axle's mean vertical speed
+    # is below sink_settle_speed sqrt(g D) and the mean normal contact force
+    # (over this check and the one before) is within sink_settle_force M g of
+    # M g cos(theta), for sink_settle_checks checks in a row; the study's sink
+    # time is the cap. All four are in units
+    # that the GSL maps onto each other, so a target and its test settle by the
+    # same dimensionless criterion. None: a fixed sink-in of the whole sink time.
+    # Assumed values, chosen on tiny runs (docs/wheel-scene.md, "when the sink-in settles").
+    sink_settle_speed: float | None = 0.01
+    sink_settle_force: float = 0.05
+    sink_check_time: float = 0.25
+    sink_settle_checks: float = 2
 
     def __post_init__(self) -> None:
         problems = field_problems(asdict(self))
@@ -207,7 +220,13 @@ RANGES: dict[str, str] = {
     "stiffness_reference_gravity": "(0, 100]",  # m/s2
     "fill_height_ratio": "(0, 10]",
     "freeze_beyond": "(0, 100]",  # wheel diameters; None: nothing frozen
+    "sink_settle_speed": "(0, 1]",  # of sqrt(g D); None: a fixed sink-in
+    "sink_settle_force": "(0, 1]",  # of M g
+    "sink_check_time": "(0, 10]",  # of sqrt(D / g)
+    "sink_settle_checks": "[1, 1000]",
 }
+#: Fields that may be None (the feature is off).
+NULLABLE = frozenset({"freeze_beyond", "sink_settle_speed"})
 
 
 def field_problems(values: dict) -> list[tuple[str, str]]:
@@ -215,7 +234,7 @@ def field_problems(values: dict) -> list[tuple[str, str]]:
     problems = []
     for name, interval in RANGES.items():
         value = values.get(name)
-        if value is None and name == "freeze_beyond":
+        if value is None and name in NULLABLE:
             continue
         if not _is_number(value) or not math.isfinite(value):
             problems.append((name, f"must be a finite number, got {value!r}"))
@@ -223,6 +242,9 @@ def field_problems(values: dict) -> list[tuple[str, str]]:
             problems.append((name, f"must lie in {interval}, got {value!r}"))
     if not isinstance(values.get("stiffness_scales_with_gravity"), bool):
         problems.append(("stiffness_scales_with_gravity", "must be true or false"))
+    checks = values.get("sink_settle_checks")
+    if _is_number(checks) and math.isfinite(checks) and checks != int(checks):
+        problems.append(("sink_settle_checks", f"must be a whole number, got {checks!r}"))
     return problems
 
 
@@ -246,7 +268,8 @@ def _field_value(name: str, value, annotation: str):
 
 
 # Read by the wheel deck only; changing them must not settle a new bed.
-DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond"})
+DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond", "sink_settle_speed", "sink_settle_force", "sink_check_time",
+                               "sink_settle_checks"})
 
 # Figures measured on this machine are in docs/wheel-scene.md.
 PRESETS: dict[str, Fidelity] = {

@@ -155,6 +155,9 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
     drive_steps = _steps(spec.drive_time, dt, 1)
     sink_steps = _steps(spec.sink_time, dt, 1) if spec.sink_time > 0 else 1
     check_every = max(1, min(chunk_steps * 4, sink_steps))
+    settle = sink_settle(fid, wheel, spec.gravity, dt)
+    # while sinking, the chunks are the settling checks (when there are any)
+    sink_chunk_steps = settle["check_steps"] if settle else chunk_steps
     length = dims["length"]
     park = bed.meta["hub_park"]
     hub_d = park["diameter"]
@@ -186,7 +189,9 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
         "chunk_steps": chunk_steps,
         "drive_steps": drive_steps,
         "drive_chunks": -(-drive_steps // chunk_steps),
-        "sink_chunks": -(-sink_steps // chunk_steps),
+        "sink_chunks": -(-sink_steps // sink_chunk_steps),
+        "sink_chunk_steps": sink_chunk_steps,
+        "settle": settle,
         "thermo_every": chunk_steps,
         "check_every": check_every,
         "print_every": print_every,
@@ -202,6 +207,28 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
         "vtk_every": max(1, int(round(max(spec.output_interval, 0.02) / dt))),
         # for the record
         "z_surface_start": z_surf,
+    }
+
+
+def sink_settle(fid, wheel: WheelGeometry, gravity: float, dt: float) -> dict | None:
+    """When the sink-in ends: the fidelity's settling tolerances in this run's units (None: a fixed sink-in).
+
+    Velocities in units of sqrt(g D), forces of M g and times of sqrt(D / g)
+    map onto each other under the GSL, so a target and its test are held to
+    the same dimensionless criterion.
+    """
+    if fid.sink_settle_speed is None:
+        return None
+    time_scale = math.sqrt(wheel.diameter / gravity)
+    return {
+        "speed": fid.sink_settle_speed * math.sqrt(gravity * wheel.diameter),  # m/s
+        # the change of the axle's mean vertical speed from one check to the next, over a
+        # check's time, is (mean Fz - M g cos theta) / M, Fz averaged over both checks
+        # with a triangular weight (mean speeds are travels: no jitter of the velocity)
+        "accel": fid.sink_settle_force * gravity,  # m/s2
+        "check_steps": max(10, int(round(fid.sink_check_time * time_scale / dt))),
+        "checks": int(fid.sink_settle_checks),
+        "time_scale": time_scale,
     }
 
 
@@ -305,7 +332,7 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
         "skin_ratio_max": facts.skin_ratio_max,
         "hub_mass": facts.hub_mass,
         "placement": {"x0": hub["x"], "z0": hub["z"], "z_surface": ctx["z_surface_start"]},
-        "sink": {"steps": sink["steps"], "wall_time_s": sink["wall_time_s"], "z_end": facts.sunk.get("z")},
+        "sink": _sink_record(spec, ctx, sink, facts.sunk),
         "drive": {**drive, "stopped_at_end_of_bed": facts.stop == "end_of_bed",
                   "driven_time": float(series["t"].iloc[-1]) if len(series) else 0.0},
         "wall_time_s": {"bed": bed_wall if not bed.reused else 0.0,
@@ -326,6 +353,18 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     atomic_write_text(case_dir / SERIES_CSV, series.to_csv(index=False, float_format="%.8g"))
     atomic_write_json(case_dir / META_JSON, plain(meta))
     return WheelResult(series=series, metadata=meta, case_dir=case_dir)
+
+
+def _sink_record(spec: WheelRunSpec, ctx: dict, totals: dict, sunk: dict) -> dict:
+    """How the sink-in went: its steps and end time, and whether the wheel settled before the cap."""
+    settle = ctx["settle"]
+    end = totals["steps"] * ctx["dt"]
+    record = {"steps": totals["steps"], "wall_time_s": totals["wall_time_s"], "z_end": sunk.get("z"),
+              "end_time": end, "cap": spec.sink_time, "criterion": settle}
+    if settle is None:
+        return {**record, "settled": None, "end_time_scaled": None}
+    # sqrt(D/g) units: a GSL pair that settled alike has equal end_time_scaled
+    return {**record, "settled": bool(sunk.get("settled", 0) == 1), "end_time_scaled": end / settle["time_scale"]}
 
 
 def _window_record(freeze: dict | None, active_counts: list, n_grains: int) -> dict | None:

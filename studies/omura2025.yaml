@@ -17,7 +17,7 @@ conditions:
     omega: [pi, 2 pi]            # rad/s
     theta_deg: [-10, -5, 0, 5, 10]
 durations:        # in the target's time; every test time follows the scaling law
-  sink: 0.4       # s, wheel settles under its weight without turning
+  sink: 0.4       # s at most: the wheel sinks under its weight, not turning, until settled
   drive: 1.5      # s of driving
 fidelity: standard
 seeds: [1, 2, 3]   # independent packings and wheel drops; means over seeds carry their spread

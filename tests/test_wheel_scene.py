@@ -32,10 +32,10 @@ PROFILE = LaunchProfile(ranks=1, timeout_s=300)
 
 def _spec(theta, **kw):
     fid = get_fidelity("tiny")
-    return WheelRunSpec(gravity=G, theta_deg=theta, omega=OMEGA, wheel=WheelGeometry(),
-                        material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
-                        fidelity=fid, sink_time=SINK, drive_time=DRIVE,
-                        output_interval=fid.output_interval, **kw)
+    args = dict(gravity=G, theta_deg=theta, omega=OMEGA, wheel=WheelGeometry(),
+                material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
+                fidelity=fid, sink_time=SINK, drive_time=DRIVE, output_interval=fid.output_interval)
+    return WheelRunSpec(**{**args, **kw})
 
 
 @pytest.fixture(scope="session")
@@ -220,3 +220,20 @@ def test_frozen_far_field_follows_the_wheel_and_keeps_the_weight_balance(tmp_pat
     assert meta["grains_lost"] == 0
     assert res.steady["Fz_mean"] == pytest.approx(WheelGeometry().mass * G, rel=0.10)
     assert res.steady["V_mean"] > 0 and -1 <= res.steady["s_mean"] <= 1
+
+
+def test_the_sink_in_ends_at_the_cap_or_when_settled(cases, tmp_path, bed_cache):
+    """Default tolerances: settled or capped, recorded either way. Loose ones on a long cap:
+    the deck stops sinking early, with the weight carried."""
+    sink = json.loads((cases(0).case_dir / "meta.json").read_text())["sink"]
+    assert sink["cap"] == SINK and sink["criterion"]["checks"] == 2 and isinstance(sink["settled"], bool)
+    assert 0 < sink["end_time"] <= SINK + 1e-3
+    assert sink["settled"] or sink["end_time"] >= SINK - 1e-3  # unsettled: it ran to the cap
+
+    loose = get_fidelity("tiny").with_changes(sink_settle_speed=0.05, sink_settle_force=0.2)
+    res = run_wheel(_spec(0, fidelity=loose, sink_time=1.0), tmp_path / "loose", bed_cache, PROFILE)
+    sink = res.metadata["sink"]
+    assert sink["settled"] and sink["end_time"] < 0.6  # settles in about 0.2 s at Earth gravity
+    assert sink["end_time_scaled"] == pytest.approx(sink["end_time"] / math.sqrt(0.15 / G))
+    checks = (res.case_dir / "stdout.txt").read_text().count("GSLRUN_SETTLE")
+    assert checks == round(sink["steps"] / sink["criterion"]["check_steps"] + 0.49)
