@@ -295,11 +295,13 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     base_variant = Variant(plan.base, "preset", base, material)
     seeded = [point(base_variant, first, first.gravity, first.omega, seed=sd) for sd in plan.seeds]
 
-    unfrozen = point(Variant("nothing frozen", "frozen", dataclasses.replace(base, freeze_beyond=None), material),
-                     first, first.gravity, first.omega)
-    frozen = [point(Variant(f"frozen beyond {w:g} D, {'parked' if parked else 'resident'}", "frozen",
-                            dataclasses.replace(base, freeze_beyond=w, park_far_field=parked), material),
-                    first, first.gravity, first.omega)
+    def repeats(variant: Variant) -> list[Point]:
+        return [point(variant, first, first.gravity, first.omega, shift=k * REPLICA_SHIFT)
+                for k in range(plan.frozen_repeats)]
+
+    unfrozen = repeats(Variant("nothing frozen", "frozen", dataclasses.replace(base, freeze_beyond=None), material))
+    frozen = [repeats(Variant(f"frozen beyond {w:g} D, {'parked' if parked else 'resident'}", "frozen",
+                              dataclasses.replace(base, freeze_beyond=w, park_far_field=parked), material))
               for w in plan.frozen_windows for parked in (True, False)]
 
     wanted: list[Point] = []
@@ -316,7 +318,7 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     if "spread" in sections:
         wanted += [p for ps in replicas.values() for p in ps] + seeded
     if "frozen" in sections and frozen:
-        wanted += [unfrozen] + frozen
+        wanted += unfrozen + [p for runs in frozen for p in runs]
     todo = list({id(p): p for p in wanted}.values())
     run_points(todo, out, wheel, jobs=jobs, profile=profile, on_progress=on_progress, run=run)
 
@@ -370,8 +372,10 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
                     [f"Condition `{first.name}`, base `{plan.base}`, one bed. cost_vs_active_only: solver CPU per "
                      "step over what the run's mean active grains cost at the nothing-frozen run's CPU per "
                      "grain-step (1: frozen soil is free). frozen_cost_share: a frozen grain's cost as a share "
-                     "of an active one's. parked: only a shell of frozen grains is in the scene "
-                     "(see gslrun/wheel_run.py, freeze_window); resident: every frozen grain is."])
+                     "of an active one's (both from the median CPU per step of each scene's runs, "
+                     f"{plan.frozen_repeats} each, the wheel started {REPLICA_SHIFT * 1e3:g} mm further each "
+                     "time; cpu_spread: their range over the median). parked: only a shell of frozen grains "
+                     "is in the scene (gslrun/wheel_run.py, freeze_window); resident: every frozen grain is."])
         written["frozen"] = out / "frozen_cost.md"
     atomic_write_json(out / "bench.json", {
         "sections": list(sections), "wall_s": time.perf_counter() - start, "jobs": jobs,

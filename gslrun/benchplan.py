@@ -65,6 +65,7 @@ class BenchPlan:
     spread: tuple[tuple[str, dict], ...] = ()  # (name, changes to the base) scored with replicas
     seeds: tuple[int, ...] = ()  # bed seeds of the base scene in the spread section
     frozen_windows: tuple[float, ...] = ()  # freeze_beyond values [D] of the frozen-cost section
+    frozen_repeats: int = 1  # runs per scene there (start shifts on one bed)
     source: Path | None = None  # the plan file
 
 
@@ -123,6 +124,7 @@ class FrozenSection(_Strict):
     """The frozen-soil cost: the base scene with these windows, parked and resident."""
 
     windows: list[real(gt=0, le=100)] = []  # freeze_beyond, wheel diameters
+    repeats: count(ge=1, le=100) = 1  # runs per scene, the wheel started a little further each time
 
 
 class PlanFile(_Strict):
@@ -183,7 +185,7 @@ def load_plan(path: Path) -> BenchPlan:
         stability_durations=Durations(stab.durations.sink, stab.durations.drive),
         stability_condition=stability_condition,
         replicas=parsed.spread.replicas, spread=tuple(spread), seeds=tuple(parsed.spread.seeds),
-        frozen_windows=tuple(parsed.frozen.windows), source=path)
+        frozen_windows=tuple(parsed.frozen.windows), frozen_repeats=parsed.frozen.repeats, source=path)
 
 
 def full_plan() -> BenchPlan:

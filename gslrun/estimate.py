@@ -16,9 +16,12 @@ machine it runs on. Used by ``gslrun sweep --dry-run``.
   1 rank x parallel efficiency at R). The efficiency is the one measured
   at 2 ranks, taken for every R >= 2; where none was measured on a quiet
   machine (``efficiency_2`` None) it is taken as 1, which makes the figure
-  a lower bound for R >= 2. Every grain is counted, as LIGGGHTS does: with
-  a frozen far field the runs go faster than this (an upper bound for those
-  presets).
+  a lower bound for R >= 2. With a parked far field only the grains in the
+  scene count: the window, its two shells and one slab, at most the bed
+  (their share of the bed's length; a parked run costs 1.04x its active
+  grains, docs/benchmarks.md). With a resident frozen far field every grain
+  counts (an upper bound: frozen grains cost about a quarter of an active
+  one there).
 - Memory per rank: a fixed part plus a part per grain owned, from the peak
   resident memory of runs of 5 k and 110 k grains; ghost grains at the
   ranks' faces are left out (thin slabs of a long box have few).
@@ -126,12 +129,20 @@ def _steps(duration: float, dt: float) -> int:
     return max(1, int(math.ceil(duration / dt - 1e-9)))
 
 
+#: The wheel deck's chunk between window updates [s] (gslrun/wheel_run.py, drive_context).
+CHUNK_TIME = 0.05
+
+
+def _wheel(run: RunSpec) -> WheelGeometry:
+    return WheelGeometry(diameter=run.diameter, width=run.width, n_grousers=run.n_grousers,
+                         grouser_height=run.grouser_height, grouser_thickness=run.grouser_thickness,
+                         mass=run.mass)
+
+
 def _bed_spec(study: Study, run: RunSpec) -> BedSpec:
     from .wheel_run import WheelRunSpec, bed_spec_for
 
-    wheel = WheelGeometry(diameter=run.diameter, width=run.width, n_grousers=run.n_grousers,
-                          grouser_height=run.grouser_height, grouser_thickness=run.grouser_thickness,
-                          mass=run.mass)
+    wheel = _wheel(run)
     return bed_spec_for(WheelRunSpec(
         gravity=run.gravity, theta_deg=run.theta_deg, omega=run.omega, wheel=wheel,
         material=study.material, fidelity=study.fidelity, sink_time=run.sink_time,
@@ -160,10 +171,27 @@ def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
         bed = beds.get(key) or beds.setdefault(key, _bed(spec, ranks, measured))
         dt = fid.timestep(mat.grain_density, mat.poisson_ratio, run.gravity)
         steps = (_steps(run.sink_time, dt) if run.sink_time > 0 else 1) + _steps(run.drive_time, dt)
-        hours = core_hours(bed.grains * steps, ranks, measured)
-        out.append(RunEstimate(label, bed.grains, steps, memory_per_rank(bed.grains, ranks, measured),
+        in_scene = resident_grains(fid, run, bed)
+        hours = core_hours(in_scene * steps, ranks, measured)
+        # memory: the deck reads the whole bed before it parks the far field
+        out.append(RunEstimate(label, in_scene, steps, memory_per_rank(bed.grains, ranks, measured),
                                hours, hours / max(1, ranks), bed))
     return out
+
+
+def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> int:
+    """Grains in the scene while the wheel drives: the bed's, or with a parked
+    far field the share of them in the window, its shells and one slab."""
+    from .wheel_run import freeze_window
+
+    wheel = _wheel(run)
+    window = freeze_window(fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME,
+                           fid.start_x(wheel), bed.dims.length)
+    if window is None or window["park"] is None:
+        return bed.grains
+    park = window["park"]
+    length = window["behind"] + window["ahead"] + 2 * park["shell"] + park["slab_width"]
+    return int(round(bed.grains * min(1.0, length / bed.dims.length)))
 
 
 def source_line(measured: Measured = MEASURED) -> str:

@@ -40,4 +40,5 @@ spread:
     - {name: "standard, frozen beyond 1 D", changes: {freeze_beyond: 1.0}}
     - {name: "standard, E ~ g", changes: {stiffness_scales_with_gravity: true}}
 frozen:                   # what frozen soil costs: the base with these windows, parked and resident,
-  windows: [0.25, 0.5, 1.0]   # plus one run with nothing frozen (freeze_beyond, wheel diameters)
+  windows: [0.25, 0.5, 1.0]   # plus nothing frozen (freeze_beyond, wheel diameters)
+  repeats: 3                  # CPU time scatters by a few per cent: medians of 3

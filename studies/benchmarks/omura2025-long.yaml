@@ -1,0 +1,25 @@
+# How long each paper condition needs to reach steady state (issue #13 item 3):
+# the paper study (studies/omura2025.yaml) with a 3 s drive, one seed.
+name: omura2025-long
+material: ../materials/fjs1.yaml
+wheel:            # the paper's wheel (Sec. 3.3); its mass is not given: assumed
+  diameter: 0.150
+  width: 0.080
+  n_grousers: 24
+  grouser_height: 0.0085
+  grouser_thickness: 0.002
+  mass: 3.0       # assumed: not in the paper's text; the one lead (10 kg, a press report on
+                  # Kobayashi et al.'s 2007 flights) may be the whole rig (docs/calibration.md)
+target:
+  gravity: moon   # 9.81 / 6 m/s2, as in the paper
+conditions:
+  grid:
+    omega: [pi, 2 pi]            # rad/s
+    theta_deg: [-10, -5, 0, 5, 10]
+durations:        # in the target's time; every test time follows the scaling law
+  sink: 0.4       # s at most: the wheel sinks under its weight, not turning, until settled
+  drive: 3.0      # s of driving: twice the paper study's, to see when each condition is steady
+fidelity: standard
+seeds: [1]        # one packing first; the time to steady state is read per run
+methods:
+  gsl: {alpha: 6, beta: 1, gamma: 1}
