@@ -230,6 +230,9 @@ def test_frozen_far_field_follows_the_wheel_and_keeps_the_weight_balance(tmp_pat
     assert "atoms added" in log, "the wheel must have reached a parked slab"
     assert any(b < a for a, b in zip(residents, residents[1:])), "soil behind the wheel must be deleted"
     assert not list(res.case_dir.glob("park*.dump")), "the slab files are scratch"
+    # every grain read back has the soil's density (a grain left at the default
+    # density of 1 would show as a Rayleigh time 54x shorter)
+    assert meta["rayleigh_fraction_liggghts"] == pytest.approx(fid.rayleigh_fraction, rel=0.02)
 
 
 def test_the_sink_in_ends_at_the_cap_or_when_settled(cases, tmp_path, bed_cache):

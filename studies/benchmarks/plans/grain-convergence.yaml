@@ -12,7 +12,7 @@ stability:
   dt_fractions: [0.2]
   stiffnesses: [1e7]
 spread:
-  replicas: 3
+  replicas: 2
   seeds: []
   scenes:
     - name: "d 7 mm"
