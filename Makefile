@@ -5,6 +5,8 @@ BIN    := $(VENV)/bin
 APT_PACKAGES := liggghts liggghts-doc openmpi-bin
 # a single-node Slurm for the `slurm` tests (tests/slurm/start.sh starts it)
 APT_PACKAGES += slurmctld slurmd slurm-client munge
+# srun --mpi=pmix: Slurm's PMIx plugin loads the unversioned libpmix.so (docs/cluster.md)
+APT_PACKAGES += libpmix-dev
 JOBS   ?= $(shell nproc)
 
 .PHONY: install apt venv test test-fast demo bench reliability scaling clean

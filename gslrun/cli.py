@@ -335,7 +335,8 @@ def sweep_cmd(
     account: Optional[str] = typer.Option(None, help="Slurm account charged for the jobs."),
     time_limit: Optional[str] = typer.Option(None, "--time", metavar="LIMIT",
                                              help="Slurm time limit of each job: minutes or [D-]HH:MM:SS "
-                                                  "(default 60 min)."),
+                                                  "(default: 3 x the job's estimated wall time, rounded up "
+                                                  "to 15 min, at least 30 min; --dry-run shows it)."),
     cpus_per_rank: Optional[int] = typer.Option(None, min=1, max=1024,
                                                 help="CPUs per MPI rank (sbatch --cpus-per-task; default 1)."),
     sbatch_args: list[str] = typer.Option(None, "--sbatch", metavar="--NAME=VALUE",
@@ -487,6 +488,13 @@ def _print_jobs(executor, study, states) -> None:
     out.print(table)
     out.print("sbatch options of every job: " + " ".join(_flag(k, v) for k, v in common.items()),
               highlight=False, markup=False, soft_wrap=True)
+    if executor.settings.time_min is None:
+        from .cluster import TIME_FLOOR_MIN, TIME_SAFETY, TIME_STEP_MIN
+
+        out.print(f"time limits (no --time given): {TIME_SAFETY:g} x each job's estimated wall time at "
+                  f"{executor.settings.ranks} rank(s), rounded up to {TIME_STEP_MIN} min, at least "
+                  f"{TIME_FLOOR_MIN} min (a bed's: its most settling chunks)",
+                  highlight=False, markup=False, soft_wrap=True)
     out.print(f"in each job: {executor.solver_command()}; job files in {executor.job_folder(study)}",
               highlight=False, markup=False, soft_wrap=True)
 

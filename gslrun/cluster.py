@@ -5,7 +5,8 @@ wrong type or an impossible value is one message naming the field)::
 
     partition: compute        # sbatch --partition
     account: my-project       # sbatch --account
-    time: "04:00:00"          # the time limit of each job: minutes, [D-]HH:MM[:SS] or MM:SS
+    time: "04:00:00"          # the time limit of each job: minutes, [D-]HH:MM[:SS] or MM:SS;
+                              # default: from the job's estimate (time_for_estimate)
     ranks: 4                  # MPI ranks of each run (sbatch --ntasks)
     cpus_per_rank: 1          # sbatch --cpus-per-task
     nodes: 1                  # sbatch --nodes
@@ -22,6 +23,7 @@ over these defaults.
 """
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -78,6 +80,33 @@ def time_minutes(value: Any) -> int:
     return minutes
 
 
+#: With no time limit given, each job asks for TIME_SAFETY times its estimated
+#: wall time (gslrun/estimate.py), rounded up to TIME_STEP_MIN minutes, and at
+#: least TIME_FLOOR_MIN. The factor is a choice (assumed, not measured): the
+#: estimate is this machine's solver speed, a cluster's cores differ, its
+#: parallel efficiency beyond 2 ranks is assumed, and a job that reaches its
+#: limit is lost while one that asks for too much only waits longer in the queue.
+TIME_SAFETY = 3.0
+TIME_STEP_MIN = 15
+TIME_FLOOR_MIN = 30
+
+
+def time_for_estimate(wall_hours: float) -> int:
+    """The time limit [min] of a job estimated to take ``wall_hours``, when none is given."""
+    if not math.isfinite(wall_hours) or wall_hours < 0:
+        raise ValueError(f"an estimated wall time must be a finite number of hours >= 0, got {wall_hours!r}")
+    steps = math.ceil(TIME_SAFETY * wall_hours * 60.0 / TIME_STEP_MIN - 1e-9)
+    return max(TIME_FLOOR_MIN, TIME_STEP_MIN * steps)
+
+
+def time_text(minutes: int) -> str:
+    """A time limit in minutes as sbatch prints it, D-HH:MM:SS or HH:MM:SS."""
+    days, rest = divmod(minutes, 24 * 60)
+    hours, mins = divmod(rest, 60)
+    clock = f"{hours:02d}:{mins:02d}:00"
+    return f"{days}-{clock}" if days else clock
+
+
 def _sbatch_arg(text: str) -> str:
     match = _SBATCH_ARG.match(text.strip())
     if not match:
@@ -131,7 +160,7 @@ class SlurmSettings:
 
     partition: str | None = None
     account: str | None = None
-    time_min: int = 60
+    time_min: int | None = None  # None: each job's from its estimate (time_for_estimate)
     ranks: int = 1
     cpus_per_rank: int = 1
     nodes: int = 1
@@ -144,21 +173,20 @@ class SlurmSettings:
     poll_s: float = 15.0
 
     @property
-    def time_text(self) -> str:
-        """The time limit as sbatch prints it, D-HH:MM:SS or HH:MM:SS."""
-        days, rest = divmod(self.time_min, 24 * 60)
-        hours, minutes = divmod(rest, 60)
-        clock = f"{hours:02d}:{minutes:02d}:00"
-        return f"{days}-{clock}" if days else clock
+    def time_text(self) -> str | None:
+        """The time limit given, as sbatch prints it; None when each job's follows its estimate."""
+        return None if self.time_min is None else time_text(self.time_min)
 
     def sbatch_options(self) -> dict[str, str | bool]:
-        """The sbatch options of one job (without its name, logs and dependency), by option name."""
+        """The sbatch options every job shares (without its name, logs, dependency and, when
+        no limit was given, its time limit), by option name."""
         options: dict[str, str | bool] = {}
         if self.partition:
             options["partition"] = self.partition
         if self.account:
             options["account"] = self.account
-        options["time"] = self.time_text
+        if self.time_min is not None:
+            options["time"] = self.time_text
         options["nodes"] = str(self.nodes)
         options["ntasks"] = str(self.ranks)
         options["cpus-per-task"] = str(self.cpus_per_rank)

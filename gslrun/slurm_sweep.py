@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import bedcache, engine, slurm_jobs, slurm_queue, sweep
-from .cluster import SlurmSettings
+from .cluster import SlurmSettings, time_for_estimate, time_text
 from .errors import LaunchError
 from .store import CaseState, StoreError
 from .sweep import RunState, Status, SweepSummary
@@ -69,6 +69,8 @@ class PlannedJob:
     runs: list[RunState]           # the run (kind "run"), or the runs that need the bed
     bed: "PlannedJob | None" = None  # the bed job a run waits for
     bed_spec: object = None
+    time_min: int | None = None    # its time limit: the one given, or from its estimate
+    estimate_h: float | None = None  # its estimated wall time [h] (the bed's: the most chunks)
     job_id: str | None = None
     adopted: bool = False          # submitted by an earlier sweep, still alive
     ended: bool = False
@@ -122,11 +124,31 @@ class SlurmExecutor:
                                                   bkey, [], bed_spec=bspec)
                 bed.runs.append(state)
             runs.append(PlannedJob("run", _job_name(study, "run", state.label), state.key, [state], bed=bed))
-        return [*beds.values(), *runs]
+        jobs = [*beds.values(), *runs]
+        self._time_limits(study, jobs)
+        return jobs
+
+    def _time_limits(self, study, jobs: list[PlannedJob]) -> None:
+        """Each job's time limit: the one given, or from its estimated wall time (gslrun/estimate.py)
+        at the settings' ranks: a run's sink-in and drive, a bed's most settling chunks."""
+        from . import estimate
+
+        ranks = self.settings.ranks
+        runs = [j for j in jobs if j.kind == "run"]
+        costs = estimate.estimate_runs(study, [(j.runs[0].label, j.runs[0].spec) for j in runs], ranks=ranks)
+        by_run = {j.key: c for j, c in zip(runs, costs)}
+        for job in jobs:
+            if job.kind == "run":
+                job.estimate_h = by_run[job.key].wall_hours
+            else:
+                job.estimate_h = max(by_run[r.key].bed.core_hours_max for r in job.runs) / max(1, ranks)
+            job.time_min = self.settings.time_min or time_for_estimate(job.estimate_h)
 
     def sbatch_options(self, job: PlannedJob) -> dict[str, str | bool]:
         """The sbatch options of ``job`` (besides the log files submitit names)."""
         options = {"job-name": job.name, **self.settings.sbatch_options()}
+        if "time" not in options and job.time_min is not None:
+            options["time"] = time_text(job.time_min)
         if job.dependency:
             options["dependency"] = job.dependency
             options["kill-on-invalid-dep"] = "yes"
@@ -254,7 +276,7 @@ class _Tracker:
         if job.dependency:
             extra["dependency"] = job.dependency
             extra["kill-on-invalid-dep"] = "yes"
-        params = {"job_name": job.name, "time": s.time_min, "nodes": s.nodes, "cpus_per_task": s.cpus_per_rank,
+        params = {"job_name": job.name, "time": job.time_min, "nodes": s.nodes, "cpus_per_task": s.cpus_per_rank,
                   "use_srun": False, "stderr_to_stdout": True, "additional_parameters": extra}
         for name in ("partition", "account", "mem"):
             if getattr(s, name):
@@ -334,17 +356,20 @@ class _Tracker:
             self._store_failure(state, state.error)
         self.notify(state, self.states)
 
-    def _ended(self, info: slurm_queue.JobInfo) -> str:
+    def _ended(self, info: slurm_queue.JobInfo, job: PlannedJob) -> str:
         """What became of a job, in words."""
+        limit = time_text(job.time_min) if job.time_min else "?"
+        if self.settings.time_min is None and job.estimate_h is not None:
+            limit += f", from its estimate of {60 * job.estimate_h:.3g} min"
         return {"CANCELLED": "was cancelled (scancel, or by the administrator)",
-                "TIMEOUT": f"reached its time limit ({self.settings.time_text}; ask for more with --time)",
+                "TIMEOUT": f"reached its time limit ({limit}; ask for more with --time)",
                 "OUT_OF_MEMORY": "ran out of memory (ask for more with the profile's mem)",
                 "NODE_FAIL": "lost its node", "PREEMPTED": "was preempted",
                 "BOOT_FAIL": "could not boot its node", "DEADLINE": "reached its deadline",
                 slurm_queue.GONE: "ended (Slurm no longer lists it)"}.get(info.state, f"ended {info.describe()}")
 
     def _no_verdict(self, job: PlannedJob, info: slurm_queue.JobInfo, check) -> str:
-        lines = [f"Slurm job {job.job_id} {self._ended(info)} before the run finished"
+        lines = [f"Slurm job {job.job_id} {self._ended(info, job)} before the run finished"
                  + (f" [{info.describe()}]" if info.state != slurm_queue.GONE else "")]
         if check.state is not CaseState.MISSING:
             lines.append(f"the case folder says: {check.describe()}")
@@ -362,7 +387,7 @@ class _Tracker:
         if info.state == "FAILED" and error:  # the settle failed, and said why
             message = f"its bed could not be settled (Slurm job {job.job_id}): {error}"
         else:
-            message = "\n".join([f"its bed could not be settled: Slurm job {job.job_id} {self._ended(info)} "
+            message = "\n".join([f"its bed could not be settled: Slurm job {job.job_id} {self._ended(info, job)} "
                                   f"[{info.describe()}] and left no bed ({problem})"
                                   + (f"; the job said: {error.splitlines()[0]}" if error else ""),
                                   *_log_tails(self.folder, job.job_id, None)])

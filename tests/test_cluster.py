@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 from gslrun import engine
 from gslrun.cli import app
-from gslrun.cluster import load_settings, time_minutes
+from gslrun.cluster import load_settings, time_minutes, time_text
 from gslrun.errors import ConfigError
 
 runner = CliRunner()
@@ -129,3 +129,62 @@ def test_the_profile_in_docs_cluster_md_is_valid(tmp_path):
     settings = load_settings(profile)
     assert settings.ranks == 4 and settings.time_min == 240 and settings.partition == "compute"
     assert settings.sbatch_options()["constraint"] == "skylake"
+
+
+@pytest.mark.parametrize("hours, minutes", [
+    (0.0, 30), (0.1, 30), (1 / 6, 30), (0.2, 45), (0.3, 60), (0.7313, 135), (2.0, 360), (46.8, 8430)])
+def test_a_time_limit_from_an_estimate_is_three_times_it_rounded_up_with_a_floor(hours, minutes):
+    from gslrun.cluster import time_for_estimate
+
+    assert time_for_estimate(hours) == minutes
+
+
+@pytest.mark.parametrize("hours", [-1.0, float("nan"), float("inf")])
+def test_a_time_limit_needs_a_sensible_estimate(hours):
+    from gslrun.cluster import time_for_estimate
+
+    with pytest.raises(ValueError):
+        time_for_estimate(hours)
+
+
+def test_with_no_time_given_each_job_asks_for_its_estimate_with_a_margin(write_study, tmp_path, monkeypatch):
+    from gslrun import estimate, sweep
+    from gslrun.cluster import TIME_SAFETY, TIME_STEP_MIN
+    from gslrun.slurm_sweep import SlurmExecutor
+    from gslrun.study import load_study
+
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
+    # the paper scene (3.1 M grains): at 64 ranks a lunar run is estimated at about 0.7 h
+    study = load_study(write_study({"fidelity": "paper", "durations": {"sink": 0.4, "drive": 1.5}}),
+                       output_dir=tmp_path / "out")
+    states = sweep.plan(study)
+    jobs = SlurmExecutor(load_settings(None, ranks=64)).plan_jobs(study, states)
+    costs = {s.key: c for s, c in zip(states, estimate.estimate_runs(study, [(s.label, s.spec) for s in states],
+                                                                      ranks=64))}
+    for job in jobs:
+        wall_min = 60 * (costs[job.key].wall_hours if job.kind == "run"
+                         else costs[job.runs[0].key].bed.core_hours_max / 64)
+        assert TIME_SAFETY * wall_min <= job.time_min < TIME_SAFETY * wall_min + TIME_STEP_MIN, job.name
+    lunar = [j for j in jobs if j.kind == "run" and j.runs[0].spec.gravity < 2]
+    assert lunar and all(j.time_min > 60 for j in lunar), "a lunar run of the paper scene outgrows the old fixed hour"
+    bed = next(j for j in jobs if j.kind == "bed" and j.bed_spec.gravity < 2)
+    run = next(j for j in jobs if j.kind == "run" and j.bed is bed)
+    assert bed.time_min > run.time_min, "a bed of the most settling chunks takes longer than a run on it"
+    assert SlurmExecutor(load_settings(None, ranks=64)).sbatch_options(run)["time"] == time_text(run.time_min)
+    # a limit given is every job's
+    given = SlurmExecutor(load_settings(None, ranks=64, time="04:00:00"))
+    assert {j.time_min for j in given.plan_jobs(study, states)} == {240}
+
+
+def test_the_dry_run_shows_the_time_limits_from_the_estimate(write_study, tmp_path, monkeypatch):
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
+    study = write_study({"fidelity": "paper", "durations": {"sink": 0.4, "drive": 1.5}})
+    result = runner.invoke(app, ["sweep", str(study), "--executor", "slurm", "--ranks", "64", "--dry-run",
+                                 "--output", str(tmp_path / "out")], env={"COLUMNS": "250"})
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "time limits (no --time given): 3 x each job's estimated wall time at 64 rank(s)" in text
+    common = text.split("sbatch options of every job:")[1].split("time limits")[0]
+    assert "--time" not in common
+    # the lunar target run of the paper scene: 46.8 core-hours at 64 ranks -> 0.73 h -> 3 x, up to 15 min
+    assert text.count("--time=02:15:00") == 2, text

@@ -260,3 +260,22 @@ def test_a_sweep_killed_outright_leaves_its_jobs_to_the_next_one(cluster):
     assert f"following Slurm job {queued}" in stderr and "0 failed" in stdout
     assert all((out / "runs" / k / "done.json").is_file() for k, e in journal(out).items() if e["kind"] == "run")
     assert sorted(e["job"] for e in journal(out).values()) == submitted, "nothing was submitted twice"
+
+
+def test_srun_starts_the_ranks_inside_the_job(cluster):
+    """launcher: srun, through Slurm's PMIx plugin (Debian's needs libpmix-dev: `make apt`)."""
+    (cluster / "launch-srun.yaml").write_text(yaml.safe_dump({"ranks": 2, "time": 30, "poll_s": 0.5, "launcher": "srun",
+                                                       "launcher_args": ["--mpi=pmix"]}))
+    study = write_study(cluster, "srun", {"grid": {"omega": ["pi"], "theta_deg": [0]}}, {"gsl": {"alpha": 1}})
+    result = gslrun("sweep", study, "--executor", "slurm", "--cluster", "launch-srun.yaml", cwd=cluster)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "1 run, 0 reused, 0 failed" in result.stdout
+    out = cluster / "runs" / "srun"
+    ((key, entry),) = [(k, e) for k, e in journal(out).items() if e["kind"] == "run"]
+    log = (out / "runs" / key / "log.liggghts").read_text()
+    assert "2 by 1 by 1 MPI processor grid" in log and " on 2 procs " in log
+    # srun made a job step of the run's job (mpirun on one node makes none): slurmd says so
+    config = subprocess.run(["scontrol", "show", "config"], capture_output=True, text=True, check=True).stdout
+    slurmd_log = Path(next(line.split("=", 1)[1].strip() for line in config.splitlines()
+                           if line.startswith("SlurmdLogFile")))
+    assert f"launch task StepId={entry['job']}.0 " in slurmd_log.read_text()
