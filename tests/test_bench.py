@@ -72,7 +72,7 @@ def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
     assert spread.loc["tiny", "s_sd"] > 0 and spread.loc["tiny (bed seeds)", "h_sd"] > 0
     assert spread.loc["tiny", "noise_h"] > 0 and math.isfinite(spread.loc["tiny", "err_h"])
     frozen = pd.read_csv(tmp_path / "frozen_cost.csv").set_index("layout")
-    assert (frozen["status"] == "ok").all()
+    assert (frozen["ok"] == frozen["runs"]).all()
     assert set(frozen.index) == {"nothing frozen", "parked", "resident"}
     assert frozen.loc["nothing frozen", "cost_vs_active_only"] == pytest.approx(1.0)
     # parked: fewer grains in the scene than frozen-but-resident, the same active window
