@@ -22,6 +22,26 @@ def earth_test_of_moon(omega: float = math.pi, wheel: WheelGeometry = WheelGeome
 EARTH_OMEGA = earth_test_of_moon().condition.omega
 
 
+def tiny_drive_context(fidelity, omega: float, sink_time: float, drive_time: float = 0.2) -> dict:
+    """The wheel deck's context on a stand-in tiny bed (no solver): for tests of what the deck says."""
+    import numpy as np
+    import pandas as pd
+
+    from gslrun import wheel_run
+    from gslrun.bed import Bed
+    from gslrun.materials import load_material
+
+    spec = wheel_run.WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=omega, wheel=WheelGeometry(),
+                                  material=load_material(FJS1), fidelity=fidelity, sink_time=sink_time,
+                                  drive_time=drive_time, output_interval=fidelity.output_interval)
+    meta = {"inputs": {"dims": {"depth": 0.045, "length": 0.45, "width": 0.132}},
+            "box": {"xlo": -0.0075, "xhi": 0.4575, "ylo": -0.0735, "yhi": 0.0735, "zlo": -0.0075, "zhi": 0.33},
+            "hub_park": {"diameter": 0.00585, "x": 0.225, "y": 0.0, "z": 0.3157}, "n_grains": 1093}
+    bed = Bed(Path("bed"), "key", Path("bed/bed.restart"), pd.DataFrame(), meta, True)
+    surface = pd.DataFrame({"x": np.linspace(0, 0.45, 10), "z": np.full(10, 0.045)})
+    return wheel_run.drive_context(spec, bed, surface)
+
+
 SLURM_START = ROOT / "tests" / "slurm" / "start.sh"
 
 

@@ -6,23 +6,18 @@ one list; a column the template cannot print fails at render time.
 """
 import re
 import shlex
-from pathlib import Path
 
 import jinja2
-import numpy as np
-import pandas as pd
 import pytest
 
-from gslrun import decks, wheel_run
-from gslrun.bed import Bed
+from gslrun import decks
 from gslrun.calibration import direct_shear, runner
 from gslrun.calibration.settings import settings_for
 from gslrun.fidelity import get_fidelity
-from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 from gslrun.series import RAW_COLUMNS
 
-from conftest import EARTH_OMEGA, FJS1
+from conftest import EARTH_OMEGA, FJS1, tiny_drive_context
 
 
 def _series_line(deck: str) -> tuple[list[str], list[str]]:
@@ -33,16 +28,7 @@ def _series_line(deck: str) -> tuple[list[str], list[str]]:
 
 
 def _wheel_context():
-    fid = get_fidelity("tiny")
-    spec = wheel_run.WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=EARTH_OMEGA, wheel=WheelGeometry(),
-                                  material=load_material(FJS1), fidelity=fid, sink_time=0.1, drive_time=0.2,
-                                  output_interval=fid.output_interval)
-    meta = {"inputs": {"dims": {"depth": 0.045, "length": 0.45, "width": 0.132}},
-            "box": {"xlo": -0.0075, "xhi": 0.4575, "ylo": -0.0735, "yhi": 0.0735, "zlo": -0.0075, "zhi": 0.33},
-            "hub_park": {"diameter": 0.00585, "x": 0.225, "y": 0.0, "z": 0.3157}, "n_grains": 1093}
-    bed = Bed(Path("bed"), "key", Path("bed/bed.restart"), pd.DataFrame(), meta, True)
-    surface = pd.DataFrame({"x": np.linspace(0, 0.45, 10), "z": np.full(10, 0.045)})
-    return wheel_run.drive_context(spec, bed, surface)
+    return tiny_drive_context(get_fidelity("tiny"), omega=EARTH_OMEGA, sink_time=0.1)
 
 
 def test_the_wheel_deck_prints_the_columns_the_parser_reads():

@@ -1,20 +1,15 @@
 """The sink-in ends when the wheel has settled (no solver): the criterion in a run's
 own units, the same in dimensionless form for a GSL pair, and in the deck only when on."""
 import math
-from pathlib import Path
 
-import numpy as np
-import pandas as pd
 import pytest
 
 from gslrun import decks, gsl, wheel_run
-from gslrun.bed import Bed
 from gslrun.errors import ConfigError
 from gslrun.fidelity import get_fidelity
 from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
 
-from conftest import FJS1, earth_test_of_moon
+from conftest import earth_test_of_moon, tiny_drive_context
 
 
 def test_a_gsl_pair_is_held_to_one_dimensionless_criterion():
@@ -43,16 +38,7 @@ def test_a_fixed_sink_in_when_the_speed_tolerance_is_null():
 
 
 def _deck(**changes):
-    fid = get_fidelity("tiny").with_named_changes(changes)
-    spec = wheel_run.WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=7.7, wheel=WheelGeometry(),
-                                  material=load_material(FJS1), fidelity=fid, sink_time=0.2, drive_time=0.2,
-                                  output_interval=fid.output_interval)
-    meta = {"inputs": {"dims": {"depth": 0.045, "length": 0.45, "width": 0.132}},
-            "box": {"xlo": -0.0075, "xhi": 0.4575, "ylo": -0.0735, "yhi": 0.0735, "zlo": -0.0075, "zhi": 0.33},
-            "hub_park": {"diameter": 0.00585, "x": 0.225, "y": 0.0, "z": 0.3157}, "n_grains": 1093}
-    bed = Bed(Path("bed"), "key", Path("bed/bed.restart"), pd.DataFrame(), meta, True)
-    surface = pd.DataFrame({"x": np.linspace(0, 0.45, 10), "z": np.full(10, 0.045)})
-    ctx = wheel_run.drive_context(spec, bed, surface)
+    ctx = tiny_drive_context(get_fidelity("tiny").with_named_changes(changes), omega=7.7, sink_time=0.2)
     return ctx, decks.render_text("wheel_drive.j2", ctx)
 
 
