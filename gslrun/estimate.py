@@ -129,10 +129,6 @@ def _steps(duration: float, dt: float) -> int:
     return max(1, int(math.ceil(duration / dt - 1e-9)))
 
 
-#: The wheel deck's chunk between window updates [s] (gslrun/wheel_run.py, drive_context).
-CHUNK_TIME = 0.05
-
-
 def _wheel(run: RunSpec) -> WheelGeometry:
     return WheelGeometry(diameter=run.diameter, width=run.width, n_grousers=run.n_grousers,
                          grouser_height=run.grouser_height, grouser_thickness=run.grouser_thickness,
@@ -182,7 +178,7 @@ def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
 def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> int:
     """Grains in the scene while the wheel drives: the bed's, or with a parked
     far field the share of them in the window, its shells and one slab."""
-    from .wheel_run import freeze_window
+    from .wheel_run import CHUNK_TIME, freeze_window
 
     wheel = _wheel(run)
     window = freeze_window(fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME,

@@ -35,6 +35,8 @@ from .series import RAW_COLUMNS, SERIES_COLUMNS, abort_kind, parse_log, parse_ra
 from .workspace import atomic_write_json, atomic_write_text, plain
 
 log = logging.getLogger(__name__)
+#: Target time between the deck's checks and window updates [s].
+CHUNK_TIME = 0.05
 
 __all__ = ["WheelGeometry", "WheelRunSpec", "WheelResult", "run_wheel", "box_top_for"]
 
@@ -151,7 +153,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
     # chunks of ~0.05 s between the deck's checks (thermo at each chunk's end);
     # runs may have any length, so the drive ends within one step of drive_time
     # and a GSL pair samples equal dimensionless instants
-    chunk_steps = max(10, int(round(0.05 / dt)))
+    chunk_steps = max(10, int(round(CHUNK_TIME / dt)))
     drive_steps = _steps(spec.drive_time, dt, 1)
     sink_steps = _steps(spec.sink_time, dt, 1) if spec.sink_time > 0 else 1
     check_every = max(1, min(chunk_steps * 4, sink_steps))
