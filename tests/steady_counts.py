@@ -1,0 +1,47 @@
+"""Which runs of a study reached steady state, and what they cost (a script, not a test).
+
+    .venv/bin/python tests/steady_counts.py runs/omura2025-long
+
+For each run folder under STUDY_OUT/runs: gslrun.steady's verdict on slip,
+sinkage and power from its series.csv, per condition and kind (target or
+test), the number of runs steady in all three, and the median solver CPU
+seconds of each kind (meta.json). Quoted in docs/wheel-scene.md.
+"""
+import json
+import statistics
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from gslrun import steady
+from gslrun.metrics import grouser_pitch_time
+
+
+def main(out: Path) -> None:
+    rows = []
+    for folder in sorted((out / "runs").iterdir()):
+        try:
+            spec = json.loads((folder / "spec.json").read_text())
+            meta = json.loads((folder / "meta.json").read_text())
+            series = pd.read_csv(folder / "series.csv")
+        except (OSError, ValueError):
+            continue
+        kind, omega_label, theta_label = spec["label"].split()[:3]
+        pitch = grouser_pitch_time(meta["inputs"]["wheel"]["n_grousers"], meta["inputs"]["omega"])
+        row = {"kind": kind, "omega": omega_label, "theta": theta_label, "cpu_s": meta["solver_cpu_time_s"]}
+        for metric in steady.METRICS:
+            row[metric] = steady.steady_state(series["t"].to_numpy(), series[metric].to_numpy(), pitch,
+                                              metric).steady
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    print(table.groupby(["omega", "theta", "kind"])[list(steady.METRICS)].sum().to_string())
+    every = table[list(steady.METRICS)].all(axis=1)
+    print(f"steady in {', '.join(steady.METRICS)}: {int(every.sum())} of {len(table)} runs; "
+          f"slip alone: {int(table['s'].sum())}")
+    for kind, group in table.groupby("kind"):
+        print(f"{kind}: median solver CPU {statistics.median(group['cpu_s']):.1f} s over {len(group)} runs")
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]))
