@@ -39,7 +39,9 @@ def calibrated_cohesion(study: Study) -> tuple[float, str]:
 def _row(role: str, spec: RunSpec, series: pd.DataFrame, c_ref: float, study: Study) -> dict[str, Any] | None:
     mat = study.material
     h = steady_mean(series, "h")
-    c = c_ref * (spec.gravity / mat.reference_gravity if mat.cohesion_scales_with_gravity else 1.0)
+    # the cohesion the contact law makes at this gravity (Material.macroscopic_cohesion_ratio)
+    c = c_ref * mat.macroscopic_cohesion_ratio(
+        spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat.reference_gravity))
     try:
         p = bond.ground_pressure(spec.mass, spec.gravity, spec.width, spec.diameter, h)
     except ConfigError:
@@ -73,11 +75,17 @@ def cohesion_table(study: Study, done: dict[RunSpec, pd.DataFrame]) -> pd.DataFr
 
 def markdown(study: Study, table: pd.DataFrame) -> str:
     c_ref, source = calibrated_cohesion(study)
-    scales = study.material.cohesion_scales_with_gravity
+    mat = study.material
+    if mat.cohesion_gravity_exponent is not None:
+        law = (f"its k_c is prescribed to go like g^{mat.cohesion_gravity_exponent:g}, so c goes with "
+               "k_c times the contact area (Material.cohesion_at). ")
+    elif mat.cohesion_scales_with_gravity:
+        law = "it scales with gravity in these runs (c g / g_ref, k_c set for it by the contact law). "
+    else:
+        law = "it does not scale with gravity in these runs (k_c set for a fixed c by the contact law). "
     lines = [f"# {study.name}: cohesion against ground pressure", "",
              f"c = {c_ref / 1e3:.3g} kPa at {study.material.reference_gravity:g} m/s2 ({source}); "
-             + ("it scales with gravity in these runs (c g / g_ref). " if scales else
-                "it does not scale with gravity in these runs. ")
+             + law
              + "Ground pressure p = M g / (B sqrt(D h - h^2)), h the steady sinkage (gslrun/bond.py). "
              "`c_over_p_unscaled` is the ratio a physical cohesion, the same under every gravity, "
              "would give. Means over seeds.", ""]

@@ -59,15 +59,19 @@ def render(template_name: str, out_path: Path, context: dict[str, Any]) -> Path:
     return Path(out_path)
 
 
-def contact_context(material: Material, youngs_modulus: float, gravity: float) -> dict[str, Any]:
+def contact_context(material: Material, youngs_modulus: float, gravity: float,
+                    youngs_ratio: float = 1.0) -> dict[str, Any]:
     """Numbers for ``contact_model.j2``: per-type and per-type-pair tables.
+
+    ``youngs_ratio``: E here over E at the material's reference gravity
+    (the cohesion's scaling with g depends on it, Material.cohesion_at).
 
     Types: 1 soil, 2 walls and wheel mesh, 3 the hub atom (it never touches
     a grain; it gets wall values so that the tables are complete).
     """
     ss, sw = material.soil_soil, material.soil_wall
-    coh_ss = material.cohesion_at(gravity)
-    coh_sw = material.wall_cohesion_at(gravity)
+    coh_ss = material.cohesion_at(gravity, youngs_ratio)
+    coh_sw = material.wall_cohesion_at(gravity, youngs_ratio)
 
     def table(soil_soil: float, soil_wall: float) -> list[list[float]]:
         # wall-wall and hub pairs never interact; they repeat the soil-wall value

@@ -63,6 +63,10 @@ class _CohesionFile(_Strict):
     wall_energy_density: Sourced | None = None
     scales_with_gravity: Flag = True
     reference_gravity: Sourced
+    # k_c ~ g^n prescribed (e.g. 1, the law of gslrun before 2026-12-21);
+    # absent: derived from the contact model so that the macroscopic cohesion
+    # scales as scales_with_gravity asks (Material.cohesion_at)
+    gravity_exponent: Sourced | None = None
     # true: the soil is poured and settled without cohesion, which is switched
     # on once it lies (mould, shear specimen, wheel bed); see Material.as_poured
     after_pour: SourcedFlag | None = None
@@ -92,6 +96,7 @@ FIELDS: dict[str, tuple[str, str]] = {
     "cohesion.energy_density": ("energy_density", "[0, 1e7]"),
     "cohesion.wall_energy_density": ("energy_density", "[0, 1e7]"),
     "cohesion.reference_gravity": ("acceleration", "(0, 100]"),
+    "cohesion.gravity_exponent": ("dimensionless", "[-3, 3]"),
 }
 TARGETS: dict[str, tuple[str, str]] = {
     "min_bulk_density": ("density", "[100, 30000]"),
@@ -137,25 +142,43 @@ class Material:
     cohesion_scales_with_gravity: bool = True
     reference_gravity: float = 9.81
     cohesion_after_pour: bool = False
+    cohesion_gravity_exponent: float | None = None  # None: derived (cohesion_at)
     targets: dict[str, Target] = field(default_factory=dict, compare=False, hash=False)
     search_bounds: dict[str, tuple[float, float]] = field(default_factory=dict, compare=False, hash=False)
     sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
 
-    def cohesion_at(self, gravity: float) -> float:
-        """SJKR cohesion energy density (J/m3) to use under ``gravity``.
+    def cohesion_at(self, gravity: float, youngs_ratio: float = 1.0) -> float:
+        """SJKR cohesion energy density k_c (J/m3) to use under ``gravity``.
 
-        With gravity scaling on, it grows with g like the paper's constant
-        adhesion force f_adh m g (Eq. A.4), which keeps the Bond number, and so
-        the soil, the same between the target and the test gravity.
+        ``youngs_ratio`` is the preset's E at ``gravity`` over its E at the
+        reference gravity (1 unless the preset scales E with g). SJKR pulls a
+        contact together with k_c times its contact area, and a Hertz contact's
+        area grows with its load like (F / E)^(2/3); loads follow g. So k_c ~ g
+        (the paper's adhesion f_adh m g, Eq. A.4, is a force ~ g) would make
+        the bond-to-weight ratio shrink like g^(2/3) at fixed E: the lunar soil
+        keeps only 0.30 of the Earth soil's relative cohesion (measured 0.31,
+        docs/calibration.md, "Cohesion at another gravity"). Instead k_c is
+        set so that the MACROSCOPIC cohesion c goes like g (similar soil, the
+        GSL's premise) or stays fixed (``scales_with_gravity: false``):
+        k_c(g) = k_c,ref (c(g) / c_ref) / A(g), A(g) = ((g / g_ref) / youngs_ratio)^(2/3).
+        A prescribed ``gravity_exponent`` n gives k_c ~ g^n instead.
         """
-        if not self.cohesion_scales_with_gravity:
-            return self.cohesion_energy_density
-        return self.cohesion_energy_density * gravity / self.reference_gravity
+        return self.cohesion_energy_density * self._energy_density_ratio(gravity, youngs_ratio)
 
-    def wall_cohesion_at(self, gravity: float) -> float:
-        if not self.cohesion_scales_with_gravity:
-            return self.wall_cohesion_energy_density
-        return self.wall_cohesion_energy_density * gravity / self.reference_gravity
+    def wall_cohesion_at(self, gravity: float, youngs_ratio: float = 1.0) -> float:
+        return self.wall_cohesion_energy_density * self._energy_density_ratio(gravity, youngs_ratio)
+
+    def macroscopic_cohesion_ratio(self, gravity: float, youngs_ratio: float = 1.0) -> float:
+        """c(g) / c(g_ref) of the soil this material makes, by the contact-area argument above."""
+        return self._energy_density_ratio(gravity, youngs_ratio) * _contact_area_ratio(
+            gravity / self.reference_gravity, youngs_ratio)
+
+    def _energy_density_ratio(self, gravity: float, youngs_ratio: float) -> float:
+        g_ratio = gravity / self.reference_gravity
+        if self.cohesion_gravity_exponent is not None:
+            return g_ratio ** self.cohesion_gravity_exponent
+        wanted = g_ratio if self.cohesion_scales_with_gravity else 1.0
+        return wanted / _contact_area_ratio(g_ratio, youngs_ratio)
 
     def physics(self) -> dict[str, Any]:
         """The values that determine a simulation (for hashing), no sources."""
@@ -164,26 +187,28 @@ class Material:
             data.pop(key)
         if not self.cohesion_after_pour:
             data.pop("cohesion_after_pour")  # absent before the option: old cases keep their keys
+        if self.cohesion_gravity_exponent is None:
+            data.pop("cohesion_gravity_exponent")  # the derived law: Earth cases keep their keys
         return data
 
     _COHESION_FIELDS = ("cohesion_energy_density", "wall_cohesion_energy_density",
-                        "cohesion_scales_with_gravity", "reference_gravity")
+                        "cohesion_scales_with_gravity", "reference_gravity", "cohesion_gravity_exponent")
 
     def physics_besides_cohesion(self) -> dict[str, Any]:
         """:meth:`physics` without the cohesion fields: what runs at every gravity share."""
         data = self.physics()
         for key in self._COHESION_FIELDS:
-            data.pop(key)
+            data.pop(key, None)
         return data
 
-    def cohesion_acting_at(self, gravity: float) -> dict[str, float]:
+    def cohesion_acting_at(self, gravity: float, youngs_ratio: float = 1.0) -> dict[str, float]:
         """The cohesion as it acts under ``gravity``: what a run there depends on.
 
         A soil whose cohesion scales with g and one whose cohesion is fixed are
         the same soil at the reference gravity, so their Earth runs share a key.
         """
-        return {"cohesion_energy_density_at_g": self.cohesion_at(gravity),
-                "wall_cohesion_energy_density_at_g": self.wall_cohesion_at(gravity)}
+        return {"cohesion_energy_density_at_g": self.cohesion_at(gravity, youngs_ratio),
+                "wall_cohesion_energy_density_at_g": self.wall_cohesion_at(gravity, youngs_ratio)}
 
     def as_poured(self) -> "Material":
         """The soil as it is poured and settled: without cohesion if it acts only after the pour.
@@ -196,7 +221,7 @@ class Material:
         # no cohesion: how it would scale no longer matters, so every variant pours one bed
         return dataclasses.replace(self, cohesion_energy_density=0.0, wall_cohesion_energy_density=0.0,
                                    cohesion_after_pour=False, cohesion_scales_with_gravity=True,
-                                   reference_gravity=9.81)
+                                   reference_gravity=9.81, cohesion_gravity_exponent=None)
 
     def with_contact(self, *, sliding_friction: float | None = None,
                      rolling_friction: float | None = None,
@@ -211,6 +236,11 @@ class Material:
         if cohesion_energy_density is not None:
             changes["cohesion_energy_density"] = cohesion_energy_density
         return dataclasses.replace(self, **changes)
+
+
+def _contact_area_ratio(g_ratio: float, youngs_ratio: float) -> float:
+    """A Hertz contact's area under a load ~ g, relative to the reference: (g / E)^(2/3)."""
+    return (g_ratio / youngs_ratio) ** (2.0 / 3.0)
 
 
 def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str, Target]]:
@@ -293,6 +323,11 @@ def load_material(path: Path) -> Material:
 
     wall = parsed.cohesion.wall_energy_density
     after_pour = parsed.cohesion.after_pour
+    exponent = parsed.cohesion.gravity_exponent
+    from .errors import ConfigError
+    if exponent is not None and not parsed.cohesion.scales_with_gravity:
+        raise ConfigError(f"{path}: cohesion.gravity_exponent: a prescribed k_c ~ g^n scales with gravity; "
+                          "drop it, or set cohesion.scales_with_gravity: true")
     if after_pour:
         sources["cohesion.after_pour"] = after_pour.source
     return Material(
@@ -307,6 +342,8 @@ def load_material(path: Path) -> Material:
         cohesion_scales_with_gravity=parsed.cohesion.scales_with_gravity,
         reference_gravity=take("cohesion.reference_gravity", parsed.cohesion.reference_gravity),
         cohesion_after_pour=after_pour.value if after_pour else False,
+        cohesion_gravity_exponent=(take("cohesion.gravity_exponent", exponent)
+                                   if exponent is not None else None),
         targets=targets,
         search_bounds={k: (float(a), float(b)) for k, (a, b) in parsed.search_bounds.items()},
         sources=sources,
@@ -344,6 +381,8 @@ def material_to_dict(m: Material, provenance: dict[str, Any] | None = None) -> d
             "scales_with_gravity": m.cohesion_scales_with_gravity,
             "reference_gravity": s("cohesion.reference_gravity", m.reference_gravity, "m/s2"),
             **({"after_pour": s("cohesion.after_pour", True)} if m.cohesion_after_pour else {}),
+            **({"gravity_exponent": s("cohesion.gravity_exponent", m.cohesion_gravity_exponent)}
+               if m.cohesion_gravity_exponent is not None else {}),
         },
         "targets": {k: {"value": t.value, **({"unit": t.unit} if t.unit else {}),
                         **({"state": t.state} if t.state else {}), "source": t.source}

@@ -131,7 +131,9 @@ def run_inputs(study: Study, spec: RunSpec, fingerprint: str, shared: dict | Non
         del run["packing_gravity"]  # a bed of its own: the inputs such runs had before the option
     # the cohesion as it acts at this run's gravity: a soil whose cohesion is fixed and
     # one whose cohesion scales with g share their runs at the reference gravity
-    return {"run": run, "cohesion": study.material.cohesion_acting_at(spec.gravity), **(shared if shared is not None else shared_inputs(study, fingerprint))}
+    mat = study.material
+    cohesion = mat.cohesion_acting_at(spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat.reference_gravity))
+    return {"run": run, "cohesion": cohesion, **(shared if shared is not None else shared_inputs(study, fingerprint))}
 
 
 def run_key(study: Study, spec: RunSpec, fingerprint: str | None = None, shared: dict | None = None) -> str:

@@ -1,0 +1,104 @@
+"""How the SJKR cohesion energy density k_c follows gravity (Material.cohesion_at).
+
+SJKR pulls a contact together with k_c times its area; a Hertz contact's area
+goes like (F / E)^(2/3) and the loads go like g. The law sets k_c so that the
+soil's macroscopic cohesion scales like g (similar soil) or stays fixed.
+"""
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from gslrun import decks, sweep
+from gslrun.errors import ConfigError
+from gslrun.fidelity import get_fidelity
+from gslrun.materials import dump_material, load_material
+
+ROOT = Path(__file__).resolve().parents[1]
+FJS1 = ROOT / "studies" / "materials" / "fjs1.yaml"
+MOON, EARTH = 1.635, 9.81
+
+
+@pytest.fixture(scope="module")
+def soil():
+    return load_material(FJS1)
+
+
+def test_at_the_reference_gravity_nothing_changes(soil):
+    assert soil.cohesion_at(EARTH) == soil.cohesion_energy_density
+    fixed = dataclasses.replace(soil, cohesion_scales_with_gravity=False)
+    assert fixed.cohesion_at(EARTH) == soil.cohesion_energy_density
+
+
+def test_similar_soil_at_fixed_stiffness_needs_k_c_like_g_to_the_third(soil):
+    ratio = MOON / EARTH
+    assert soil.cohesion_at(MOON) / soil.cohesion_energy_density == pytest.approx(ratio ** (1 / 3))
+    # and the soil it makes has c ~ g, as the GSL needs
+    assert soil.macroscopic_cohesion_ratio(MOON) == pytest.approx(ratio)
+    # not the linear k_c ~ g of before, which leaves c ~ g^(5/3) (0.30 of similar on the Moon)
+    linear = dataclasses.replace(soil, cohesion_gravity_exponent=1.0)
+    assert linear.cohesion_at(MOON) / soil.cohesion_energy_density == pytest.approx(ratio)
+    assert linear.macroscopic_cohesion_ratio(MOON) / ratio == pytest.approx(ratio ** (2 / 3))
+    assert linear.macroscopic_cohesion_ratio(MOON) / ratio == pytest.approx(0.30, abs=0.005)
+
+
+def test_with_stiffness_scaled_like_g_the_contacts_are_similar_and_k_c_goes_like_g(soil):
+    ratio = MOON / EARTH
+    assert soil.cohesion_at(MOON, youngs_ratio=ratio) / soil.cohesion_energy_density == pytest.approx(ratio)
+    fixed = dataclasses.replace(soil, cohesion_scales_with_gravity=False)
+    assert fixed.cohesion_at(MOON, youngs_ratio=ratio) == pytest.approx(soil.cohesion_energy_density)
+
+
+def test_fixed_cohesion_raises_k_c_where_contacts_are_smaller(soil):
+    fixed = dataclasses.replace(soil, cohesion_scales_with_gravity=False)
+    assert fixed.macroscopic_cohesion_ratio(MOON) == pytest.approx(1.0)
+    assert fixed.cohesion_at(MOON) / soil.cohesion_energy_density == pytest.approx((EARTH / MOON) ** (2 / 3))
+    # the target's k_c, fixed over scaled, is the gravity ratio (6) whatever the stiffness
+    assert fixed.cohesion_at(MOON) / soil.cohesion_at(MOON) == pytest.approx(EARTH / MOON)
+
+
+def test_the_decks_and_the_run_keys_use_the_law(soil):
+    tiny = get_fidelity("tiny")
+    ctx = decks.contact_context(soil, tiny.youngs_modulus, MOON)
+    assert ctx["cohesion"][0][0] == pytest.approx(soil.cohesion_at(MOON))
+    scaled_e = dataclasses.replace(tiny, stiffness_scales_with_gravity=True)
+    assert scaled_e.youngs_ratio(MOON, EARTH) == pytest.approx(MOON / EARTH)
+    assert tiny.youngs_ratio(MOON, EARTH) == 1.0
+
+
+def test_a_prescribed_exponent_is_read_written_and_keyed(tmp_path, soil):
+    text = FJS1.read_text().replace(
+        "  scales_with_gravity: true\n",
+        "  scales_with_gravity: true\n  gravity_exponent:\n    value: 1.0\n"
+        "    source: 'the linear law of gslrun before 2026-12-21 (to reproduce its runs)'\n")
+    path = tmp_path / "linear.yaml"
+    path.write_text(text)
+    linear = load_material(path)
+    assert linear.cohesion_gravity_exponent == 1.0
+    assert "gslrun before" in linear.sources["cohesion.gravity_exponent"]
+    assert linear.physics() != soil.physics()  # its lunar runs are other runs
+    assert "cohesion_gravity_exponent" not in soil.physics()  # the derived law: keys as before
+    copy = tmp_path / "copy.yaml"
+    dump_material(linear, copy)
+    assert load_material(copy).cohesion_gravity_exponent == 1.0
+    # a prescribed law with fixed cohesion is a contradiction: refused, naming the field
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("scales_with_gravity: true", "scales_with_gravity: false"))
+    with pytest.raises(ConfigError, match="cohesion.gravity_exponent"):
+        load_material(bad)
+    out_of_range = tmp_path / "range.yaml"
+    out_of_range.write_text(text.replace("value: 1.0\n    source: 'the linear", "value: 9.0\n    source: 'the linear"))
+    with pytest.raises(ConfigError, match=r"cohesion\.gravity_exponent\.value"):
+        load_material(out_of_range)
+
+
+def test_run_keys_carry_the_acting_k_c(tmp_path):
+    from gslrun.study import load_study
+
+    study = load_study(ROOT / "studies" / "quick.yaml", tmp_path / "q")
+    case = study.cases[0]
+    inputs = sweep.run_inputs(study, case.target, "fp")
+    mat = study.material
+    expected = mat.cohesion_at(case.target.gravity,
+                               study.fidelity.youngs_ratio(case.target.gravity, mat.reference_gravity))
+    assert inputs["cohesion"]["cohesion_energy_density_at_g"] == pytest.approx(expected)
