@@ -5,7 +5,13 @@ gravities has c(g) = c(g_ref) g / g_ref and the same phi. SJKR cohesion with a
 fixed Young's modulus need not be: its force follows the contact area, which
 follows the load like F^(2/3).
 
-usage: python tests/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed]
+The shear runs at the lab's rate times sqrt(g / g_earth) (and its times by
+the inverse), as the GSL scales a test's clock: the soil is rate-sensitive
+(docs/calibration.md, "Shear rate"), and at the lab's 20 mm/s under a sixth of
+the stress the inertial number would be sqrt(6) times the lab's. ``lab``
+as the sixth argument keeps the lab's rate (the first probes did).
+
+usage: python tests/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed] [scaled|lab]
 """
 import json
 import sys
@@ -19,10 +25,16 @@ from gslrun.materials import load_material
 material_file, out, gravity = sys.argv[1], sys.argv[2], float(sys.argv[3])
 fidelity = sys.argv[4] if len(sys.argv) > 4 else "standard"
 seed = int(sys.argv[5]) if len(sys.argv) > 5 else 0
+rate = sys.argv[6] if len(sys.argv) > 6 else "scaled"
 stresses = tuple(s * gravity / EARTH_G for s in DEFAULT_NORMAL_STRESSES)
-settings = settings_for(fidelity, normal_stresses=stresses, gravity=gravity, seed_offset=seed)
+lab = settings_for(fidelity)
+clock = (EARTH_G / gravity) ** 0.5 if rate == "scaled" else 1.0  # test time per lab time
+settings = settings_for(fidelity, normal_stresses=stresses, gravity=gravity, seed_offset=seed,
+                        shear_velocity=lab.shear_velocity / clock, servo_vel_cap=lab.servo_vel_cap / clock,
+                        consolidate_time=lab.consolidate_time * clock, output_every=lab.output_every * clock)
 ev = evaluate(load_material(Path(material_file)), settings, Path(out), Slots(2), LaunchProfile(ranks=1, timeout_s=7200))
 fit = ev.peak_fit
-print(json.dumps({"gravity": gravity, "normal_stresses": stresses, "cohesion_pa": fit.cohesion,
+print(json.dumps({"gravity": gravity, "rate": rate, "shear_velocity": settings.shear_velocity,
+                  "normal_stresses": stresses, "cohesion_pa": fit.cohesion,
                   "friction_angle_deg": fit.friction_angle, "r_squared": fit.r_squared,
                   "cohesion_scaled_to_earth_pa": fit.cohesion * EARTH_G / gravity}))
