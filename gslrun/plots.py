@@ -28,6 +28,12 @@ METHOD_TITLES = {
 }
 
 
+def method_title(method: str) -> str:
+    if method.startswith("gsl_g"):  # study.scaled_wheel_name
+        return f"GSL prediction from an Earth test of a wheel scaled by gamma = {method[len('gsl_g'):]}"
+    return METHOD_TITLES.get(method, method)
+
+
 def _omega_label(omega: float) -> str:
     return f"{omega / math.pi:.3g}$\\pi$ rad/s"
 
@@ -88,7 +94,7 @@ def _timeseries_figure(name, target_gravity, method, omega, items, folder: Path)
     if axes[0][0].get_legend_handles_labels()[0]:
         axes[0][0].legend(fontsize=7, loc="best")
     # one column (a single slope, or gslrun predict) is narrow: the title wraps rather than spills
-    title = f"{name}: {METHOD_TITLES.get(method, method)}, $\\omega$ = {_omega_label(omega)}"
+    title = f"{name}: {method_title(method)}, $\\omega$ = {_omega_label(omega)}"
     fig.suptitle(textwrap.fill(title, max(30, int(10 * (3.2 * ncols + 1)))))
     fig.tight_layout()
     path = folder / f"timeseries_{method}_omega{omega / math.pi:.3g}pi.png"
@@ -120,7 +126,7 @@ def _rmse_figure(name, method, rows: pd.DataFrame, folder: Path) -> Path:
         ax.set_ylabel("RMSE of " + LABELS[metric])
         ax.grid(alpha=0.3, axis="y")
     axes[0][0].legend(fontsize=7)
-    fig.suptitle(f"{name}: RMSE of the {METHOD_TITLES.get(method, method)}")
+    fig.suptitle(f"{name}: RMSE of the {method_title(method)}")
     fig.tight_layout()
     path = folder / f"rmse_{method}.png"
     fig.savefig(path, dpi=110)

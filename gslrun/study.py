@@ -148,10 +148,21 @@ class EmptyMethod(_Strict):
     pass
 
 
+class ScaledWheelMethod(_Strict):
+    """A GSL Earth test of a wheel scaled by gamma (D' = gamma D), beyond the paper."""
+
+    gamma: Factor
+    # None: beta = gamma^2, so that B' = beta gamma^-2 B = B. The grain is the
+    # soil's, not the wheel's, so the width keeps the grains across the wheel
+    # that the target has; the diameter, grousers and mass shrink.
+    beta: Factor | None = None
+
+
 class MethodsSection(_Strict):
     gsl: GslMethod | None = None
     reduced_weight: EmptyMethod | None = None
     equal_mass: EmptyMethod | None = None
+    scaled_wheels: list[ScaledWheelMethod] = []
 
 
 class FidelitySection(pydantic.BaseModel):
@@ -243,8 +254,17 @@ class RunSpec:
 
 @dataclass(frozen=True)
 class Method:
-    name: Literal["gsl", "reduced_weight", "equal_mass"]
+    name: str  # "gsl", "reduced_weight", "equal_mass" or a scaled wheel's "gsl_g0.5"
     factors: gsl.ScalingFactors  # how the test maps back (identity for baselines)
+
+    @property
+    def kind(self) -> Literal["gsl", "reduced_weight", "equal_mass"]:
+        """The rule its test follows: a scaled wheel is a GSL test with its own gamma."""
+        return "gsl" if self.name.startswith("gsl") else self.name  # type: ignore[return-value]
+
+
+def scaled_wheel_name(gamma: float) -> str:
+    return f"gsl_g{gamma:.6g}"
 
 
 @dataclass(frozen=True)
@@ -445,8 +465,14 @@ def _methods(parsed: StudyFile, path: Path) -> list[Method]:
         methods.append(Method("reduced_weight", gsl.ScalingFactors()))
     if section.equal_mass is not None:
         methods.append(Method("equal_mass", gsl.ScalingFactors()))
+    for i, scaled in enumerate(section.scaled_wheels):
+        beta = scaled.beta if scaled.beta is not None else scaled.gamma ** 2
+        name = scaled_wheel_name(scaled.gamma)
+        if any(m.name == name for m in methods):
+            raise ConfigError(f"{path}: methods.scaled_wheels.{i}.gamma: gamma = {scaled.gamma:g} is listed twice")
+        methods.append(Method(name, gsl.ScalingFactors.earth_test(g, beta, scaled.gamma)))
     if not methods:
-        raise ConfigError(f"{path}: methods: name at least one of {', '.join(METHODS)}")
+        raise ConfigError(f"{path}: methods: name at least one of {', '.join(METHODS)}, scaled_wheels")
     return methods
 
 
@@ -473,7 +499,7 @@ def _target_spec(parsed: StudyFile, condition: Condition, seed: int, fidelity) -
 
 def _test_spec(method: Method, target: RunSpec) -> RunSpec:
     """The Earth test a method runs for ``target``."""
-    if method.name == "gsl":
+    if method.kind == "gsl":
         test = gsl.predicting_test(
             target.condition, method.factors,
             lengths={"grouser_height": target.grouser_height, "grouser_thickness": target.grouser_thickness},
