@@ -359,7 +359,7 @@ def sweep_cmd(
     from .study import load_study
     from .workspace import atomic_write_text
 
-    from . import seeding
+    from . import seeding, sibling_runs
 
     _log_warnings()
     batch = _batch_executor(executor, cluster, timeout, ranks=ranks, partition=partition, account=account,
@@ -410,13 +410,23 @@ def sweep_cmd(
             out.print(_status_table(states, jobs))
         return summary
 
+    def planned(round_study):
+        """The runs, planned after the lock (what another sweep finished counts), with the
+        finished runs of sibling studies adopted."""
+        states = sweep_mod.plan(round_study)
+        taken = sibling_runs.adopt(store, states, sibling_runs.sibling_stores(round_study.output_dir))
+        if taken:
+            out.print(f"{len(taken)} runs adopted, finished by studies beside {round_study.output_dir}",
+                      highlight=False, markup=False)
+        return states
+
     precise = None
     with store.lock(wait=wait, on_wait=on_wait):
         atomic_write_text(study.output_dir / "study.yaml", _resolved_study_text(study))
         if study.seed_precision is None:
-            summary = one_round(study, sweep_mod.plan(study))  # planned after the lock: what another sweep finished counts
+            summary = one_round(study, planned(study))
         else:  # rounds of seeds, each planned after the one before
-            precise = seeding.sweep_to_precision(study, lambda s: one_round(s, sweep_mod.plan(s)))
+            precise = seeding.sweep_to_precision(study, lambda s: one_round(s, planned(s)))
             summary = precise.summary
     if precise is not None:
         _print_seeds(precise)

@@ -1,0 +1,62 @@
+"""Finished runs of sibling studies, adopted instead of run again.
+
+A run's key hashes everything that fixes its result, so a run that another
+study under the same parent folder has finished (``runs/<study>/runs/<key>``)
+is this study's run too: a fixed-cohesion variant of a study shares its Earth
+tests, a scaled-wheel study its lunar targets. A sibling's case is adopted
+only once its checksums verify; it is copied (never linked: a sibling may
+later be deleted or rerun), and verified again in its new place.
+"""
+from __future__ import annotations
+
+import logging
+import os
+import shutil
+from pathlib import Path
+
+from .store import CaseStore
+
+log = logging.getLogger(__name__)
+
+
+def sibling_stores(output_dir: Path) -> list[CaseStore]:
+    """The run stores of the other studies beside ``output_dir`` (sorted: adoption is deterministic)."""
+    own = Path(output_dir).resolve()
+    parent = own.parent
+    if not parent.is_dir():
+        return []
+    return [CaseStore(d) for d in sorted(parent.iterdir())
+            if d.is_dir() and d.resolve() != own and (d / "runs").is_dir()]
+
+
+def adopt(store: CaseStore, states: list, siblings: list[CaseStore]) -> list:
+    """Copy into ``store`` every missing run of ``states`` that a sibling holds finished.
+
+    The caller holds ``store``'s lock. Returns the states adopted; their
+    ``found`` and ``status`` say they are done (``Status.REUSED``).
+    """
+    from .store import CaseState
+    from .sweep import Status
+
+    adopted = []
+    for state in states:
+        if state.status is not Status.PENDING or state.found.state is not CaseState.MISSING:
+            continue  # done already, or a folder of our own that the sweep must deal with
+        for sibling in siblings:
+            if not sibling.check(state.key).reusable:
+                continue
+            source, target = sibling.folder(state.key), store.folder(state.key)
+            partial = target.with_name(f".{state.key}.adopting")
+            shutil.rmtree(partial, ignore_errors=True)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copytree(source, partial)
+            os.replace(partial, target)
+            check = store.check(state.key)
+            if not check.reusable:  # changed while we copied: run it ourselves
+                shutil.rmtree(target, ignore_errors=True)
+                continue
+            state.found, state.status = check, Status.REUSED
+            log.info("%s [%s]: adopted from %s", state.label, state.key, sibling.root)
+            adopted.append(state)
+            break
+    return adopted
