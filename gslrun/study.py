@@ -125,6 +125,12 @@ class DurationsSection(_Strict):
     output_interval: real(gt=0, le=100) | None = None
 
 
+class CohesionSection(_Strict):
+    # the material's cohesion.scales_with_gravity, for this study: false runs the
+    # soil with a physical cohesion (c the same under every gravity)
+    scales_with_gravity: Flag
+
+
 class LaunchSection(_Strict):
     # the axle's speed when the drive starts, as a slip: V = (1 - slip) omega D/2.
     # 1 starts from rest. A dimensionless state, so a GSL test starts at the same one.
@@ -198,6 +204,7 @@ class StudyFile(_Strict):
     durations: DurationsSection = DurationsSection()
     launch: LaunchSection = LaunchSection()
     beds: BedsSection = BedsSection()
+    cohesion: CohesionSection | None = None
     fidelity: Text | FidelitySection = "standard"
     seeds: list[Seed] = pydantic.Field(default_factory=lambda: [1], min_length=1)
     methods: MethodsSection = MethodsSection(gsl=GslMethod())
@@ -357,6 +364,8 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     if not material_path.is_file():
         raise ConfigError(f"{path}: material: file not found: {material_path}")
     material = load_material(material_path)
+    if parsed.cohesion is not None:
+        material = _with_cohesion_scaling(material, parsed.cohesion.scales_with_gravity, path)
 
     fidelity = _fidelity(parsed.fidelity, path)
     methods = _methods(parsed, path)
@@ -435,6 +444,13 @@ def _roles(cases: list[Case]):
     for case in cases:
         for role, spec in [("target", case.target), *case.tests.items()]:
             yield role, f"{role} {case.condition.label} s{case.seed}", spec
+
+
+def _with_cohesion_scaling(material: Material, scales: bool, path: Path) -> Material:
+    if not scales and material.cohesion_gravity_exponent is not None:
+        raise ConfigError(f"{path}: cohesion.scales_with_gravity: false, but the material prescribes "
+                          "k_c ~ g^n (cohesion.gravity_exponent); drop one of them")
+    return replace(material, cohesion_scales_with_gravity=scales)
 
 
 def _fidelity(section: "str | FidelitySection", path: Path):

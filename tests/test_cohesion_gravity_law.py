@@ -102,3 +102,24 @@ def test_run_keys_carry_the_acting_k_c(tmp_path):
     expected = mat.cohesion_at(case.target.gravity,
                                study.fidelity.youngs_ratio(case.target.gravity, mat.reference_gravity))
     assert inputs["cohesion"]["cohesion_energy_density_at_g"] == pytest.approx(expected)
+
+
+def test_a_study_may_fix_the_cohesion_and_shares_its_earth_tests(tmp_path):
+    from gslrun.study import load_study
+
+    paper = load_study(ROOT / "studies" / "omura2025.yaml", tmp_path / "a")
+    fixed = load_study(ROOT / "studies" / "omura2025-fixed-cohesion.yaml", tmp_path / "b")
+    assert paper.material.cohesion_scales_with_gravity and not fixed.material.cohesion_scales_with_gravity
+    for a, b in zip(paper.cases, fixed.cases):
+        assert sweep.run_key(paper, a.tests["gsl"], "fp") == sweep.run_key(fixed, b.tests["gsl"], "fp")
+        assert sweep.run_key(paper, a.target, "fp") != sweep.run_key(fixed, b.target, "fp")
+    # a prescribed k_c ~ g^n cannot be fixed by a study
+    linear = tmp_path / "linear.yaml"
+    linear.write_text(FJS1.read_text().replace(
+        "  scales_with_gravity: true\n",
+        "  scales_with_gravity: true\n  gravity_exponent: {value: 1.0, source: 'the old law'}\n"))
+    study = tmp_path / "s.yaml"
+    study.write_text((ROOT / "studies" / "omura2025-fixed-cohesion.yaml").read_text()
+                     .replace("materials/fjs1.yaml", str(linear)))
+    with pytest.raises(ConfigError, match="cohesion.scales_with_gravity"):
+        load_study(study, tmp_path / "c")
