@@ -23,7 +23,7 @@ durations:        # in the target's time; every test time follows the scaling la
   sink: 0.4       # s at most: the wheel sinks under its weight, not turning, until settled
   drive: 1.5      # s of driving
 fidelity: standard
-seeds: [1, 2]      # two of omura2025.yaml's three: its from-rest runs on the same beds are the baseline
+seeds: [1]         # one of omura2025.yaml's three (its from-rest runs on the same bed are the baseline)
 methods:
   gsl: {alpha: 6, beta: 1, gamma: 1}
 launch:
