@@ -275,8 +275,7 @@ def settle_context(spec: BedSpec, source_data: Path | None = None) -> dict:
     min_chunks = max(2, int(math.ceil(settle_time / (chunk_steps * dt))))
     mass = mat.grain_density * 4.0 / 3.0 * math.pi * r**3
     return {
-        "contact": decks.contact_context(mat, fid.youngs_modulus_at(spec.gravity), spec.gravity,
-                                         fid.youngs_ratio(spec.gravity, mat.reference_gravity)),
+        "contact": decks.scene_contact(mat, fid, spec.gravity),
         "soft_particles": fid.youngs_modulus_at(spec.gravity) < 5e6,
         "bed": dims,
         "walls": {"x0": 0.0, "x1": dims.length, "y0": -dims.width / 2, "y1": dims.width / 2, "z0": 0.0},

@@ -59,6 +59,12 @@ def render(template_name: str, out_path: Path, context: dict[str, Any]) -> Path:
     return Path(out_path)
 
 
+def scene_contact(material: Material, fidelity, gravity: float) -> dict[str, Any]:
+    """:func:`contact_context` with a fidelity preset's E (and its scaling with g) at ``gravity``."""
+    return contact_context(material, fidelity.youngs_modulus_at(gravity), gravity,
+                           fidelity.youngs_ratio(gravity, material.reference_gravity))
+
+
 def contact_context(material: Material, youngs_modulus: float, gravity: float,
                     youngs_ratio: float = 1.0) -> dict[str, Any]:
     """Numbers for ``contact_model.j2``: per-type and per-type-pair tables.

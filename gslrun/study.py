@@ -263,11 +263,8 @@ class RunSpec:
 class Method:
     name: str  # "gsl", "reduced_weight", "equal_mass" or a scaled wheel's "gsl_g0.5"
     factors: gsl.ScalingFactors  # how the test maps back (identity for baselines)
-
-    @property
-    def kind(self) -> Literal["gsl", "reduced_weight", "equal_mass"]:
-        """The rule its test follows: a scaled wheel is a GSL test with its own gamma."""
-        return "gsl" if self.name.startswith("gsl") else self.name  # type: ignore[return-value]
+    # the rule its test follows: a scaled wheel is a GSL test with its own gamma
+    kind: Literal["gsl", "reduced_weight", "equal_mass"]
 
 
 def scaled_wheel_name(gamma: float) -> str:
@@ -476,17 +473,17 @@ def _methods(parsed: StudyFile, path: Path) -> list[Method]:
         m = section.gsl
         factors = (gsl.ScalingFactors(m.alpha, m.beta, m.gamma) if m.alpha is not None
                    else gsl.ScalingFactors.earth_test(g, m.beta, m.gamma))
-        methods.append(Method("gsl", factors))
+        methods.append(Method("gsl", factors, "gsl"))
     if section.reduced_weight is not None:
-        methods.append(Method("reduced_weight", gsl.ScalingFactors()))
+        methods.append(Method("reduced_weight", gsl.ScalingFactors(), "reduced_weight"))
     if section.equal_mass is not None:
-        methods.append(Method("equal_mass", gsl.ScalingFactors()))
+        methods.append(Method("equal_mass", gsl.ScalingFactors(), "equal_mass"))
     for i, scaled in enumerate(section.scaled_wheels):
         beta = scaled.beta if scaled.beta is not None else scaled.gamma ** 2
         name = scaled_wheel_name(scaled.gamma)
         if any(m.name == name for m in methods):
             raise ConfigError(f"{path}: methods.scaled_wheels.{i}.gamma: gamma = {scaled.gamma:g} is listed twice")
-        methods.append(Method(name, gsl.ScalingFactors.earth_test(g, beta, scaled.gamma)))
+        methods.append(Method(name, gsl.ScalingFactors.earth_test(g, beta, scaled.gamma), "gsl"))
     if not methods:
         raise ConfigError(f"{path}: methods: name at least one of {', '.join(METHODS)}, scaled_wheels")
     return methods
@@ -525,9 +522,9 @@ def _test_spec(method: Method, target: RunSpec) -> RunSpec:
         return replace(target, gravity=cond.gravity, mass=cond.mass, diameter=cond.diameter,
                        width=cond.width, omega=cond.omega, **test.lengths, **test.times)
     alpha = gsl.EARTH_GRAVITY / target.gravity
-    if method.name == "reduced_weight":  # M/alpha under Earth gravity: the same weight
+    if method.kind == "reduced_weight":  # M/alpha under Earth gravity: the same weight
         return replace(target, gravity=gsl.EARTH_GRAVITY, mass=target.mass / alpha)
-    if method.name == "equal_mass":
+    if method.kind == "equal_mass":
         return replace(target, gravity=gsl.EARTH_GRAVITY)
     raise AssertionError(method.name)
 

@@ -195,8 +195,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
     max_lost = spec.max_lost_grains if spec.max_lost_grains is not None else max(5, int(0.001 * n_grains))
     return {
         "restart": str(bed.restart),
-        "contact": decks.contact_context(mat, fid.youngs_modulus_at(spec.gravity), spec.gravity,
-                                         fid.youngs_ratio(spec.gravity, mat.reference_gravity)),
+        "contact": decks.scene_contact(mat, fid, spec.gravity),
         "soft_particles": fid.youngs_modulus_at(spec.gravity) < 5e6,
         "gravity": spec.gravity,
         "theta_deg": spec.theta_deg,

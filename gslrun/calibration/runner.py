@@ -242,13 +242,7 @@ def _adopt_legacy(store: CaseStore, key: str, needs: tuple[str, ...]) -> str | N
 
 def _contact(material: Material, settings: CalibrationSettings) -> dict[str, Any]:
     return decks.contact_context(material, settings.youngs_modulus, settings.gravity,
-                                 _youngs_ratio(material, settings))
-
-
-def _youngs_ratio(material: Material, settings: CalibrationSettings) -> float:
-    """The preset's E in the lab over its E at the material's reference gravity."""
-    at = getattr(settings.fidelity, "youngs_ratio", None)
-    return float(at(settings.gravity, material.reference_gravity)) if at else 1.0
+                                 settings.youngs_ratio(material.reference_gravity))
 
 
 def run_bulk_density(material: Material, settings: CalibrationSettings, root: Path,
@@ -307,8 +301,8 @@ def _shear_identity(material: Material, settings: CalibrationSettings, normal_st
     if material.cohesion_after_pour:  # the fill no longer names the cohesion the shear runs with
         identity["material"] = material_identity(material)
     if settings.gravity != material.reference_gravity:  # the law that scales it to this gravity
-        identity["cohesion_acting"] = material.cohesion_acting_at(settings.gravity,
-                                                                  _youngs_ratio(material, settings))
+        identity["cohesion_acting"] = material.cohesion_acting_at(
+            settings.gravity, settings.youngs_ratio(material.reference_gravity))
     return identity
 
 

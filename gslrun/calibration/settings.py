@@ -145,6 +145,11 @@ class CalibrationSettings:
         at = getattr(self.fidelity, "youngs_modulus_at", None)
         return float(at(self.gravity)) if at else float(self.fidelity.youngs_modulus)
 
+    def youngs_ratio(self, reference_gravity: float) -> float:
+        """The lab's E over the preset's E at ``reference_gravity`` (Material.cohesion_at needs it)."""
+        at = getattr(self.fidelity, "youngs_ratio", None)
+        return float(at(self.gravity, reference_gravity)) if at else 1.0
+
     @property
     def diameter(self) -> float:
         return 2.0 * self.fidelity.particle_radius
