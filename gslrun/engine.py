@@ -310,14 +310,14 @@ def solver_processes(folder: str | Path):
         yield int(entry.name), entry
 
 
-class CpuSampler:
-    """CPU time of the LIGGGHTS processes running in ``folder``.
+class SolverSampler:
+    """A thread that reads /proc for each ``liggghts`` process working in ``folder``.
 
     The launcher does not report the child's rusage and cases may run in
-    threads of one process (so RUSAGE_CHILDREN would mix them), so a thread
-    samples /proc for ``liggghts`` processes whose working folder is
-    ``folder`` and keeps their last utime+stime.  Error: at most one sampling
-    interval of CPU per process.  ``cpu_s`` is None where /proc is missing.
+    threads of one process (so RUSAGE_CHILDREN would mix them), so the
+    figures of a case's solver come from /proc, once per ``interval`` and
+    once more at the end.  Subclasses say what to read (:meth:`_read`) and
+    keep it per pid in ``seen``.  Nothing is sampled where /proc is missing.
     """
 
     def __init__(self, folder: Path, interval: float = 1.0) -> None:
@@ -328,9 +328,8 @@ class CpuSampler:
         self.seen: dict[int, float] = {}
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)
-        self._tick = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
 
-    def __enter__(self) -> "CpuSampler":
+    def __enter__(self):
         if Path("/proc").is_dir():
             self._thread.start()
         return self
@@ -339,10 +338,6 @@ class CpuSampler:
         self._stop.set()
         if self._thread.is_alive():
             self._thread.join(timeout=5)
-
-    @property
-    def cpu_s(self) -> float | None:
-        return sum(self.seen.values()) if self.seen else None
 
     def _loop(self) -> None:
         while True:
@@ -354,8 +349,46 @@ class CpuSampler:
     def _sample(self) -> None:
         for pid, proc in solver_processes(self.folder):
             try:
-                stat = (proc / "stat").read_text()
+                value = self._read(proc)
             except OSError:
                 continue  # it ended between the listing and the read
-            fields = stat[stat.rindex(")") + 2:].split()
-            self.seen[pid] = (int(fields[11]) + int(fields[12])) / self._tick
+            if value is not None:
+                self.seen[pid] = value if pid not in self.seen else self._merge(self.seen[pid], value)
+
+    def _read(self, proc: Path) -> float | None:
+        raise NotImplementedError
+
+    def _merge(self, old: float, new: float) -> float:
+        return new  # the latest reading
+
+
+class CpuSampler(SolverSampler):
+    """CPU time (utime + stime, s) of the LIGGGHTS processes running in ``folder``.
+
+    Error: at most one sampling interval of CPU per process.  ``cpu_s`` is
+    None where /proc is missing.
+    """
+
+    def __init__(self, folder: Path, interval: float = 1.0) -> None:
+        super().__init__(folder, interval)
+        self._tick = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+    @property
+    def cpu_s(self) -> float | None:
+        return sum(self.seen.values()) if self.seen else None
+
+    def _read(self, proc: Path) -> float:
+        stat = (proc / "stat").read_text()
+        fields = stat[stat.rindex(")") + 2:].split()
+        return (int(fields[11]) + int(fields[12])) / self._tick
+
+
+class PeakRssSampler(SolverSampler):
+    """Peak resident memory (VmHWM, MB) of each LIGGGHTS process working in ``folder``."""
+
+    def _read(self, proc: Path) -> float | None:
+        found = re.search(r"VmHWM:\s+(\d+) kB", (proc / "status").read_text())
+        return int(found.group(1)) / 1024 if found else None
+
+    def _merge(self, old: float, new: float) -> float:
+        return max(old, new)

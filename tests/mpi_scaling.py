@@ -27,14 +27,13 @@ import math
 import os
 import re
 import sys
-import threading
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
-from gslrun.engine import LaunchProfile, solver_processes  # noqa: E402
+from gslrun.engine import LaunchProfile, PeakRssSampler  # noqa: E402
 from gslrun.geometry import WheelGeometry  # noqa: E402
 from gslrun.materials import load_material  # noqa: E402
 from gslrun.paper_scene import segment  # noqa: E402
@@ -45,42 +44,13 @@ _MEMORY = re.compile(r"Memory usage per processor = ([\d.]+) Mbytes")
 _GRID = re.compile(r"(\d+ by \d+ by \d+) MPI processor grid")
 
 
-class PeakRss:
-    """Peak resident memory (VmHWM, MB) of each ``liggghts`` process working in ``folder``."""
-
-    def __init__(self, folder: Path, interval: float = 0.5) -> None:
-        self.folder = str(Path(folder).resolve())
-        self.interval = interval
-        self.peaks: dict[int, float] = {}
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._loop, daemon=True)
-
-    def __enter__(self) -> "PeakRss":
-        self._thread.start()
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self._stop.set()
-        self._thread.join(timeout=5)
-
-    def _loop(self) -> None:
-        while not self._stop.wait(self.interval):
-            for pid, proc in solver_processes(self.folder):
-                try:
-                    m = re.search(r"VmHWM:\s+(\d+) kB", (proc / "status").read_text())
-                except OSError:
-                    continue
-                if m:
-                    self.peaks[pid] = max(self.peaks.get(pid, 0.0), int(m.group(1)) / 1024)
-
-
 def one_run(fid, out: Path, ranks: int, label: str, sink: float, drive: float) -> dict:
     spec = WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=math.pi, wheel=WheelGeometry(),
                         material=load_material(FJS1), fidelity=fid, sink_time=sink, drive_time=drive,
                         output_interval=0.001)
     case = out / label
     load0 = os.getloadavg()[0]
-    with PeakRss(case) as rss:
+    with PeakRssSampler(case, interval=0.5) as rss:
         result = run_wheel(spec, case, out / "beds", LaunchProfile(ranks=ranks, timeout_s=6 * 3600))
     meta = result.metadata
     log_text = (case / "log.liggghts").read_text(errors="replace")
@@ -94,7 +64,7 @@ def one_run(fid, out: Path, ranks: int, label: str, sink: float, drive: float) -
         "particle_steps": psteps, "cpu_s": cpu, "wall_s": meta["wall_time_s"]["wheel_deck"],
         "psteps_per_cpu_s": meta["particle_steps_per_cpu_s"],
         "psteps_per_wall_s": psteps / meta["wall_time_s"]["wheel_deck"],
-        "peak_rss_mb_per_rank": max(rss.peaks.values()) if rss.peaks else math.nan,
+        "peak_rss_mb_per_rank": max(rss.seen.values()) if rss.seen else math.nan,
         "liggghts_memory_mb_per_rank": max(memory) if memory else math.nan,
         "grid": grid.group(1) if grid else None,
         "load_before": load0, "load_after": os.getloadavg()[0],
