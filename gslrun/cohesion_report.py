@@ -41,7 +41,7 @@ def _row(role: str, spec: RunSpec, series: pd.DataFrame, c_ref: float, study: St
     h = steady_mean(series, "h")
     # the cohesion the contact law makes at this gravity (Material.macroscopic_cohesion_ratio)
     c = c_ref * mat.macroscopic_cohesion_ratio(
-        spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat.reference_gravity))
+        spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat))
     try:
         p = bond.ground_pressure(spec.mass, spec.gravity, spec.width, spec.diameter, h)
     except ConfigError:

@@ -62,15 +62,15 @@ def render(template_name: str, out_path: Path, context: dict[str, Any]) -> Path:
 def scene_contact(material: Material, fidelity, gravity: float) -> dict[str, Any]:
     """:func:`contact_context` with a fidelity preset's E (and its scaling with g) at ``gravity``."""
     return contact_context(material, fidelity.youngs_modulus_at(gravity), gravity,
-                           fidelity.youngs_ratio(gravity, material.reference_gravity))
+                           fidelity.youngs_ratio(gravity, material))
 
 
 def contact_context(material: Material, youngs_modulus: float, gravity: float,
                     youngs_ratio: float = 1.0) -> dict[str, Any]:
     """Numbers for ``contact_model.j2``: per-type and per-type-pair tables.
 
-    ``youngs_ratio``: E here over E at the material's reference gravity
-    (the cohesion's scaling with g depends on it, Material.cohesion_at).
+    ``youngs_ratio``: E here over the E at which the material's cohesion
+    holds (its scaling with g and E depends on it, Material.youngs_ratio).
 
     Types: 1 soil, 2 walls and wheel mesh, 3 the hub atom (it never touches
     a grain; it gets wall values so that the tables are complete).

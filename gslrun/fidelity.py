@@ -133,9 +133,11 @@ class Fidelity:
             return self.youngs_modulus
         return self.youngs_modulus * gravity / self.stiffness_reference_gravity
 
-    def youngs_ratio(self, gravity: float, reference_gravity: float) -> float:
-        """E under ``gravity`` over E under ``reference_gravity`` (what cohesion scaling needs)."""
-        return self.youngs_modulus_at(gravity) / self.youngs_modulus_at(reference_gravity)
+    def youngs_ratio(self, gravity: float, material) -> float:
+        """E under ``gravity`` over the E at which ``material``'s cohesion holds
+        (what its cohesion scaling needs, Material.youngs_ratio)."""
+        return material.youngs_ratio(self.youngs_modulus_at(gravity),
+                                     self.youngs_modulus_at(material.reference_gravity))
 
     def rayleigh_time(self, grain_density: float, poisson_ratio: float, gravity: float | None = None) -> float:
         return rayleigh_time(self.min_radius, grain_density, self.youngs_modulus_at(gravity), poisson_ratio)

@@ -67,6 +67,10 @@ class _CohesionFile(_Strict):
     # absent: derived from the contact model so that the macroscopic cohesion
     # scales as scales_with_gravity asks (Material.cohesion_at)
     gravity_exponent: Sourced | None = None
+    # the Young's modulus (of the fidelity preset) at which energy_density
+    # holds; a preset with another E gets k_c scaled by the contact law
+    # (Material.youngs_ratio); absent: energy_density holds at every preset's own E
+    reference_youngs_modulus: Sourced | None = None
     # true: the soil is poured and settled without cohesion, which is switched
     # on once it lies (mould, shear specimen, wheel bed); see Material.as_poured
     after_pour: SourcedFlag | None = None
@@ -97,6 +101,7 @@ FIELDS: dict[str, tuple[str, str]] = {
     "cohesion.wall_energy_density": ("energy_density", "[0, 1e7]"),
     "cohesion.reference_gravity": ("acceleration", "(0, 100]"),
     "cohesion.gravity_exponent": ("dimensionless", "[-3, 3]"),
+    "cohesion.reference_youngs_modulus": ("stress", "[1e4, 1e12]"),
 }
 TARGETS: dict[str, tuple[str, str]] = {
     "min_bulk_density": ("density", "[100, 30000]"),
@@ -143,6 +148,7 @@ class Material:
     reference_gravity: float = 9.81
     cohesion_after_pour: bool = False
     cohesion_gravity_exponent: float | None = None  # None: derived (cohesion_at)
+    cohesion_reference_youngs_modulus: float | None = None  # None: k_c holds at every preset's E
     targets: dict[str, Target] = field(default_factory=dict, compare=False, hash=False)
     search_bounds: dict[str, tuple[float, float]] = field(default_factory=dict, compare=False, hash=False)
     sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
@@ -150,8 +156,9 @@ class Material:
     def cohesion_at(self, gravity: float, youngs_ratio: float = 1.0) -> float:
         """SJKR cohesion energy density k_c (J/m3) to use under ``gravity``.
 
-        ``youngs_ratio`` is the preset's E at ``gravity`` over its E at the
-        reference gravity (1 unless the preset scales E with g). SJKR pulls a
+        ``youngs_ratio`` is the E of the run over the E at which k_c holds
+        (:meth:`youngs_ratio`: 1 at the calibration's own preset and gravity,
+        unless the preset scales E with g). SJKR pulls a
         contact together with k_c times its contact area, and a Hertz contact's
         area grows with its load like (F / E)^(2/3); loads follow g. So k_c ~ g
         (the paper's adhesion f_adh m g, Eq. A.4, is a force ~ g) would make
@@ -161,9 +168,22 @@ class Material:
         set so that the MACROSCOPIC cohesion c goes like g (similar soil, the
         GSL's premise) or stays fixed (``scales_with_gravity: false``):
         k_c(g) = k_c,ref (c(g) / c_ref) / A(g), A(g) = ((g / g_ref) / youngs_ratio)^(2/3).
+        The same area argument carries k_c to a preset of another E: a load
+        sigma d^2 makes a contact area d^2 (sigma / E)^(2/3), so c ~ k_c E^(-2/3)
+        at any grain size, and k_c ~ E^(2/3) keeps c.
         A prescribed ``gravity_exponent`` n gives k_c ~ g^n instead.
         """
         return self.cohesion_energy_density * self._energy_density_ratio(gravity, youngs_ratio)
+
+    def youngs_ratio(self, youngs_modulus: float, preset_reference_youngs_modulus: float) -> float:
+        """A run's E over the E at which k_c holds (what :meth:`cohesion_at` takes).
+
+        That E is ``cohesion.reference_youngs_modulus`` when the file gives it
+        (the calibration preset's), else the run's preset's own E at the
+        reference gravity, ``preset_reference_youngs_modulus``.
+        """
+        reference = self.cohesion_reference_youngs_modulus or preset_reference_youngs_modulus
+        return youngs_modulus / reference
 
     def wall_cohesion_at(self, gravity: float, youngs_ratio: float = 1.0) -> float:
         return self.wall_cohesion_energy_density * self._energy_density_ratio(gravity, youngs_ratio)
@@ -189,10 +209,13 @@ class Material:
             data.pop("cohesion_after_pour")  # absent before the option: old cases keep their keys
         if self.cohesion_gravity_exponent is None:
             data.pop("cohesion_gravity_exponent")  # the derived law: Earth cases keep their keys
+        if self.cohesion_reference_youngs_modulus is None:
+            data.pop("cohesion_reference_youngs_modulus")  # absent before the option: cases keep their keys
         return data
 
     _COHESION_FIELDS = ("cohesion_energy_density", "wall_cohesion_energy_density",
-                        "cohesion_scales_with_gravity", "reference_gravity", "cohesion_gravity_exponent")
+                        "cohesion_scales_with_gravity", "reference_gravity", "cohesion_gravity_exponent",
+                        "cohesion_reference_youngs_modulus")
 
     def physics_besides_cohesion(self) -> dict[str, Any]:
         """:meth:`physics` without the cohesion fields: what runs at every gravity share."""
@@ -221,7 +244,8 @@ class Material:
         # no cohesion: how it would scale no longer matters, so every variant pours one bed
         return dataclasses.replace(self, cohesion_energy_density=0.0, wall_cohesion_energy_density=0.0,
                                    cohesion_after_pour=False, cohesion_scales_with_gravity=True,
-                                   reference_gravity=9.81, cohesion_gravity_exponent=None)
+                                   reference_gravity=9.81, cohesion_gravity_exponent=None,
+                                   cohesion_reference_youngs_modulus=None)
 
     def with_contact(self, *, sliding_friction: float | None = None,
                      rolling_friction: float | None = None,
@@ -324,6 +348,7 @@ def load_material(path: Path) -> Material:
     wall = parsed.cohesion.wall_energy_density
     after_pour = parsed.cohesion.after_pour
     exponent = parsed.cohesion.gravity_exponent
+    youngs = parsed.cohesion.reference_youngs_modulus
     from .errors import ConfigError
     if exponent is not None and not parsed.cohesion.scales_with_gravity:
         raise ConfigError(f"{path}: cohesion.gravity_exponent: a prescribed k_c ~ g^n scales with gravity; "
@@ -344,6 +369,8 @@ def load_material(path: Path) -> Material:
         cohesion_after_pour=after_pour.value if after_pour else False,
         cohesion_gravity_exponent=(take("cohesion.gravity_exponent", exponent)
                                    if exponent is not None else None),
+        cohesion_reference_youngs_modulus=(take("cohesion.reference_youngs_modulus", youngs)
+                                           if youngs is not None else None),
         targets=targets,
         search_bounds={k: (float(a), float(b)) for k, (a, b) in parsed.search_bounds.items()},
         sources=sources,
@@ -383,6 +410,9 @@ def material_to_dict(m: Material, provenance: dict[str, Any] | None = None) -> d
             **({"after_pour": s("cohesion.after_pour", True)} if m.cohesion_after_pour else {}),
             **({"gravity_exponent": s("cohesion.gravity_exponent", m.cohesion_gravity_exponent)}
                if m.cohesion_gravity_exponent is not None else {}),
+            **({"reference_youngs_modulus": s("cohesion.reference_youngs_modulus",
+                                              m.cohesion_reference_youngs_modulus, "Pa")}
+               if m.cohesion_reference_youngs_modulus is not None else {}),
         },
         "targets": {k: {"value": t.value, **({"unit": t.unit} if t.unit else {}),
                         **({"state": t.state} if t.state else {}), "source": t.source}

@@ -132,7 +132,7 @@ def run_inputs(study: Study, spec: RunSpec, fingerprint: str, shared: dict | Non
     # the cohesion as it acts at this run's gravity: a soil whose cohesion is fixed and
     # one whose cohesion scales with g share their runs at the reference gravity
     mat = study.material
-    cohesion = mat.cohesion_acting_at(spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat.reference_gravity))
+    cohesion = mat.cohesion_acting_at(spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat))
     return {"run": run, "cohesion": cohesion, **(shared if shared is not None else shared_inputs(study, fingerprint))}
 
 

@@ -254,6 +254,19 @@ def test_tuned_material_is_a_new_file_with_its_record(tmp_path):
         dump_material(tuned, path)
 
 
+def test_a_tuned_material_names_the_stiffness_its_cohesion_holds_at(tmp_path):
+    import dataclasses
+
+    ev = _fake_evaluation(tmp_path)
+    m = dataclasses.replace(load_material(MATERIAL), cohesion_reference_youngs_modulus=None)
+    tuned = search.tuned_material(m, dataclasses_replace_eval(ev, m), 2e7, "reference")
+    assert tuned.cohesion_reference_youngs_modulus == 2e7
+    assert "reference preset" in tuned.sources["cohesion.reference_youngs_modulus"]
+    named = dataclasses.replace(m, cohesion_reference_youngs_modulus=1e7)
+    kept = search.tuned_material(named, dataclasses_replace_eval(ev, named), 2e7, "reference")
+    assert kept.cohesion_reference_youngs_modulus == 1e7  # its k_c values still mean k_c at 1e7 Pa
+
+
 def dataclasses_replace_eval(ev, material):
     import dataclasses
 

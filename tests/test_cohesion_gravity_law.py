@@ -61,9 +61,47 @@ def test_the_decks_and_the_run_keys_use_the_law(soil):
     tiny = get_fidelity("tiny")
     ctx = decks.contact_context(soil, tiny.youngs_modulus, MOON)
     assert ctx["cohesion"][0][0] == pytest.approx(soil.cohesion_at(MOON))
+    # without a reference E in the file, k_c holds at each preset's own E
+    own_e = dataclasses.replace(soil, cohesion_reference_youngs_modulus=None)
     scaled_e = dataclasses.replace(tiny, stiffness_scales_with_gravity=True)
-    assert scaled_e.youngs_ratio(MOON, EARTH) == pytest.approx(MOON / EARTH)
-    assert tiny.youngs_ratio(MOON, EARTH) == 1.0
+    assert scaled_e.youngs_ratio(MOON, own_e) == pytest.approx(MOON / EARTH)
+    assert tiny.youngs_ratio(MOON, own_e) == 1.0
+
+
+def test_a_preset_of_another_stiffness_gets_the_k_c_that_keeps_c(soil):
+    """k_c holds at the calibration's E (1e7 Pa); c ~ k_c E^(-2/3) at any grain size."""
+    assert soil.cohesion_reference_youngs_modulus == 1e7
+    standard, reference, tiny = (get_fidelity(n) for n in ("standard", "reference", "tiny"))
+    assert standard.youngs_ratio(EARTH, soil) == 1.0
+    assert soil.cohesion_at(EARTH, standard.youngs_ratio(EARTH, soil)) == soil.cohesion_energy_density
+    stiffer = reference.youngs_ratio(EARTH, soil)
+    assert stiffer == pytest.approx(reference.youngs_modulus / 1e7) and stiffer != 1.0
+    assert soil.cohesion_at(EARTH, stiffer) / soil.cohesion_energy_density == pytest.approx(stiffer ** (2 / 3))
+    assert soil.macroscopic_cohesion_ratio(EARTH, stiffer) == pytest.approx(1.0)
+    softer = tiny.youngs_ratio(EARTH, soil)
+    assert soil.cohesion_at(EARTH, softer) < soil.cohesion_energy_density
+    # the gravity law rides on top: similar soil at the Moon keeps c ~ g on the stiffer preset
+    assert soil.macroscopic_cohesion_ratio(MOON, reference.youngs_ratio(MOON, soil)) == pytest.approx(MOON / EARTH)
+    # and with E ~ g the standard preset's lunar k_c goes like g, as before
+    scaled_e = dataclasses.replace(standard, stiffness_scales_with_gravity=True)
+    assert soil.cohesion_at(MOON, scaled_e.youngs_ratio(MOON, soil)) / soil.cohesion_energy_density == \
+        pytest.approx(MOON / EARTH)
+
+
+def test_the_reference_stiffness_is_read_written_keyed_and_checked(tmp_path, soil):
+    assert "cohesion_reference_youngs_modulus" in soil.physics()
+    own_e = dataclasses.replace(soil, cohesion_reference_youngs_modulus=None)
+    assert "cohesion_reference_youngs_modulus" not in own_e.physics()  # files without it keep their keys
+    assert soil.as_poured().cohesion_reference_youngs_modulus is None  # one pour for every variant
+    copy = tmp_path / "copy.yaml"
+    dump_material(soil, copy)
+    again = load_material(copy)
+    assert again.cohesion_reference_youngs_modulus == 1e7
+    assert "standard preset" in again.sources["cohesion.reference_youngs_modulus"]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(FJS1.read_text().replace("    value: 1.0e+7\n    unit: Pa", "    value: 10\n    unit: Pa"))
+    with pytest.raises(ConfigError, match=r"cohesion\.reference_youngs_modulus"):
+        load_material(bad)
 
 
 def test_a_prescribed_exponent_is_read_written_and_keyed(tmp_path, soil):
@@ -100,7 +138,7 @@ def test_run_keys_carry_the_acting_k_c(tmp_path):
     inputs = sweep.run_inputs(study, case.target, "fp")
     mat = study.material
     expected = mat.cohesion_at(case.target.gravity,
-                               study.fidelity.youngs_ratio(case.target.gravity, mat.reference_gravity))
+                               study.fidelity.youngs_ratio(case.target.gravity, mat))
     assert inputs["cohesion"]["cohesion_energy_density_at_g"] == pytest.approx(expected)
 
 

@@ -242,7 +242,7 @@ def _adopt_legacy(store: CaseStore, key: str, needs: tuple[str, ...]) -> str | N
 
 def _contact(material: Material, settings: CalibrationSettings) -> dict[str, Any]:
     return decks.contact_context(material, settings.youngs_modulus, settings.gravity,
-                                 settings.youngs_ratio(material.reference_gravity))
+                                 settings.youngs_ratio(material))
 
 
 def run_bulk_density(material: Material, settings: CalibrationSettings, root: Path,
@@ -300,9 +300,10 @@ def _shear_identity(material: Material, settings: CalibrationSettings, normal_st
                 "normal_stress": normal_stress}
     if material.cohesion_after_pour:  # the fill no longer names the cohesion the shear runs with
         identity["material"] = material_identity(material)
-    if settings.gravity != material.reference_gravity:  # the law that scales it to this gravity
-        identity["cohesion_acting"] = material.cohesion_acting_at(
-            settings.gravity, settings.youngs_ratio(material.reference_gravity))
+    youngs_ratio = settings.youngs_ratio(material)
+    if settings.gravity != material.reference_gravity or youngs_ratio != 1.0:
+        # the law that scales it to this gravity and this preset's E
+        identity["cohesion_acting"] = material.cohesion_acting_at(settings.gravity, youngs_ratio)
     return identity
 
 

@@ -660,8 +660,14 @@ def tuned_provenance(record: SearchRecord, best: Evaluation, source: Path,
     }
 
 
-def tuned_material(material: Material, best: Evaluation) -> Material:
-    """The input material with the best evaluation's contact parameters and sources."""
+def tuned_material(material: Material, best: Evaluation, youngs_modulus: float | None = None,
+                   preset: str = "") -> Material:
+    """The input material with the best evaluation's contact parameters and sources.
+
+    ``youngs_modulus``: the E the search ran at (its preset's, at the reference
+    gravity). A material that does not name the E its k_c holds at gets this
+    one, so that a preset of another E scales the tuned k_c (Material.youngs_ratio).
+    """
     p = dict(zip(PARAMETERS, _params(best)))
     tuned = material.with_contact(**p)
     sources = dict(material.sources)
@@ -669,7 +675,13 @@ def tuned_material(material: Material, best: Evaluation) -> Material:
     sources["soil_soil.sliding_friction"] = note
     sources["soil_soil.rolling_friction"] = note
     sources["cohesion.energy_density"] = note
-    return dataclasses.replace(tuned, sources=sources, name=material.name)
+    changes: dict[str, Any] = {}
+    if material.cohesion_reference_youngs_modulus is None and youngs_modulus is not None:
+        changes["cohesion_reference_youngs_modulus"] = youngs_modulus
+        sources["cohesion.reference_youngs_modulus"] = (
+            f"the Young's modulus of the {preset or 'calibration'} preset, at which "
+            "`gslrun calibrate --search` tuned energy_density")
+    return dataclasses.replace(tuned, sources=sources, name=material.name, **changes)
 
 
 def fmt_params(p: dict[str, float]) -> str:

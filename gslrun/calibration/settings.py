@@ -145,10 +145,11 @@ class CalibrationSettings:
         at = getattr(self.fidelity, "youngs_modulus_at", None)
         return float(at(self.gravity)) if at else float(self.fidelity.youngs_modulus)
 
-    def youngs_ratio(self, reference_gravity: float) -> float:
-        """The lab's E over the preset's E at ``reference_gravity`` (Material.cohesion_at needs it)."""
-        at = getattr(self.fidelity, "youngs_ratio", None)
-        return float(at(self.gravity, reference_gravity)) if at else 1.0
+    def youngs_ratio(self, material) -> float:
+        """The lab's E over the E at which ``material``'s cohesion holds (Material.youngs_ratio)."""
+        at = getattr(self.fidelity, "youngs_modulus_at", None)
+        preset_reference = float(at(material.reference_gravity)) if at else float(self.fidelity.youngs_modulus)
+        return material.youngs_ratio(self.youngs_modulus, preset_reference)
 
     @property
     def diameter(self) -> float:

@@ -57,6 +57,12 @@ cohesion:
     value: 9.81
     unit: m/s2
     source: the gravity at which energy_density holds (calibration at Earth g)
+  reference_youngs_modulus:
+    value: 1.0e+7
+    unit: Pa
+    source: 'the Young''s modulus at which energy_density was tuned (the standard preset,
+      provenance.youngs_modulus_pa); a preset of another E gets k_c x (E / 1e7 Pa)^(2/3),
+      which keeps c by the contact-area law (docs/calibration.md, "The reference grain")'
   after_pour:
     value: true
     source: 'modelling choice (docs/calibration.md, ''Cohesion after the pour''):
