@@ -1,0 +1,19 @@
+# Issue 14: grain-size convergence (docs/resolution.md). The standard scene
+# with only the grain diameter changed to 3.5 mm (E = 1e7 Pa, dt = 0.2 t_R,
+# bed 2.5 B x 0.5 D, far field parked beyond 0.5 D). The shipped FJS-1 at
+# every size: its k_c holds at E = 1e7 Pa, and at a fixed E the contact-area
+# law keeps c at any grain size (docs/calibration.md). One paper condition
+# (lunar, flat, omega = pi) and its GSL Earth test, 4 independent beds.
+name: grain-3.5mm
+material: ../materials/fjs1.yaml
+wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
+        grouser_thickness: 0.002, mass: 3.0}   # mass assumed, as in studies/omura2025.yaml
+target: {gravity: moon}
+conditions:
+  cases:
+    - {omega: pi, theta_deg: 0}
+durations: {sink: 0.4, drive: 1.5}
+fidelity: {preset: standard, particle_radius: 0.00175}
+seeds: 4
+methods:
+  gsl: {alpha: 6, beta: 1, gamma: 1}
