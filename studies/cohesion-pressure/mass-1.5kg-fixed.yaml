@@ -12,7 +12,7 @@ target: {gravity: moon}
 conditions:
   cases:
     - {omega: pi, theta_deg: 0}
-    - {omega: pi, theta_deg: 10}
+    - {omega: pi, theta_deg: 5}
     - {omega: 2 pi, theta_deg: 0}
 durations: {sink: 0.4, drive: 1.5}
 fidelity: standard
