@@ -415,3 +415,17 @@ def test_a_refused_but_finished_case_is_read_again_without_running(tmp_path):
     with pytest.raises(AssertionError, match="must not run again"):
         runner.run_case(tmp_path, "bulk", identity, build, lambda f: {}, runner.Slots(1), LaunchProfile(),
                         reread=refuse)
+
+
+def test_the_report_names_the_k_c_the_decks_ran_with(tmp_path):
+    import dataclasses
+
+    ev = _fake_evaluation(tmp_path)  # tiny: E = 5e6 Pa, the file's k_c holds at 1e7 Pa
+    rep = report.build(ev, "gslrun calibrate --fidelity tiny")
+    acting = rep["cohesion_energy_density_acting"]
+    assert acting == pytest.approx(ev.material.cohesion_energy_density * 0.5 ** (2 / 3))
+    assert "The decks ran with k_c = " in report.markdown(rep)
+    own = dataclasses.replace(ev, material=dataclasses.replace(ev.material, cohesion_reference_youngs_modulus=None))
+    plain = report.build(own, "gslrun calibrate --fidelity tiny")
+    assert plain["cohesion_energy_density_acting"] == own.material.cohesion_energy_density
+    assert "The decks ran with" not in report.markdown(plain)

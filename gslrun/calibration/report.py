@@ -191,6 +191,8 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
                   "timestep_s": ev.bulk.get("timestep")},
         "parameters": ev.to_dict()["parameters"],
         "cohesion_after_pour": ev.material.cohesion_after_pour,
+        # the k_c the decks ran with: the file's, carried to this preset's E and the lab's g
+        "cohesion_energy_density_acting": ev.material.cohesion_at(s.gravity, s.youngs_ratio(ev.material)),
         "comparison": comparison(ev, packings),
         "packings": len(packings or [ev]),
         "agitated": {k: v for e in (packings or [ev]) for k, v in e.agitated.items()},
@@ -225,6 +227,15 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
     }
 
 
+def _acting_cohesion(rep: dict[str, Any]) -> list[str]:
+    """A line when the decks' k_c is not the file's (another E or gravity than the file's reference)."""
+    acting, given = rep.get("cohesion_energy_density_acting"), rep["parameters"].get("cohesion_energy_density")
+    if acting is None or given is None or math.isclose(acting, given, rel_tol=1e-9):
+        return []
+    return [f"The decks ran with k_c = {_f(acting, 4)} J/m3: the file's value carried by the contact law to "
+            f"this preset's E and the lab's gravity (x {acting / given:.4g}; docs/calibration.md).", ""]
+
+
 def markdown(rep: dict[str, Any]) -> str:
     lines = [f"# Calibration report: {rep['material']}", "",
              f"Command: `{rep['command']}`", "",
@@ -233,6 +244,7 @@ def markdown(rep: dict[str, Any]) -> str:
              f"{':'.join(f'{w:g}' for w in rep['grain']['volume_shares'])}), "
              f"E = {rep['grain']['youngs_modulus_pa']:.3g} Pa, dt = {_f(rep['grain']['timestep_s'])} s.", "",
              "Contact parameters (soil-soil): " + ", ".join(f"{k} = {_f(v, 4)}" for k, v in rep["parameters"].items()), "",
+             *_acting_cohesion(rep),
              *(["Cohesion after the pour: the mould and the shear specimens are poured without cohesion; "
                 "the shear decks switch it on before they consolidate the specimen.", ""]
                if rep.get("cohesion_after_pour") else []),
