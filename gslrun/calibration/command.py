@@ -165,7 +165,7 @@ def calibrate_command(
                                           packings=packings, method=method,
                                           stop_at_tolerance=stop_at_tolerance)
             typer.echo(f"  stopped: {record.stopped_because}; best #{record.best_index}")
-            tuned = tuned_material(mat, ev, settings.fidelity.youngs_modulus_at(mat.reference_gravity),
+            tuned = tuned_material(mat, ev, settings.youngs_modulus_at(mat.reference_gravity),
                                    settings.fidelity.name)
             key = stable_hash(tuned.physics(), length=8)
             tuned_path = out / f"{material.stem}-tuned-{settings.fidelity.name}-{key}.yaml"

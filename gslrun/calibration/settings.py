@@ -142,14 +142,16 @@ class CalibrationSettings:
     @property
     def youngs_modulus(self) -> float:
         """The preset's Young's modulus at the lab's gravity (presets may scale E with g)."""
+        return self.youngs_modulus_at(self.gravity)
+
+    def youngs_modulus_at(self, gravity: float) -> float:
+        """The preset's Young's modulus under ``gravity``."""
         at = getattr(self.fidelity, "youngs_modulus_at", None)
-        return float(at(self.gravity)) if at else float(self.fidelity.youngs_modulus)
+        return float(at(gravity)) if at else float(self.fidelity.youngs_modulus)
 
     def youngs_ratio(self, material) -> float:
         """The lab's E over the E at which ``material``'s cohesion holds (Material.youngs_ratio)."""
-        at = getattr(self.fidelity, "youngs_modulus_at", None)
-        preset_reference = float(at(material.reference_gravity)) if at else float(self.fidelity.youngs_modulus)
-        return material.youngs_ratio(self.youngs_modulus, preset_reference)
+        return material.youngs_ratio(self.youngs_modulus, self.youngs_modulus_at(material.reference_gravity))
 
     @property
     def diameter(self) -> float:
