@@ -8,6 +8,7 @@ numbers were measured and which were assumed.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -76,6 +77,20 @@ class _CohesionFile(_Strict):
     after_pour: SourcedFlag | None = None
 
 
+class _GrainFile(_Strict):
+    """Soil-soil contact values calibrated at one grain other than the file's own:
+    a grain (mean radius, preset Young's modulus at the reference gravity) on
+    which the file's top-level values do not reproduce the targets."""
+    particle_radius: Sourced
+    youngs_modulus: Sourced
+    sliding_friction: Sourced
+    rolling_friction: Sourced
+    # told at cohesion.reference_youngs_modulus, as the top-level k_c, so that
+    # the contact law carries both alike (a file without it: at the grain's own E)
+    cohesion_energy_density: Sourced
+    provenance: dict[str, Any] | None = None
+
+
 class _MaterialFile(_Strict):
     name: Text = pydantic.Field(min_length=1)
     grain_density: Sourced
@@ -86,6 +101,7 @@ class _MaterialFile(_Strict):
     cohesion: _CohesionFile
     targets: dict[Text, _TargetFile] = {}
     search_bounds: dict[Text, tuple[real(), real()]] = {}
+    grains: list[_GrainFile] = []
     provenance: dict[str, Any] | None = None
 
 
@@ -107,6 +123,14 @@ TARGETS: dict[str, tuple[str, str]] = {
     "min_bulk_density": ("density", "[100, 30000]"),
     "cohesion": ("stress", "[0, 1e6]"),
     "friction_angle": ("angle", "(0, 90)"),
+}
+#: The numbers of a ``grains:`` entry.
+GRAIN_FIELDS: dict[str, tuple[str, str]] = {
+    "particle_radius": ("length", "(0, 0.05]"),
+    "youngs_modulus": ("stress", "[1e4, 1e12]"),
+    "sliding_friction": _PAIR["sliding_friction"],
+    "rolling_friction": _PAIR["rolling_friction"],
+    "cohesion_energy_density": ("energy_density", "[0, 1e7]"),
 }
 #: calibrate --search's parameters (SI, no units) and where their bounds may lie.
 SEARCH_BOUNDS = {"sliding_friction": "[0, 2]", "rolling_friction": "[0, 1]",
@@ -135,6 +159,22 @@ class Target:
 
 
 @dataclass(frozen=True)
+class GrainCalibration:
+    """Contact values of one grain (a ``grains:`` entry), in SI."""
+    particle_radius: float
+    youngs_modulus: float
+    sliding_friction: float
+    rolling_friction: float
+    cohesion_energy_density: float  # told at the file's cohesion.reference_youngs_modulus
+    sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
+    provenance: dict[str, Any] | None = field(default=None, compare=False, hash=False)
+
+    def matches(self, particle_radius: float, youngs_modulus: float) -> bool:
+        return (math.isclose(self.particle_radius, particle_radius, rel_tol=1e-6)
+                and math.isclose(self.youngs_modulus, youngs_modulus, rel_tol=1e-6))
+
+
+@dataclass(frozen=True)
 class Material:
     name: str
     grain_density: float
@@ -152,6 +192,35 @@ class Material:
     targets: dict[str, Target] = field(default_factory=dict, compare=False, hash=False)
     search_bounds: dict[str, tuple[float, float]] = field(default_factory=dict, compare=False, hash=False)
     sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
+    # contact values of other grains (for_grain picks the scene's); not physics
+    # until picked, so they stay out of every key
+    grains: tuple[GrainCalibration, ...] = field(default=(), compare=False, hash=False)
+
+    def for_grain(self, particle_radius: float, youngs_modulus: float) -> "Material":
+        """The soil on a scene of this grain (mean radius, preset E at the reference gravity).
+
+        A ``grains:`` entry for exactly that grain replaces the soil-soil
+        friction, rolling friction and cohesion with its own. Its k_c is told at
+        the same reference E as the top-level one (``cohesion.reference_youngs_modulus``),
+        so the contact law carries both to a preset's E alike, and a scene run
+        with the entry has the key of a file holding those values at top level.
+        Any other grain gets the top-level values.
+        """
+        entry = self.calibrated_grain(particle_radius, youngs_modulus)
+        if entry is None:
+            return self
+        sources = {**self.sources, **{f"soil_soil.{k}": v for k, v in entry.sources.items()
+                                      if k in ("sliding_friction", "rolling_friction")}}
+        if "cohesion_energy_density" in entry.sources:
+            sources["cohesion.energy_density"] = entry.sources["cohesion_energy_density"]
+        pair = dataclasses.replace(self.soil_soil, sliding_friction=entry.sliding_friction,
+                                   rolling_friction=entry.rolling_friction)
+        return dataclasses.replace(self, soil_soil=pair, cohesion_energy_density=entry.cohesion_energy_density,
+                                   sources=sources, grains=())
+
+    def calibrated_grain(self, particle_radius: float, youngs_modulus: float) -> GrainCalibration | None:
+        """The ``grains:`` entry of that grain, if the file has one."""
+        return next((g for g in self.grains if g.matches(particle_radius, youngs_modulus)), None)
 
     def cohesion_at(self, gravity: float, youngs_ratio: float = 1.0) -> float:
         """SJKR cohesion energy density k_c (J/m3) to use under ``gravity``.
@@ -203,7 +272,7 @@ class Material:
     def physics(self) -> dict[str, Any]:
         """The values that determine a simulation (for hashing), no sources."""
         data = dataclasses.asdict(self)
-        for key in ("targets", "search_bounds", "sources", "name"):
+        for key in ("targets", "search_bounds", "sources", "name", "grains"):
             data.pop(key)
         if not self.cohesion_after_pour:
             data.pop("cohesion_after_pour")  # absent before the option: old cases keep their keys
@@ -317,6 +386,16 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
                             f"got [{low:g}, {high:g}]")
         elif not low <= high:
             problems.append(f"search_bounds.{key}: lower bound above upper bound")
+    seen: list[tuple[float, float]] = []
+    for i, entry in enumerate(m.grains):
+        for name, (quantity, interval) in GRAIN_FIELDS.items():
+            values[f"grains[{i}].{name}"] = si(f"grains[{i}].{name}", getattr(entry, name), quantity, interval)
+        grain = (values[f"grains[{i}].particle_radius"], values[f"grains[{i}].youngs_modulus"])
+        if any(math.isclose(grain[0], r, rel_tol=1e-6) and math.isclose(grain[1], e, rel_tol=1e-6)
+               for r, e in seen):
+            problems.append(f"grains[{i}]: a second entry for the grain of radius {grain[0]:g} m "
+                            f"and E {grain[1]:g} Pa; give each grain once")
+        seen.append(grain)
     if problems:
         raise ConfigError(f"{path}: invalid values\n" + "\n".join("  " + p for p in problems))
     return values, targets
@@ -374,6 +453,10 @@ def load_material(path: Path) -> Material:
         targets=targets,
         search_bounds={k: (float(a), float(b)) for k, (a, b) in parsed.search_bounds.items()},
         sources=sources,
+        grains=tuple(GrainCalibration(
+            **{name: values[f"grains[{i}].{name}"] for name in GRAIN_FIELDS},
+            sources={name: getattr(entry, name).source for name in GRAIN_FIELDS},
+            provenance=entry.provenance) for i, entry in enumerate(parsed.grains)),
     )
 
 
@@ -419,8 +502,21 @@ def material_to_dict(m: Material, provenance: dict[str, Any] | None = None) -> d
                     for k, t in m.targets.items()},
         "search_bounds": {k: list(v) for k, v in m.search_bounds.items()},
     }
+    if m.grains:
+        data["grains"] = [grain_to_dict(g) for g in m.grains]
     if provenance:
         data["provenance"] = provenance
+    return data
+
+
+def grain_to_dict(g: GrainCalibration) -> dict[str, Any]:
+    """The file form of one ``grains:`` entry (SI units)."""
+    unit = {"particle_radius": "m", "youngs_modulus": "Pa", "cohesion_energy_density": "J/m3"}
+    data: dict[str, Any] = {
+        name: {"value": getattr(g, name), **({"unit": unit[name]} if name in unit else {}),
+               "source": g.sources.get(name, "assumed")} for name in GRAIN_FIELDS}
+    if g.provenance:
+        data["provenance"] = g.provenance
     return data
 
 

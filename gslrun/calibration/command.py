@@ -113,6 +113,13 @@ def calibrate_command(
     material = Path(material) if material is not None else shipped.material_path()
     mat = load_material(material)
     settings = settings_for(fidelity, parse_stresses(stresses))
+    grain = mat.calibrated_grain(settings.radius, settings.youngs_modulus_at(mat.reference_gravity))
+    if grain is not None:
+        # this preset's grain has contact values of its own in the file
+        typer.echo(f"{material}: the contact values of its grains entry for d = {2e3 * grain.particle_radius:g} mm, "
+                   f"E = {grain.youngs_modulus:g} Pa (mu {grain.sliding_friction:g}, mu_r {grain.rolling_friction:g}, "
+                   f"k_c {grain.cohesion_energy_density:g} J/m3)")
+        mat = mat.for_grain(grain.particle_radius, grain.youngs_modulus)
     out = Path(out) if out is not None else Path("runs/calibration") / f"{material.stem}-{settings.fidelity.name}"
     check_output_dir(out, "--out")
     profile = LaunchProfile(ranks=ranks, timeout_s=timeout)
