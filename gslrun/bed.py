@@ -8,11 +8,6 @@ slope is made later by tilting gravity in the wheel deck).  The cache entry
 for the surface profile), ``surface.csv`` (the settled surface height along
 the track), ``bed.json`` (inputs, figures and the files' checksums) and the
 settle log.
-
-A bed may instead start from another bed's settled packing (``packing_from``:
-common random numbers for a GSL pair): the source's grains, positions and
-radii, are read back and settled again under this bed's own gravity, with
-the same quiet criterion. Its key holds the source's key.
 """
 
 from __future__ import annotations
@@ -21,7 +16,7 @@ import logging
 import math
 import re
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +24,7 @@ import pandas as pd
 
 from . import decks
 from .engine import LaunchProfile, run_deck, tail
-from .errors import ConfigError, ParseError, SolverBlowUp, SolverError
+from .errors import ParseError, SolverBlowUp, SolverError
 from .fidelity import BedDims, Fidelity
 from .materials import Material
 from .packing import core_bulk_density
@@ -52,14 +47,6 @@ class BedSpec:
     box_top: float  # z of the box ceiling (room for the wheel above the bed)
     gravity: float
     seed: int = 1
-    # the bed whose settled packing this one starts from (None: grains poured afresh)
-    packing_from: "BedSpec | None" = None
-
-    def __post_init__(self) -> None:
-        source = self.packing_from
-        if source is not None and replace(source, gravity=self.gravity) != replace(self, packing_from=None):
-            raise ConfigError("packing_from: a bed can start only from the packing of a bed that differs "
-                              "from it in gravity alone (same soil, fidelity, size, box and seed)")
 
     def key_dict(self) -> dict:
         return {
@@ -73,8 +60,6 @@ class BedSpec:
             "box_top": self.box_top,
             "gravity": self.gravity,
             "seed": self.seed,
-            # absent for a poured bed, so those keep the keys they had before the option
-            **({"packing_from": self.packing_from.key()} if self.packing_from is not None else {}),
         }
 
     def key(self) -> str:
@@ -259,9 +244,8 @@ def hub_park(spec: BedSpec) -> dict:
             "diameter": spec.fidelity.min_radius}
 
 
-def settle_context(spec: BedSpec, source_data: Path | None = None) -> dict:
-    """The bed deck's context; ``source_data``: the settled ``bed.data`` of ``spec.packing_from``
-    (needed to render the deck of such a bed, not to count its steps)."""
+def settle_context(spec: BedSpec) -> dict:
+    """The bed deck's context (templates/bed_settle.j2)."""
     fid, mat, dims = spec.fidelity, spec.material, spec.dims
     r = fid.particle_radius
     t_r = fid.rayleigh_time(mat.grain_density, mat.poisson_ratio, spec.gravity)
@@ -290,11 +274,7 @@ def settle_context(spec: BedSpec, source_data: Path | None = None) -> dict:
             "zlo": pad * 0.05, "zhi": fill_top,
         },
         "hub_park": hub_park(spec),
-        # read the source's grains instead of pouring; the deck then skips the pour's chunk
-        "packing": None if spec.packing_from is None else {
-            "data": str(Path(source_data).resolve()) if source_data is not None else None,
-            "key": spec.packing_from.key(), "gravity": spec.packing_from.gravity},
-        "pour_steps": thermo_every if spec.packing_from is None else 0,
+        "pour_steps": thermo_every,  # one chunk pours the grains, before the settling chunks
         "gravity": spec.gravity,
         "seed": spec.seed,
         "primes": seed_primes(spec.seed, 5),
@@ -315,18 +295,13 @@ def settle_context(spec: BedSpec, source_data: Path | None = None) -> dict:
     }
 
 
-def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile, source: Bed | None = None) -> dict:
+def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     """Settle the bed of ``spec`` in ``folder``; return the figures for ``bed.json``.
 
     Writes ``bed.restart``, ``bed.data`` and ``surface.csv``; ``bed.json``
     is the cache's to write (gslrun.bedcache), with the files' checksums.
-    ``source``: the settled bed of ``spec.packing_from``, whose grains this
-    bed starts from (the cache verified its files).
     """
-    if (source is None) != (spec.packing_from is None) or (
-            source is not None and source.spec_key != spec.packing_from.key()):
-        raise ValueError("settle_bed needs the settled bed of spec.packing_from, and only then")
-    ctx = settle_context(spec, source.data if source is not None else None)
+    ctx = settle_context(spec)
     deck = folder / "bed_settle.in"
     decks.render("bed_settle.j2", deck, ctx)
     run = run_deck(deck, folder, profile)
@@ -391,34 +366,5 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile, source: Bed 
         "hub_park": ctx["hub_park"],
         "built_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     }
-    if source is not None:
-        meta["packing_from"] = packing_record(source, atoms, fid.particle_radius, folder)
     return meta
 
-
-def packing_record(source: Bed, atoms: pd.DataFrame, radius: float, folder: Path) -> dict:
-    """What a derived bed records of its source: the key and the bytes it read, and how far
-    its grains moved in settling again. Its grains are the source's (by id, with their radii),
-    less any lost while settling (counted and bounded as for any bed)."""
-    before = read_data_atoms(source.data.read_text(errors="replace"), source=source.data)
-    before = before[before["type"] == 1].set_index("id").sort_index()
-    after = atoms[atoms["type"] == 1].set_index("id").sort_index()
-    strangers = after.index.difference(before.index)
-    kept = before.loc[after.index.intersection(before.index)]
-    after = after.loc[kept.index]
-    if len(strangers) or not np.allclose(kept["diameter"], after["diameter"], rtol=1e-9, atol=0.0):
-        raise SolverError(f"the bed settled from the packing of {source.spec_key} holds grains that are not "
-                          f"its source's ({len(strangers)} unknown ids, or radii changed)", folder=folder)
-    shift = np.sqrt(((after[["x", "y", "z"]] - kept[["x", "y", "z"]]) ** 2).sum(axis=1)).to_numpy()
-    return {
-        "key": source.spec_key,
-        "gravity": source.meta["inputs"]["gravity"],
-        "data_sha256": source.meta["files"][DATA]["sha256"],
-        "source_grains": int(len(before)),
-        "grains_missing": int(len(before) - len(kept)),
-        # in units of the mean grain radius
-        "shift_median": float(np.median(shift) / radius),
-        "shift_p95": float(np.percentile(shift, 95) / radius),
-        "shift_max": float(shift.max() / radius),
-        "drop_mean": float((kept["z"] - after["z"]).mean() / radius),
-    }

@@ -7,8 +7,6 @@ processes, settle it once), then moved into place. Its ``bed.json`` is
 written last and records the size and SHA-256 of ``bed.restart``,
 ``bed.data`` and ``surface.csv`` with the grain count; an entry whose files
 do not match is named in a warning and settled again, never driven on.
-A bed that starts from another bed's packing (``BedSpec.packing_from``)
-gets that bed from the cache first, settling it if it is not there.
 
 A settle that fails keeps its folder as ``<cache>/failed/bed-<key>/`` (the
 error names it, with its log tail); an interrupted one is removed. A temp
@@ -94,15 +92,9 @@ def check(folder: Path, key: str) -> str | None:
 
 def _settle(spec: BedSpec, cache: Path, final: Path, profile: LaunchProfile) -> None:
     key = spec.key()
-    # a bed that starts from another's packing needs that bed first (settled or reused);
-    # its own lock is taken inside this one's, never the other way round
-    source = get_bed(spec.packing_from, cache, profile) if spec.packing_from is not None else None
-    if source is not None:
-        log.info("settling bed %s from the packing of bed %s (g=%.4g)", key, source.spec_key,
-                 spec.packing_from.gravity)
     tmp = Path(tempfile.mkdtemp(dir=cache, prefix=f".bed-{key}.{os.getpid()}.", suffix=".tmp"))
     try:
-        meta = settle_bed(spec, tmp, profile, source=source)
+        meta = settle_bed(spec, tmp, profile)
         meta["files"] = integrity.manifest(tmp, FILES)
         atomic_write_json(tmp / META, meta)  # last: it vouches for the files above
         os.replace(tmp, final)

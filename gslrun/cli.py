@@ -284,8 +284,7 @@ def _estimate_summary(states, costs, ranks: int) -> str:
              f"({h(run_h / ranks)} h of wall time one after another on {ranks} rank(s) each); "
              f"{len(beds)} beds to settle if not cached ({h(lo)}-{h(hi)} core-hours):"]
     for b in beds.values():
-        packing = f" (the packing of g = {b.packing_gravity:.4g})" if b.packing_gravity is not None else ""
-        lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}{packing}, "
+        lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}, "
                      f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
                      f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours")
     lines.append(source_line())

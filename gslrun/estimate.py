@@ -85,7 +85,6 @@ class BedEstimate:
     steps_max: int
     core_hours_min: float
     core_hours_max: float
-    packing_gravity: float | None = None  # settled again from the packing poured under this gravity
 
 
 @dataclass(frozen=True)
@@ -144,7 +143,7 @@ def _bed_spec(study: Study, run: RunSpec) -> BedSpec:
         gravity=run.gravity, theta_deg=run.theta_deg, omega=run.omega, wheel=wheel,
         material=study.material, fidelity=study.fidelity, sink_time=run.sink_time,
         drive_time=run.drive_time, output_interval=run.output_interval, seed=run.seed,
-        launch_slip=run.launch_slip, packing_gravity=run.packing_gravity))
+        launch_slip=run.launch_slip))
 
 
 def estimate_bed(spec: BedSpec, ranks: int = 1, measured: Measured = MEASURED) -> BedEstimate:
@@ -155,13 +154,11 @@ def estimate_bed(spec: BedSpec, ranks: int = 1, measured: Measured = MEASURED) -
 def _bed(spec: BedSpec, ranks: int, measured: Measured) -> BedEstimate:
     ctx = settle_context(spec)
     grains = grains_in(spec.fidelity, spec.dims)
-    # one chunk pours (none for a bed read from another's packing), then
-    # min_chunks..max_chunks chunks settle (templates/bed_settle.j2)
+    # one chunk pours, then min_chunks..max_chunks chunks settle (templates/bed_settle.j2)
     lo = ctx["pour_steps"] + ctx["min_chunks"] * ctx["chunk_steps"]
     hi = ctx["pour_steps"] + ctx["max_chunks"] * ctx["chunk_steps"]
     return BedEstimate(spec.key(), spec.dims, spec.gravity, spec.seed, grains, lo, hi,
-                       core_hours(grains * lo, ranks, measured), core_hours(grains * hi, ranks, measured),
-                       spec.packing_from.gravity if spec.packing_from is not None else None)
+                       core_hours(grains * lo, ranks, measured), core_hours(grains * hi, ranks, measured))
 
 
 def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,

@@ -84,18 +84,13 @@ class PlannedJob:
 
 
 def _bed_job(study, cache: Path, beds: dict[str, PlannedJob], bspec) -> PlannedJob | None:
-    """The job that settles ``bspec`` (planned once per key), or None when the cache holds it.
-
-    A bed that starts from another's packing waits for that bed's job, planned before it
-    (``beds`` keeps the order jobs are submitted in).
-    """
+    """The job that settles ``bspec`` (planned once per key), or None when the cache holds it."""
     key = bspec.key()
     if bedcache.check(cache / f"bed-{key}", key) is None:
         return None
     if key not in beds:
-        source = _bed_job(study, cache, beds, bspec.packing_from) if bspec.packing_from is not None else None
         beds[key] = PlannedJob("bed", _job_name(study, "bed", f"g={bspec.gravity:.4g} s{bspec.seed} {key[:6]}"),
-                               key, [], bed=source, bed_spec=bspec)
+                               key, [], bed_spec=bspec)
     return beds[key]
 
 
@@ -151,7 +146,6 @@ class SlurmExecutor:
             if job.kind == "run":
                 job.estimate_h = by_run[job.key].wall_hours
             else:
-                # the bed's own estimate: a source packing's job may have no pending run of its own
                 job.estimate_h = estimate.estimate_bed(job.bed_spec, ranks).core_hours_max / max(1, ranks)
             job.time_min = self.settings.time_min or time_for_estimate(job.estimate_h)
 
@@ -404,8 +398,7 @@ class _Tracker:
                                   *_log_tails(self.folder, job.job_id, None)])
         dropped = []
         for other in self.jobs:
-            # a bed job that waited for this one is dropped by Slurm and then reported itself
-            if other.bed is job and other.kind == "run" and not other.ended:
+            if other.bed is job and not other.ended:
                 other.ended = True
                 state = other.runs[0]
                 state.status, state.error = Status.FAILED, message

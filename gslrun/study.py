@@ -71,6 +71,13 @@ def _study_name(name: str) -> str:
     return name
 
 
+#: Options a study file may no longer hold, and why they went (section, field): reason.
+REMOVED_FIELDS = {
+    ("beds", "shared_packing"): (
+        "common random numbers did not narrow the spread of the GSL difference at equal cost "
+        "(measured in docs/wheel-scene.md, \"Common random numbers\"); delete the beds section"),
+}
+
 #: The wheel scene's slope limit (wheel_run.WheelRunSpec); steeper beds slide.
 MAX_SLOPE_DEG = 60.0
 _NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}$")
@@ -137,13 +144,6 @@ class LaunchSection(_Strict):
     slip: real(ge=0, le=1) = 1.0
 
 
-class BedsSection(_Strict):
-    # common random numbers: each Earth test's bed starts from its target's settled
-    # packing (the same grains, seed and size), settled again under Earth gravity,
-    # instead of a packing of its own; the noise of a pair is then largely shared
-    shared_packing: Flag = False
-
-
 class GslMethod(_Strict):
     alpha: Factor | None = None  # None: an Earth-gravity test
     beta: Factor = 1.0
@@ -203,7 +203,6 @@ class StudyFile(_Strict):
     conditions: ConditionsSection
     durations: DurationsSection = DurationsSection()
     launch: LaunchSection = LaunchSection()
-    beds: BedsSection = BedsSection()
     cohesion: CohesionSection | None = None
     fidelity: Text | FidelitySection = "standard"
     seeds: list[Seed] = pydantic.Field(default_factory=lambda: [1], min_length=1)
@@ -249,9 +248,6 @@ class RunSpec:
     output_interval: float
     seed: int
     launch_slip: float = 1.0  # the slip the drive starts at (1: from rest)
-    # the gravity the bed's packing was settled under, when that is another run's
-    # (beds.shared_packing: the target's); None: poured under this run's own
-    packing_gravity: float | None = None
 
     @property
     def condition(self) -> gsl.WheelCondition:
@@ -351,6 +347,7 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     """Read, validate and expand a study file. Nothing runs."""
     path = Path(path)
     raw = load_yaml(path)
+    _refuse_removed(raw, path)
     data, precision = _seed_form(raw, path)
     try:
         parsed = StudyFile.model_validate(data)
@@ -382,12 +379,8 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
         for seed in parsed.seeds:
             target = _target_spec(parsed, condition, seed, fidelity)
             tests = {m.name: _test_spec(m, target) for m in methods}
-            if parsed.beds.shared_packing:
-                tests = {name: _on_target_packing(test, target) for name, test in tests.items()}
             cases.append(Case(condition, seed, target, tests))
     study_checks.check_runs(path, _roles(cases), fidelity)
-    if parsed.beds.shared_packing:
-        study_checks.check_shared_packing(path, cases, fidelity)
     warnings = study_checks.slope_warnings(path, (c.theta_deg for c in conditions), material, material_path)
 
     if output_dir:
@@ -400,6 +393,16 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     study_checks.check_output_dir(out, field)
     return Study(parsed.name, path, material_path, material, fidelity, target_g,
                  tuple(methods), tuple(cases), out, raw, tuple(warnings), precision)
+
+
+def _refuse_removed(raw: Any, path: Path) -> None:
+    """A removed option is named with the reason it went, not called an unknown key."""
+    if not isinstance(raw, dict):
+        return
+    for (section, name), why in REMOVED_FIELDS.items():
+        part = raw.get(section)
+        if isinstance(part, dict) and name in part:
+            raise ConfigError(f"{path}: invalid content\n  {section}.{name}: this option was removed: {why}")
 
 
 def _seed_form(raw: Any, path: Path) -> tuple[Any, SeedPrecision | None]:
@@ -527,11 +530,3 @@ def _test_spec(method: Method, target: RunSpec) -> RunSpec:
     if method.kind == "equal_mass":
         return replace(target, gravity=gsl.EARTH_GRAVITY)
     raise AssertionError(method.name)
-
-
-def _on_target_packing(test: RunSpec, target: RunSpec) -> RunSpec:
-    """``test`` on a bed that starts from its target's settled packing (a test under the
-    target's own gravity has that bed already)."""
-    if test.gravity == target.gravity:
-        return test
-    return replace(test, packing_gravity=target.gravity)

@@ -47,34 +47,6 @@ def check_runs(path: Path, runs: Iterable[tuple[str, str, object]], fidelity) ->
             _check_bed(path, "fidelity" if role == "target" else f"methods.{role}", label, wheel, spec, fidelity)
 
 
-def check_shared_packing(path: Path, cases, fidelity) -> None:
-    """``beds.shared_packing`` needs each test's bed to be its target's in size and box:
-    a test of another wheel size (GSL gamma != 1) cannot start from the target's grains."""
-    from .wheel_run import box_top_for
-
-    def bed_of(spec) -> tuple:
-        wheel = _wheel(path, "", (spec.diameter, spec.width, spec.n_grousers, spec.grouser_height,
-                                  spec.grouser_thickness, spec.mass))
-        dims = fidelity.bed_dims(wheel, spec.omega, spec.drive_time)
-        return dims, box_top_for(dims.depth, wheel)
-
-    seen: dict[object, tuple] = {}
-    for case in cases:
-        for role, test in case.tests.items():
-            if test.packing_gravity is None:
-                continue
-            for spec in (case.target, test):
-                if spec not in seen:
-                    seen[spec] = bed_of(spec)
-            if seen[test] != seen[case.target]:
-                (dims, top), (own, own_top) = seen[case.target], seen[test]
-                raise ConfigError(
-                    f"{path}: beds.shared_packing: the bed of methods.{role}'s test "
-                    f"({own.length:g} x {own.width:g} x {own.depth:g} m, box top {own_top:g} m) is not "
-                    f"the target's ({dims.length:g} x {dims.width:g} x {dims.depth:g} m, box top {top:g} m), "
-                    "so it cannot start from the target's grains; a GSL test needs gamma = 1")
-
-
 def check_output_interval(path: Path, durations, fidelity) -> None:
     """An output interval longer than the drive would leave the run without output."""
     interval = durations.output_interval or fidelity.output_interval

@@ -127,8 +127,6 @@ def shared_inputs(study: Study, fingerprint: str) -> dict:
 def run_inputs(study: Study, spec: RunSpec, fingerprint: str, shared: dict | None = None) -> dict:
     """Everything a run's result depends on, as plain data: what its key hashes."""
     run = dataclasses.asdict(spec)
-    if run["packing_gravity"] is None:
-        del run["packing_gravity"]  # a bed of its own: the inputs such runs had before the option
     # the cohesion as it acts at this run's gravity: a soil whose cohesion is fixed and
     # one whose cohesion scales with g share their runs at the reference gravity
     mat = study.material
@@ -195,7 +193,7 @@ def wheel_spec(study: Study, state: RunState, write_vtk: bool = False):
         gravity=s.gravity, theta_deg=s.theta_deg, omega=s.omega, wheel=wheel,
         material=study.material, fidelity=study.fidelity,
         sink_time=s.sink_time, drive_time=s.drive_time, output_interval=s.output_interval,
-        seed=s.seed, launch_slip=s.launch_slip, packing_gravity=s.packing_gravity, write_vtk=write_vtk)
+        seed=s.seed, launch_slip=s.launch_slip, write_vtk=write_vtk)
 
 
 def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,

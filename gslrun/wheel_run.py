@@ -17,7 +17,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -68,10 +68,6 @@ class WheelRunSpec:
     # the slip the drive starts at: the axle is launched at V = (1 - launch_slip) omega D/2
     # (1: from rest). Dimensionless, so a GSL test and its target start alike.
     launch_slip: float = 1.0
-    # common random numbers: the bed starts from the packing settled under this gravity
-    # (the target's bed, for its Earth test), settled again under this run's own.
-    # None: a bed poured under this run's gravity.
-    packing_gravity: float | None = None
 
     def __post_init__(self) -> None:
         if self.gravity <= 0:
@@ -82,8 +78,6 @@ class WheelRunSpec:
             raise ConfigError("start_shift must lie in [0, D/2]")
         if not 0.0 <= self.launch_slip <= 1.0:
             raise ConfigError("launch_slip must lie in [0, 1] (1: the drive starts from rest)")
-        if self.packing_gravity is not None and not self.packing_gravity > 0:
-            raise ConfigError("packing_gravity must be positive (None: the bed is poured under this run's gravity)")
         if self.sink_time < 0 or self.drive_time <= 0 or self.output_interval <= 0:
             raise ConfigError("sink_time >= 0, drive_time > 0 and output_interval > 0 are required")
 
@@ -105,14 +99,7 @@ class WheelRunSpec:
             "bed_length": self.bed_length,
             # absent when 1, so runs from rest kept the keys they had before the option
             **({"launch_slip": self.launch_slip} if self.launch_slip != 1.0 else {}),
-            # absent when poured under its own gravity: such runs keep their keys
-            **({"packing_gravity": self.packing_gravity} if self.shares_packing else {}),
         }
-
-    @property
-    def shares_packing(self) -> bool:
-        """Whether the bed starts from a packing settled under another gravity."""
-        return self.packing_gravity is not None and self.packing_gravity != self.gravity
 
 
 @dataclass
@@ -133,10 +120,9 @@ def box_top_for(depth: float, wheel: WheelGeometry) -> float:
 
 
 def bed_spec_for(spec: WheelRunSpec) -> BedSpec:
-    """The bed of ``spec``; with ``packing_gravity``, the bed of the same size and seed settled
-    under that gravity is its source packing (for a GSL test: its target's bed)."""
+    """The bed of ``spec``: poured and settled under its own gravity, sized for its travel."""
     dims = spec.fidelity.bed_dims(spec.wheel, spec.omega, spec.drive_time, spec.bed_length)
-    own = BedSpec(
+    return BedSpec(
         material=spec.material.as_poured(),  # the drive deck switches on the cohesion it leaves out
         fidelity=spec.fidelity,
         dims=dims,
@@ -144,9 +130,6 @@ def bed_spec_for(spec: WheelRunSpec) -> BedSpec:
         gravity=spec.gravity,
         seed=spec.seed,
     )
-    if not spec.shares_packing:
-        return own
-    return replace(own, packing_from=replace(own, gravity=spec.packing_gravity))
 
 
 def _steps(duration: float, dt: float, quantum: int) -> int:
@@ -376,8 +359,6 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
             "settle_wall_time_s": bed.meta["settle_wall_time_s"],
             "surface_mean": float(surface["z"].mean()),
             "surface_std": float(surface["z"].std()),
-            # common random numbers: the settled bed whose packing this one started from
-            "packing_from": bed.meta.get("packing_from"),
         },
         "particle_count": bed.n_grains,
         "grains_lost": lost,

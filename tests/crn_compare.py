@@ -11,6 +11,12 @@ conditions (the mean-centred differences of every condition together), the
 beds (bulk density and surface of the Earth tests' beds), the pairs' state
 when the drive starts (each run's axle height above its own bed surface),
 and the cost of the Earth side (bed settle and wheel deck wall seconds).
+
+The on arm needs the option `beds: {shared_packing: true}`, removed after
+commit 9ead953 (it did not narrow the spread; docs/wheel-scene.md, "Common
+random numbers"): to make that arm again, `git checkout 9ead953` first. The
+off arm is studies/benchmarks/shared-packing-off.yaml, still run as it is;
+folders of either arm made before the removal compare as they are.
 """
 import json
 import math
@@ -36,6 +42,7 @@ def _runs(out: Path) -> list[dict]:
             "seed": inputs["seed"], "mass": inputs["wheel"]["mass"], "bed_key": meta["bed"]["key"],
             # the GSL's dimensionless speed, equal in a pair whatever the gravity
             "omega_hat": round(inputs["omega"] * math.sqrt(inputs["wheel"]["diameter"] / inputs["gravity"]), 6),
+            # recorded by runs of the on arm (made at 9ead953 or before); absent otherwise
             "shared": meta["bed"].get("packing_from") is not None,
             "bulk_density": bed.get("bulk_density", math.nan),
             "surface_mm": 1e3 * meta["bed"]["surface_mean"],

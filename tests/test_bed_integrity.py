@@ -102,7 +102,7 @@ def test_data_reader_refuses_a_torn_line_without_a_traceback():
 def fake_settle(monkeypatch):
     calls = []
 
-    def settle(spec, folder, profile, source=None):
+    def settle(spec, folder, profile):
         calls.append(folder)
         (folder / RESTART).write_bytes(b"restart" * 1000)
         (folder / DATA).write_text(DATA_TEXT)
@@ -143,7 +143,7 @@ def test_a_bed_json_without_checksums_is_settled_again(fake_settle, tmp_path):
 
 
 def test_a_failed_settle_names_a_folder_that_exists_with_its_log(monkeypatch, tmp_path):
-    def settle(spec, folder, profile, source=None):
+    def settle(spec, folder, profile):
         (folder / "stdout.txt").write_text("inserting grains\nERROR: something went wrong (fix_insert.cpp:1)\n")
         raise SolverError("ERROR: something went wrong", folder=folder, returncode=1, log_tail="")
 
@@ -158,7 +158,7 @@ def test_a_failed_settle_names_a_folder_that_exists_with_its_log(monkeypatch, tm
 
 
 def test_a_settle_that_leaves_an_unreadable_log_is_named_too(monkeypatch, tmp_path):
-    def settle(spec, folder, profile, source=None):
+    def settle(spec, folder, profile):
         (folder / "stdout.txt").write_text("half a log\n")
         raise ParseError("settle log has no GSLRUN_SETTLED line (run truncated?)")
 

@@ -1,10 +1,10 @@
-# Common random numbers for a GSL pair (issue 13 item 5), the off arm:
-# each run pours its own bed (the default).
-# Three conditions of studies/omura2025.yaml, six seeds each; the lunar targets are
-# the same runs in both arms (same key), so the arms differ only in the Earth test's
-# bed. Compare the seed-to-seed spread (steady_diff_se in report/steady_differences.csv)
-# of the steady GSL differences between the two arms: docs/wheel-scene.md,
-# "Common random numbers".
+# The off arm of the common-random-numbers measurement for a GSL pair (issue 13
+# item 5): each run pours its own bed, as every run does. Three conditions of
+# studies/omura2025.yaml, six seeds each. The on arm started each Earth test's
+# bed from its target's settled packing; it did not narrow the seed-to-seed
+# spread of the steady GSL differences, so that option (beds.shared_packing) was
+# removed after commit 9ead953: docs/wheel-scene.md, "Common random numbers".
+# This arm stays as the fixed-E reference of sinkage-stiff-pair.yaml.
 name: shared-packing-off
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
@@ -18,6 +18,5 @@ conditions:
 durations: {sink: 0.4, drive: 1.5}
 fidelity: standard                # fixed E (stiffness_scales_with_gravity off)
 seeds: 6
-beds: {shared_packing: false}
 methods:
   gsl: {alpha: 6, beta: 1, gamma: 1}
