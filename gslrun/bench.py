@@ -112,7 +112,7 @@ def point_spec(point: Point, wheel: WheelGeometry):
                                        "output_interval": v.fidelity.output_interval}).times
     return wheel_run.WheelRunSpec(
         gravity=point.gravity, theta_deg=point.condition.theta_deg, omega=point.omega,
-        wheel=wheel, material=v.material, fidelity=v.fidelity,
+        wheel=wheel, material=v.material.for_fidelity(v.fidelity), fidelity=v.fidelity,
         sink_time=times["sink"], drive_time=times["drive"],
         output_interval=times["output_interval"], bed_length=v.bed_length,
         seed=point.seed, start_shift=point.start_shift)

@@ -823,7 +823,8 @@ def wheel_run_cmd(
     fid = _with_overrides(get_fidelity(fidelity), assignments or [])
     wheel = WheelGeometry() if mass is None else WheelGeometry(mass=mass)
     spec = WheelRunSpec(gravity=gravity, theta_deg=theta, omega=omega, wheel=wheel,
-                        material=load_material(material or shipped.material_path()), fidelity=fid, sink_time=sink, drive_time=drive,
+                        material=load_material(material or shipped.material_path()).for_fidelity(fid), fidelity=fid,
+                        sink_time=sink, drive_time=drive,
                         output_interval=interval or fid.output_interval, seed=seed, write_vtk=vtk,
                         launch_slip=launch_slip)
     from .sweep import record_steady_state

@@ -218,6 +218,10 @@ class Material:
         return dataclasses.replace(self, soil_soil=pair, cohesion_energy_density=entry.cohesion_energy_density,
                                    sources=sources, grains=())
 
+    def for_fidelity(self, fidelity) -> "Material":
+        """:meth:`for_grain` of a fidelity preset's grain: its mean radius and its E at the reference gravity."""
+        return self.for_grain(fidelity.particle_radius, fidelity.youngs_modulus_at(self.reference_gravity))
+
     def calibrated_grain(self, particle_radius: float, youngs_modulus: float) -> GrainCalibration | None:
         """The ``grains:`` entry of that grain, if the file has one."""
         return next((g for g in self.grains if g.matches(particle_radius, youngs_modulus)), None)

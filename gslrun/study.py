@@ -357,11 +357,12 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     material_path = (path.parent / parsed.material).resolve()
     if not material_path.is_file():
         raise ConfigError(f"{path}: material: file not found: {material_path}")
-    material = load_material(material_path)
+    fidelity = _fidelity(parsed.fidelity, path)
+    # the soil on this scene's grain: the file's values, or its grains entry for this grain
+    material = load_material(material_path).for_fidelity(fidelity)
     if parsed.cohesion is not None:
         material = _with_cohesion_scaling(material, parsed.cohesion.scales_with_gravity, path)
 
-    fidelity = _fidelity(parsed.fidelity, path)
     methods = _methods(parsed, path)
     if precision is not None and not any(m.name == "gsl" for m in methods):
         raise ConfigError(f"{path}: seeds.precision: is the precision of the steady GSL slip difference, "

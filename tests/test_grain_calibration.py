@@ -81,3 +81,30 @@ def test_an_entry_without_a_source_is_refused(tmp_path):
     del entry["sliding_friction"]["source"]
     with pytest.raises(ConfigError, match="sliding_friction"):
         load_material(write(tmp_path, [entry]))
+
+
+def test_a_study_runs_on_the_entry_of_its_grain_only(write_study, tmp_path):
+    from gslrun.fidelity import get_fidelity
+    from gslrun.study import load_study
+    from gslrun.sweep import run_key
+
+    material_file = tmp_path / "materials" / "fjs1.yaml"
+    tiny = get_fidelity("tiny")
+    entry = copy.deepcopy(FINE)
+    entry["particle_radius"] = {"value": tiny.particle_radius, "unit": "m", "source": "the tiny grain"}
+    entry["youngs_modulus"] = {"value": tiny.youngs_modulus, "unit": "Pa", "source": "the tiny E"}
+    study_path = write_study()
+    data = yaml.safe_load(material_file.read_text())
+    data["grains"] = [entry]
+    material_file.write_text(yaml.safe_dump(data))
+    on_tiny = load_study(study_path)
+    assert on_tiny.material.soil_soil.rolling_friction == 0.37
+    # the runs' keys carry the entry's values: a run on them is another run
+    plain_key = run_key(load_study(study_path), on_tiny.cases[0].target)
+    data["grains"] = []
+    material_file.write_text(yaml.safe_dump(data))
+    assert run_key(load_study(study_path), on_tiny.cases[0].target) != plain_key
+    data["grains"] = [entry]
+    material_file.write_text(yaml.safe_dump(data))
+    on_quick = load_study(write_study({"fidelity": "quick"}, name="quick.yaml"))
+    assert on_quick.material.soil_soil.rolling_friction == load_material(material_path()).soil_soil.rolling_friction
