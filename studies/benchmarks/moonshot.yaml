@@ -3,9 +3,10 @@
 # empty output folder on this 2-core machine (target: at most 1 h wall).
 # studies/omura2025.yaml with seeds by precision: every condition starts with
 # 3 seeds (2 SE needs a spread across seeds) and gets more until its 2 SE is
-# at most 0.02, or it has 12. Run it where no sibling study folder holds the
-# same runs, or the sweep adopts them and the time says nothing:
-#   .venv/bin/gslrun sweep studies/benchmarks/moonshot.yaml -j 2 --output /tmp/moonshot
+# at most 0.02, or it has 12. Run it where no sibling study folder (and no
+# bed cache) holds the same runs, or the sweep adopts them and the time says
+# nothing, e.g. on a fresh clone:
+#   .venv/bin/gslrun sweep studies/benchmarks/moonshot.yaml -j 2 --output runs/moonshot
 name: moonshot
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
