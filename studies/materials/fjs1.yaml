@@ -10,6 +10,10 @@
 # docs/calibration.md, "Cohesion after the pour". Every value carries its
 # source, or "assumed" with the reason. Young's modulus and grain size belong
 # to the fidelity preset.
+# The reference preset's grain (7 mm, E = 2e7 Pa) has contact values of its
+# own, the `grains:` entry (2026-12-22, 2 packings: bulk 1642 kg/m3, c 2.12
+# kPa, phi 40.1 deg, all within tolerance); docs/calibration.md, "The
+# reference grain". Every other preset runs with the top-level values.
 name: FJS-1
 grain_density:
   value: 2890.0
@@ -97,6 +101,38 @@ targets:
       row FJS-1 (phi 39.4, c 8.13, test NA, bulk density NA), crediting Maki Syou
       & Jing Han 2014; repeated by roperete/lrs-dashboard public/data/simulant.json
       (S019). The only published FJS-1 angle found'
+grains:
+- particle_radius:
+    value: 0.0035
+    unit: m
+    source: the reference preset's mean grain radius (7 mm grains; gslrun/fidelity.py)
+  youngs_modulus:
+    value: 2.0e+7
+    unit: Pa
+    source: the reference preset's Young's modulus at the reference gravity
+  sliding_friction:
+    value: 0.3
+    source: 'the standard''s tuned value, kept: at its lower search bound, and the loose
+      density (which it sets) already met at this grain'
+  rolling_friction:
+    value: 0.22
+    source: 'tuned at the reference preset by two linear steps from the standard''s
+      point (docs/calibration.md, "The reference grain"); see provenance'
+  cohesion_energy_density:
+    value: 263000.0
+    unit: J/m3
+    source: 'tuned with rolling_friction (see provenance); told at cohesion.reference_youngs_modulus
+      (1e7 Pa) as the top-level value: 4.175e+05 J/m3 acts at E = 2e7 Pa'
+  provenance:
+    tuned_by: linear steps from 3 one-packing probes, evaluated by gslrun calibrate
+    command: gslrun calibrate --material docs/calibration/reference-tuned/material.yaml --fidelity reference --packings 2 --jobs 2 --timeout 7200 --out runs/calibration/fjs1-reference-step2
+    date: '2026-12-22T03:23:03Z'
+    packings: 2
+    measured:
+      min_bulk_density: 1642.0 (packings 1640.8, 1643.2)
+      cohesion_kpa: 2.123 (packings 2.031, 2.214)
+      friction_angle_deg: 40.12 (packings 39.99, 40.25)
+    report: docs/calibration/reference-tuned/report.md
 search_bounds:
   sliding_friction:
   - 0.3
