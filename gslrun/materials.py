@@ -209,14 +209,13 @@ class Material:
         entry = self.calibrated_grain(particle_radius, youngs_modulus)
         if entry is None:
             return self
-        sources = {**self.sources, **{f"soil_soil.{k}": v for k, v in entry.sources.items()
-                                      if k in ("sliding_friction", "rolling_friction")}}
-        if "cohesion_energy_density" in entry.sources:
-            sources["cohesion.energy_density"] = entry.sources["cohesion_energy_density"]
-        pair = dataclasses.replace(self.soil_soil, sliding_friction=entry.sliding_friction,
-                                   rolling_friction=entry.rolling_friction)
-        return dataclasses.replace(self, soil_soil=pair, cohesion_energy_density=entry.cohesion_energy_density,
-                                   sources=sources, grains=())
+        # the entry's field names, as the file's top-level fields
+        named = {"sliding_friction": "soil_soil.sliding_friction", "rolling_friction": "soil_soil.rolling_friction",
+                 "cohesion_energy_density": "cohesion.energy_density"}
+        sources = {**self.sources, **{named[k]: v for k, v in entry.sources.items() if k in named}}
+        picked = self.with_contact(sliding_friction=entry.sliding_friction, rolling_friction=entry.rolling_friction,
+                                   cohesion_energy_density=entry.cohesion_energy_density)
+        return dataclasses.replace(picked, sources=sources, grains=())
 
     def for_fidelity(self, fidelity) -> "Material":
         """:meth:`for_grain` of a fidelity preset's grain: its mean radius and its E at the reference gravity."""
