@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import math
 import os
 import shlex
 import sys
@@ -21,6 +22,7 @@ import typer
 
 from ..engine import LaunchProfile
 from ..errors import ConfigError
+from ..fidelity import Fidelity, get_fidelity
 from ..materials import dump_material, load_material
 from .. import shipped
 from ..options import positive_seconds
@@ -34,6 +36,7 @@ from .settings import parse_stresses, settings_for
 
 log = logging.getLogger(__name__)
 
+MAX_GRAIN_DIAMETER = 0.1  # m: twice the largest radius a preset accepts (gslrun/fidelity.py RANGES)
 PLAIN_PACKINGS = 2  # a calibration figure is the mean of independent packings, with their spread
 
 
@@ -49,6 +52,23 @@ def _default_jobs() -> int:
     return max(1, os.cpu_count() or 1)
 
 
+def preset_grain(preset: str, grain_diameter: float | None) -> Fidelity:
+    """The preset, with its grain changed to ``grain_diameter`` [m] if one is given."""
+    fid = get_fidelity(preset)
+    if grain_diameter is None:
+        return fid
+    if not (math.isfinite(grain_diameter) and 0.0 < grain_diameter <= MAX_GRAIN_DIAMETER):
+        raise ConfigError(f"--grain-diameter {grain_diameter:g}: a diameter in metres in (0, {MAX_GRAIN_DIAMETER:g}], "
+                          "e.g. 0.007 for 7 mm")
+    return fid.with_changes(particle_radius=grain_diameter / 2.0)
+
+
+def default_folder(material: Path, settings, grain_diameter: float | None) -> str:
+    """<material>-<preset>, with -d<mm>mm when the grain is not the preset's."""
+    name = f"{material.stem}-{settings.fidelity.name}"
+    return name if grain_diameter is None else f"{name}-d{2e3 * settings.radius:g}mm"
+
+
 def calibrate_command(
     material: Optional[Path] = typer.Option(
         None, "--material", "-m", exists=True, dir_okay=False, readable=True,
@@ -60,6 +80,11 @@ def calibrate_command(
         help="Fidelity preset of the wheel runs (tiny, quick, standard, reference): the tests use its "
              "grain size and Young's modulus, since cohesion and rolling resistance do not scale "
              "exactly with grain size."),
+    grain_diameter: Optional[float] = typer.Option(
+        None, "--grain-diameter", metavar="<metres>",
+        help="Mean grain DIAMETER [m] instead of the preset's, the preset's other values (Young's "
+             "modulus, time step) kept: e.g. 0.007 for a 7 mm grain of the convergence studies "
+             "(studies/convergence/). Default: the preset's grain."),
     search: bool = typer.Option(
         False, "--search",
         help="Tune sliding friction, rolling friction and cohesion energy density to the targets "
@@ -112,7 +137,7 @@ def calibrate_command(
         raise ConfigError(f"--method {method!r}: one of {', '.join(METHODS)}")
     material = Path(material) if material is not None else shipped.material_path()
     mat = load_material(material)
-    settings = settings_for(fidelity, parse_stresses(stresses))
+    settings = settings_for(preset_grain(fidelity, grain_diameter), parse_stresses(stresses))
     grain = mat.calibrated_grain(settings.radius, settings.youngs_modulus_at(mat.reference_gravity))
     if grain is not None:
         # this preset's grain has contact values of its own in the file
@@ -120,7 +145,7 @@ def calibrate_command(
                    f"E = {grain.youngs_modulus:g} Pa (mu {grain.sliding_friction:g}, mu_r {grain.rolling_friction:g}, "
                    f"k_c {grain.cohesion_energy_density:g} J/m3)")
         mat = mat.for_grain(grain.particle_radius, grain.youngs_modulus)
-    out = Path(out) if out is not None else Path("runs/calibration") / f"{material.stem}-{settings.fidelity.name}"
+    out = Path(out) if out is not None else Path("runs/calibration") / default_folder(material, settings, grain_diameter)
     check_output_dir(out, "--out")
     profile = LaunchProfile(ranks=ranks, timeout_s=timeout)
     profile.command(Path("deck.in"))  # a missing solver is one message, before any case starts
