@@ -425,7 +425,7 @@ def sweep_cmd(
         if study.seed_precision is None:
             summary = one_round(study, planned(study))
         else:  # rounds of seeds, each planned after the one before
-            precise = seeding.sweep_to_precision(study, lambda s: one_round(s, planned(s)))
+            precise = seeding.sweep_to_precision(study, lambda s: one_round(s, planned(s)), _print_round)
             summary = precise.summary
     if precise is not None:
         _print_seeds(precise)
@@ -445,6 +445,18 @@ def sweep_cmd(
         raise typer.Exit(7)
     if not summary.ok:
         raise typer.Exit(4)
+
+
+def _print_round(number: int, statuses, extra: dict) -> None:
+    """After a round of a precision sweep: how many conditions reached it, and what runs next."""
+    reached = sum(c.reached for c in statuses)
+    capped = sum(c.capped and not c.reached for c in statuses)
+    line = (f"round {number} done: {reached} of {len(statuses)} conditions at 2 SE <= "
+            f"{statuses[0].precision:g}" + (f", {capped} at the seed cap" if capped else "") if statuses
+            else f"round {number} done")
+    if extra:
+        line += "; next round: " + ", ".join(f"{c.label} +{len(s)}" for c, s in extra.items())
+    out.print(line, highlight=False, markup=False)
 
 
 def _print_seeds(precise) -> None:

@@ -160,7 +160,11 @@ class PrecisionSweep:
 RoundRunner = Callable[[Study], "object"]  # runs a study's pending runs, returns a SweepSummary
 
 
-def sweep_to_precision(study: Study, run_round: RoundRunner | None = None) -> PrecisionSweep:
+RoundReport = Callable[[int, list[ConditionSeeds], dict[Condition, list[int]]], None]
+
+
+def sweep_to_precision(study: Study, run_round: RoundRunner | None = None,
+                       on_round: RoundReport | None = None) -> PrecisionSweep:
     """Run rounds of the sweep until every condition reached the precision or its cap.
 
     ``run_round(study)`` runs what is pending of a study (the CLI passes the
@@ -169,7 +173,9 @@ def sweep_to_precision(study: Study, run_round: RoundRunner | None = None) -> Pr
     sweep reruns what failed or was interrupted, as a sweep does); each later
     round holds only the new seeds of the conditions that need more.
     A round that stops early (a full disk) ends the loop; Ctrl-C propagates
-    from the sweep as it does without a precision.
+    from the sweep as it does without a precision. ``on_round(round, statuses,
+    extra)`` hears after each finished round where the conditions stand and
+    which seeds the next round adds (none: the last round).
     """
     from . import sweep
     from .compare import read_series
@@ -196,6 +202,8 @@ def sweep_to_precision(study: Study, run_round: RoundRunner | None = None) -> Pr
             stopped = summary.stopped
             break
         extra = next_seeds(statuses)
+        if on_round is not None:
+            on_round(rounds, statuses, extra)
         if not extra:
             break
         log.info("round %d: %s", rounds, "; ".join(

@@ -65,8 +65,9 @@ def test_the_noisy_condition_gets_more_seeds_and_both_run_in_parallel_rounds(wri
     calls = []
     monkeypatch.setattr(sweep, "execute_run", fake_execute(calls))
     study = grid_study(write_study, tmp_path, {"precision": 0.02, "max": 8, "min": 2})
-    rounds = []
-    done = seeding.sweep_to_precision(study, lambda s: rounds.append(s) or sweep.sweep(s, jobs=2))
+    rounds, heard = [], []
+    done = seeding.sweep_to_precision(study, lambda s: rounds.append(s) or sweep.sweep(s, jobs=2),
+                                      lambda number, statuses, extra: heard.append((number, extra)))
     quiet, steep = done.conditions
     assert quiet.condition.theta_deg == 0 and steep.condition.theta_deg == 10
     assert len(quiet.seeds) == 2 and quiet.reached  # scatter 0.002: done after min seeds
@@ -77,6 +78,10 @@ def test_the_noisy_condition_gets_more_seeds_and_both_run_in_parallel_rounds(wri
     assert {c.condition.theta_deg for c in rounds[0].cases} == {0.0, 10.0}
     assert done.summary.ok and len(calls) == 2 * (len(quiet.seeds) + len(steep.seeds))
     assert {c.seed for c in done.study.cases if c.condition == steep.condition} == set(steep.seeds)
+    # the hook hears every round, and what it hears is what the next round runs
+    assert [n for n, _ in heard] == list(range(1, done.rounds + 1)) and heard[-1][1] == {}
+    for (_, extra), later in zip(heard, rounds[1:]):
+        assert {(c.condition, c.seed) for c in later.cases} == {(c, s) for c, seeds in extra.items() for s in seeds}
 
 
 def test_a_second_sweep_resumes_with_every_seed_already_run(write_study, tmp_path, monkeypatch):
