@@ -464,12 +464,13 @@ def _print_seeds(precise) -> None:
     policy = precise.study.seed_precision
     table = Table(title=f"seeds per condition: 2 SE of the steady GSL slip difference, target {policy.precision:g} "
                         f"({precise.rounds} round(s))")
-    for col in ("condition", "seeds", "pairs", "s diff", "2 SE", "reached"):
-        table.add_column(col, justify="left" if col == "condition" else "right")
+    several = any(c.method != "gsl" for c in precise.conditions)  # scaled wheels: name the deciding test
+    for col in ("condition",) + (("test",) if several else ()) + ("seeds", "pairs", "s diff", "2 SE", "reached"):
+        table.add_column(col, justify="left" if col in ("condition", "test") else "right")
     for c in precise.conditions:
         reached = "yes" if c.reached else ("no: max seeds" if c.capped else "no")
-        table.add_row(c.condition.label, str(len(c.seeds)), str(c.n), _number(c.mean),
-                      _number(c.half_width, signed=False), reached)
+        table.add_row(c.condition.label, *((c.method,) if several else ()), str(len(c.seeds)), str(c.n),
+                      _number(c.mean), _number(c.half_width, signed=False), reached)
     out.print(table)
 
 

@@ -28,8 +28,9 @@ from .study import Condition, RunSpec, Study
 
 log = logging.getLogger(__name__)
 
-#: The method and the steady quantity a precision is asked of.
-METHOD, METRIC = "gsl", "s"
+#: The steady quantity a precision is asked of, for every method of this kind
+#: (``gsl`` and each scaled wheel): a condition is done once all of them are.
+METHOD_KIND, METRIC = "gsl", "s"
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,7 @@ class ConditionSeeds:
     half_width: float  # PRECISION_SE x the larger SE
     precision: float
     max_seeds: int
+    method: str = "gsl"  # the GSL test whose difference is known least well (it decides)
 
     @property
     def reached(self) -> bool:
@@ -67,26 +69,41 @@ class ConditionSeeds:
 
 
 def evaluate(study: Study, series: dict[RunSpec, pd.DataFrame]) -> list[ConditionSeeds]:
-    """Each condition's steady GSL slip difference over its finished seeds."""
+    """Each condition's steady GSL slip difference over its finished seeds.
+
+    With several GSL tests (scaled wheels), the one whose half-width is widest
+    (unknown counts as widest) stands for the condition.
+    """
     policy = study.seed_precision
-    method = next(m for m in study.methods if m.name == METHOD)
+    methods = [m for m in study.methods if m.kind == METHOD_KIND]
     found = []
     for condition in study.conditions:
-        diffs, ses = [], []
         cases = [c for c in study.cases if c.condition == condition]
-        for case in cases:
-            target, test = series.get(case.target), series.get(case.tests[METHOD])
-            if target is None or test is None:
-                continue
-            pitch = grouser_pitch_time(case.target.n_grousers, case.target.omega)
-            diff, se = steady_difference(target, map_to_target(test, method.factors), METRIC, pitch)
-            diffs.append(diff)
-            ses.append(se)
-        stats = difference_over_seeds(diffs, ses)
+        per_method = [(m.name, _over_seeds(cases, m, series)) for m in methods]
+        name, stats = max(per_method, key=lambda item: _widest_first(item[1]))
         found.append(ConditionSeeds(condition, tuple(c.seed for c in cases), stats["n"], stats["mean"],
                                     stats["se"], stats["se_within"], stats["half_width"],
-                                    policy.precision, policy.max))
+                                    policy.precision, policy.max, name))
     return found
+
+
+def _over_seeds(cases, method, series: dict[RunSpec, pd.DataFrame]) -> dict:
+    """One method's steady slip difference over a condition's finished pairs."""
+    diffs, ses = [], []
+    for case in cases:
+        target, test = series.get(case.target), series.get(case.tests[method.name])
+        if target is None or test is None:
+            continue
+        pitch = grouser_pitch_time(case.target.n_grousers, case.target.omega)
+        diff, se = steady_difference(target, map_to_target(test, method.factors), METRIC, pitch)
+        diffs.append(diff)
+        ses.append(se)
+    return difference_over_seeds(diffs, ses)
+
+
+def _widest_first(stats: dict) -> float:
+    width = stats["half_width"]
+    return math.inf if not math.isfinite(width) else width
 
 
 def seeds_to_add(status: ConditionSeeds) -> int:
@@ -227,6 +244,9 @@ def status_lines(statuses: list[ConditionSeeds]) -> list[str]:
     frame["reached"] = ["yes" if s.reached else "no" for s in statuses]
     frame["capped"] = ["yes" if s.capped else "" for s in statuses]
     frame = frame.rename(columns={"mean": "steady_s_diff", "half_width": f"{PRECISION_SE:g}_se"})
-    return tables.markdown(frame, ["omega", "theta_deg", "n_seeds", "n", "steady_s_diff", "se", "se_within",
-                                   f"{PRECISION_SE:g}_se", "precision", "reached", "capped"],
+    columns = ["omega", "theta_deg", "n_seeds", "n", "steady_s_diff", "se", "se_within",
+               f"{PRECISION_SE:g}_se", "precision", "reached", "capped"]
+    if any(s.method != "gsl" for s in statuses):  # scaled wheels: which test decided
+        columns.insert(2, "method")
+    return tables.markdown(frame, columns,
                            {"omega": lambda v: f"{v / math.pi:.3g} pi"})

@@ -187,7 +187,8 @@ DEFAULT_MIN_SEEDS = 3
 
 class SeedsPrecisionSection(_Strict):
     """``seeds: {precision: 0.01, max: 12}``: seeds are added to a condition until
-    the 2-SE half-width of its steady GSL slip difference is at most ``precision``."""
+    the 2-SE half-width of its steady GSL slip difference is at most ``precision``
+    (for every GSL test of the study: ``gsl`` and each scaled wheel)."""
 
     precision: real(gt=0, le=1)  # slip, dimensionless
     max: count(ge=1, le=MAX_SEEDS_PER_CONDITION)
@@ -364,9 +365,9 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
         material = _with_cohesion_scaling(material, parsed.cohesion.scales_with_gravity, path)
 
     methods = _methods(parsed, path)
-    if precision is not None and not any(m.name == "gsl" for m in methods):
+    if precision is not None and not any(m.kind == "gsl" for m in methods):
         raise ConfigError(f"{path}: seeds.precision: is the precision of the steady GSL slip difference, "
-                          "but methods has no gsl")
+                          "but methods has no gsl test (gsl or scaled_wheels)")
     conditions = _conditions(parsed.conditions)
     if len(set(conditions)) != len(conditions):
         raise ConfigError(f"{path}: conditions: the same (omega, theta) is listed twice")

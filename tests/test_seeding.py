@@ -145,3 +145,46 @@ def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, 
     steady = pd.read_csv(out / "report" / "steady_differences.csv")
     slip = steady[steady["metric"] == "s"]
     assert slip["seeds"].tolist() == [2, 4] and (slip["steady_diff_se"] > 0).all()
+
+
+def test_every_gsl_test_counts_and_the_noisiest_decides(write_study, tmp_path, monkeypatch):
+    """A scaled wheel whose Earth tests scatter (a small wheel on big grains) gets the
+    condition its seeds, though the full-size test alone is known after min seeds."""
+    calls = []
+    quiet = fake_execute(calls)
+
+    def execute(study, state, profile, write_vtk=False):
+        out = quiet(study, state, profile, write_vtk)
+        spec = state.spec
+        if spec.diameter < 0.1:  # the gamma = 0.5 wheel: its steady slip scatters by 0.03
+            path = state.folder / "series.csv"
+            frame = pd.read_csv(path)
+            frame["s"] += 0.03 * np.random.default_rng([spec.seed, 7]).standard_normal()
+            frame.to_csv(path, index=False)
+        return out
+
+    monkeypatch.setattr(sweep, "execute_run", execute)
+    study = load_study(write_study({
+        "seeds": {"precision": 0.02, "max": 8, "min": 2}, "durations": {"sink": 0.2, "drive": 1.5},
+        "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
+        "methods": {"gsl": {}, "scaled_wheels": [{"gamma": 0.5}]}}), output_dir=tmp_path / "out")
+    done = seeding.sweep_to_precision(study, lambda s: sweep.sweep(s, jobs=2))
+    (condition,) = done.conditions
+    assert condition.method == "gsl_g0.5" and len(condition.seeds) > 2
+    assert condition.reached or condition.capped
+    # the full-size test alone was known to the precision after its first two seeds
+    first_two = study.with_seeds({condition.condition: [1, 2]})
+    from gslrun.compare import read_series
+    alone = replace_methods(first_two, "gsl")
+    assert seeding.evaluate(alone, read_series(alone)[0])[0].reached
+
+
+def replace_methods(study, name):
+    from dataclasses import replace
+    return replace(study, methods=tuple(m for m in study.methods if m.name == name))
+
+
+def test_a_precision_needs_a_gsl_test(write_study):
+    from gslrun.errors import ConfigError
+    with pytest.raises(ConfigError, match="seeds.precision"):
+        load_study(write_study({"seeds": {"precision": 0.02, "max": 4}, "methods": {"reduced_weight": {}}}))
