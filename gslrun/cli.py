@@ -449,11 +449,13 @@ def sweep_cmd(
 
 def _print_round(number: int, statuses, extra: dict) -> None:
     """After a round of a precision sweep: how many conditions reached it, and what runs next."""
-    reached = sum(c.reached for c in statuses)
-    capped = sum(c.capped and not c.reached for c in statuses)
-    line = (f"round {number} done: {reached} of {len(statuses)} conditions at 2 SE <= "
-            f"{statuses[0].precision:g}" + (f", {capped} at the seed cap" if capped else "") if statuses
-            else f"round {number} done")
+    line = f"round {number} done"
+    if statuses:
+        reached = sum(c.reached for c in statuses)
+        capped = sum(c.capped and not c.reached for c in statuses)
+        line += f": {reached} of {len(statuses)} conditions at 2 SE <= {statuses[0].precision:g}"
+        if capped:
+            line += f", {capped} at the seed cap"
     if extra:
         line += "; next round: " + ", ".join(f"{c.label} +{len(s)}" for c, s in extra.items())
     out.print(line, highlight=False, markup=False)

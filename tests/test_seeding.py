@@ -133,6 +133,9 @@ def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, 
     result = CliRunner().invoke(app, ["sweep", str(path), "--output", str(out), "-j", "2"])
     assert result.exit_code == 0, result.output
     assert "seeds per condition" in result.output and "max seeds" in result.output
+    # each round says where the conditions stand and what runs next
+    assert "round 1 done: 1 of 2 conditions at 2 SE <= 0.02; next round: w=1pi th=+10 +2" in result.output
+    assert "round 2 done: 1 of 2 conditions at 2 SE <= 0.02, 1 at the seed cap" in result.output
     dry = CliRunner().invoke(app, ["sweep", str(path), "--output", str(out), "--dry-run"])
     assert dry.exit_code == 0 and "0 done already" not in dry.output and "up to 4" in dry.output
     report = CliRunner().invoke(app, ["compare", str(out), "--no-plots"])
