@@ -5,6 +5,7 @@ is set by the seed, so the answers are known; tests/test_seeding_solver.py
 runs the real binary.
 """
 import math
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -13,7 +14,8 @@ from typer.testing import CliRunner
 
 from gslrun import seeding, sweep
 from gslrun.cli import app
-from gslrun.errors import SolverError
+from gslrun.compare import read_series
+from gslrun.errors import ConfigError, SolverError
 from gslrun.study import Condition, load_study
 
 #: Seed-to-seed scatter of the steady slip, per slope: the steep condition is the noisy one.
@@ -177,17 +179,10 @@ def test_every_gsl_test_counts_and_the_noisiest_decides(write_study, tmp_path, m
     assert condition.reached or condition.capped
     # the full-size test alone was known to the precision after its first two seeds
     first_two = study.with_seeds({condition.condition: [1, 2]})
-    from gslrun.compare import read_series
-    alone = replace_methods(first_two, "gsl")
+    alone = replace(first_two, methods=tuple(m for m in first_two.methods if m.name == "gsl"))
     assert seeding.evaluate(alone, read_series(alone)[0])[0].reached
 
 
-def replace_methods(study, name):
-    from dataclasses import replace
-    return replace(study, methods=tuple(m for m in study.methods if m.name == name))
-
-
 def test_a_precision_needs_a_gsl_test(write_study):
-    from gslrun.errors import ConfigError
     with pytest.raises(ConfigError, match="seeds.precision"):
         load_study(write_study({"seeds": {"precision": 0.02, "max": 4}, "methods": {"reduced_weight": {}}}))
