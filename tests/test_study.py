@@ -130,3 +130,13 @@ def test_shipped_studies_load():
     before = load_study(STUDIES / "benchmarks" / "omura2025-before.yaml")
     assert before.fidelity.freeze_beyond is None and not before.fidelity.stiffness_scales_with_gravity
     assert sorted({c.condition for c in before.cases}, key=repr) == sorted({c.condition for c in paper.cases}, key=repr)
+
+
+def test_every_shipped_study_file_loads():
+    # a study shipped with a typo would otherwise surface only when someone runs it
+    from conftest import STUDIES
+
+    files = [p for p in sorted(STUDIES.rglob("*.yaml")) if not {"materials", "plans"} & set(p.parts)]
+    assert len(files) > 20
+    for path in files:
+        assert load_study(path).runs(), path
