@@ -429,3 +429,15 @@ def test_the_report_names_the_k_c_the_decks_ran_with(tmp_path):
     plain = report.build(own, "gslrun calibrate --fidelity tiny")
     assert plain["cohesion_energy_density_acting"] == own.material.cohesion_energy_density
     assert "The decks ran with" not in report.markdown(plain)
+
+
+def test_report_cost_counts_every_packing(tmp_path):
+    # packing 0 reused, packing 1 run now: the report must not call the invocation free
+    a = dataclasses.replace(_fake_evaluation(tmp_path), reused=True, cpu_time_s=0.0, case_time_s=50.0)
+    b = dataclasses.replace(a, reused=False, cpu_time_s=40.0, case_time_s=40.0, wall_time_s=25.0)
+    rep = report.build(a, "gslrun calibrate", {"total_wall_time_s": 26.0}, packings=[a, b])
+    assert rep["runs"] == 10 and rep["case_time_s"] == pytest.approx(90.0)
+    assert rep["cpu_time_s"] == pytest.approx(40.0) and rep["reused"] is False
+    text = report.markdown(rep)
+    assert "The 10 LIGGGHTS runs" in text and "This invocation: 26 s wall; new runs took 40 s" in text
+    assert "every run reused" not in text

@@ -215,14 +215,16 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
         },
         "rates": {"shear_velocity_m_s": s.shear_velocity, "final_displacement_m": s.shear_strain * g.length,
                   "normal_stresses_pa": list(s.normal_stresses)},
-        "wall_time_s": ev.wall_time_s,
-        "cpu_time_s": ev.cpu_time_s,
-        "case_time_s": ev.case_time_s,
+        # cost over every packing the report averages, not packing 0's alone (a run that
+        # added packings to reused ones would otherwise report itself as free)
+        "wall_time_s": max(e.wall_time_s for e in (packings or [ev])),  # packings run side by side
+        "cpu_time_s": sum(e.cpu_time_s for e in (packings or [ev])),
+        "case_time_s": sum(e.case_time_s for e in (packings or [ev])),
         "solver_cpu_s": [e.solver_cpu_s for e in (packings or [ev])],
         "case_wall_s": [{"bulk": e.bulk.get("wall_time_s"), "shears": [s.get("wall_time_s") for s in e.shears]}
                         for e in (packings or [ev])],
-        "runs": 2 + len(ev.shears),
-        "reused": ev.reused,
+        "runs": sum(2 + len(e.shears) for e in (packings or [ev])),  # bulk, fill and the shears
+        "reused": all(e.reused for e in (packings or [ev])),
         **(extra or {}),
     }
 
@@ -309,7 +311,8 @@ def markdown(rep: dict[str, Any]) -> str:
               "## Cost", "",
               f"The {rep['runs']} LIGGGHTS runs behind this report took {rep['case_time_s']:.0f} s of solver "
               f"wall time in all (summed; from each case's result.json). This invocation: "
-              f"{rep['wall_time_s']:.0f} s wall, {rep['cpu_time_s']:.0f} s of it in new runs"
+              f"{rep.get('total_wall_time_s', rep['wall_time_s']):.0f} s wall; new runs took "
+              f"{rep['cpu_time_s']:.0f} s of solver wall time"
               + (" (every run reused from an earlier invocation)" if rep["reused"] else "") + ".",
               "Solver CPU per packing (all its runs, sampled from /proc): "
               + ", ".join("-" if c is None else f"{c:.0f} s" for c in rep.get("solver_cpu_s", [])) + ".", ""]

@@ -1,9 +1,10 @@
 # Issue 14: grain-size convergence (docs/resolution.md). The standard scene
 # with only the grain diameter changed to 7 mm (E = 1e7 Pa, dt = 0.2 t_R,
-# bed 2.5 B x 0.5 D, far field parked beyond 0.5 D). The shipped FJS-1 at
-# every size: its k_c holds at E = 1e7 Pa, and at a fixed E the contact-area
-# law keeps c at any grain size (docs/calibration.md). One paper condition
-# (lunar, flat, omega = pi) and its GSL Earth test, 4 independent beds.
+# bed 2.5 B x 0.5 D, far field parked beyond 0.5 D). The shipped FJS-1 with
+# its `grains:` entry for this grain (k_c 2.2e5 J/m3: c 2.21 kPa, phi 40.3
+# deg, bulk 1640 kg/m3 on 4 packings, as the 10 mm soil's 2.21 kPa, 38.3 deg,
+# 1645 kg/m3; docs/calibration.md, "The 7 mm grain's own values"). One paper
+# condition (lunar, flat, omega = pi) and its GSL Earth test, 4 independent beds.
 name: grain-7mm
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,

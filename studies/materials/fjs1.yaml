@@ -13,7 +13,10 @@
 # The reference preset's grain (7 mm, E = 2e7 Pa) has contact values of its
 # own, the `grains:` entry (2026-12-22, 2 packings: bulk 1642 kg/m3, c 2.12
 # kPa, phi 40.1 deg, all within tolerance); docs/calibration.md, "The
-# reference grain". Every other preset runs with the top-level values.
+# reference grain". The standard scene at 7 mm grains (E = 1e7 Pa, the
+# grain-size convergence study) has its own entry too (2026-12-22, 4
+# packings: bulk 1640 kg/m3, c 2.21 kPa, phi 40.3 deg); docs/calibration.md,
+# "The 7 mm grain's own values". Every other grain runs with the top-level values.
 name: FJS-1
 grain_density:
   value: 2890.0
@@ -102,6 +105,38 @@ targets:
       & Jing Han 2014; repeated by roperete/lrs-dashboard public/data/simulant.json
       (S019). The only published FJS-1 angle found'
 grains:
+- particle_radius:
+    value: 0.0035
+    unit: m
+    source: the standard preset's grain at --grain-diameter 0.007 (7 mm grains, the
+      grain-size convergence study; gslrun/fidelity.py)
+  youngs_modulus:
+    value: 1.0e+7
+    unit: Pa
+    source: the standard preset's Young's modulus
+  sliding_friction:
+    value: 0.3
+    source: 'the standard''s tuned value, kept: the loose density (which it sets) is
+      already met at this grain'
+  rolling_friction:
+    value: 0.462621
+    source: 'the standard''s tuned value, kept: a step to 0.37 did not lower phi at
+      this grain (docs/calibration.md, "The 7 mm grain''s own values")'
+  cohesion_energy_density:
+    value: 220000.0
+    unit: J/m3
+    source: 'raised from the standard''s 1.94e5 so that c at this grain meets its
+      target (1.83 kPa with the standard''s value); see provenance'
+  provenance:
+    tuned_by: one linear step in k_c from the standard's values measured at this grain
+    command: gslrun calibrate --material docs/calibration/standard-d7mm-kc/material.yaml --fidelity standard --grain-diameter 0.007 --packings 4 --jobs 2 --timeout 7200 --out runs/calibration/fjs1-d7mm-kc
+    date: '2026-12-22T08:26:00Z'
+    packings: 4
+    measured:
+      min_bulk_density: 1640 (packings 1640, 1640, 1634, 1647)
+      cohesion_kpa: 2.212 (packings 1.83, 2.316, 2.498, 2.203)
+      friction_angle_deg: 40.3 (packings 42.26, 39.69, 39.93, 39.31)
+    report: docs/calibration/standard-d7mm-kc/report.md
 - particle_radius:
     value: 0.0035
     unit: m
