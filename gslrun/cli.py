@@ -463,10 +463,12 @@ def _print_round(number: int, statuses, extra: dict) -> None:
 
 def _print_seeds(precise) -> None:
     """The seeds each condition got and whether its precision was reached."""
+    from .seeding import several_tests
+
     policy = precise.study.seed_precision
     table = Table(title=f"seeds per condition: 2 SE of the steady GSL slip difference, target {policy.precision:g} "
                         f"({precise.rounds} round(s))")
-    several = any(c.method != "gsl" for c in precise.conditions)  # scaled wheels: name the deciding test
+    several = several_tests(precise.conditions)
     for col in ("condition",) + (("test",) if several else ()) + ("seeds", "pairs", "s diff", "2 SE", "reached"):
         table.add_column(col, justify="left" if col in ("condition", "test") else "right")
     for c in precise.conditions:

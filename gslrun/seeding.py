@@ -106,6 +106,12 @@ def _widest_first(stats: dict) -> float:
     return math.inf if not math.isfinite(width) else width
 
 
+def several_tests(statuses: list[ConditionSeeds]) -> bool:
+    """Whether any condition was decided by another test than ``gsl`` (scaled
+    wheels), so that a table of them names the deciding test."""
+    return any(s.method != METHOD_KIND for s in statuses)
+
+
 def seeds_to_add(status: ConditionSeeds) -> int:
     """How many seeds a condition gets next round (0: it is done).
 
@@ -246,7 +252,7 @@ def status_lines(statuses: list[ConditionSeeds]) -> list[str]:
     frame = frame.rename(columns={"mean": "steady_s_diff", "half_width": f"{PRECISION_SE:g}_se"})
     columns = ["omega", "theta_deg", "n_seeds", "n", "steady_s_diff", "se", "se_within",
                f"{PRECISION_SE:g}_se", "precision", "reached", "capped"]
-    if any(s.method != "gsl" for s in statuses):  # scaled wheels: which test decided
+    if several_tests(statuses):
         columns.insert(2, "method")
     return tables.markdown(frame, columns,
                            {"omega": lambda v: f"{v / math.pi:.3g} pi"})

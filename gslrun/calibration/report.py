@@ -181,6 +181,7 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
     mg = mould_geometry(s)
     d = s.diameter
     bulk = ev.bulk["bulk_density"]
+    evs = packings or [ev]  # every packing the report averages; its costs are theirs together
     return {
         "material": ev.material.name,
         "command": command,
@@ -194,8 +195,8 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
         # the k_c the decks ran with: the file's, carried to this preset's E and the lab's g
         "cohesion_energy_density_acting": ev.material.cohesion_at(s.gravity, s.youngs_ratio(ev.material)),
         "comparison": comparison(ev, packings),
-        "packings": len(packings or [ev]),
-        "agitated": {k: v for e in (packings or [ev]) for k, v in e.agitated.items()},
+        "packings": len(evs),
+        "agitated": {k: v for e in evs for k, v in e.agitated.items()},
         "bulk_density": bulk,
         "packing_bounds": {"random_loose": RANDOM_LOOSE_PACKING,
                            "random_loose_frictional": RANDOM_LOOSE_PACKING_FRICTIONAL,
@@ -215,16 +216,15 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
         },
         "rates": {"shear_velocity_m_s": s.shear_velocity, "final_displacement_m": s.shear_strain * g.length,
                   "normal_stresses_pa": list(s.normal_stresses)},
-        # cost over every packing the report averages, not packing 0's alone (a run that
-        # added packings to reused ones would otherwise report itself as free)
-        "wall_time_s": max(e.wall_time_s for e in (packings or [ev])),  # packings run side by side
-        "cpu_time_s": sum(e.cpu_time_s for e in (packings or [ev])),
-        "case_time_s": sum(e.case_time_s for e in (packings or [ev])),
-        "solver_cpu_s": [e.solver_cpu_s for e in (packings or [ev])],
+        # not packing 0's alone: a run that added packings to reused ones would call itself free
+        "wall_time_s": max(e.wall_time_s for e in evs),  # packings run side by side
+        "cpu_time_s": sum(e.cpu_time_s for e in evs),
+        "case_time_s": sum(e.case_time_s for e in evs),
+        "solver_cpu_s": [e.solver_cpu_s for e in evs],
         "case_wall_s": [{"bulk": e.bulk.get("wall_time_s"), "shears": [s.get("wall_time_s") for s in e.shears]}
-                        for e in (packings or [ev])],
-        "runs": sum(2 + len(e.shears) for e in (packings or [ev])),  # bulk, fill and the shears
-        "reused": all(e.reused for e in (packings or [ev])),
+                        for e in evs],
+        "runs": sum(2 + len(e.shears) for e in evs),  # bulk, fill and the shears
+        "reused": all(e.reused for e in evs),
         **(extra or {}),
     }
 
