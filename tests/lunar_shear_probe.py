@@ -9,9 +9,11 @@ The shear runs at the lab's rate times sqrt(g / g_earth) (and its times by
 the inverse), as the GSL scales a test's clock: the soil is rate-sensitive
 (docs/calibration.md, "Shear rate"), and at the lab's 20 mm/s under a sixth of
 the stress the inertial number would be sqrt(6) times the lab's. ``lab``
-as the sixth argument keeps the lab's rate (the first probes did).
+as the sixth argument keeps the lab's rate (the first probes did). Any
+FIELD=VALUE after it changes a field of the fidelity preset, as `wheel-run
+--set` does (e.g. stiffness_scales_with_gravity=true for the E ~ g soil).
 
-usage: python tests/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed] [scaled|lab]
+usage: python tests/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed] [scaled|lab] [FIELD=VALUE ...]
 """
 import json
 import sys
@@ -20,10 +22,13 @@ from pathlib import Path
 from gslrun.calibration.runner import Slots, evaluate
 from gslrun.calibration.settings import DEFAULT_NORMAL_STRESSES, EARTH_G, settings_for
 from gslrun.engine import LaunchProfile
+from gslrun.fidelity import get_fidelity
 from gslrun.materials import load_material
+from gslrun.yamlio import parse_assignments
 
 material_file, out, gravity = sys.argv[1], sys.argv[2], float(sys.argv[3])
-fidelity = sys.argv[4] if len(sys.argv) > 4 else "standard"
+preset = sys.argv[4] if len(sys.argv) > 4 else "standard"
+fidelity = get_fidelity(preset).with_named_changes(parse_assignments(sys.argv[7:], where="overrides"))
 seed = int(sys.argv[5]) if len(sys.argv) > 5 else 0
 rate = sys.argv[6] if len(sys.argv) > 6 else "scaled"
 stresses = tuple(s * gravity / EARTH_G for s in DEFAULT_NORMAL_STRESSES)
@@ -34,7 +39,8 @@ settings = settings_for(fidelity, normal_stresses=stresses, gravity=gravity, see
                         consolidate_time=lab.consolidate_time * clock, output_every=lab.output_every * clock)
 ev = evaluate(load_material(Path(material_file)), settings, Path(out), Slots(2), LaunchProfile(ranks=1, timeout_s=7200))
 fit = ev.peak_fit
-print(json.dumps({"gravity": gravity, "rate": rate, "shear_velocity": settings.shear_velocity,
+print(json.dumps({"gravity": gravity, "rate": rate, "overrides": sys.argv[7:],
+                  "youngs_modulus": settings.youngs_modulus, "shear_velocity": settings.shear_velocity,
                   "normal_stresses": stresses, "cohesion_pa": fit.cohesion,
                   "friction_angle_deg": fit.friction_angle, "r_squared": fit.r_squared,
                   "cohesion_scaled_to_earth_pa": fit.cohesion * EARTH_G / gravity}))

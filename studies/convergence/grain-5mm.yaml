@@ -1,9 +1,12 @@
 # Issue 14: grain-size convergence (docs/resolution.md). The standard scene
 # with only the grain diameter changed to 5 mm (E = 1e7 Pa, dt = 0.2 t_R,
-# bed 2.5 B x 0.5 D, far field parked beyond 0.5 D). The shipped FJS-1 at
-# every size: its k_c holds at E = 1e7 Pa, and at a fixed E the contact-area
-# law keeps c at any grain size (docs/calibration.md). One paper condition
-# (lunar, flat, omega = pi) and its GSL Earth test, 4 independent beds.
+# bed 2.5 B x 0.5 D, far field parked beyond 0.5 D). The shipped FJS-1 with
+# the standard's contact values: calibrated at 5 mm (2 packings) they meet
+# every target (bulk 1628 kg/m3, c 1.97 kPa, phi 39.7 deg; docs/calibration.md,
+# "The standard's values at 5 mm"). One paper condition (lunar, flat,
+# omega = pi) and its GSL Earth test, 4 independent beds:
+#   .venv/bin/gslrun sweep studies/convergence/grain-5mm.yaml -j 2
+#   .venv/bin/python tests/convergence_table.py runs/grain-5mm
 name: grain-5mm
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
