@@ -126,10 +126,52 @@ class ConditionsSection(_Strict):
         return self
 
 
+Seconds = real(gt=0, le=100)
+MAX_SECONDS = 100.0
+
+
+def _seconds(value: Any, where: str = "") -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{where}expected seconds as a number, got {value!r}")
+    if not 0 < value <= MAX_SECONDS:
+        raise ValueError(f"{where}must be greater than 0 and at most {MAX_SECONDS:g} s, got {value!r}")
+    return float(value)
+
+
+def _drive(value: Any) -> float | dict[float, float]:
+    """A drive time, or one per omega: {pi: 1.5, 2 pi: 3.0} (one message, not one per union branch)."""
+    if not isinstance(value, dict):
+        return _seconds(value)
+    if not value:
+        raise ValueError("give one drive time per omega, e.g. {pi: 1.5, 2 pi: 3.0}")
+    drives = {}
+    for key, seconds in value.items():
+        omega = parse_angular_velocity(key)
+        if not 0 < omega <= 1000:
+            raise ValueError(f"omega {key!r}: must be greater than 0 and at most 1000 rad/s")
+        drives[omega] = _seconds(seconds, f"omega {key}: ")
+    return drives
+
+
 class DurationsSection(_Strict):
-    sink: real(gt=0, le=100) = 0.5  # s of target time
-    drive: real(gt=0, le=100) = 2.0
-    output_interval: real(gt=0, le=100) | None = None
+    sink: Seconds = 0.5  # s of target time
+    # s of target time; or one per omega ({pi: 1.5, 2 pi: 3.0}): a faster
+    # wheel takes longer to reach its speed from rest (docs/wheel-scene.md)
+    drive: Annotated[Any, pydantic.BeforeValidator(_drive)] = 2.0
+    output_interval: Seconds | None = None
+
+    def drive_for(self, omega: float) -> float | None:
+        """The drive time of a condition at ``omega`` (None: the mapping has no entry for it)."""
+        if not isinstance(self.drive, dict):
+            return self.drive
+        for listed, seconds in self.drive.items():
+            if math.isclose(listed, omega, rel_tol=1e-9):
+                return seconds
+        return None
+
+    @property
+    def shortest_drive(self) -> float:
+        return min(self.drive.values()) if isinstance(self.drive, dict) else self.drive
 
 
 class CohesionSection(_Strict):
@@ -374,6 +416,7 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     if len(set(parsed.seeds)) != len(parsed.seeds):
         raise ConfigError(f"{path}: seeds: a seed is listed twice")
 
+    _check_drives(path, parsed.durations, conditions)
     study_checks.check_output_interval(path, parsed.durations, fidelity)
     target_g = parsed.target.gravity
     cases = []
@@ -503,6 +546,27 @@ def _conditions(section: ConditionsSection) -> list[Condition]:
     return found
 
 
+def _check_drives(path: Path, durations: DurationsSection, conditions: list[Condition]) -> None:
+    """A drive per omega must name every omega of the conditions, and only those."""
+    if not isinstance(durations.drive, dict):
+        return
+    omegas = sorted({c.omega for c in conditions})
+    missing = [w for w in omegas if durations.drive_for(w) is None]
+    if missing:
+        raise ConfigError(f"{path}: durations.drive: no drive time for omega = "
+                          f"{', '.join(_pi_label(w) for w in missing)} rad/s; give one for each omega of the "
+                          f"conditions ({', '.join(_pi_label(w) for w in omegas)})")
+    unused = [w for w in durations.drive if not any(math.isclose(w, c, rel_tol=1e-9) for c in omegas)]
+    if unused:
+        raise ConfigError(f"{path}: durations.drive: omega = {', '.join(_pi_label(w) for w in unused)} rad/s "
+                          f"is in no condition (a typing error?); the conditions' omegas are "
+                          f"{', '.join(_pi_label(w) for w in omegas)}")
+
+
+def _pi_label(omega: float) -> str:
+    return f"{omega / math.pi:.6g} pi"
+
+
 def _target_spec(parsed: StudyFile, condition: Condition, seed: int, fidelity) -> RunSpec:
     w, d = parsed.wheel, parsed.durations
     interval = d.output_interval or fidelity.output_interval
@@ -510,7 +574,7 @@ def _target_spec(parsed: StudyFile, condition: Condition, seed: int, fidelity) -
         gravity=parsed.target.gravity, mass=w.mass, diameter=w.diameter, width=w.width,
         n_grousers=w.n_grousers, grouser_height=w.grouser_height,
         grouser_thickness=w.grouser_thickness, omega=condition.omega,
-        theta_deg=condition.theta_deg, sink_time=d.sink, drive_time=d.drive,
+        theta_deg=condition.theta_deg, sink_time=d.sink, drive_time=d.drive_for(condition.omega),
         output_interval=interval, seed=seed, launch_slip=parsed.launch.slip,
     )
 

@@ -50,12 +50,13 @@ def check_runs(path: Path, runs: Iterable[tuple[str, str, object]], fidelity) ->
 def check_output_interval(path: Path, durations, fidelity) -> None:
     """An output interval longer than the drive would leave the run without output."""
     interval = durations.output_interval or fidelity.output_interval
-    if interval <= durations.drive:
+    drive = durations.shortest_drive
+    if interval <= drive:
         return
     if durations.output_interval:
         raise ConfigError(f"{path}: durations.output_interval: {interval:g} s is longer than the drive "
-                          f"(durations.drive: {durations.drive:g} s); the run would have no output")
-    raise ConfigError(f"{path}: durations.drive: {durations.drive:g} s is shorter than the output interval "
+                          f"(durations.drive: {drive:g} s); the run would have no output")
+    raise ConfigError(f"{path}: durations.drive: {drive:g} s is shorter than the output interval "
                       f"of fidelity {fidelity.name} ({interval:g} s); set durations.output_interval")
 
 

@@ -140,3 +140,32 @@ def test_every_shipped_study_file_loads():
     assert len(files) > 20
     for path in files:
         assert load_study(path).runs(), path
+
+
+def test_a_drive_per_omega_sets_each_conditions_drive_and_its_tests(write_study):
+    study = load_study(write_study({"conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0]}},
+                                    "durations": {"sink": 0.2, "drive": {"pi": 0.5, "2 pi": 0.8}}}))
+    drives = {round(c.condition.omega / math.pi): c.target.drive_time for c in study.cases}
+    assert drives == {1: 0.5, 2: 0.8}
+    for case in study.cases:
+        assert case.tests["gsl"].drive_time == pytest.approx(case.target.drive_time / math.sqrt(6))
+
+
+def test_a_single_drive_still_holds_for_every_omega(write_study):
+    study = load_study(write_study({"conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0]}}}))
+    assert {c.target.drive_time for c in study.cases} == {0.5}
+
+
+@pytest.mark.parametrize("drive, words", [
+    ({"pi": 0.5}, ["no drive time for omega = 2 pi", "durations.drive"]),
+    ({"pi": 0.5, "2 pi": 0.8, "3 pi": 1.0}, ["omega = 3 pi", "in no condition"]),
+    ({"pi": 0.5, "2 pi": -1}, ["durations.drive", "greater than 0"]),
+    ({"fast": 0.5, "2 pi": 0.8}, ["durations.drive", "fast"]),
+])
+def test_a_drive_per_omega_that_misses_or_adds_an_omega_is_refused(write_study, drive, words):
+    path = write_study({"conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0]}},
+                        "durations": {"sink": 0.2, "drive": drive}})
+    with pytest.raises(ConfigError) as info:
+        load_study(path)
+    for word in words:
+        assert word in str(info.value)
