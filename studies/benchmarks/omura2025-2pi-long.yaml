@@ -3,7 +3,7 @@
 # omega = pi run was steady in slip, but at 2 pi only 14 of 24 lunar runs
 # and 14 of 24 Earth tests: their slip still fell by 0.02-0.10 between the
 # last two quarters (the wheel still gaining speed). The 2 pi row of
-# studies/omura2025.yaml with a 3 s drive, seeds 1 and 2 (their beds are
+# studies/omura2025.yaml with a 3 s drive, seeds 1-4 (their beds are
 # longer than the moonshot's, so they are new packings):
 #   .venv/bin/gslrun sweep studies/benchmarks/omura2025-2pi-long.yaml -j 2
 #   .venv/bin/python tests/steady_counts.py runs/omura2025-2pi-long
@@ -18,6 +18,6 @@ conditions:
     theta_deg: [-10, -5, 0, 5, 10]
 durations: {sink: 0.4, drive: 3.0}
 fidelity: standard
-seeds: [1, 2]
+seeds: [1, 2, 3, 4]
 methods:
   gsl: {alpha: 6, beta: 1, gamma: 1}
