@@ -82,7 +82,9 @@ REMOVED_FIELDS = {
 MAX_SLOPE_DEG = 60.0
 _NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}$")
 
-Omega = Annotated[real(gt=0, le=1000), pydantic.BeforeValidator(parse_angular_velocity)]
+MAX_OMEGA = 1000.0  # rad/s
+MAX_SECONDS = 100.0  # a phase of a run, s of target time
+Omega = Annotated[real(gt=0, le=MAX_OMEGA), pydantic.BeforeValidator(parse_angular_velocity)]
 Slope = Annotated[real(), pydantic.AfterValidator(_slope)]
 Gravity = Annotated[real(gt=0, le=1000), pydantic.BeforeValidator(_gravity)]
 Factor = real(gt=0, le=1000)  # a GSL scale factor
@@ -126,8 +128,7 @@ class ConditionsSection(_Strict):
         return self
 
 
-Seconds = real(gt=0, le=100)
-MAX_SECONDS = 100.0
+Seconds = real(gt=0, le=MAX_SECONDS)
 
 
 def _seconds(value: Any, where: str = "") -> float:
@@ -147,10 +148,15 @@ def _drive(value: Any) -> float | dict[float, float]:
     drives = {}
     for key, seconds in value.items():
         omega = parse_angular_velocity(key)
-        if not 0 < omega <= 1000:
-            raise ValueError(f"omega {key!r}: must be greater than 0 and at most 1000 rad/s")
+        if not 0 < omega <= MAX_OMEGA:
+            raise ValueError(f"omega {key!r}: must be greater than 0 and at most {MAX_OMEGA:g} rad/s")
         drives[omega] = _seconds(seconds, f"omega {key}: ")
     return drives
+
+
+def same_omega(a: float, b: float) -> bool:
+    """One omega written two ways ("2 pi" and 6.283185307)."""
+    return math.isclose(a, b, rel_tol=1e-9)
 
 
 class DurationsSection(_Strict):
@@ -164,10 +170,7 @@ class DurationsSection(_Strict):
         """The drive time of a condition at ``omega`` (None: the mapping has no entry for it)."""
         if not isinstance(self.drive, dict):
             return self.drive
-        for listed, seconds in self.drive.items():
-            if math.isclose(listed, omega, rel_tol=1e-9):
-                return seconds
-        return None
+        return next((seconds for listed, seconds in self.drive.items() if same_omega(listed, omega)), None)
 
     @property
     def shortest_drive(self) -> float:
@@ -556,7 +559,7 @@ def _check_drives(path: Path, durations: DurationsSection, conditions: list[Cond
         raise ConfigError(f"{path}: durations.drive: no drive time for omega = "
                           f"{', '.join(_pi_label(w) for w in missing)} rad/s; give one for each omega of the "
                           f"conditions ({', '.join(_pi_label(w) for w in omegas)})")
-    unused = [w for w in durations.drive if not any(math.isclose(w, c, rel_tol=1e-9) for c in omegas)]
+    unused = [w for w in durations.drive if not any(same_omega(w, c) for c in omegas)]
     if unused:
         raise ConfigError(f"{path}: durations.drive: omega = {', '.join(_pi_label(w) for w in unused)} rad/s "
                           f"is in no condition (a typing error?); the conditions' omegas are "

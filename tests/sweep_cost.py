@@ -45,7 +45,7 @@ def main(out: Path, beds: Path) -> None:
             continue
         settle[(bed["inputs"]["gravity"], bed["inputs"]["dims"]["length"])].append(bed["settle_wall_time_s"])
     bed_total = sum(sum(v) for v in settle.values())
-    print(f"beds: {sum(len(v) for v in settle.values())} settled, {bed_total:.0f} s (one core each)")
+    print(f"beds: {sum(len(v) for v in settle.values())} settled, {bed_total:.0f} s of wall (one core each; more when the cores were shared)")
     for (gravity, length), values in sorted(settle.items()):
         print(f"  g={gravity:<6g} L={length:<5g} m  n={len(values):3d}  median {statistics.median(values):6.1f} s"
               f"  sum {sum(values):7.0f} s")
