@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import cohesion_report, integrity, tables
+from . import cohesion_report, integrity, steady, tables
 from .errors import ConfigError, ParseError
 from .metrics import (METRICS, PRECISION_SE, STEADY_FRACTION, compare_series, difference_over_seeds,
                       grouser_pitch_time, map_to_target, seed_mean, seed_spread)
@@ -158,7 +158,7 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
             mean_rows.append({"method": method_name, "omega": condition.omega,
                               "theta_deg": condition.theta_deg, "seeds": len(runs), **row})
     mean_table = pd.DataFrame(mean_rows)
-    steady_table = steady_differences(table)
+    steady_table = steady_differences(table, condition_steadiness(pairs, study.cases[0].target.n_grousers))
     seeds = seeding.evaluate(study, done) if study.seed_precision is not None else None
 
     folder = study.output_dir / "report"
@@ -178,7 +178,30 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     return ComparisonReport(table, folder, figures, missing, steady_table, seeds)
 
 
-def steady_differences(table: pd.DataFrame) -> pd.DataFrame:
+def condition_steadiness(pairs: dict, n_grousers: int) -> dict:
+    """Per (method, omega, theta, metric): the steady-state test over the seeds of the targets and of the predictions.
+
+    ``pairs`` maps (condition, method name) to the (target, prediction)
+    series of its seeds, both in target units and time
+    (:func:`gslrun.steady.ensemble_steady`).
+    """
+    found = {}
+    for (condition, method_name), runs in pairs.items():
+        pitch = grouser_pitch_time(n_grousers, condition.omega)
+        for metric in steady.METRICS:
+            found[(method_name, condition.omega, condition.theta_deg, metric)] = tuple(
+                steady.ensemble_steady([(frame["t"], frame[metric]) for frame in side], pitch, metric)
+                for side in ([t for t, _ in runs], [p for _, p in runs]))
+    return found
+
+
+def _verdict(found: steady.EnsembleSteady | None) -> str:
+    if found is None or found.steady is None:
+        return ""
+    return "yes" if found.steady else "no"
+
+
+def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> pd.DataFrame:
     """Per method, condition and metric: the steady difference over the seeds with its SEs, next to the RMSE.
 
     ``steady_diff`` is the mean over the seeds of prediction minus target;
@@ -187,8 +210,13 @@ def steady_differences(table: pd.DataFrame) -> pd.DataFrame:
     of the mean (:func:`gslrun.metrics.difference_over_seeds`). ``steady``
     counts the runs whose steady state was reached (targets / predictions)
     and ``target_t_steady_max`` is the latest time a target reached it
-    (empty when one did not).
+    (empty when one did not). ``over_seeds`` (:func:`condition_steadiness`)
+    adds the condition's own verdict over its seeds, for the targets and the
+    predictions: ``*_steady_over_seeds`` (yes / no; empty with one seed),
+    the mean drift between the last two quarters and the largest one called
+    steady, and the time the seed-averaged series reached steady state.
     """
+    over_seeds = over_seeds or {}
     rows = []
     keys = ["method", "omega", "theta_deg", "metric"]
     for (method, omega, theta, metric), group in table.groupby(keys, sort=False):
@@ -206,6 +234,15 @@ def steady_differences(table: pd.DataFrame) -> pd.DataFrame:
             "predictions_steady": int(group["predicted_steady"].astype(bool).sum()),
             "target_t_steady_max": float(t_steady.max()) if t_steady.notna().all() else math.nan,
         })
+        target_found, predicted_found = over_seeds.get((method, omega, theta, metric), (None, None))
+        for side, found in (("target", target_found), ("prediction", predicted_found)):
+            rows[-1].update({
+                f"{side}_steady_over_seeds": _verdict(found),
+                f"{side}_drift_over_seeds": found.drift if found else math.nan,
+                f"{side}_drift_tolerance": found.tolerance if found else math.nan,
+                f"{side}_t_steady_over_seeds": (found.t_steady if found and found.t_steady is not None
+                                                else math.nan),
+            })
     return pd.DataFrame(rows)
 
 
@@ -249,11 +286,17 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
                   "its standard error across seeds (one seed: the pair's batch-means SE), the batch-means SE "
                   f"of the mean, and {PRECISION_SE:g} times the larger of the two; next to the mean "
                   "pitch-averaged RMSE. `targets_steady` / `predictions_steady`: runs that reached steady "
-                  "state; `target_t_steady_max`: the latest time a target reached it (empty: one did not).", ""]
+                  "state; `target_t_steady_max`: the latest time a target reached it (empty: one did not). "
+                  "`target_steady_over_seeds` / `prediction_steady_over_seeds`: the condition's own verdict, "
+                  "the seeds' mean drift between the last two quarters against its noise over the seeds "
+                  "(a slow wander of either sign averages out, a transient does not; empty with one seed), "
+                  "and `target_t_steady_over_seeds`, when the seed-averaged target reached steady state.", ""]
         lines += tables.markdown(steady_table, ["method", "omega", "theta_deg", "metric", "unit", "seeds",
                                                 "rmse_pitch_avg", "steady_target", "steady_predicted",
                                                 "steady_diff", "steady_diff_se", "steady_diff_se_within", half,
-                                                "targets_steady", "predictions_steady", "target_t_steady_max"],
+                                                "targets_steady", "predictions_steady", "target_t_steady_max",
+                                                "target_steady_over_seeds", "prediction_steady_over_seeds",
+                                                "target_t_steady_over_seeds"],
                                  {"omega": lambda v: f"{v / math.pi:.3g} pi"})
     if seeds:
         from .seeding import status_lines

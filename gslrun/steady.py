@@ -27,6 +27,11 @@ measured".
 - **Steady mean and its noise.** The mean of the units of the last half (two
   quarters) and its batch-means standard error, which also holds any drift
   left in it.
+- **Over the seeds of a condition** (:func:`ensemble_steady`). The same
+  quarters, judged over independent runs: the condition is steady when the
+  runs' mean drift is within t(n - 1) times its standard error over the
+  runs, plus the floor. A slow wander of either sign passes; a transient
+  common to all runs does not.
 """
 from __future__ import annotations
 
@@ -35,7 +40,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-__all__ = ["CRITERION", "FLOORS", "METRICS", "SteadyState", "steady_state", "batch_means_se", "t_quantile",
+__all__ = ["CRITERION", "ENSEMBLE_CRITERION", "FLOORS", "METRICS", "SteadyState", "EnsembleSteady", "steady_state",
+           "ensemble_steady", "batch_means_se", "t_quantile",
            "record", "units_of"]
 
 #: Bumped when the rule changes; recorded with every result.
@@ -213,3 +219,72 @@ def record(series, pitch_s: float, metrics=METRICS) -> dict:
         "all_steady": all(s.steady for s in found.values()),
         **{m: s.to_dict() for m, s in found.items()},
     }
+
+
+# --- Over the seeds of one condition -------------------------------------------------------------
+#
+# A single run's quarters test takes its noise from batches one grouser pitch
+# long, so a slow wander (a slip that drifts up in one run and down in the
+# next, over a second or so) counts against that run although no time of
+# driving would remove it. Across the independent seeds of a condition a
+# wander has either sign and averages out, while a transient that has not
+# died out has one sign in every run. So the condition's test is a t test on
+# the runs' drifts: steady when their mean is within t(n - 1) * SE(over runs)
+# + floor. Its noise comes from independent runs only, so it holds whatever
+# the autocorrelation inside a run.
+
+#: Bumped when the condition-level rule changes; recorded with every result.
+ENSEMBLE_CRITERION = "mean over runs of the last-quarter drift within t95(n-1) * SE(over runs) + floor; " \
+                     "MSER time of the run-averaged units (v1)"
+
+
+@dataclass(frozen=True)
+class EnsembleSteady:
+    """What the quarters test found for one quantity over the runs (seeds) of one condition."""
+
+    steady: bool | None  # None: fewer than two runs, so not judged
+    runs: int
+    runs_steady: int  # runs that pass their own quarters test
+    t_steady: float | None  # MSER time of the run-averaged units (None: not steady)
+    mean: float  # mean over the runs of their steady means
+    drift: float  # mean over the runs of last quarter minus second-last
+    drift_se: float  # its standard error over the runs
+    tolerance: float  # t(n - 1) * drift_se + floor: the largest mean drift called steady
+    reason: str = ""
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def ensemble_steady(runs, pitch_s: float, metric: str | None = None, floor: float | None = None) -> EnsembleSteady:
+    """Whether ``metric`` reached steady state over the runs of one condition.
+
+    ``runs``: ``(t, values)`` per run, t = 0 the start of driving, all of one
+    drive length; ``pitch_s`` as for :func:`steady_state`.
+    """
+    runs = [(np.asarray(t, float), np.asarray(v, float)) for t, v in runs]
+    states = [steady_state(t, v, pitch_s, metric, floor) for t, v in runs]
+    judged = [(s, r) for s, r in zip(states, runs) if math.isfinite(s.drift)]
+    n, nan = len(judged), math.nan
+    passed = sum(s.steady for s in states)
+    if n < 2:
+        return EnsembleSteady(None, len(runs), passed, None, nan, nan, nan, nan,
+                              f"{n} run(s) with a drift: two are needed to judge over runs")
+    drifts = np.array([s.drift for s, _ in judged])
+    mean = float(np.mean([s.mean for s, _ in judged]))
+    drift, drift_se = float(drifts.mean()), float(drifts.std(ddof=1) / math.sqrt(n))
+    scale = max(float(np.nanmax(np.abs(v))) for _, (_, v) in judged) or 1.0
+    extra = (floor if floor is not None else _floor(metric, mean)) + 1e-12 * scale
+    tolerance = t_quantile(n - 1) * drift_se + extra
+    steady = bool(abs(drift) <= tolerance)
+    reason = "" if steady else (f"over {n} runs the last quarter's mean differs from the one before by "
+                                f"{drift:+.3g} on average (at most {tolerance:.3g} is steady)")
+    t_steady = None
+    if steady:
+        unit = judged[0][0].unit_s
+        per_run = [units_of(t, v, unit) for _, (t, v) in judged]
+        length = min(len(u) for u in per_run)
+        averaged = np.mean([u[len(u) - length:] for u in per_run], axis=0)
+        t_end = min(float(t[np.isfinite(t)][-1]) for _, (t, _) in judged)
+        t_steady = _mser_time(averaged, unit, t_end, length - 2 * judged[0][0].units_per_quarter)
+    return EnsembleSteady(steady, len(runs), passed, t_steady, mean, drift, drift_se, tolerance, reason)

@@ -150,6 +150,11 @@ def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, 
     steady = pd.read_csv(out / "report" / "steady_differences.csv")
     slip = steady[steady["metric"] == "s"]
     assert slip["seeds"].tolist() == [2, 4] and (slip["steady_diff_se"] > 0).all()
+    # every condition has 2+ seeds, so each gets its own verdict over them, with the noise it was held to
+    for side in ("target", "prediction"):
+        assert set(slip[f"{side}_steady_over_seeds"]) <= {"yes", "no"}
+        assert (slip[f"{side}_drift_tolerance"] > 0).all()
+    assert "target_steady_over_seeds" in text
 
 
 def test_every_gsl_test_counts_and_the_noisiest_decides(write_study, tmp_path, monkeypatch):

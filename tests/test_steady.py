@@ -135,3 +135,55 @@ def test_record_is_plain_data_per_metric():
     assert found["s"]["steady"] and found["P"]["steady"]
     assert not found["h"]["steady"]  # sinking 1 mm/s out of 10 mm: 3.75 % a quarter
     assert found["all_steady"] is False
+
+
+# --- over the seeds of one condition (steady.ensemble_steady) ---
+
+def _wander(rng, tau=0.4, amp=0.03):
+    """A slow random wander (AR(1), correlation time ``tau`` s): noise no drive length removes."""
+    x, a = np.zeros(len(T)), math.exp(-DT / tau)
+    for i in range(1, len(T)):
+        x[i] = a * x[i - 1] + amp * math.sqrt(1 - a * a) * rng.standard_normal()
+    return x
+
+
+def test_a_slow_wander_fails_single_runs_but_not_the_condition():
+    """Wander of either sign averages out over seeds: the condition's test is a 95 % test again."""
+    rng = np.random.default_rng(7)
+    per_run = over_runs = 0
+    trials = 150
+    for _ in range(trials):
+        runs = [(T, 0.2 + _wander(rng) + 0.01 * rng.standard_normal(len(T))) for _ in range(4)]
+        per_run += sum(not steady.steady_state(t, v, PITCH, "s", floor=0.0).steady for t, v in runs)
+        over_runs += not steady.ensemble_steady(runs, PITCH, "s", floor=0.0).steady
+    assert per_run / (4 * trials) > 0.25  # the single-run test mistakes the wander for a drift
+    assert over_runs / trials < 0.1
+
+
+def test_a_transient_common_to_all_seeds_fails_the_condition_even_where_single_runs_pass():
+    rng = np.random.default_rng(8)
+    per_run = over_runs = 0
+    trials = 60
+    for _ in range(trials):
+        runs = [(T, 0.2 + 0.25 * np.exp(-T / 0.5) + 0.03 * rng.standard_normal(len(T))) for _ in range(8)]
+        per_run += sum(not steady.steady_state(t, v, PITCH, "s").steady for t, v in runs)
+        found = steady.ensemble_steady(runs, PITCH, "s")
+        over_runs += not found.steady
+    assert per_run / (8 * trials) < 0.7  # many single runs look steady
+    assert over_runs == trials
+    assert found.drift < 0 and found.t_steady is None and "over 8 runs" in found.reason
+
+
+def test_the_condition_steady_after_a_transient_and_when():
+    rng = np.random.default_rng(9)
+    runs = [(T, 0.2 + 0.3 * np.exp(-T / 0.08) + 0.01 * rng.standard_normal(len(T))) for _ in range(4)]
+    found = steady.ensemble_steady(runs, PITCH, "s", floor=0.0)
+    assert found.steady, found.reason
+    assert found.runs == 4 and found.runs_steady <= 4
+    assert 0.25 <= found.t_steady <= 0.75
+    assert found.mean == pytest.approx(0.2, abs=0.005)
+
+
+def test_one_run_is_not_judged_over_runs():
+    found = steady.ensemble_steady([(T, 0.2 + 0 * T)], PITCH, "s")
+    assert found.steady is None and found.runs == 1 and "two are needed" in found.reason
