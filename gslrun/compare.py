@@ -201,6 +201,25 @@ def _verdict(found: steady.EnsembleSteady | None) -> str:
     return "yes" if found.steady else "no"
 
 
+def over_seeds_summary(steady_table: pd.DataFrame) -> str:
+    """One sentence: how many condition verdicts over seeds failed, against what chance alone fails.
+
+    Each verdict is a 95 % test, so a study of many conditions has about 5 %
+    of them "no" even where every quantity is steady: one "no" among dozens
+    is not yet a transient; a "no" repeated with more seeds or at a longer
+    drive is.
+    """
+    cols = [c for c in ("target_steady_over_seeds", "prediction_steady_over_seeds") if c in steady_table]
+    judged = steady_table[steady_table["metric"].isin(steady.METRICS)][cols].to_numpy().ravel()
+    verdicts = [v for v in judged if isinstance(v, str) and v]
+    if not verdicts:
+        return "Steady over seeds: not judged (one seed per condition)."
+    failed = sum(v == "no" for v in verdicts)
+    return (f"Steady over seeds: {failed} of {len(verdicts)} verdicts (slip, sinkage and power of the targets "
+            f"and the predictions) are \"no\"; at a 95 % test chance alone fails about "
+            f"{0.05 * len(verdicts):.1f} of {len(verdicts)} where every quantity is steady.")
+
+
 def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> pd.DataFrame:
     """Per method, condition and metric: the steady difference over the seeds with its SEs, next to the RMSE.
 
@@ -298,6 +317,7 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
                                                 "target_steady_over_seeds", "prediction_steady_over_seeds",
                                                 "target_t_steady_over_seeds"],
                                  {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+        lines += ["", over_seeds_summary(steady_table)]
     if seeds:
         from .seeding import status_lines
 

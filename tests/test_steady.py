@@ -187,3 +187,15 @@ def test_the_condition_steady_after_a_transient_and_when():
 def test_one_run_is_not_judged_over_runs():
     found = steady.ensemble_steady([(T, 0.2 + 0 * T)], PITCH, "s")
     assert found.steady is None and found.runs == 1 and "two are needed" in found.reason
+
+
+def test_the_report_counts_the_failed_verdicts_against_chance():
+    from gslrun.compare import over_seeds_summary
+
+    table = pd.DataFrame({"metric": ["s", "h", "P", "V"],
+                          "target_steady_over_seeds": ["yes", "no", "yes", "no"],  # V is not judged
+                          "prediction_steady_over_seeds": ["yes", "yes", "", "yes"]})
+    text = over_seeds_summary(table)
+    assert "1 of 5 verdicts" in text and "about 0.2 of 5" in text
+    assert "not judged" in over_seeds_summary(table.assign(target_steady_over_seeds="",
+                                                           prediction_steady_over_seeds=""))

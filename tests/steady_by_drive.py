@@ -1,0 +1,77 @@
+"""How long a drive each condition needs to be steady over its seeds (a script, not a test).
+
+    .venv/bin/python tests/steady_by_drive.py runs/omura2025-3s-4seeds 1.5 2 2.5 3
+
+Each run's series is cut at a fraction of its drive (DRIVE / the study's
+drive, in the run's own time, so an Earth test is cut where its mapped
+target time is DRIVE) and gslrun.steady.ensemble_steady judges slip,
+sinkage and power over the seeds of each condition and kind, as `compare`
+does at the full drive. A cut run is a statistically equal stand-in for a
+run with the shorter drive (the same scene on a longer bed). Prints, per
+condition, the verdicts at each DRIVE ("-" steady in all three, else the
+failing quantities) and the shortest drive from which every longer one
+listed is steady. Quoted in docs/wheel-scene.md, "Steady over seeds".
+"""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from gslrun import steady
+from gslrun.metrics import grouser_pitch_time
+
+
+def load(out: Path) -> dict:
+    groups: dict = {}
+    for folder in sorted((out / "runs").iterdir()):
+        try:
+            spec = json.loads((folder / "spec.json").read_text())
+            meta = json.loads((folder / "meta.json").read_text())
+            series = pd.read_csv(folder / "series.csv")
+        except (OSError, ValueError):
+            continue
+        kind, omega, theta = spec["label"].split()[:3]
+        pitch = grouser_pitch_time(meta["inputs"]["wheel"]["n_grousers"], meta["inputs"]["omega"])
+        groups.setdefault((omega, theta), {}).setdefault(kind, []).append((series, pitch))
+    return groups
+
+
+def failing(runs: list, fraction: float) -> list[str]:
+    bad = []
+    for metric in steady.METRICS:
+        cut = []
+        for series, pitch in runs:
+            t = series["t"].to_numpy(float)
+            keep = t <= fraction * t[-1] + 1e-12
+            cut.append((t[keep], series[metric].to_numpy(float)[keep]))
+        found = steady.ensemble_steady(cut, runs[0][1], metric)
+        if found.steady is False:
+            bad.append(metric)
+    return bad
+
+
+def main(out: Path, drives: list[float]) -> None:
+    study_drive = float(json.loads(next((out / "runs").glob("*/meta.json")).read_text())["inputs"]["drive_time"]) \
+        if False else None
+    groups = load(out)
+    full = max(drives)
+    print("| omega | theta | seeds | " + " | ".join(f"{d:g} s" for d in drives) + " | steady from |")
+    print("|---|---|---|" + "---|" * len(drives) + "---|")
+    for (omega, theta), kinds in sorted(groups.items()):
+        cells, ok = [], []
+        for d in drives:
+            bad = [f"{kind[0].upper()}:{m}" for kind, runs in sorted(kinds.items(), reverse=True)
+                   for m in failing(runs, d / full)]
+            cells.append(" ".join(bad) or "-")
+            ok.append(not bad)
+        first = next((d for i, d in enumerate(drives) if all(ok[i:])), None)
+        seeds = min(len(r) for r in kinds.values())
+        print(f"| {omega} | {theta} | {seeds} | " + " | ".join(cells) + f" | {first if first else 'none'} |")
+    print("(T: lunar target, G: Earth test mapped by the GSL; s slip, h sinkage, P power; "
+          f"cuts of runs whose drive is {full:g} s)")
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]), [float(a) for a in sys.argv[2:]])
