@@ -16,7 +16,6 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from gslrun import steady
@@ -53,8 +52,6 @@ def failing(runs: list, fraction: float) -> list[str]:
 
 
 def main(out: Path, drives: list[float]) -> None:
-    study_drive = float(json.loads(next((out / "runs").glob("*/meta.json")).read_text())["inputs"]["drive_time"]) \
-        if False else None
     groups = load(out)
     full = max(drives)
     print("| omega | theta | seeds | " + " | ".join(f"{d:g} s" for d in drives) + " | steady from |")
