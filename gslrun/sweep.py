@@ -246,6 +246,9 @@ class CaseKind:
     bed_cache: Path | None = None
     #: work of a case, to start the costliest first (default: its simulated time)
     cost: Callable[[RunState], float] | None = None
+    #: what a case needs that another may be making (a wheel run's bed): cases sharing
+    #: one start after the first of each has begun, so no job waits on another's settle
+    shares: Callable[[RunState], object] | None = None
 
 
 def wheel_cases(study: Study, write_vtk: bool = False) -> CaseKind:
@@ -256,9 +259,14 @@ def wheel_cases(study: Study, write_vtk: bool = False) -> CaseKind:
             raise StoreError(f"{state.folder}: the run left no series.csv")
         return meta
 
+    def bed_of(state: RunState) -> str:
+        from .wheel_run import bed_spec_for
+
+        return bed_spec_for(wheel_spec(study, state)).key()
+
     return CaseKind(inputs=lambda state: {"label": state.label,
                                           **run_inputs(study, state.spec, state.fingerprint)},
-                    run=run, results=RESULT_FILES, bed_cache=bed_cache_dir(study))
+                    run=run, results=RESULT_FILES, bed_cache=bed_cache_dir(study), shares=bed_of)
 
 
 class Executor(Protocol):
@@ -330,9 +338,14 @@ def _run_all(store, states, kind: CaseKind, jobs, ranks, timeout_s, on_change, s
         if state.warning:
             log.warning("%s", state.warning)
     # Longest first, so the pool drains evenly. Two runs needing the same
-    # bed wait for each other in gslrun.bedcache, which settles it once.
+    # bed wait for each other in gslrun.bedcache, which settles it once; so
+    # the first run of each bed goes ahead of the rest, and a free job settles
+    # another bed rather than wait (one seed of the paper study: 12.3 min
+    # wall with 208 core-s idle before, docs/benchmarks.md).
     cost = kind.cost or (lambda s: s.simulated_time)
     todo.sort(key=lambda s: -cost(s))
+    if kind.shares is not None:
+        todo = first_of_each_share(todo, kind.shares)
     jobs = max(1, jobs or os.cpu_count() or 1)
     profile = engine.LaunchProfile(ranks=ranks, timeout_s=timeout_s)
     notify = on_change or (lambda state, all_states: None)
@@ -415,6 +428,17 @@ def _run_all(store, states, kind: CaseKind, jobs, ranks, timeout_s, on_change, s
         summary.stopped = (f"{disk_full[0]}. The sweep stopped; the runs finished before are kept. "
                            "Free some space and run the sweep again to resume.")
     return summary
+
+
+def first_of_each_share(todo: list, shares: Callable[[RunState], object]) -> list:
+    """``todo`` with the first case of each distinct ``shares(case)`` moved ahead, both parts in their order."""
+    seen: set = set()
+    first, rest = [], []
+    for state in todo:
+        share = shares(state)
+        (rest if share in seen else first).append(state)
+        seen.add(share)
+    return first + rest
 
 
 def _as_store_error(state: RunState, exc: OSError) -> StoreError:

@@ -177,3 +177,23 @@ def test_the_latest_marker_of_a_case_is_the_one_that_counts(tmp_path):
     check = store.check("k")
     assert check.state is CaseState.FAILED and "time limit" in check.detail
     assert not (store.folder("k") / "interrupted.json").exists()
+
+
+def test_the_first_run_of_each_bed_goes_first_so_no_job_waits_on_another_s_settle(write_study, tmp_path,
+                                                                                 monkeypatch):
+    """Two seeds x two slopes x (target, test): four beds. With one job the
+    order is the start order, and the first four runs need four beds."""
+    calls = []
+    monkeypatch.setattr(sweep, "execute_run", fake_execute(calls))
+    study = load_study(write_study({"seeds": [1, 2]}), output_dir=tmp_path / "out")
+    kind = sweep.wheel_cases(study)
+    sweep.sweep(study, jobs=1)
+    by_label = {s.label: s for s in sweep.plan(study)}
+    beds = [kind.shares(by_label[label]) for label in calls]
+    assert len(calls) == 8 and len(set(beds)) == 4
+    assert len(set(beds[:4])) == 4  # every bed's first run before any bed's second
+
+
+def test_first_of_each_share_keeps_both_parts_in_order():
+    assert sweep.first_of_each_share(list("abcdef"), lambda c: c in "abc") == list("adbcef")
+    assert sweep.first_of_each_share([], str) == []
