@@ -16,7 +16,10 @@
 # reference grain". The standard scene at 7 mm grains (E = 1e7 Pa, the
 # grain-size convergence study) has its own entry too (2026-12-22, 4
 # packings: bulk 1640 kg/m3, c 2.21 kPa, phi 40.3 deg); docs/calibration.md,
-# "The 7 mm grain's own values". Every other grain runs with the top-level values.
+# "The 7 mm grain's own values". The 3.5 mm grain (the paper's parcel, E = 1e7
+# Pa) has one as well (2026-12-22, 4 packings: bulk 1625 kg/m3, c 2.20 kPa,
+# phi 40.7 deg); docs/calibration.md, "The 3.5 mm grain". Every other grain
+# runs with the top-level values.
 name: FJS-1
 grain_density:
   value: 2890.0
@@ -168,6 +171,37 @@ grains:
       cohesion_kpa: 2.123 (packings 2.031, 2.214)
       friction_angle_deg: 40.12 (packings 39.99, 40.25)
     report: docs/calibration/reference-tuned/report.md
+- particle_radius:
+    value: 0.00175
+    unit: m
+    source: the standard preset's grain at --grain-diameter 0.0035 (3.5 mm grains, the
+      paper's parcel; the grain-size convergence study; gslrun/fidelity.py)
+  youngs_modulus:
+    value: 1.0e+7
+    unit: Pa
+    source: the standard preset's Young's modulus
+  sliding_friction:
+    value: 0.3
+    source: 'the standard''s tuned value, kept: the loose density (which it sets) is
+      already met at this grain (1622 kg/m3)'
+  rolling_friction:
+    value: 0.462621
+    source: 'the standard''s tuned value, kept: phi already met at this grain (40.3 deg)'
+  cohesion_energy_density:
+    value: 225000.0
+    unit: J/m3
+    source: 'raised from the standard''s 1.94e5 so that c at this grain meets its
+      target (1.77 kPa with the standard''s value); see provenance'
+  provenance:
+    tuned_by: one linear step in k_c from the standard's values measured at this grain, by the 7 mm grain's slope
+    command: gslrun calibrate --material docs/calibration/standard-d3.5mm-kc/material.yaml --fidelity standard --grain-diameter 0.0035 --packings 4 --jobs 2 --timeout 7200 --out runs/calibration/fjs1-d3.5mm-kc
+    date: '2026-12-22T14:13:00Z'
+    packings: 4
+    measured:
+      min_bulk_density: 1625 (packings 1617, 1628, 1629, 1626)
+      cohesion_kpa: 2.201 (packings 2.398, 1.947, 2.192, 2.268)
+      friction_angle_deg: 40.73 (packings 40.41, 42.03, 40.43, 40.06)
+    report: docs/calibration/standard-d3.5mm-kc/report.md
 search_bounds:
   sliding_friction:
   - 0.3
