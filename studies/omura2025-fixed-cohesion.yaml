@@ -20,7 +20,8 @@ conditions:
     theta_deg: [-10, -5, 0, 5, 10]
 durations:        # in the target's time; every test time follows the scaling law
   sink: 0.4       # s at most: the wheel sinks under its weight, not turning, until settled
-  drive: 1.5      # s of driving
+  drive: {pi: 1.5, 2 pi: 3.0}   # as omura2025.yaml, whose Earth tests it shares (the docs' figures
+                                # of this study were run with 1.5 s at both omegas, 2026-12-21)
 fidelity: standard
 seeds: [1, 2, 3]   # independent packings and wheel drops; means over seeds carry their spread
 methods:
