@@ -91,7 +91,7 @@ def markdown(study: Study, table: pd.DataFrame) -> str:
              "would give. Means over seeds.", ""]
     lines += tables.markdown(table, ["omega", "theta_deg", "run", "gravity", "seeds", "sinkage_mm",
                                      "ground_pressure_kpa", "cohesion_kpa", "c_over_p", "c_over_p_unscaled"],
-                             {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+                             tables.OMEGA)
     return "\n".join(lines) + "\n"
 
 

@@ -290,14 +290,14 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
             "predicted_steady", "target_sink_end", "predicted_sink_end"]
     if "seed_rmse_pitch_avg" in table:
         cols += ["seed_rmse_pitch_avg", "seed_steady_std"]
-    lines += tables.markdown(table, cols, {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+    lines += tables.markdown(table, cols, tables.OMEGA)
     if mean_table is not None and not mean_table.empty:
         lines += ["", "## Means over seeds", "",
                   "The mean of the seeds' target series against the mean of their predictions "
                   "(on the first target's time grid): the scatter of single runs averages out.", ""]
         lines += tables.markdown(mean_table, ["method", "omega", "theta_deg", "seeds", "metric", "unit", "rmse_raw",
                                               "rmse_pitch_avg", "steady_target", "steady_predicted", "steady_diff"],
-                                 {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+                                 tables.OMEGA)
     if steady_table is not None and not steady_table.empty:
         half = f"steady_diff_{PRECISION_SE:g}se"
         lines += ["", "## Steady differences", "",
@@ -316,7 +316,7 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
                                                 "targets_steady", "predictions_steady", "target_t_steady_max",
                                                 "target_steady_over_seeds", "prediction_steady_over_seeds",
                                                 "target_t_steady_over_seeds"],
-                                 {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+                                 tables.OMEGA)
         lines += ["", over_seeds_summary(steady_table)]
     if seeds:
         from .seeding import status_lines

@@ -255,4 +255,4 @@ def status_lines(statuses: list[ConditionSeeds]) -> list[str]:
     if several_tests(statuses):
         columns.insert(2, "method")
     return tables.markdown(frame, columns,
-                           {"omega": lambda v: f"{v / math.pi:.3g} pi"})
+                           tables.OMEGA)

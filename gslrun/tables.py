@@ -13,6 +13,15 @@ def format_cell(value) -> str:
     return str(value)
 
 
+def omega_in_pi(value: float) -> str:
+    """An angular speed in rad/s as a multiple of pi, as the study files write it."""
+    return f"{value / math.pi:.3g} pi"
+
+
+#: The formatter of an ``omega`` column, for :func:`markdown`.
+OMEGA = {"omega": omega_in_pi}
+
+
 def markdown(df: pd.DataFrame, columns: Sequence[str],
              formatters: dict[str, Callable[[object], str]] | None = None) -> list[str]:
     """Lines of a Markdown table of ``columns`` of ``df``."""
