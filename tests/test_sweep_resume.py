@@ -116,7 +116,9 @@ KILLABLE = textwrap.dedent("""
     def slow(study, state, profile, write_vtk=False):
         # a child process standing in for the solver, registered like one
         state.folder.mkdir(parents=True, exist_ok=True)
-        proc = subprocess.Popen(["sleep", "0.5" if "th=+0" in state.label else "60"],
+        # only the first run is quick: the sweep starts the first run of each bed
+        # first, so the second (the Earth test, on its own bed) is under way when killed
+        proc = subprocess.Popen(["sleep", "0.5" if state.label.startswith("target w=1pi th=+0") else "60"],
                                 start_new_session=True)
         engine._register(proc)
         code = proc.wait()
