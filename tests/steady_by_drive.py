@@ -12,27 +12,17 @@ condition, the verdicts at each DRIVE ("-" steady in all three, else the
 failing quantities) and the shortest drive from which every longer one
 listed is steady. Quoted in docs/wheel-scene.md, "Steady over seeds".
 """
-import json
 import sys
 from pathlib import Path
 
-import pandas as pd
+from steady_counts import finished_runs
 
 from gslrun import steady
-from gslrun.metrics import grouser_pitch_time
 
 
 def load(out: Path) -> dict:
     groups: dict = {}
-    for folder in sorted((out / "runs").iterdir()):
-        try:
-            spec = json.loads((folder / "spec.json").read_text())
-            meta = json.loads((folder / "meta.json").read_text())
-            series = pd.read_csv(folder / "series.csv")
-        except (OSError, ValueError):
-            continue
-        kind, omega, theta = spec["label"].split()[:3]
-        pitch = grouser_pitch_time(meta["inputs"]["wheel"]["n_grousers"], meta["inputs"]["omega"])
+    for kind, omega, theta, _, series, pitch in finished_runs(out):
         groups.setdefault((omega, theta), {}).setdefault(kind, []).append((series, pitch))
     return groups
 

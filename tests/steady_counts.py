@@ -18,8 +18,8 @@ from gslrun import steady
 from gslrun.metrics import grouser_pitch_time
 
 
-def main(out: Path) -> None:
-    rows = []
+def finished_runs(out: Path):
+    """(kind, omega label, theta label, meta, series, grouser pitch time) of each readable run under OUT/runs."""
     for folder in sorted((out / "runs").iterdir()):
         try:
             spec = json.loads((folder / "spec.json").read_text())
@@ -29,6 +29,12 @@ def main(out: Path) -> None:
             continue
         kind, omega_label, theta_label = spec["label"].split()[:3]
         pitch = grouser_pitch_time(meta["inputs"]["wheel"]["n_grousers"], meta["inputs"]["omega"])
+        yield kind, omega_label, theta_label, meta, series, pitch
+
+
+def main(out: Path) -> None:
+    rows = []
+    for kind, omega_label, theta_label, meta, series, pitch in finished_runs(out):
         row = {"kind": kind, "omega": omega_label, "theta": theta_label, "cpu_s": meta["solver_cpu_time_s"]}
         for metric in steady.METRICS:
             row[metric] = steady.steady_state(series["t"].to_numpy(), series[metric].to_numpy(), pitch,
