@@ -134,3 +134,30 @@ def test_bulk_density_between_loose_and_close_packing(results):
     assert phi == pytest.approx(b["solid_fraction"])
     assert RANDOM_LOOSE_PACKING_FRICTIONAL < phi < RANDOM_CLOSE_PACKING, b
     assert b["grains"] > 100
+
+
+def test_a_softened_soil_below_the_si_floor_is_poured_and_weighed(tmp_path):
+    """E < 5e6 Pa (the E ~ g soil at lunar gravity) needs `soft_particles yes`,
+    or LIGGGHTS stops at the first deck; with it the pour runs and weighs a
+    packing like any other, and a stiff soil's deck does not carry the switch."""
+    from dataclasses import replace
+
+    from gslrun.fidelity import get_fidelity
+
+    tiny = get_fidelity("tiny")
+    soft = settings_for(replace(tiny, youngs_modulus=2.0e6))
+    material = load_material(TREND_BASE).with_contact(**BASE)
+    got = run_bulk_density(material, soft, tmp_path / "soft", Slots(1), LaunchProfile(timeout_s=600))
+    b = got["bulk_density"]
+    assert RANDOM_LOOSE_PACKING_FRICTIONAL < b["solid_fraction"] < RANDOM_CLOSE_PACKING, b
+    decks = {p.parent.parent.name: p.read_text() for p in tmp_path.glob("*/*/bulk_density.in")}
+    assert "soft_particles yes" in decks["soft"]
+
+    from gslrun.calibration import bulk_density, runner
+    from gslrun import decks as deckio
+
+    stiff = settings_for(tiny)
+    ctx = bulk_density.context(material.as_poured(), stiff, tmp_path)
+    text = deckio.render(bulk_density.TEMPLATE, tmp_path / "stiff.in",
+                         {"s": ctx, "contact": runner._contact(material.as_poured(), stiff)}).read_text()
+    assert "soft_particles" not in text
