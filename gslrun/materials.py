@@ -59,6 +59,16 @@ class SourcedFlag(_Strict):
     source: Text = pydantic.Field(min_length=1)
 
 
+class _MeasuredCohesionFile(_Strict):
+    """k_c that a shear at another gravity found to make the cohesion the soil's
+    kind asks there, on one grain (mean radius, preset E at the reference gravity)."""
+    gravity: Sourced
+    particle_radius: Sourced
+    youngs_modulus: Sourced
+    scales_with_gravity: Flag  # the kind of cohesion it makes: true c ~ g, false c fixed
+    energy_density: Sourced
+
+
 class _CohesionFile(_Strict):
     energy_density: Sourced
     wall_energy_density: Sourced | None = None
@@ -75,6 +85,10 @@ class _CohesionFile(_Strict):
     # true: the soil is poured and settled without cohesion, which is switched
     # on once it lies (mould, shear specimen, wheel bed); see Material.as_poured
     after_pour: SourcedFlag | None = None
+    # where the contact-area law does not carry the cohesion to another gravity
+    # (a strong bond under a weak load sets its own contact areas), the k_c
+    # measured there; it replaces the law at that gravity, grain and kind
+    measured_at: list[_MeasuredCohesionFile] = []
 
 
 class _GrainFile(_Strict):
@@ -132,6 +146,13 @@ GRAIN_FIELDS: dict[str, tuple[str, str]] = {
     "rolling_friction": _PAIR["rolling_friction"],
     "cohesion_energy_density": ("energy_density", "[0, 1e7]"),
 }
+#: The numbers of a ``cohesion.measured_at`` entry.
+MEASURED_COHESION_FIELDS: dict[str, tuple[str, str]] = {
+    "gravity": ("acceleration", "(0, 100]"),
+    "particle_radius": GRAIN_FIELDS["particle_radius"],
+    "youngs_modulus": GRAIN_FIELDS["youngs_modulus"],
+    "energy_density": ("energy_density", "[0, 1e7]"),
+}
 #: calibrate --search's parameters (SI, no units) and where their bounds may lie.
 SEARCH_BOUNDS = {"sliding_friction": "[0, 2]", "rolling_friction": "[0, 1]",
                  "cohesion_energy_density": "[0, 1e7]"}
@@ -175,6 +196,23 @@ class GrainCalibration:
 
 
 @dataclass(frozen=True)
+class MeasuredCohesion:
+    """A ``cohesion.measured_at`` entry in SI: the k_c that makes the soil's
+    kind of cohesion (c ~ g, or c fixed) at ``gravity``, on one grain at the E
+    it was measured with."""
+    gravity: float
+    particle_radius: float
+    youngs_modulus: float  # the grain's preset E at the reference gravity, and the E it acted at
+    scales_with_gravity: bool
+    energy_density: float
+    sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
+
+    def matches_grain(self, particle_radius: float, youngs_modulus: float) -> bool:
+        return (math.isclose(self.particle_radius, particle_radius, rel_tol=1e-6)
+                and math.isclose(self.youngs_modulus, youngs_modulus, rel_tol=1e-6))
+
+
+@dataclass(frozen=True)
 class Material:
     name: str
     grain_density: float
@@ -195,6 +233,10 @@ class Material:
     # contact values of other grains (for_grain picks the scene's); not physics
     # until picked, so they stay out of every key
     grains: tuple[GrainCalibration, ...] = field(default=(), compare=False, hash=False)
+    # cohesion.measured_at, every grain's (not physics); for_grain picks the
+    # scene's grain's into cohesion_measured_here, which cohesion_at uses
+    cohesion_measurements: tuple[MeasuredCohesion, ...] = field(default=(), compare=False, hash=False)
+    cohesion_measured_here: tuple[MeasuredCohesion, ...] = ()
 
     def for_grain(self, particle_radius: float, youngs_modulus: float) -> "Material":
         """The soil on a scene of this grain (mean radius, preset E at the reference gravity).
@@ -204,18 +246,20 @@ class Material:
         the same reference E as the top-level one (``cohesion.reference_youngs_modulus``),
         so the contact law carries both to a preset's E alike, and a scene run
         with the entry has the key of a file holding those values at top level.
-        Any other grain gets the top-level values.
+        Any other grain gets the top-level values. Either way the soil keeps the
+        ``cohesion.measured_at`` entries of this grain only (cohesion_measured_here).
         """
+        here = tuple(m for m in self.cohesion_measurements if m.matches_grain(particle_radius, youngs_modulus))
         entry = self.calibrated_grain(particle_radius, youngs_modulus)
         if entry is None:
-            return self
+            return self if here == self.cohesion_measured_here else dataclasses.replace(self, cohesion_measured_here=here)
         # the entry's field names, as the file's top-level fields
         named = {"sliding_friction": "soil_soil.sliding_friction", "rolling_friction": "soil_soil.rolling_friction",
                  "cohesion_energy_density": "cohesion.energy_density"}
         sources = {**self.sources, **{named[k]: v for k, v in entry.sources.items() if k in named}}
         picked = self.with_contact(sliding_friction=entry.sliding_friction, rolling_friction=entry.rolling_friction,
                                    cohesion_energy_density=entry.cohesion_energy_density)
-        return dataclasses.replace(picked, sources=sources, grains=())
+        return dataclasses.replace(picked, sources=sources, grains=(), cohesion_measured_here=here)
 
     def for_fidelity(self, fidelity) -> "Material":
         """:meth:`for_grain` of a fidelity preset's grain: its mean radius and its E at the reference gravity."""
@@ -243,7 +287,9 @@ class Material:
         The same area argument carries k_c to a preset of another E: a load
         sigma d^2 makes a contact area d^2 (sigma / E)^(2/3), so c ~ k_c E^(-2/3)
         at any grain size, and k_c ~ E^(2/3) keeps c.
-        A prescribed ``gravity_exponent`` n gives k_c ~ g^n instead.
+        A prescribed ``gravity_exponent`` n gives k_c ~ g^n instead, and a
+        ``measured_at`` entry of the scene's grain (picked by :meth:`for_grain`)
+        gives its own k_c at its gravity, E and kind of cohesion.
         """
         return self.cohesion_energy_density * self._energy_density_ratio(gravity, youngs_ratio)
 
@@ -261,22 +307,41 @@ class Material:
         return self.wall_cohesion_energy_density * self._energy_density_ratio(gravity, youngs_ratio)
 
     def macroscopic_cohesion_ratio(self, gravity: float, youngs_ratio: float = 1.0) -> float:
-        """c(g) / c(g_ref) of the soil this material makes, by the contact-area argument above."""
+        """c(g) / c(g_ref) of the soil this material makes: measured where a
+        ``measured_at`` entry holds, else by the contact-area argument above."""
+        if self.measured_cohesion(gravity, youngs_ratio) is not None:
+            return gravity / self.reference_gravity if self.cohesion_scales_with_gravity else 1.0
         return self._energy_density_ratio(gravity, youngs_ratio) * _contact_area_ratio(
             gravity / self.reference_gravity, youngs_ratio)
+
+    def measured_cohesion(self, gravity: float, youngs_ratio: float = 1.0) -> MeasuredCohesion | None:
+        """The ``measured_at`` entry that sets k_c under ``gravity`` on this scene's grain, if any:
+        the same gravity, the soil's kind of cohesion, and the E it was measured at."""
+        for m in self.cohesion_measured_here:
+            # the run's E: youngs_ratio times the E at which k_c holds (the grain's own, unless the file names one)
+            run_e = youngs_ratio * (self.cohesion_reference_youngs_modulus or m.youngs_modulus)
+            if (math.isclose(m.gravity, gravity, rel_tol=1e-6) and m.scales_with_gravity == self.cohesion_scales_with_gravity
+                    and math.isclose(run_e, m.youngs_modulus, rel_tol=1e-6)):
+                return m
+        return None
 
     def _energy_density_ratio(self, gravity: float, youngs_ratio: float) -> float:
         g_ratio = gravity / self.reference_gravity
         if self.cohesion_gravity_exponent is not None:
             return g_ratio ** self.cohesion_gravity_exponent
+        measured = self.measured_cohesion(gravity, youngs_ratio)
+        if measured is not None and self.cohesion_energy_density > 0:  # the wall's k_c follows by the same factor
+            return measured.energy_density / self.cohesion_energy_density
         wanted = g_ratio if self.cohesion_scales_with_gravity else 1.0
         return wanted / _contact_area_ratio(g_ratio, youngs_ratio)
 
     def physics(self) -> dict[str, Any]:
         """The values that determine a simulation (for hashing), no sources."""
         data = dataclasses.asdict(self)
-        for key in ("targets", "search_bounds", "sources", "name", "grains"):
+        for key in ("targets", "search_bounds", "sources", "name", "grains", "cohesion_measurements"):
             data.pop(key)
+        if not self.cohesion_measured_here:
+            data.pop("cohesion_measured_here")  # absent before the option: cases keep their keys
         if not self.cohesion_after_pour:
             data.pop("cohesion_after_pour")  # absent before the option: old cases keep their keys
         if self.cohesion_gravity_exponent is None:
@@ -287,7 +352,7 @@ class Material:
 
     _COHESION_FIELDS = ("cohesion_energy_density", "wall_cohesion_energy_density",
                         "cohesion_scales_with_gravity", "reference_gravity", "cohesion_gravity_exponent",
-                        "cohesion_reference_youngs_modulus")
+                        "cohesion_reference_youngs_modulus", "cohesion_measured_here")
 
     def physics_besides_cohesion(self) -> dict[str, Any]:
         """:meth:`physics` without the cohesion fields: what runs at every gravity share."""
@@ -317,7 +382,7 @@ class Material:
         return dataclasses.replace(self, cohesion_energy_density=0.0, wall_cohesion_energy_density=0.0,
                                    cohesion_after_pour=False, cohesion_scales_with_gravity=True,
                                    reference_gravity=9.81, cohesion_gravity_exponent=None,
-                                   cohesion_reference_youngs_modulus=None)
+                                   cohesion_reference_youngs_modulus=None, cohesion_measured_here=())
 
     def with_contact(self, *, sliding_friction: float | None = None,
                      rolling_friction: float | None = None,
@@ -399,6 +464,26 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
             problems.append(f"grains[{i}]: a second entry for the grain of radius {grain[0]:g} m "
                             f"and E {grain[1]:g} Pa; give each grain once")
         seen.append(grain)
+    points: list[tuple[float, float, float, bool]] = []
+    for i, entry in enumerate(m.cohesion.measured_at):
+        where = f"cohesion.measured_at[{i}]"
+        for name, (quantity, interval) in MEASURED_COHESION_FIELDS.items():
+            values[f"{where}.{name}"] = si(f"{where}.{name}", getattr(entry, name), quantity, interval)
+        point = (values[f"{where}.gravity"], values[f"{where}.particle_radius"],
+                 values[f"{where}.youngs_modulus"], entry.scales_with_gravity)
+        reference = values.get("cohesion.reference_gravity")
+        if reference is not None and math.isclose(point[0], reference, rel_tol=1e-6):
+            problems.append(f"{where}.gravity: the reference gravity, where cohesion.energy_density holds; "
+                            "give another gravity")
+        if any(all(math.isclose(a, b, rel_tol=1e-6) for a, b in zip(point[:3], q[:3])) and point[3] == q[3]
+               for q in points):
+            problems.append(f"{where}: a second entry for this gravity, grain and kind of cohesion; give each once")
+        points.append(point)
+    if m.cohesion.measured_at and m.cohesion.gravity_exponent is not None:
+        problems.append("cohesion.measured_at: a prescribed cohesion.gravity_exponent sets k_c at every gravity; "
+                        "drop one of them")
+    if m.cohesion.measured_at and values.get("cohesion.energy_density", 1.0) <= 0:
+        problems.append("cohesion.measured_at: the soil has no cohesion (cohesion.energy_density 0) to carry")
     if problems:
         raise ConfigError(f"{path}: invalid values\n" + "\n".join("  " + p for p in problems))
     return values, targets
@@ -460,6 +545,11 @@ def load_material(path: Path) -> Material:
             **{name: values[f"grains[{i}].{name}"] for name in GRAIN_FIELDS},
             sources={name: getattr(entry, name).source for name in GRAIN_FIELDS},
             provenance=entry.provenance) for i, entry in enumerate(parsed.grains)),
+        cohesion_measurements=tuple(MeasuredCohesion(
+            **{name: values[f"cohesion.measured_at[{i}].{name}"] for name in MEASURED_COHESION_FIELDS},
+            scales_with_gravity=entry.scales_with_gravity,
+            sources={name: getattr(entry, name).source for name in MEASURED_COHESION_FIELDS})
+            for i, entry in enumerate(parsed.cohesion.measured_at)),
     )
 
 
@@ -499,6 +589,8 @@ def material_to_dict(m: Material, provenance: dict[str, Any] | None = None) -> d
             **({"reference_youngs_modulus": s("cohesion.reference_youngs_modulus",
                                               m.cohesion_reference_youngs_modulus, "Pa")}
                if m.cohesion_reference_youngs_modulus is not None else {}),
+            **({"measured_at": [measured_cohesion_to_dict(c) for c in m.cohesion_measurements]}
+               if m.cohesion_measurements else {}),
         },
         "targets": {k: {"value": t.value, **({"unit": t.unit} if t.unit else {}),
                         **({"state": t.state} if t.state else {}), "source": t.source}
@@ -520,6 +612,15 @@ def grain_to_dict(g: GrainCalibration) -> dict[str, Any]:
                "source": g.sources.get(name, "assumed")} for name in GRAIN_FIELDS}
     if g.provenance:
         data["provenance"] = g.provenance
+    return data
+
+
+def measured_cohesion_to_dict(c: MeasuredCohesion) -> dict[str, Any]:
+    """The file form of one ``cohesion.measured_at`` entry (SI units)."""
+    unit = {"gravity": "m/s2", "particle_radius": "m", "youngs_modulus": "Pa", "energy_density": "J/m3"}
+    data: dict[str, Any] = {name: {"value": getattr(c, name), "unit": unit[name],
+                                   "source": c.sources.get(name, "assumed")} for name in MEASURED_COHESION_FIELDS}
+    data["scales_with_gravity"] = c.scales_with_gravity
     return data
 
 

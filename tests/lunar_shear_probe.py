@@ -37,7 +37,8 @@ clock = (EARTH_G / gravity) ** 0.5 if rate == "scaled" else 1.0  # test time per
 settings = settings_for(fidelity, normal_stresses=stresses, gravity=gravity, seed_offset=seed,
                         shear_velocity=lab.shear_velocity / clock, servo_vel_cap=lab.servo_vel_cap / clock,
                         consolidate_time=lab.consolidate_time * clock, output_every=lab.output_every * clock)
-ev = evaluate(load_material(Path(material_file)), settings, Path(out), Slots(2), LaunchProfile(ranks=1, timeout_s=7200))
+# for_fidelity: the preset's grain entry and its measured lunar k_c (cohesion.measured_at), if any
+ev = evaluate(load_material(Path(material_file)).for_fidelity(fidelity), settings, Path(out), Slots(2), LaunchProfile(ranks=1, timeout_s=7200))
 fit = ev.peak_fit
 print(json.dumps({"gravity": gravity, "rate": rate, "overrides": sys.argv[7:],
                   "youngs_modulus": settings.youngs_modulus, "shear_velocity": settings.shear_velocity,
