@@ -19,6 +19,14 @@ FJS1 = ROOT / "studies" / "materials" / "fjs1.yaml"
 MOON, EARTH = 1.635, 9.81
 
 
+def shipped_without_measured_text() -> str:
+    """The shipped file without its cohesion.measured_at entries (a prescribed k_c ~ g^n excludes them)."""
+    text = FJS1.read_text()
+    start = text.index("  measured_at:\n")
+    end = text.index("  after_pour:\n", start)
+    return text[:start] + text[end:]
+
+
 @pytest.fixture(scope="module")
 def soil():
     return load_material(FJS1)
@@ -105,7 +113,7 @@ def test_the_reference_stiffness_is_read_written_keyed_and_checked(tmp_path, soi
 
 
 def test_a_prescribed_exponent_is_read_written_and_keyed(tmp_path, soil):
-    text = FJS1.read_text().replace(
+    text = shipped_without_measured_text().replace(
         "  scales_with_gravity: true\n",
         "  scales_with_gravity: true\n  gravity_exponent:\n    value: 1.0\n"
         "    source: 'the linear law of gslrun before 2026-12-21 (to reproduce its runs)'\n")
@@ -153,7 +161,7 @@ def test_a_study_may_fix_the_cohesion_and_shares_its_earth_tests(tmp_path):
         assert sweep.run_key(paper, a.target, "fp") != sweep.run_key(fixed, b.target, "fp")
     # a prescribed k_c ~ g^n cannot be fixed by a study
     linear = tmp_path / "linear.yaml"
-    linear.write_text(FJS1.read_text().replace(
+    linear.write_text(shipped_without_measured_text().replace(
         "  scales_with_gravity: true\n",
         "  scales_with_gravity: true\n  gravity_exponent: {value: 1.0, source: 'the old law'}\n"))
     study = tmp_path / "s.yaml"
@@ -163,80 +171,88 @@ def test_a_study_may_fix_the_cohesion_and_shares_its_earth_tests(tmp_path):
         load_study(study, tmp_path / "c")
 
 
-MEASURED = (
-    "  measured_at:\n"
-    "    - gravity: {value: 1.635, unit: m/s2, source: 'the Moon'}\n"
-    "      particle_radius: {value: 0.005, unit: m, source: 'the standard grain'}\n"
-    "      youngs_modulus: {value: 1.0e+7, unit: Pa, source: 'the standard preset'}\n"
-    "      scales_with_gravity: false\n"
-    "      energy_density: {value: 3.0e+5, unit: J/m3, source: 'a lunar shear (test)'}\n")
+# the shipped entry (studies/materials/fjs1.yaml): k_c 3.0e5 J/m3 for a fixed
+# cohesion on the Moon, on the standard grain
+SHIPPED_KC = 3.0e5
 
 
-def _with_measured(tmp_path, text=MEASURED, name="measured.yaml"):
-    path = tmp_path / name
-    path.write_text(FJS1.read_text().replace("  scales_with_gravity: true\n", "  scales_with_gravity: true\n" + text))
-    return path
+def _without_measurements(soil):
+    return dataclasses.replace(soil, cohesion_measurements=())
 
 
-def test_a_measured_k_c_replaces_the_law_at_its_gravity_grain_stiffness_and_kind(tmp_path, soil):
+def test_a_measured_k_c_replaces_the_law_at_its_gravity_grain_stiffness_and_kind(soil):
     """Where the contact-area law fails (a strong bond under a weak load sets
     its own contact area), a k_c measured at that gravity takes its place."""
-    loaded = load_material(_with_measured(tmp_path))
     standard = get_fidelity("standard")
-    here = loaded.for_fidelity(standard)
+    here = soil.for_fidelity(standard)
     fixed = dataclasses.replace(here, cohesion_scales_with_gravity=False)
-    assert fixed.cohesion_at(MOON) == pytest.approx(3.0e5)
+    assert fixed.cohesion_at(MOON) == pytest.approx(SHIPPED_KC)
     assert fixed.macroscopic_cohesion_ratio(MOON) == 1.0  # measured: c is the Earth soil's
     assert fixed.cohesion_at(EARTH) == soil.cohesion_energy_density  # Earth tests keep their k_c
     # not for the other kind of cohesion, another gravity, the E ~ g soil, or an unpicked material
+    law = dataclasses.replace(_without_measurements(soil), cohesion_scales_with_gravity=False)
     assert here.cohesion_at(MOON) == pytest.approx(soil.cohesion_at(MOON))
-    fixed_law = dataclasses.replace(soil, cohesion_scales_with_gravity=False)
-    assert fixed.cohesion_at(3.71) == pytest.approx(fixed_law.cohesion_at(3.71))
+    assert fixed.cohesion_at(3.71) == pytest.approx(law.cohesion_at(3.71))
     assert fixed.cohesion_at(MOON, youngs_ratio=MOON / EARTH) == pytest.approx(
-        fixed_law.cohesion_at(MOON, youngs_ratio=MOON / EARTH))
-    unpicked = dataclasses.replace(loaded, cohesion_scales_with_gravity=False)
-    assert unpicked.cohesion_at(MOON) == pytest.approx(fixed_law.cohesion_at(MOON))
+        law.cohesion_at(MOON, youngs_ratio=MOON / EARTH))
+    unpicked = dataclasses.replace(soil, cohesion_scales_with_gravity=False)
+    assert unpicked.cohesion_at(MOON) == pytest.approx(law.cohesion_at(MOON))
     # nor on another grain: the 7 mm grain's own entry, or a grain without one
     for radius in (0.0035, 0.0025):
         grain = dataclasses.replace(standard, particle_radius=radius)
-        other = dataclasses.replace(loaded.for_fidelity(grain), cohesion_scales_with_gravity=False)
+        other = dataclasses.replace(soil.for_fidelity(grain), cohesion_scales_with_gravity=False)
         assert other.cohesion_measured_here == ()
-        assert other.cohesion_at(MOON) != pytest.approx(3.0e5)
+        assert other.cohesion_at(MOON) != pytest.approx(SHIPPED_KC)
 
 
 def test_a_measured_k_c_is_keyed_only_where_it_acts_and_survives_a_write(tmp_path, soil):
-    loaded = load_material(_with_measured(tmp_path))
     standard = get_fidelity("standard")
-    plain = soil.for_fidelity(standard)
-    here = loaded.for_fidelity(standard)
+    plain = _without_measurements(soil).for_fidelity(standard)
+    here = soil.for_fidelity(standard)
     assert here.physics_besides_cohesion() == plain.physics_besides_cohesion()
     assert "cohesion_measured_here" not in plain.physics()
     assert here.as_poured().physics() == plain.as_poured().physics()  # one bed for both
-    fixed, fixed_law = (dataclasses.replace(m, cohesion_scales_with_gravity=False) for m in (here, plain))
-    assert fixed.cohesion_acting_at(EARTH) == fixed_law.cohesion_acting_at(EARTH)
-    assert fixed.cohesion_acting_at(MOON) != fixed_law.cohesion_acting_at(MOON)
+    fixed, law = (dataclasses.replace(m, cohesion_scales_with_gravity=False) for m in (here, plain))
+    assert fixed.cohesion_acting_at(EARTH) == law.cohesion_acting_at(EARTH)
+    assert fixed.cohesion_acting_at(MOON) != law.cohesion_acting_at(MOON)
     copy = tmp_path / "copy.yaml"
-    dump_material(loaded, copy)
+    dump_material(soil, copy)
     again = load_material(copy)
-    assert again.cohesion_measurements == loaded.cohesion_measurements
-    assert again.cohesion_measurements[0].sources["energy_density"] == "a lunar shear (test)"
+    assert again.cohesion_measurements == soil.cohesion_measurements
+    assert "lunar direct shear" in again.cohesion_measurements[0].sources["energy_density"]
+
+
+ENTRY = "      scales_with_gravity: false\n      energy_density:\n        value: 3.0e+5\n"
+
+
+def _shipped_with(tmp_path, old, new, name="changed.yaml"):
+    text = FJS1.read_text()
+    assert text.count(old) == 1, old
+    path = tmp_path / name
+    path.write_text(text.replace(old, new))
+    return path
 
 
 @pytest.mark.parametrize("change, field", [
-    (("value: 1.635, unit: m/s2", "value: 9.81, unit: m/s2"), r"measured_at\[0\]\.gravity: the reference gravity"),
-    (("value: 1.635, unit: m/s2", "value: 1.635, unit: kg"), r"measured_at\[0\]\.gravity\.unit"),
-    (("value: 3.0e+5, unit: J/m3", "value: -1, unit: J/m3"), r"measured_at\[0\]\.energy_density\.value"),
-    (("      scales_with_gravity: false\n", ""), r"measured_at\.0\.scales_with_gravity"),
+    (("        value: 1.635\n        unit: m/s2", "        value: 9.81\n        unit: m/s2"),
+     r"measured_at\[0\]\.gravity: the reference gravity"),
+    (("        value: 1.635\n        unit: m/s2", "        value: 1.635\n        unit: kg"),
+     r"measured_at\[0\]\.gravity\.unit"),
+    ((ENTRY, ENTRY.replace("3.0e+5", "-1")), r"measured_at\[0\]\.energy_density\.value"),
+    ((ENTRY, ENTRY.replace("      scales_with_gravity: false\n", "")), r"measured_at\.0\.scales_with_gravity"),
 ])
 def test_a_bad_measured_k_c_is_refused_naming_its_field(tmp_path, change, field):
     with pytest.raises(ConfigError, match=field):
-        load_material(_with_measured(tmp_path, MEASURED.replace(*change)))
+        load_material(_shipped_with(tmp_path, *change))
 
 
 def test_a_measured_k_c_given_twice_or_beside_a_prescribed_law_is_refused(tmp_path):
-    twice = MEASURED + MEASURED.replace("  measured_at:\n", "")
+    text = FJS1.read_text()
+    block = text[text.index("    - gravity:\n        value: 1.635"):text.index("\n  after_pour:") + 1]  # the one entry
+    twice = _shipped_with(tmp_path, block, block + block, "twice.yaml")
     with pytest.raises(ConfigError, match=r"measured_at\[1\]: a second entry"):
-        load_material(_with_measured(tmp_path, twice))
-    both = MEASURED + "  gravity_exponent: {value: 1.0, source: 'the old law'}\n"
-    with pytest.raises(ConfigError, match="drop one of them"):
-        load_material(_with_measured(tmp_path, both, "both.yaml"))
+        load_material(twice)
+    law = ("  scales_with_gravity: true\n",
+           "  scales_with_gravity: true\n  gravity_exponent: {value: 1.0, source: 'the old law'}\n")
+    with pytest.raises(ConfigError, match=r"cohesion\.measured_at: a prescribed cohesion\.gravity_exponent"):
+        load_material(_shipped_with(tmp_path, *law, "both.yaml"))

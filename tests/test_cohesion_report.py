@@ -38,3 +38,12 @@ def test_a_run_without_sinkage_has_no_row(write_study):
     study = load_study(write_study())
     done = {case.target: _series(0.0) for case in study.cases}
     assert cohesion_report.cohesion_table(study, done).empty
+
+
+def test_the_report_names_a_measured_lunar_k_c_where_it_replaces_the_law(write_study):
+    fixed = load_study(write_study({"fidelity": "standard", "cohesion": {"scales_with_gravity": False}}))
+    text = cohesion_report.markdown(fixed, pd.DataFrame())
+    assert "k_c is the one measured" in text and "3e+05 J/m3 at 1.635 m/s2" in text
+    similar = load_study(write_study({"fidelity": "standard"}, name="similar.yaml"))
+    assert "measured" not in cohesion_report.markdown(similar, pd.DataFrame()).split("Ground pressure")[0] \
+        .replace("measured by the calibration", "")

@@ -46,8 +46,12 @@ def test_another_grain_keeps_the_top_level_values_and_keys(tmp_path):
     shipped = load_material(material_path())
     mat = load_material(write(tmp_path, [FINE]))
     assert mat.physics() == shipped.physics()  # entries are not physics until picked
-    for radius, youngs in ((0.005, 1.0e7), (0.0035, 1.0e7), (0.003, 2.0e7)):
+    for radius, youngs in ((0.0035, 1.0e7), (0.003, 2.0e7)):
         assert mat.for_grain(radius, youngs) is mat
+    # the top-level grain: its values, with its measured lunar k_c picked (cohesion.measured_at)
+    top = mat.for_grain(0.005, 1.0e7)
+    assert top.physics_besides_cohesion() == mat.physics_besides_cohesion()
+    assert top.cohesion_measured_here == mat.cohesion_measurements != ()
     assert mat.for_grain(0.0035, 2.0e7).physics() != shipped.physics()
 
 

@@ -73,6 +73,30 @@ cohesion:
     source: 'the Young''s modulus at which energy_density was tuned (the standard preset,
       provenance.youngs_modulus_pa); a preset of another E gets k_c x (E / 1e7 Pa)^(2/3),
       which keeps c by the contact-area law (docs/calibration.md, "The reference grain")'
+  measured_at:
+    # A physical cohesion (a study's cohesion.scales_with_gravity: false) on the Moon:
+    # the contact-area law's k_c (6.42e5 J/m3) made c = 10.97 kPa there, five times
+    # the Earth soil's 2.2 kPa (docs/calibration.md, "The fixed cohesion at lunar gravity")
+    - gravity:
+        value: 1.635
+        unit: m/s2
+        source: the Moon, the studies' target (9.81 / 6, as in Omura & Ishigami)
+      particle_radius:
+        value: 0.005
+        unit: m
+        source: the standard preset's grain (10 mm diameter), where the top-level values hold
+      youngs_modulus:
+        value: 1.0e+7
+        unit: Pa
+        source: the standard preset's E, the same on the Moon (fixed E)
+      scales_with_gravity: false
+      energy_density:
+        value: 3.0e+5
+        unit: J/m3
+        source: 'measured 2026-12-23: a lunar direct shear (tests/lunar_shear_probe.py, one packing,
+          stresses / 6, clock x sqrt(6)) gave peaks within +1, +10 and +17 % of the Earth soil''s
+          envelope (c 2.2 kPa, phi 38.3 deg) at the same plane stresses; its own fit over them:
+          c 1.25 kPa, phi 51.1 deg (docs/calibration.md, "The fixed cohesion at lunar gravity")'
   after_pour:
     value: true
     source: 'modelling choice (docs/calibration.md, ''Cohesion after the pour''):
