@@ -260,7 +260,6 @@ def settle_context(spec: BedSpec) -> dict:
     mass = mat.grain_density * 4.0 / 3.0 * math.pi * r**3
     return {
         "contact": decks.scene_contact(mat, fid, spec.gravity),
-        "soft_particles": fid.youngs_modulus_at(spec.gravity) < 5e6,
         "bed": dims,
         "walls": {"x0": 0.0, "x1": dims.length, "y0": -dims.width / 2, "y1": dims.width / 2, "z0": 0.0},
         "box": {

@@ -19,6 +19,8 @@ from .workspace import atomic_write_text
 
 SOIL, WALL, HUB = 1, 2, 3  # atom types shared by every deck
 N_TYPES = 3
+#: Pa; a smaller Young's modulus needs `soft_particles yes` (contact_model.j2 sets it)
+LIGGGHTS_SI_MIN_YOUNGS_MODULUS = 5e6
 
 
 def templates_dir() -> Path:
@@ -95,4 +97,6 @@ def contact_context(material: Material, youngs_modulus: float, gravity: float,
         "rolling_model": material.rolling_model,
         "use_cohesion": coh_ss > 0 or coh_sw > 0,
         "grain_density": material.grain_density,
+        # LIGGGHTS refuses E below this in SI units unless told the grains are soft
+        "soft_particles": youngs_modulus < LIGGGHTS_SI_MIN_YOUNGS_MODULUS,
     }

@@ -179,7 +179,6 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
     return {
         "restart": str(bed.restart),
         "contact": decks.scene_contact(mat, fid, spec.gravity),
-        "soft_particles": fid.youngs_modulus_at(spec.gravity) < 5e6,
         "gravity": spec.gravity,
         "theta_deg": spec.theta_deg,
         "gdir": gdir,
