@@ -179,6 +179,11 @@ class Target:
         return self.source.strip().lower().startswith("assumed")
 
 
+def _same_grain(radius_a: float, youngs_a: float, radius_b: float, youngs_b: float) -> bool:
+    """One grain: the same mean radius and preset E (to rounding)."""
+    return math.isclose(radius_a, radius_b, rel_tol=1e-6) and math.isclose(youngs_a, youngs_b, rel_tol=1e-6)
+
+
 @dataclass(frozen=True)
 class GrainCalibration:
     """Contact values of one grain (a ``grains:`` entry), in SI."""
@@ -191,8 +196,7 @@ class GrainCalibration:
     provenance: dict[str, Any] | None = field(default=None, compare=False, hash=False)
 
     def matches(self, particle_radius: float, youngs_modulus: float) -> bool:
-        return (math.isclose(self.particle_radius, particle_radius, rel_tol=1e-6)
-                and math.isclose(self.youngs_modulus, youngs_modulus, rel_tol=1e-6))
+        return _same_grain(self.particle_radius, self.youngs_modulus, particle_radius, youngs_modulus)
 
 
 @dataclass(frozen=True)
@@ -208,8 +212,7 @@ class MeasuredCohesion:
     sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
 
     def matches_grain(self, particle_radius: float, youngs_modulus: float) -> bool:
-        return (math.isclose(self.particle_radius, particle_radius, rel_tol=1e-6)
-                and math.isclose(self.youngs_modulus, youngs_modulus, rel_tol=1e-6))
+        return _same_grain(self.particle_radius, self.youngs_modulus, particle_radius, youngs_modulus)
 
 
 @dataclass(frozen=True)
@@ -459,8 +462,7 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
         for name, (quantity, interval) in GRAIN_FIELDS.items():
             values[f"grains[{i}].{name}"] = si(f"grains[{i}].{name}", getattr(entry, name), quantity, interval)
         grain = (values[f"grains[{i}].particle_radius"], values[f"grains[{i}].youngs_modulus"])
-        if any(math.isclose(grain[0], r, rel_tol=1e-6) and math.isclose(grain[1], e, rel_tol=1e-6)
-               for r, e in seen):
+        if any(_same_grain(*grain, r, e) for r, e in seen):
             problems.append(f"grains[{i}]: a second entry for the grain of radius {grain[0]:g} m "
                             f"and E {grain[1]:g} Pa; give each grain once")
         seen.append(grain)
@@ -475,7 +477,7 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
         if reference is not None and math.isclose(point[0], reference, rel_tol=1e-6):
             problems.append(f"{where}.gravity: the reference gravity, where cohesion.energy_density holds; "
                             "give another gravity")
-        if any(all(math.isclose(a, b, rel_tol=1e-6) for a, b in zip(point[:3], q[:3])) and point[3] == q[3]
+        if any(math.isclose(point[0], q[0], rel_tol=1e-6) and _same_grain(*point[1:3], *q[1:3]) and point[3] == q[3]
                for q in points):
             problems.append(f"{where}: a second entry for this gravity, grain and kind of cohesion; give each once")
         points.append(point)
