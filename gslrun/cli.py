@@ -167,7 +167,7 @@ def doctor() -> None:
 def presets_cmd(
     markdown: bool = typer.Option(False, "--markdown", help="Print a Markdown table (as in docs/resolution.md)."),
     sinkage: Optional[float] = typer.Option(
-        None, help="Sinkage h for the contact patch, m; default: the reference preset's measured 13.3 mm."),
+        None, help="Sinkage h for the contact patch, m; default: 13.3 mm, measured on the 7 mm scene (docs/resolution.md)."),
 ) -> None:
     """List the fidelity presets: grain DIAMETER, stiffness, time step, bed, and how fine each is
     against the paper's wheel (grouser height and width in grains, grains under the contact patch)."""

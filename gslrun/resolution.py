@@ -26,9 +26,11 @@ from .paper_scene import PAPER_GRAIN_DIAMETER
 
 __all__ = ["PATCH_SINKAGE", "contact_length", "preset_row", "preset_table", "markdown_lines", "patch_note"]
 
-#: Sinkage h for the contact patch [m]: the reference preset's steady sinkage,
+#: Sinkage h for the contact patch [m]: the steady sinkage of the 7 mm scene
+#: (the reference preset until 2026-12-23: E 2e7 Pa, the whole bed integrated),
 #: lunar gravity, flat, omega = pi, mean of 4 runs: 13.3 +- 0.5 mm
-#: (docs/benchmarks.md, "Why the standard sinks less").
+#: (docs/benchmarks.md, "Why the standard sinks less"). One sinkage for every
+#: preset, so that the column compares grain sizes.
 PATCH_SINKAGE = 0.0133
 
 #: What each preset is for (the docs' "use" column).

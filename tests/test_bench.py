@@ -153,7 +153,10 @@ def test_the_shipped_plans_are_data_and_load():
     from gslrun import benchplan, shipped
 
     full, quick = bench.full_plan(), bench.quick_plan()
-    assert full.base == "standard" and full.reference == get_fidelity("reference")
+    assert full.base == "standard" and full.reference.name == "reference-7mm"
+    # the scene docs/benchmarks.md measured against: the reference preset until 2026-12-23
+    assert (full.reference.particle_radius, full.reference.youngs_modulus, full.reference.rayleigh_fraction,
+            full.reference.freeze_beyond) == (0.0035, 2e7, 0.15, None)
     assert [c.name for c in full.conditions] == ["reference", "climbing", "fast"]
     assert full.conditions[2].omega == pytest.approx(2 * math.pi)
     # the stability condition is the scaling law's Earth test of the reference condition

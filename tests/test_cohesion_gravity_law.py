@@ -79,17 +79,17 @@ def test_the_decks_and_the_run_keys_use_the_law(soil):
 def test_a_preset_of_another_stiffness_gets_the_k_c_that_keeps_c(soil):
     """k_c holds at the calibration's E (1e7 Pa); c ~ k_c E^(-2/3) at any grain size."""
     assert soil.cohesion_reference_youngs_modulus == 1e7
-    standard, reference, tiny = (get_fidelity(n) for n in ("standard", "reference", "tiny"))
+    standard, stiff, tiny = (get_fidelity(n) for n in ("standard", "paper", "tiny"))  # E 1e7, 2e7, 5e6 Pa
     assert standard.youngs_ratio(EARTH, soil) == 1.0
     assert soil.cohesion_at(EARTH, standard.youngs_ratio(EARTH, soil)) == soil.cohesion_energy_density
-    stiffer = reference.youngs_ratio(EARTH, soil)
-    assert stiffer == pytest.approx(reference.youngs_modulus / 1e7) and stiffer != 1.0
+    stiffer = stiff.youngs_ratio(EARTH, soil)
+    assert stiffer == pytest.approx(stiff.youngs_modulus / 1e7) and stiffer != 1.0
     assert soil.cohesion_at(EARTH, stiffer) / soil.cohesion_energy_density == pytest.approx(stiffer ** (2 / 3))
     assert soil.macroscopic_cohesion_ratio(EARTH, stiffer) == pytest.approx(1.0)
     softer = tiny.youngs_ratio(EARTH, soil)
     assert soil.cohesion_at(EARTH, softer) < soil.cohesion_energy_density
     # the gravity law rides on top: similar soil at the Moon keeps c ~ g on the stiffer preset
-    assert soil.macroscopic_cohesion_ratio(MOON, reference.youngs_ratio(MOON, soil)) == pytest.approx(MOON / EARTH)
+    assert soil.macroscopic_cohesion_ratio(MOON, stiff.youngs_ratio(MOON, soil)) == pytest.approx(MOON / EARTH)
     # and with E ~ g the standard preset's lunar k_c goes like g, as before
     scaled_e = dataclasses.replace(standard, stiffness_scales_with_gravity=True)
     assert soil.cohesion_at(MOON, scaled_e.youngs_ratio(MOON, soil)) / soil.cohesion_energy_density == \

@@ -19,10 +19,11 @@ WHEEL = WheelGeometry()  # the paper's: D 150 mm, B 80 mm, grousers 8.5 mm
 
 def test_grain_sizes_are_diameters():
     rows = preset_table().set_index("preset")
-    assert rows.loc["reference", "grain_diameter"] == pytest.approx(7e-3)  # radius 3.5 mm
+    assert rows.loc["reference", "grain_diameter"] == pytest.approx(3.5e-3)  # radius 1.75 mm
     assert rows.loc["standard", "grain_diameter"] == pytest.approx(10e-3)
     assert rows.loc["paper", "grain_diameter"] == pytest.approx(PAPER_GRAIN_DIAMETER)
-    assert rows.loc["reference", "over_paper_grain"] == pytest.approx(2.0)
+    assert rows.loc["reference", "over_paper_grain"] == pytest.approx(1.0)
+    assert rows.loc["reference", "grouser_over_d"] > 2  # the paper's parcel in the standard's box
     assert list(rows.index) == ["tiny", "quick", "standard", "reference", "paper"]  # coarsest first
 
 
@@ -41,10 +42,10 @@ def test_contact_patch_from_the_sinkage_geometry():
     small = 1e-4
     assert contact_length(WHEEL, small) == pytest.approx(math.sqrt(2 * r * small), rel=1e-3)
     row = preset_row(get_fidelity("reference"), WHEEL, PATCH_SINKAGE)
-    assert row["grains_under_patch"] == pytest.approx(WHEEL.width * contact_length(WHEEL, PATCH_SINKAGE) / 0.007**2)
-    # halving the grain puts four times as many under the patch
-    assert preset_row(get_fidelity("paper"), WHEEL)["grains_under_patch"] == pytest.approx(
-        4 * row["grains_under_patch"])
+    assert row["grains_under_patch"] == pytest.approx(WHEEL.width * contact_length(WHEEL, PATCH_SINKAGE) / 0.0035**2)
+    # doubling the grain puts a quarter as many under the patch
+    assert preset_row(get_fidelity("standard").with_named_changes({"particle_radius": 0.0035}, where="test"),
+                      WHEEL)["grains_under_patch"] == pytest.approx(row["grains_under_patch"] / 4)
     for bad in (0.0, -0.01, 0.2):
         with pytest.raises(ConfigError, match="sinkage"):
             contact_length(WHEEL, bad)
@@ -53,7 +54,7 @@ def test_contact_patch_from_the_sinkage_geometry():
 def test_presets_command_prints_the_table():
     result = runner.invoke(app, ["presets", "--markdown"])
     assert result.exit_code == 0, result.output
-    assert "| reference | 7.0 mm ± 10 % | 2.00 |" in result.output
+    assert "| reference | 3.5 mm ± 10 % | 1.00 |" in result.output
     assert "| paper | 3.5 mm ± 10 % | 1.00 |" in result.output
     assert "R arccos(1 - h/R)" in result.output
     bad = runner.invoke(app, ["presets", "--sinkage", "1"])

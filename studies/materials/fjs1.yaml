@@ -10,7 +10,7 @@
 # docs/calibration.md, "Cohesion after the pour". Every value carries its
 # source, or "assumed" with the reason. Young's modulus and grain size belong
 # to the fidelity preset.
-# The reference preset's grain (7 mm, E = 2e7 Pa) has contact values of its
+# The 7 mm grain at E = 2e7 Pa (the reference preset until 2026-12-23) has contact values of its
 # own, the `grains:` entry (2026-12-22, 2 packings: bulk 1642 kg/m3, c 2.12
 # kPa, phi 40.1 deg, all within tolerance); docs/calibration.md, "The
 # reference grain". The standard scene at 7 mm grains (E = 1e7 Pa, the
@@ -167,18 +167,19 @@ grains:
 - particle_radius:
     value: 0.0035
     unit: m
-    source: the reference preset's mean grain radius (7 mm grains; gslrun/fidelity.py)
+    source: the mean grain radius of the reference preset until 2026-12-23 (7 mm grains;
+      the `reference-7mm` scene of studies/benchmarks/plans/full.yaml)
   youngs_modulus:
     value: 2.0e+7
     unit: Pa
-    source: the reference preset's Young's modulus at the reference gravity
+    source: that scene's Young's modulus at the reference gravity
   sliding_friction:
     value: 0.3
     source: 'the standard''s tuned value, kept: at its lower search bound, and the loose
       density (which it sets) already met at this grain'
   rolling_friction:
     value: 0.22
-    source: 'tuned at the reference preset by two linear steps from the standard''s
+    source: 'tuned at that scene by two linear steps from the standard''s
       point (docs/calibration.md, "The reference grain"); see provenance'
   cohesion_energy_density:
     value: 263000.0

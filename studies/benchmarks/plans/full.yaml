@@ -6,7 +6,16 @@
 # the results are in docs/benchmarks.md.
 base: standard            # the scene the knobs move away from
 reference:                # errors are taken against this scene's runs
-  preset: reference
+  # the `reference` preset as it was until 2026-12-23 (docs/benchmarks.md measured
+  # against it): 7 mm grains, E = 2e7 Pa, dt 0.15 t_R, the whole bed integrated.
+  # The preset is now the 3.5 mm scene (docs/resolution.md), too dear for an hour.
+  preset: standard
+  name: reference-7mm
+  particle_radius: 0.0035
+  youngs_modulus: 2e7
+  rayleigh_fraction: 0.15
+  max_bed_length: 2.4
+  freeze_beyond: null
 conditions:               # the first is where the knobs and the reference run
   - {name: reference, gravity: moon, omega: pi, theta_deg: 0}
   - {name: climbing, gravity: moon, omega: pi, theta_deg: 10}
