@@ -83,10 +83,13 @@ def markdown(study: Study, table: pd.DataFrame) -> str:
         law = "it scales with gravity in these runs (c g / g_ref, k_c set for it by the contact law). "
     else:
         law = "it does not scale with gravity in these runs (k_c set for a fixed c by the contact law). "
-    measured = [m for m in mat.cohesion_measured_here if m.scales_with_gravity == mat.cohesion_scales_with_gravity]
+    softened = study.fidelity.stiffness_scales_with_gravity  # the measurement must have had the runs' E
+    measured = [m for m in mat.cohesion_measured_here if m.scales_with_gravity == mat.cohesion_scales_with_gravity
+                and m.stiffness_scales_with_gravity == softened]
     if measured and mat.cohesion_gravity_exponent is None:
         law += "Where the law does not hold, k_c is the one measured to make that c: " + "; ".join(
-            f"{m.energy_density:.3g} J/m3 at {m.gravity:g} m/s2 ({m.sources.get('energy_density', 'no source')})"
+            f"{m.energy_density:.3g} J/m3 at {m.gravity:g} m/s2{' on grains softened with g' if softened else ''} "
+            f"({m.sources.get('energy_density', 'no source')})"
             for m in measured) + ". "
     lines = [f"# {study.name}: cohesion against ground pressure", "",
              f"c = {c_ref / 1e3:.3g} kPa at {study.material.reference_gravity:g} m/s2 ({source}); "

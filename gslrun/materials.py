@@ -66,6 +66,9 @@ class _MeasuredCohesionFile(_Strict):
     particle_radius: Sourced
     youngs_modulus: Sourced
     scales_with_gravity: Flag  # the kind of cohesion it makes: true c ~ g, false c fixed
+    # true: measured on the grain softened with gravity (a fidelity's
+    # stiffness_scales_with_gravity), so it acted at youngs_modulus x g / g_ref
+    stiffness_scales_with_gravity: Flag = False
     energy_density: Sourced
 
 
@@ -206,13 +209,22 @@ class MeasuredCohesion:
     it was measured with."""
     gravity: float
     particle_radius: float
-    youngs_modulus: float  # the grain's preset E at the reference gravity, and the E it acted at
+    youngs_modulus: float  # the grain's preset E at the reference gravity
     scales_with_gravity: bool
     energy_density: float
     sources: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
+    # measured with E ~ g (the fidelity's stiffness_scales_with_gravity): then it
+    # acted at youngs_modulus x gravity / g_ref, else at youngs_modulus
+    stiffness_scales_with_gravity: bool = False
 
     def matches_grain(self, particle_radius: float, youngs_modulus: float) -> bool:
         return _same_grain(self.particle_radius, self.youngs_modulus, particle_radius, youngs_modulus)
+
+    def acting_youngs_modulus(self, reference_gravity: float) -> float:
+        """The E the grains had in the measurement."""
+        if self.stiffness_scales_with_gravity:
+            return self.youngs_modulus * self.gravity / reference_gravity
+        return self.youngs_modulus
 
 
 @dataclass(frozen=True)
@@ -319,12 +331,13 @@ class Material:
 
     def measured_cohesion(self, gravity: float, youngs_ratio: float = 1.0) -> MeasuredCohesion | None:
         """The ``measured_at`` entry that sets k_c under ``gravity`` on this scene's grain, if any:
-        the same gravity, the soil's kind of cohesion, and the E it was measured at."""
+        the same gravity, the soil's kind of cohesion, and the E it was measured at
+        (the preset's, or the preset's softened with gravity)."""
         for m in self.cohesion_measured_here:
             # the run's E: youngs_ratio times the E at which k_c holds (the grain's own, unless the file names one)
             run_e = youngs_ratio * (self.cohesion_reference_youngs_modulus or m.youngs_modulus)
             if (math.isclose(m.gravity, gravity, rel_tol=1e-6) and m.scales_with_gravity == self.cohesion_scales_with_gravity
-                    and math.isclose(run_e, m.youngs_modulus, rel_tol=1e-6)):
+                    and math.isclose(run_e, m.acting_youngs_modulus(self.reference_gravity), rel_tol=1e-6)):
                 return m
         return None
 
@@ -345,6 +358,9 @@ class Material:
             data.pop(key)
         if not self.cohesion_measured_here:
             data.pop("cohesion_measured_here")  # absent before the option: cases keep their keys
+        for entry in data.get("cohesion_measured_here", ()):
+            if not entry["stiffness_scales_with_gravity"]:
+                entry.pop("stiffness_scales_with_gravity")  # absent before the option: cases keep their keys
         if not self.cohesion_after_pour:
             data.pop("cohesion_after_pour")  # absent before the option: old cases keep their keys
         if self.cohesion_gravity_exponent is None:
@@ -472,14 +488,15 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
         for name, (quantity, interval) in MEASURED_COHESION_FIELDS.items():
             values[f"{where}.{name}"] = si(f"{where}.{name}", getattr(entry, name), quantity, interval)
         point = (values[f"{where}.gravity"], values[f"{where}.particle_radius"],
-                 values[f"{where}.youngs_modulus"], entry.scales_with_gravity)
+                 values[f"{where}.youngs_modulus"], (entry.scales_with_gravity, entry.stiffness_scales_with_gravity))
         reference = values.get("cohesion.reference_gravity")
         if reference is not None and math.isclose(point[0], reference, rel_tol=1e-6):
             problems.append(f"{where}.gravity: the reference gravity, where cohesion.energy_density holds; "
                             "give another gravity")
         if any(math.isclose(point[0], q[0], rel_tol=1e-6) and _same_grain(*point[1:3], *q[1:3]) and point[3] == q[3]
                for q in points):
-            problems.append(f"{where}: a second entry for this gravity, grain and kind of cohesion; give each once")
+            problems.append(f"{where}: a second entry for this gravity, grain, kind of cohesion and of stiffness; "
+                            "give each once")
         points.append(point)
     if m.cohesion.measured_at and m.cohesion.gravity_exponent is not None:
         problems.append("cohesion.measured_at: a prescribed cohesion.gravity_exponent sets k_c at every gravity; "
@@ -550,6 +567,7 @@ def load_material(path: Path) -> Material:
         cohesion_measurements=tuple(MeasuredCohesion(
             **{name: values[f"cohesion.measured_at[{i}].{name}"] for name in MEASURED_COHESION_FIELDS},
             scales_with_gravity=entry.scales_with_gravity,
+            stiffness_scales_with_gravity=entry.stiffness_scales_with_gravity,
             sources={name: getattr(entry, name).source for name in MEASURED_COHESION_FIELDS})
             for i, entry in enumerate(parsed.cohesion.measured_at)),
     )
@@ -623,6 +641,8 @@ def measured_cohesion_to_dict(c: MeasuredCohesion) -> dict[str, Any]:
     data: dict[str, Any] = {name: {"value": getattr(c, name), "unit": unit[name],
                                    "source": c.sources.get(name, "assumed")} for name in MEASURED_COHESION_FIELDS}
     data["scales_with_gravity"] = c.scales_with_gravity
+    if c.stiffness_scales_with_gravity:
+        data["stiffness_scales_with_gravity"] = True
     return data
 
 

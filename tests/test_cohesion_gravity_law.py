@@ -233,6 +233,43 @@ def _shipped_with(tmp_path, old, new, name="changed.yaml"):
     return path
 
 
+def _entry_block():
+    text = FJS1.read_text()
+    return text[text.index("    - gravity:\n        value: 1.635"):text.index("\n  after_pour:") + 1]
+
+
+def _softened(block: str, k_c: str) -> str:
+    """The shipped entry, as if measured on the grain softened to E / 6 with k_c."""
+    return block.replace("      scales_with_gravity: false\n",
+                         "      scales_with_gravity: false\n      stiffness_scales_with_gravity: true\n").replace(
+        "value: 3.0e+5", f"value: {k_c}")
+
+
+def test_a_k_c_measured_on_the_softened_grain_acts_only_on_the_e_g_scene(tmp_path, soil):
+    """An entry measured with E ~ g acted at E x g / g_ref: it sets k_c on the
+    scene that softens its grains with gravity, and the fixed-E entry beside it
+    keeps the fixed-E scene's."""
+    block = _entry_block()
+    both = load_material(_shipped_with(tmp_path, block, block + _softened(block, "4.5e+5"), "both.yaml"))
+    standard = get_fidelity("standard")
+    soft = dataclasses.replace(standard, stiffness_scales_with_gravity=True)
+    fixed = dataclasses.replace(both.for_fidelity(standard), cohesion_scales_with_gravity=False)
+    assert len(fixed.cohesion_measured_here) == 2  # one grain, two stiffness kinds
+    ratio_moon = soft.youngs_ratio(MOON, fixed)
+    assert ratio_moon == pytest.approx(MOON / EARTH)
+    assert fixed.cohesion_at(MOON, ratio_moon) == pytest.approx(4.5e5)
+    assert fixed.cohesion_at(MOON, standard.youngs_ratio(MOON, fixed)) == pytest.approx(SHIPPED_KC)
+    assert fixed.measured_cohesion(MOON, ratio_moon).acting_youngs_modulus(EARTH) == pytest.approx(1e7 * MOON / EARTH)
+    # the key of a fixed-E entry is as before the option; the E ~ g one's says so
+    entries = fixed.physics()["cohesion_measured_here"]
+    assert [("stiffness_scales_with_gravity" in e) for e in entries] == [False, True]
+    dump_material(both, tmp_path / "copy.yaml")
+    assert load_material(tmp_path / "copy.yaml").cohesion_measurements == both.cohesion_measurements
+    # the same stiffness kind twice is refused; the two kinds side by side are not
+    with pytest.raises(ConfigError, match=r"measured_at\[2\]: a second entry"):
+        load_material(_shipped_with(tmp_path, block, block + _softened(block, "4.5e+5") * 2, "twice.yaml"))
+
+
 @pytest.mark.parametrize("change, field", [
     (("        value: 1.635\n        unit: m/s2", "        value: 9.81\n        unit: m/s2"),
      r"measured_at\[0\]\.gravity: the reference gravity"),
@@ -247,8 +284,7 @@ def test_a_bad_measured_k_c_is_refused_naming_its_field(tmp_path, change, field)
 
 
 def test_a_measured_k_c_given_twice_or_beside_a_prescribed_law_is_refused(tmp_path):
-    text = FJS1.read_text()
-    block = text[text.index("    - gravity:\n        value: 1.635"):text.index("\n  after_pour:") + 1]  # the one entry
+    block = _entry_block()  # the one entry
     twice = _shipped_with(tmp_path, block, block + block, "twice.yaml")
     with pytest.raises(ConfigError, match=r"measured_at\[1\]: a second entry"):
         load_material(twice)
