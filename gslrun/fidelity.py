@@ -284,62 +284,12 @@ def _field_value(name: str, value, annotation: str):
 DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond", "park_far_field", "sink_settle_speed", "sink_settle_force",
                                "sink_check_time", "sink_settle_checks"})
 
-# Studies (d = 10 mm, 2.9 times the paper's parcel).  The 7 mm scene's bed cross-section (2.5 B x 0.5 D): the
-# narrower 2 B x 0.4 D bed slipped 0.09 more than that scene (mean of 4
-# runs each); the frozen far field pays for the extra grains
-# (docs/benchmarks.md, "Spread of repeated runs").
-STANDARD = Fidelity(
-    name="standard",
-    particle_radius=0.005,
-    polydispersity=0.1,
-    youngs_modulus=1e7,
-    rayleigh_fraction=0.2,
-    bed_width_factor=2.5,
-    bed_depth_factor=0.5,
-    output_interval=0.005,
-    max_bed_length=2.0,
-    freeze_beyond=0.5,
-)
-
-# Figures measured on this machine are in docs/wheel-scene.md.
-PRESETS: dict[str, Fidelity] = {
-    # Grain sizes below are diameters d = 2 * particle_radius; the paper's
-    # parcel is 3.5 mm in diameter (gslrun/paper_scene.py, the `paper` preset).
-    # Test scenes: d = 13 mm, a few thousand grains, seconds per run.
-    "tiny": Fidelity(
-        name="tiny",
-        particle_radius=0.0065,
-        polydispersity=0.1,
-        youngs_modulus=5e6,
-        rayleigh_fraction=0.25,
-        bed_width_factor=1.5,
-        bed_depth_factor=0.30,
-        output_interval=0.01,
-        max_bed_length=0.8,
-        min_bed_length_factor=3.0,
-        end_margin_factor=0.3,
-        settle_time=0.4,
-    ),
-    # The demo (d = 12 mm): coarse but shows every trend in minutes.
-    "quick": Fidelity(
-        name="quick",
-        particle_radius=0.006,
-        polydispersity=0.1,
-        youngs_modulus=5e6,
-        rayleigh_fraction=0.22,
-        bed_width_factor=1.75,
-        bed_depth_factor=0.35,
-        output_interval=0.01,
-        max_bed_length=1.6,
-    ),
-    "standard": STANDARD,
-    # The finest scene run here (issue 14, docs/resolution.md): the standard scene
-    # with the paper's 3.5 mm-diameter parcel, nothing else changed, as the grain-size
-    # convergence study runs it. Until 2026-12-23 this was d = 7 mm at E = 2e7 Pa,
-    # dt 0.15 t_R and the whole bed integrated; the benchmark plan `full` keeps that
-    # scene by name (studies/benchmarks/plans/full.yaml), as docs/benchmarks.md measured it.
-    "reference": replace(STANDARD, name="reference", particle_radius=0.00175),
-}
+#: The fidelity presets by name. Their values live in gslrun/presets.py and
+#: gslrun/paper_scene.py, which the package import registers here: this file's
+#: code is part of every cached run's and bed's key, and a table edit here would
+#: re-key the runs of every preset, where a run's key already holds its own
+#: preset's values (Fidelity.to_dict).
+PRESETS: dict[str, Fidelity] = {}
 
 
 def get_fidelity(name: str) -> Fidelity:

@@ -42,6 +42,8 @@ RESULT_FILES = ("series.csv", "meta.json", "surface.csv", SPEC)
 #: Templates and modules whose text is part of every wheel run's key: an
 #: edit to the deck, the mesh or the parsing reruns what it may change.
 SCENE_TEMPLATES = ("contact_model.j2", "bed_*.j2", "wheel_*.j2")
+#: Preset tables (presets.py, paper_scene.py) are not among them: a run's key
+#: holds its own preset's values, so one preset's edit reruns its runs only.
 SCENE_MODULES = ("geometry.py", "bed.py", "bedcache.py", "wheel_run.py", "series.py", "fidelity.py",
                  "decks.py", "materials.py")
 #: Bump when Python code changes a run's result without a template changing.
