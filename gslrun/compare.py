@@ -186,12 +186,17 @@ def condition_steadiness(pairs: dict, n_grousers: int) -> dict:
     (:func:`gslrun.steady.ensemble_steady`).
     """
     found = {}
+    targets_found = {}  # the methods of a condition share its target runs: judge them once
     for (condition, method_name), runs in pairs.items():
         pitch = grouser_pitch_time(n_grousers, condition.omega)
+        targets, predictions = [t for t, _ in runs], [p for _, p in runs]
         for metric in steady.METRICS:
-            found[(method_name, condition.omega, condition.theta_deg, metric)] = tuple(
-                steady.ensemble_steady([(frame["t"], frame[metric]) for frame in side], pitch, metric)
-                for side in ([t for t, _ in runs], [p for _, p in runs]))
+            same = (condition.omega, condition.theta_deg, metric, tuple(id(t) for t in targets))
+            if same not in targets_found:
+                targets_found[same] = steady.ensemble_steady([(t["t"], t[metric]) for t in targets], pitch, metric)
+            found[(method_name, condition.omega, condition.theta_deg, metric)] = (
+                targets_found[same],
+                steady.ensemble_steady([(p["t"], p[metric]) for p in predictions], pitch, metric))
     return found
 
 
@@ -209,9 +214,16 @@ def over_seeds_summary(steady_table: pd.DataFrame) -> str:
     is not yet a transient; a "no" repeated with more seeds or at a longer
     drive is.
     """
-    cols = [c for c in ("target_steady_over_seeds", "prediction_steady_over_seeds") if c in steady_table]
-    judged = steady_table[steady_table["metric"].isin(steady.METRICS)][cols].to_numpy().ravel()
-    verdicts = [v for v in judged if isinstance(v, str) and v]
+    rows = steady_table[steady_table["metric"].isin(steady.METRICS)]
+    verdicts = []
+    if "prediction_steady_over_seeds" in rows:
+        verdicts += list(rows["prediction_steady_over_seeds"])
+    if "target_steady_over_seeds" in rows:
+        # every method of a condition repeats its targets' verdict: count it once
+        condition = [c for c in ("omega", "theta_deg", "metric") if c in rows]
+        once = rows.drop_duplicates(condition) if "omega" in rows else rows
+        verdicts += list(once["target_steady_over_seeds"])
+    verdicts = [v for v in verdicts if isinstance(v, str) and v]
     if not verdicts:
         return "Steady over seeds: not judged (one seed per condition)."
     failed = sum(v == "no" for v in verdicts)

@@ -199,3 +199,8 @@ def test_the_report_counts_the_failed_verdicts_against_chance():
     assert "1 of 5 verdicts" in text and "about 0.2 of 5" in text
     assert "not judged" in over_seeds_summary(table.assign(target_steady_over_seeds="",
                                                            prediction_steady_over_seeds=""))
+    # two methods of one condition share its targets: their verdict counts once
+    two = pd.DataFrame({"method": ["gsl", "gsl", "scaled", "scaled"], "omega": [3.14] * 4, "theta_deg": [0] * 4,
+                        "metric": ["s", "h", "s", "h"], "target_steady_over_seeds": ["no", "yes", "no", "yes"],
+                        "prediction_steady_over_seeds": ["yes", "yes", "yes", "no"]})
+    assert "2 of 6 verdicts" in over_seeds_summary(two)
