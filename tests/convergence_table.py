@@ -8,6 +8,11 @@ fidelity), grouser height over it, the seeds, the lunar target's steady slip,
 sinkage and power as mean (sd over seeds), the GSL steady slip difference with
 its 2 SE (from `compare`), and the median solver CPU seconds and grain count of
 a lunar run (from the runs' meta.json).
+
+    .venv/bin/python tests/convergence_table.py --csv FOLDER ...
+
+prints the same as rows of docs/resolution/convergence-points.csv instead
+(the points tests/convergence_fit.py extrapolates).
 """
 import json
 import statistics
@@ -26,7 +31,8 @@ def _mean_sd(values: pd.Series, scale: float = 1.0, digits: int = 3) -> str:
     return f"{v.mean():+.{digits}f} ({sd:.{digits}f})"
 
 
-def row(out: Path) -> str:
+def figures(out: Path) -> dict:
+    """The folder's figures: the study's grain, its lunar targets' steady values, the GSL difference, cost."""
     study = yaml.safe_load((out / "study.yaml").read_text())
     radius = float(study["fidelity"]["particle_radius"])
     d = 2 * radius
@@ -42,19 +48,37 @@ def row(out: Path) -> str:
         if spec["gravity"] < 5:  # the lunar targets
             cpu.append(meta["solver_cpu_time_s"])
             grains.append(meta["particle_count"])
-    return (f"| {1e3 * d:.1f} mm | {GROUSER_HEIGHT / d:.2f} | {len(by_metric['s'])} "
-            f"| {_mean_sd(by_metric['s']['steady_target'])} "
-            f"| {_mean_sd(by_metric['h']['steady_target'], 1e3, 2)} "
-            f"| {_mean_sd(by_metric['P']['steady_target'])} "
-            f"| {s_row['steady_diff']:+.3f} +- {s_row['steady_diff_2se']:.3f} "
-            f"| {statistics.median(cpu):.0f} | {statistics.median(grains):,.0f} |")
+    return {"d": d, "seeds": len(by_metric["s"]), "s": by_metric["s"]["steady_target"],
+            "h": by_metric["h"]["steady_target"], "P": by_metric["P"]["steady_target"],
+            "gsl": s_row["steady_diff"], "gsl_2se": s_row["steady_diff_2se"],
+            "cpu": statistics.median(cpu), "grains": statistics.median(grains)}
 
 
-def main(folders: list[str]) -> None:
+def row(out: Path) -> str:
+    f = figures(out)
+    return (f"| {1e3 * f['d']:.1f} mm | {GROUSER_HEIGHT / f['d']:.2f} | {f['seeds']} "
+            f"| {_mean_sd(f['s'])} | {_mean_sd(f['h'], 1e3, 2)} | {_mean_sd(f['P'])} "
+            f"| {f['gsl']:+.3f} +- {f['gsl_2se']:.3f} "
+            f"| {f['cpu']:.0f} | {f['grains']:,.0f} |")
+
+
+def csv_row(out: Path) -> str:
+    f = figures(out)
+    stat = {k: (f[k].mean(), f[k].std(ddof=1)) for k in ("s", "h", "P")}
+    return (f"{1e3 * f['d']:.1f},SOIL,{f['seeds']},{stat['s'][0]:.4f},{stat['s'][1]:.4f},"
+            f"{1e3 * stat['h'][0]:.3f},{1e3 * stat['h'][1]:.3f},{stat['P'][0]:.4f},{stat['P'][1]:.4f},"
+            f"{f['gsl']:.4f},{f['gsl_2se']:.4f},{f['cpu']:.0f},{f['grains']:.0f},\"{out}; tests/convergence_table.py\"")
+
+
+def main(args: list[str]) -> None:
+    if args and args[0] == "--csv":
+        for folder in args[1:]:
+            print(csv_row(Path(folder)))  # SOIL: name the soil by hand (the material's entry for the grain)
+        return
     print("| grain d | grouser h / d | seeds | slip (sd) | sinkage mm (sd) | power W (sd) "
           "| GSL slip diff +- 2 SE | solver CPU s per lunar run (median) | grains per lunar run |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for folder in folders:
+    for folder in args:
         print(row(Path(folder)))
 
 
