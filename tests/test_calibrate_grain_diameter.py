@@ -46,3 +46,22 @@ def test_the_command_refuses_a_diameter_in_millimetres(tmp_path):
     out = tmp_path / "cal"
     assert_refused(invoke(["calibrate", "--grain-diameter", "7", "--out", out], out),
                    "--grain-diameter", "metres")
+
+
+def test_set_reproduces_a_scene_of_another_day():
+    # the reference preset until 2026-12-23 (docs/calibration.md, "The reference grain")
+    from gslrun.calibration.command import with_settings
+
+    old = ["particle_radius=0.0035", "youngs_modulus=2e7", "rayleigh_fraction=0.15"]
+    scene = with_settings(get_fidelity("standard"), old)
+    assert (scene.particle_radius, scene.youngs_modulus, scene.rayleigh_fraction) == (0.0035, 2e7, 0.15)
+    assert with_settings(get_fidelity("standard"), []) == get_fidelity("standard")
+    mat = Path("studies/materials/fjs1.yaml")
+    named = default_folder(mat, settings_for(scene), None, old)
+    assert named.startswith("fjs1-standard-set") and named != default_folder(mat, settings_for(scene), None, old[:2])
+
+
+def test_the_command_refuses_an_unknown_or_bad_setting(tmp_path):
+    out = tmp_path / "cal"
+    assert_refused(invoke(["calibrate", "--set", "grain=7", "--out", out], out), "--set", "grain")
+    assert_refused(invoke(["calibrate", "--set", "youngs_modulus=soft", "--out", out], out), "youngs_modulus")

@@ -63,10 +63,22 @@ def preset_grain(preset: str, grain_diameter: float | None) -> Fidelity:
     return fid.with_changes(particle_radius=grain_diameter / 2.0)
 
 
-def default_folder(material: Path, settings, grain_diameter: float | None) -> str:
-    """<material>-<preset>, with -d<mm>mm when the grain is not the preset's."""
+def with_settings(fid: Fidelity, assignments: list[str]) -> Fidelity:
+    """``fid`` with --set FIELD=VALUE changes (values read as in a study file: 2e7, true, null)."""
+    from ..yamlio import parse_assignments
+
+    if not assignments:
+        return fid
+    return fid.with_named_changes(parse_assignments(assignments, where="--set"), where="--set fidelity")
+
+
+def default_folder(material: Path, settings, grain_diameter: float | None, assignments: list[str] = ()) -> str:
+    """<material>-<preset>, with -d<mm>mm when the grain is not the preset's and -set<hash>
+    when --set changed other fields (so two scenes never share a folder)."""
     name = f"{material.stem}-{settings.fidelity.name}"
-    return name if grain_diameter is None else f"{name}-d{2e3 * settings.radius:g}mm"
+    if grain_diameter is not None:
+        name += f"-d{2e3 * settings.radius:g}mm"
+    return name + (f"-set{stable_hash(sorted(assignments))[:8]}" if assignments else "")
 
 
 def calibrate_command(
@@ -121,6 +133,10 @@ def calibrate_command(
     ranks: int = typer.Option(1, "--ranks", min=1, help="MPI ranks per LIGGGHTS run."),
     timeout: float = typer.Option(
         3600.0, "--timeout", callback=positive_seconds, help="Wall-time limit per LIGGGHTS run [s]."),
+    assignments: Optional[list[str]] = typer.Option(
+        None, "--set", metavar="FIELD=VALUE",
+        help="Change a field of the fidelity preset, as a study's fidelity does (repeatable), e.g. "
+             "--set youngs_modulus=2e7 --set rayleigh_fraction=0.15."),
 ) -> None:
     """Calibrate a DEM soil: loose-pour bulk density and direct shear tests in LIGGGHTS.
 
@@ -137,7 +153,8 @@ def calibrate_command(
         raise ConfigError(f"--method {method!r}: one of {', '.join(METHODS)}")
     material = Path(material) if material is not None else shipped.material_path()
     mat = load_material(material)
-    settings = settings_for(preset_grain(fidelity, grain_diameter), parse_stresses(stresses))
+    assignments = list(assignments or [])
+    settings = settings_for(with_settings(preset_grain(fidelity, grain_diameter), assignments), parse_stresses(stresses))
     grain = mat.calibrated_grain(settings.radius, settings.youngs_modulus_at(mat.reference_gravity))
     if grain is not None:
         # this preset's grain has contact values of its own in the file
@@ -145,7 +162,8 @@ def calibrate_command(
                    f"E = {grain.youngs_modulus:g} Pa (mu {grain.sliding_friction:g}, mu_r {grain.rolling_friction:g}, "
                    f"k_c {grain.cohesion_energy_density:g} J/m3)")
         mat = mat.for_grain(grain.particle_radius, grain.youngs_modulus)
-    out = Path(out) if out is not None else Path("runs/calibration") / default_folder(material, settings, grain_diameter)
+    out = Path(out) if out is not None else Path("runs/calibration") / default_folder(material, settings, grain_diameter,
+                                                                                          assignments)
     check_output_dir(out, "--out")
     profile = LaunchProfile(ranks=ranks, timeout_s=timeout)
     profile.command(Path("deck.in"))  # a missing solver is one message, before any case starts
