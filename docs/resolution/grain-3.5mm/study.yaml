@@ -19,7 +19,8 @@ durations:
 fidelity:
   preset: standard
   particle_radius: 0.00175
-seeds: 4
+seeds:
+- 1
 methods:
   gsl:
     alpha: 6
