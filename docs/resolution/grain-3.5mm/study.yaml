@@ -20,7 +20,7 @@ fidelity:
   preset: standard
   particle_radius: 0.00175
 seeds:
-- 2
+- 1
 methods:
   gsl:
     alpha: 6
