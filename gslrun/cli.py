@@ -795,13 +795,6 @@ def bench_cmd(
         out.print(f"{name}: {path}", highlight=False, markup=False)
 
 
-def _with_overrides(fid, assignments: list[str]):
-    """``fid`` with FIELD=VALUE overrides (values read as in a study file: 1e7, true, null)."""
-    from .yamlio import parse_assignments
-
-    return fid.with_named_changes(parse_assignments(assignments, where="--set"), where="--set fidelity")
-
-
 @command("wheel-run")
 def wheel_run_cmd(
     case: Path = typer.Option(..., "--case", help="Folder of the run (deck, log, series.csv, meta.json)."),
@@ -837,7 +830,9 @@ def wheel_run_cmd(
     from .wheel_run import WheelRunSpec, run_summary, run_wheel
 
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    fid = _with_overrides(get_fidelity(fidelity), assignments or [])
+    from .options import fidelity_with_settings
+
+    fid = fidelity_with_settings(get_fidelity(fidelity), assignments or [])
     wheel = WheelGeometry() if mass is None else WheelGeometry(mass=mass)
     spec = WheelRunSpec(gravity=gravity, theta_deg=theta, omega=omega, wheel=wheel,
                         material=load_material(material or shipped.material_path()).for_fidelity(fid), fidelity=fid,

@@ -25,7 +25,7 @@ from ..errors import ConfigError
 from ..fidelity import Fidelity, get_fidelity
 from ..materials import dump_material, load_material
 from .. import shipped
-from ..options import positive_seconds
+from ..options import fidelity_with_settings, positive_seconds
 from ..study_checks import check_output_dir
 from ..workspace import stable_hash
 from . import report
@@ -61,15 +61,6 @@ def preset_grain(preset: str, grain_diameter: float | None) -> Fidelity:
         raise ConfigError(f"--grain-diameter {grain_diameter:g}: a diameter in metres in (0, {MAX_GRAIN_DIAMETER:g}], "
                           "e.g. 0.007 for 7 mm")
     return fid.with_changes(particle_radius=grain_diameter / 2.0)
-
-
-def with_settings(fid: Fidelity, assignments: list[str]) -> Fidelity:
-    """``fid`` with --set FIELD=VALUE changes (values read as in a study file: 2e7, true, null)."""
-    from ..yamlio import parse_assignments
-
-    if not assignments:
-        return fid
-    return fid.with_named_changes(parse_assignments(assignments, where="--set"), where="--set fidelity")
 
 
 def default_folder(material: Path, settings, grain_diameter: float | None, assignments: list[str] = ()) -> str:
@@ -154,7 +145,7 @@ def calibrate_command(
     material = Path(material) if material is not None else shipped.material_path()
     mat = load_material(material)
     assignments = list(assignments or [])
-    settings = settings_for(with_settings(preset_grain(fidelity, grain_diameter), assignments), parse_stresses(stresses))
+    settings = settings_for(fidelity_with_settings(preset_grain(fidelity, grain_diameter), assignments), parse_stresses(stresses))
     grain = mat.calibrated_grain(settings.radius, settings.youngs_modulus_at(mat.reference_gravity))
     if grain is not None:
         # this preset's grain has contact values of its own in the file
