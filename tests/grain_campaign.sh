@@ -3,36 +3,66 @@
 # time: each seed's lunar target and then its GSL Earth test, so that a session
 # that ends midway leaves whole pairs. A script, not a test.
 #
-#   bash tests/grain_campaign.sh [SEED ...]        # default: 1 2 3 4, then the whole study
+#   bash tests/grain_campaign.sh [SEED ...]     # default: 1 2 3 4, then the whole study and its figures
+#   bash tests/grain_campaign.sh compare SEED ...   # compare the finished seeds named, print their point
 #
 # It runs the code of the campaign's pinned commit from a worktree ($PIN,
 # made if missing), so that main's scene code can move without re-keying the
 # kept runs; each seed's sweep writes into docs/resolution/grain-3.5mm, which
-# keeps its finished runs (its .gitignore), and a last sweep of the whole study
-# finds them all done and leaves the folder's study.yaml the whole study's.
-# Finished runs are not committed by this script: `git add docs/resolution/grain-3.5mm`.
+# keeps its finished runs (its .gitignore). A seed's sweep writes its own
+# study.yaml there; the script puts the whole study's back (HEAD's), which a
+# last sweep of the whole study also leaves. Finished runs are not committed
+# by this script: `git add docs/resolution/grain-3.5mm/runs/KEY`.
 set -euo pipefail
 MAIN=$(cd "$(dirname "$0")/.." && pwd)
 PIN=${PIN:-/work/pin}
 COMMIT=0bb4ead
 OUT=$MAIN/docs/resolution/grain-3.5mm
+STUDY=$PIN/studies/convergence/grain-3.5mm.yaml
 [ -d "$PIN" ] || git -C "$MAIN" worktree add --detach "$PIN" "$COMMIT"
 [ "$(git -C "$PIN" rev-parse --short=7 HEAD)" = "$COMMIT" ] || { echo "$PIN is not at $COMMIT" >&2; exit 2; }
 mkdir -p "$MAIN/runs/beds"
 
-sweep() {  # sweep STUDY: the pinned code, its templates, the shared bed cache
+gslrun() {  # gslrun ARGS: the pinned code, its templates, the shared bed cache
   (cd "$PIN" && GSLRUN_BED_CACHE="$MAIN/runs/beds" PYTHONPATH="$PIN" "$MAIN/.venv/bin/python" -c \
-    "from gslrun import cli; cli.app()" sweep "$1" -j 1 --ranks 2 --timeout 14400 --output "$OUT")
+    "from gslrun import cli; cli.app()" "$@")
 }
+sweep() { gslrun sweep "$1" -j 1 --ranks 2 --timeout 14400 --output "$OUT"; }
+whole_study_back() {  # the folder's study.yaml is the whole study's (a seed's sweep wrote its own)
+  git -C "$MAIN" checkout HEAD -- docs/resolution/grain-3.5mm/study.yaml 2>/dev/null || true
+}
+seeds_study() {  # seeds_study NAME SEED...: the study with only those seeds, in the pin's folder
+  local name=$1; shift
+  local file="$PIN/studies/convergence/grain-3.5mm-$name.yaml" list
+  list=$(IFS=,; echo "$*" | sed 's/,/, /g')
+  sed -e "s/^seeds: 4$/seeds: [$list]/" "$STUDY" > "$file"
+  grep -q "^seeds: \[$list\]$" "$file" || { echo "could not set the seeds in $file" >&2; exit 2; }
+  echo "$file"
+}
+
+if [ "${1:-}" = compare ]; then  # the seeds named, finished: their comparison and their convergence point
+  shift
+  [ $# -gt 0 ] || { echo "name the finished seeds to compare" >&2; exit 2; }
+  one=$(seeds_study "seeds$(IFS=; echo "$*")" "$@")
+  gslrun compare "$one" --output "$OUT"
+  whole_study_back
+  # the point is read from the report; its study.yaml gives only the grain
+  (cd "$MAIN" && .venv/bin/python tests/convergence_table.py --csv docs/resolution/grain-3.5mm)
+  exit 0
+fi
 
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4)
 for s in "${seeds[@]}"; do
-  one="$PIN/studies/convergence/grain-3.5mm-seed$s.yaml"
-  sed -e "s/^seeds: 4$/seeds: [$s]/" "$PIN/studies/convergence/grain-3.5mm.yaml" > "$one"
-  grep -q "^seeds: \[$s\]$" "$one" || { echo "could not set the seed in $one" >&2; exit 2; }
+  one=$(seeds_study "seed$s" "$s")
   echo "$(date +%T) seed $s"
   sweep "$one"
+  whole_study_back
 done
-# all four asked for: the whole study, every run found done
-[ $# -gt 0 ] || sweep "$PIN/studies/convergence/grain-3.5mm.yaml"
+# all four asked for: the whole study, every run found done, then its figures
+if [ $# -eq 0 ]; then
+  sweep "$STUDY"
+  gslrun compare "$STUDY" --output "$OUT"
+  (cd "$MAIN" && .venv/bin/python tests/convergence_table.py docs/resolution/grain-3.5mm)
+  (cd "$MAIN" && .venv/bin/python tests/convergence_table.py --csv docs/resolution/grain-3.5mm)
+fi
