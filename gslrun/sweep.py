@@ -45,7 +45,7 @@ SCENE_TEMPLATES = ("contact_model.j2", "bed_*.j2", "wheel_*.j2")
 #: Preset tables (presets.py, paper_scene.py) are not among them: a run's key
 #: holds its own preset's values, so one preset's edit reruns its runs only.
 SCENE_MODULES = ("geometry.py", "bed.py", "bedcache.py", "wheel_run.py", "series.py", "fidelity.py",
-                 "decks.py", "materials.py")
+                 "decks.py", "materials.py", "decomposition.py")
 #: Bump when Python code changes a run's result without a template changing.
 SCENE_VERSION = 1
 

@@ -26,6 +26,7 @@ import pandas as pd
 from . import decks
 from .bed import Bed, BedSpec
 from .bedcache import get_bed
+from .decomposition import wheel_grid
 from .engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck, tail
 from .errors import ConfigError, ParseError, SolverBlowUp, SolverError, SolverTimeout
 from .fidelity import Fidelity
@@ -137,7 +138,7 @@ def _steps(duration: float, dt: float, quantum: int) -> int:
     return max(quantum, int(math.ceil(n / quantum)) * quantum)
 
 
-def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
+def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, ranks: int = 1) -> dict:
     fid, mat, wheel = spec.fidelity, spec.material, spec.wheel
     dims = bed.meta["inputs"]["dims"]
     box = bed.meta["box"]
@@ -176,7 +177,9 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
     energy_scale = 0.5 * wheel.mass * v_rim**2 + wheel.mass * spec.gravity * wheel.diameter
     n_grains = bed.n_grains
     max_lost = spec.max_lost_grains if spec.max_lost_grains is not None else max(5, int(0.001 * n_grains))
+    freeze = freeze_window(fid, wheel, v_rim, chunk_steps * dt, x0, length)
     return {
+        "processor_grid": wheel_grid(ranks, dims["width"], 2 * fid.max_radius + fid.skin, freeze is not None),
         "restart": str(bed.restart),
         "contact": decks.scene_contact(mat, fid, spec.gravity),
         "gravity": spec.gravity,
@@ -211,7 +214,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame) -> dict:
         "z_max": min(z0 + 0.5 * wheel.diameter, box["zhi"] - r_out - 0.1 * wheel.diameter),
         "x_min": r_out + 0.5 * fid.max_radius,
         "x_stop": length - fid.start_x(wheel),  # the same clear margin as at the start
-        "freeze": freeze_window(fid, wheel, v_rim, chunk_steps * dt, x0, length),
+        "freeze": freeze,
         "launch_slip": spec.launch_slip,
         "launch_speed": (1.0 - spec.launch_slip) * spec.omega * wheel.radius,  # signed like omega
         "write_vtk": spec.write_vtk,
@@ -298,7 +301,7 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     surface = bed.track_surface(spec.wheel.width / 2.0)
     atomic_write_text(case_dir / "surface.csv", surface.to_csv(index=False, float_format="%.7g"))
 
-    ctx = drive_context(spec, bed, surface)
+    ctx = drive_context(spec, bed, surface, profile.ranks)
     hub = ctx["hub"]
     tris = wheel_triangles(spec.wheel, (hub["x"], hub["y"], hub["z"]))
     report = mesh_report(tris)

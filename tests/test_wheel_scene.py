@@ -235,6 +235,28 @@ def test_frozen_far_field_follows_the_wheel_and_keeps_the_weight_balance(tmp_pat
     assert meta["rayleigh_fraction_liggghts"] == pytest.approx(fid.rayleigh_fraction, rel=0.02)
 
 
+def test_a_frozen_far_field_on_two_ranks_is_cut_across_the_width_and_both_ranks_work(tmp_path, bed_cache, cases):
+    """The window travels along x, so slabs along x would leave one rank all its grains
+    (a 3.5 mm run cut so held every grain on one rank for half its drive); cut across
+    the width, both ranks own about half the scene at every chunk."""
+    import dataclasses
+
+    flat = cases(0)
+    fid = dataclasses.replace(get_fidelity("tiny"), freeze_beyond=0.3)
+    spec = dataclasses.replace(_spec(0), fidelity=fid, drive_time=0.3,
+                               bed_length=flat.metadata["bed"]["dims"]["length"])
+    res = run_wheel(spec, tmp_path / "frozen-np2", bed_cache, LaunchProfile(ranks=2, timeout_s=300))
+    log = (res.case_dir / "log.liggghts").read_text()
+    assert "1 by 2 by 1 MPI processor grid" in log
+    shares = [(float(line.split()[1]), float(line.split()[5])) for line in log.splitlines()
+              if line.startswith("Nlocal:") and " ave " in line]  # "Nlocal: AVE ave MAX max MIN min"
+    chunks = [(ave, low) for ave, low in shares if ave > 0]
+    assert len(chunks) >= 3
+    assert min(low / ave for ave, low in chunks) > 0.8, chunks
+    assert res.metadata["grains_lost"] == 0
+    assert res.steady["Fz_mean"] == pytest.approx(WheelGeometry().mass * G, rel=0.15)
+
+
 def test_the_sink_in_ends_at_the_cap_or_when_settled(cases, tmp_path, bed_cache):
     """Default tolerances: settled or capped, recorded either way. Loose ones on a long cap:
     the deck stops sinking early, with the weight carried."""
