@@ -12,6 +12,7 @@ settle log.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import re
@@ -34,6 +35,7 @@ log = logging.getLogger(__name__)
 
 BED_SCHEMA = 2
 RESTART = "bed.restart"
+INSERTED = "inserted.restart"  # the placed grains, before they pour: bed_insert.j2 writes it, bed_settle.j2 reads it
 DATA = "bed.data"
 SURFACE = "surface.csv"
 META = "bed.json"
@@ -97,7 +99,7 @@ class Bed:
 def deck_fingerprint() -> str:
     """Hash of the templates a bed is made with: an edited deck settles anew."""
     root = decks.templates_dir()
-    texts = {name: (root / name).read_text() for name in ("bed_settle.j2", "contact_model.j2")
+    texts = {name: (root / name).read_text() for name in ("bed_insert.j2", "bed_settle.j2", "contact_model.j2")
              if (root / name).is_file()}
     return stable_hash(texts)
 
@@ -291,6 +293,7 @@ def settle_context(spec: BedSpec) -> dict:
         "min_chunks": min_chunks,
         "max_chunks": max_chunks,
         "ke_threshold": fid.settle_ke_per_grain * mass * spec.gravity * r,
+        "inserted": INSERTED,
     }
 
 
@@ -301,11 +304,18 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     is the cache's to write (gslrun.bedcache), with the files' checksums.
     """
     ctx = settle_context(spec)
+    # the grains are placed on one rank (bed_insert.j2 says why), then poured on the profile's ranks
+    placed = run_deck(decks.render("bed_insert.j2", folder / "bed_insert.in", ctx), folder,
+                      dataclasses.replace(profile, ranks=1))
+    placed_text = placed.stdout_path.read_text(errors="replace")
+    for name in (placed.stdout_path, placed.log_path):  # kept beside the settle deck's own
+        name.replace(folder / f"bed_insert.{name.name}")
     deck = folder / "bed_settle.in"
     decks.render("bed_settle.j2", deck, ctx)
     run = run_deck(deck, folder, profile)
-    text = run.stdout_path.read_text(errors="replace")
+    text = placed_text + run.stdout_path.read_text(errors="replace")
     figs = _settle_figures(text)
+    (folder / INSERTED).unlink(missing_ok=True)  # scratch: bed.restart holds the bed
     data_path = folder / DATA
     if not (folder / RESTART).is_file() or not data_path.is_file():
         raise SolverError("settle run left no bed.restart/bed.data", folder=folder,
@@ -346,7 +356,7 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
         "inputs": spec.key_dict(),
         "n_grains": int(len(soil)),
         "n_lost_in_settling": int(n_lost),
-        "settle_wall_time_s": run.wall_time_s,
+        "settle_wall_time_s": placed.wall_time_s + run.wall_time_s,
         "settle_chunks": figs["settle_chunks"],
         "settle_steps": figs["settle_chunks"] * ctx["chunk_steps"] + ctx["pour_steps"],
         "ke_per_grain_final": figs["ke_per_grain"],

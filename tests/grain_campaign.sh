@@ -1,7 +1,7 @@
 #!/bin/bash
 # The 3.5 mm convergence runs of issue 14 (docs/resolution.md), one seed at a
-# time: each seed's lunar target and then its GSL Earth test, so that a session
-# that ends midway leaves whole pairs. A script, not a test.
+# time: each seed's lunar target and its GSL Earth test side by side, so that a
+# session that ends midway leaves whole pairs. A script, not a test.
 #
 #   bash tests/grain_campaign.sh [SEED ...]     # default: 1 2 3 4, then the whole study and its figures
 #   bash tests/grain_campaign.sh compare SEED ...   # compare the finished seeds named, print their point
@@ -27,7 +27,11 @@ gslrun() {  # gslrun ARGS: the pinned code, its templates, the shared bed cache
   (cd "$PIN" && GSLRUN_BED_CACHE="$MAIN/runs/beds" PYTHONPATH="$PIN" "$MAIN/.venv/bin/python" -c \
     "from gslrun import cli; cli.app()" "$@")
 }
-sweep() { gslrun sweep "$1" -j 1 --ranks 2 --timeout 14400 --output "$OUT"; }
+# 1 rank a run, a seed's target and Earth test side by side: the protocol of the 10, 7 and
+# 5 mm studies. Not 2 ranks: a bed settled on 2 ranks has a loose band where the ranks
+# meet (docs/resolution.md, "Beds settled on 2 ranks"), and a bed's key does not hold
+# its rank count, so the cache must hold 1-rank beds only.
+sweep() { gslrun sweep "$1" -j 2 --ranks 1 --timeout 14400 --output "$OUT"; }
 whole_study_back() {  # the folder's study.yaml is the whole study's (a seed's sweep wrote its own)
   git -C "$MAIN" checkout HEAD -- docs/resolution/grain-3.5mm/study.yaml 2>/dev/null || true
 }
