@@ -22,6 +22,9 @@ machine it runs on. Used by ``gslrun sweep --dry-run``.
   grains, docs/benchmarks.md). With a resident frozen far field every grain
   counts (an upper bound: frozen grains cost about a quarter of an active
   one there).
+- A frozen far field's window on more ranks along x than it spans leaves
+  the ranks of the other slabs waiting (:func:`busy_share`); their
+  core-hours count.
 - Memory per rank: a fixed part plus a part per grain owned, from the peak
   resident memory of runs of 5 k and 110 k grains; ghost grains at the
   ranks' faces are left out (thin slabs of a long box have few).
@@ -174,7 +177,7 @@ def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
         dt = fid.timestep(mat.grain_density, mat.poisson_ratio, run.gravity)
         steps = (_steps(run.sink_time, dt) if run.sink_time > 0 else 1) + _steps(run.drive_time, dt)
         in_scene = resident_grains(fid, run, bed)
-        hours = core_hours(in_scene * steps, ranks, measured)
+        hours = core_hours(in_scene * steps, ranks, measured) / busy_share(fid, run, bed, ranks)
         # memory: the deck reads the whole bed before it parks the far field
         out.append(RunEstimate(label, in_scene, steps, memory_per_rank(bed.grains, ranks, measured),
                                hours, hours / max(1, ranks), bed))
@@ -194,6 +197,31 @@ def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> int:
     park = window["park"]
     length = window["behind"] + window["ahead"] + 2 * park["shell"] + park["slab_width"]
     return int(round(bed.grains * min(1.0, length / bed.dims.length)))
+
+
+def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int) -> float:
+    """The share of a run's ranks with grains to work on at a time.
+
+    1, unless a frozen far field's window travels through more slabs along x
+    than it spans (gslrun/decomposition.py cuts such a scene across its width
+    first): the window then covers its length over a slab's length, plus
+    one, of the px slabs, and the ranks of the others wait, burning their
+    core-hours all the same.
+    """
+    from .decomposition import wheel_grid
+    from .wheel_run import CHUNK_TIME, freeze_window
+
+    wheel = _wheel(run)
+    window = freeze_window(fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME,
+                           fid.start_x(wheel), bed.dims.length)
+    if window is None:
+        return 1.0
+    px, _, _ = wheel_grid(ranks, bed.dims.width, 2 * fid.max_radius + fid.skin, windowed=True)
+    if px == 1:
+        return 1.0
+    shells = 2 * window["park"]["shell"] if window["park"] else 0.0
+    spans = (window["behind"] + window["ahead"] + shells) / (bed.dims.length / px) + 1.0
+    return min(float(px), spans) / px
 
 
 def source_line(measured: Measured = MEASURED) -> str:

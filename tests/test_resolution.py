@@ -117,3 +117,26 @@ def test_dry_run_on_slurm_estimates_at_the_profiles_ranks(write_study, tmp_path,
                                  "--dry-run", "--output", str(tmp_path / "out")])
     assert result.exit_code == 0, result.output
     assert "estimate at 4 rank(s) per run" in result.output and "--ntasks=4" in result.output
+
+
+def test_a_windowed_run_on_more_x_slabs_than_it_spans_costs_its_waiting_ranks(write_study, tmp_path):
+    """The standard scene parks its far field: on 2 or 4 ranks its box is cut across the
+    width only (every rank busy); on 64 most x slabs hold no grain at a time, and their
+    ranks' core-hours count. The paper scene integrates its whole bed: every rank busy."""
+    from gslrun.study import load_study
+    from gslrun.sweep import plan
+
+    def first(fidelity, ranks):
+        study = load_study(write_study({"fidelity": fidelity}), output_dir=tmp_path / fidelity)
+        state = plan(study)[0]
+        cost = estimate.estimate_runs(study, [(state.label, state.spec)], ranks=ranks)[0]
+        return cost, estimate.busy_share(study.fidelity, state.spec, cost.bed, ranks)
+
+    for ranks in (1, 2, 4):
+        assert first("standard", ranks)[1] == 1.0
+    one, _ = first("standard", 1)
+    many, share = first("standard", 64)
+    assert 0.2 < share < 0.9
+    # the same work, divided by the efficiency at 2 or more ranks and by the busy share
+    assert many.core_hours == pytest.approx(one.core_hours / estimate.MEASURED.efficiency_2 / share)
+    assert first("paper", 64)[1] == 1.0
