@@ -256,3 +256,10 @@ def test_missing_solver_stops_calibrate_and_bench_before_anything(command, out, 
     assert outcome.exit_code == 3, outcome.describe()
     assert outcome.output.count("not found on PATH") == 1 and not outcome.traceback
     assert not out.exists()
+
+
+def test_calibrate_refuses_more_than_one_rank_and_says_why(tmp_path):
+    out = tmp_path / "cal"
+    result = invoke(["calibrate", "--material", FJS1, "--fidelity", "tiny", "--ranks", "2", "--out", out], out)
+    assert_refused(result, "--ranks 2", "insert/pack", "--jobs")
+    assert not out.exists()

@@ -121,7 +121,8 @@ def calibrate_command(
         True, "--stop-at-tolerance/--spend-budget",
         help="Stop --search at the first evaluation within tolerance on all three quantities "
              "(bulk density 3 %, phi 1.5 deg, c 15 % or 0.5 kPa), or spend the whole budget."),
-    ranks: int = typer.Option(1, "--ranks", min=1, help="MPI ranks per LIGGGHTS run."),
+    ranks: int = typer.Option(1, "--ranks", min=1, help="MPI ranks per LIGGGHTS run: 1 (cases run side by side "
+                              "with --jobs; more ranks are refused, see docs/calibration.md)."),
     timeout: float = typer.Option(
         3600.0, "--timeout", callback=positive_seconds, help="Wall-time limit per LIGGGHTS run [s]."),
     assignments: Optional[list[str]] = typer.Option(
@@ -142,6 +143,13 @@ def calibrate_command(
     """
     if method not in METHODS:
         raise ConfigError(f"--method {method!r}: one of {', '.join(METHODS)}")
+    if ranks > 1:
+        # the specimens are poured by insert/pack inside the test decks, and insert/pack places
+        # no grain across a boundary between ranks: a wheel bed so placed kept a loose band there
+        raise ConfigError(f"--ranks {ranks}: calibration runs each case on 1 rank. LIGGGHTS' insert/pack "
+                          "places no grain across a boundary between ranks, and a bed placed so on 2 ranks "
+                          "kept a loose band there (docs/resolution.md, \"Beds settled on 2 ranks\"); the "
+                          "specimens' would bias the bulk density and the shear. Run cases side by side with --jobs.")
     material = Path(material) if material is not None else shipped.material_path()
     mat = load_material(material)
     assignments = list(assignments or [])
