@@ -14,8 +14,11 @@ FIELD=VALUE after it changes a field of the fidelity preset, as `wheel-run
 --set` does (e.g. stiffness_scales_with_gravity=true for the E ~ g soil).
 
 usage: python tests/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed] [scaled|lab] [FIELD=VALUE ...]
+
+PROBE_SLOTS (default 2) is how many of its LIGGGHTS cases run at once.
 """
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -38,7 +41,7 @@ settings = settings_for(fidelity, normal_stresses=stresses, gravity=gravity, see
                         shear_velocity=lab.shear_velocity / clock, servo_vel_cap=lab.servo_vel_cap / clock,
                         consolidate_time=lab.consolidate_time * clock, output_every=lab.output_every * clock)
 # for_fidelity: the preset's grain entry and its measured lunar k_c (cohesion.measured_at), if any
-ev = evaluate(load_material(Path(material_file)).for_fidelity(fidelity), settings, Path(out), Slots(2), LaunchProfile(ranks=1, timeout_s=7200))
+ev = evaluate(load_material(Path(material_file)).for_fidelity(fidelity), settings, Path(out), Slots(int(os.environ.get("PROBE_SLOTS", "2"))), LaunchProfile(ranks=1, timeout_s=7200))
 fit = ev.peak_fit
 print(json.dumps({"gravity": gravity, "rate": rate, "overrides": sys.argv[7:],
                   "youngs_modulus": settings.youngs_modulus, "shear_velocity": settings.shear_velocity,
