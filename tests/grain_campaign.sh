@@ -1,7 +1,6 @@
 #!/bin/bash
 # The 3.5 mm convergence runs of issue 14 (docs/resolution.md), one seed at a
-# time: each seed's lunar target and its GSL Earth test side by side, so that a
-# session that ends midway leaves whole pairs. A script, not a test.
+# time: each seed's lunar target, then its GSL Earth test. A script, not a test.
 #
 #   bash tests/grain_campaign.sh [SEED ...]     # default: 1 2 3 4, then the whole study and its figures
 #   bash tests/grain_campaign.sh compare SEED ...   # compare the finished seeds named, print their point
@@ -16,7 +15,7 @@
 set -euo pipefail
 MAIN=$(cd "$(dirname "$0")/.." && pwd)
 PIN=${PIN:-/work/pin}
-COMMIT=0bb4ead
+COMMIT=f62c163
 OUT=$MAIN/docs/resolution/grain-3.5mm
 STUDY=$PIN/studies/convergence/grain-3.5mm.yaml
 [ -d "$PIN" ] || git -C "$MAIN" worktree add --detach "$PIN" "$COMMIT"
@@ -27,11 +26,12 @@ gslrun() {  # gslrun ARGS: the pinned code, its templates, the shared bed cache
   (cd "$PIN" && GSLRUN_BED_CACHE="$MAIN/runs/beds" PYTHONPATH="$PIN" "$MAIN/.venv/bin/python" -c \
     "from gslrun import cli; cli.app()" "$@")
 }
-# 1 rank a run, a seed's target and Earth test side by side: the protocol of the 10, 7 and
-# 5 mm studies. Not 2 ranks: a bed settled on 2 ranks has a loose band where the ranks
-# meet (docs/resolution.md, "Beds settled on 2 ranks"), and a bed's key does not hold
-# its rank count, so the cache must hold 1-rank beds only.
-sweep() { gslrun sweep "$1" -j 2 --ranks 1 --timeout 14400 --output "$OUT"; }
+# 2 ranks a run, one run at a time. On 1 rank a 3.5 mm seed's target side (bed and run) took
+# some 3.5 h, more than a session (its 257k-grain processes ran at two thirds of the 2-rank
+# throughput per core); since 0a47f8f a bed poured on 2 ranks has its grains placed on one
+# (no loose band where the ranks meet), and since 840d704 the wheel deck is cut across the
+# width (both ranks busy); docs/resolution.md, "The 3.5 mm runs".
+sweep() { gslrun sweep "$1" -j 1 --ranks 2 --timeout 14400 --output "$OUT"; }
 whole_study_back() {  # the folder's study.yaml is the whole study's (a seed's sweep wrote its own)
   git -C "$MAIN" checkout HEAD -- docs/resolution/grain-3.5mm/study.yaml 2>/dev/null || true
 }
