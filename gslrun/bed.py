@@ -99,7 +99,7 @@ class Bed:
 def deck_fingerprint() -> str:
     """Hash of the templates a bed is made with: an edited deck settles anew."""
     root = decks.templates_dir()
-    texts = {name: (root / name).read_text() for name in ("bed_insert.j2", "bed_settle.j2", "contact_model.j2")
+    texts = {name: (root / name).read_text() for name in ("bed_grains.j2", "bed_insert.j2", "bed_settle.j2", "contact_model.j2")
              if (root / name).is_file()}
     return stable_hash(texts)
 

@@ -19,7 +19,7 @@ idle part of the time.
 """
 from __future__ import annotations
 
-__all__ = ["MIN_SLAB_CUTOFFS", "wheel_grid"]
+__all__ = ["MIN_SLAB_CUTOFFS", "wheel_grid", "wheel_grid_for"]
 
 #: The thinnest y slab, in neighbour cutoffs (largest grain diameter plus the skin):
 #: a slab then has at most 2/3 of its own grains again as ghosts across its two faces.
@@ -35,3 +35,8 @@ def wheel_grid(ranks: int, bed_width: float, cutoff: float, windowed: bool) -> t
     across = max(p for p in range(1, ranks + 1)
                  if ranks % p == 0 and (p == 1 or bed_width / p >= MIN_SLAB_CUTOFFS * cutoff))
     return (ranks // across, across, 1)
+
+
+def wheel_grid_for(fidelity, ranks: int, bed_width: float, windowed: bool) -> tuple[int, int, int]:
+    """:func:`wheel_grid` with the fidelity's neighbour cutoff (largest grain diameter plus the skin)."""
+    return wheel_grid(ranks, bed_width, 2 * fidelity.max_radius + fidelity.skin, windowed)

@@ -176,22 +176,28 @@ def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
         bed = beds.get(key) or beds.setdefault(key, _bed(spec, ranks, measured))
         dt = fid.timestep(mat.grain_density, mat.poisson_ratio, run.gravity)
         steps = (_steps(run.sink_time, dt) if run.sink_time > 0 else 1) + _steps(run.drive_time, dt)
-        in_scene = resident_grains(fid, run, bed)
-        hours = core_hours(in_scene * steps, ranks, measured) / busy_share(fid, run, bed, ranks)
+        window = _window(fid, run, bed)
+        in_scene = resident_grains(fid, run, bed, window)
+        hours = core_hours(in_scene * steps, ranks, measured) / busy_share(fid, run, bed, ranks, window)
         # memory: the deck reads the whole bed before it parks the far field
         out.append(RunEstimate(label, in_scene, steps, memory_per_rank(bed.grains, ranks, measured),
                                hours, hours / max(1, ranks), bed))
     return out
 
 
-def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> int:
-    """Grains in the scene while the wheel drives: the bed's, or with a parked
-    far field the share of them in the window, its shells and one slab."""
+def _window(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> dict | None:
+    """The run's frozen-far-field window, as the wheel deck sets it (None: all active)."""
     from .wheel_run import CHUNK_TIME, freeze_window
 
     wheel = _wheel(run)
-    window = freeze_window(fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME,
-                           fid.start_x(wheel), bed.dims.length)
+    return freeze_window(fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME,
+                         fid.start_x(wheel), bed.dims.length)
+
+
+def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate, window: dict | None = None) -> int:
+    """Grains in the scene while the wheel drives: the bed's, or with a parked
+    far field the share of them in the window, its shells and one slab."""
+    window = window if window is not None else _window(fid, run, bed)
     if window is None or window["park"] is None:
         return bed.grains
     park = window["park"]
@@ -199,7 +205,7 @@ def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> int:
     return int(round(bed.grains * min(1.0, length / bed.dims.length)))
 
 
-def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int) -> float:
+def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int, window: dict | None = None) -> float:
     """The share of a run's ranks with grains to work on at a time.
 
     1, unless a frozen far field's window travels through more slabs along x
@@ -208,15 +214,12 @@ def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int) -> flo
     one, of the px slabs, and the ranks of the others wait, burning their
     core-hours all the same.
     """
-    from .decomposition import wheel_grid
-    from .wheel_run import CHUNK_TIME, freeze_window
+    from .decomposition import wheel_grid_for
 
-    wheel = _wheel(run)
-    window = freeze_window(fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME,
-                           fid.start_x(wheel), bed.dims.length)
+    window = window if window is not None else _window(fid, run, bed)
     if window is None:
         return 1.0
-    px, _, _ = wheel_grid(ranks, bed.dims.width, 2 * fid.max_radius + fid.skin, windowed=True)
+    px, _, _ = wheel_grid_for(fid, ranks, bed.dims.width, windowed=True)
     if px == 1:
         return 1.0
     shells = 2 * window["park"]["shell"] if window["park"] else 0.0

@@ -26,7 +26,7 @@ import pandas as pd
 from . import decks
 from .bed import Bed, BedSpec
 from .bedcache import get_bed
-from .decomposition import wheel_grid
+from .decomposition import wheel_grid_for
 from .engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck, tail
 from .errors import ConfigError, ParseError, SolverBlowUp, SolverError, SolverTimeout
 from .fidelity import Fidelity
@@ -179,7 +179,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, ranks: in
     max_lost = spec.max_lost_grains if spec.max_lost_grains is not None else max(5, int(0.001 * n_grains))
     freeze = freeze_window(fid, wheel, v_rim, chunk_steps * dt, x0, length)
     return {
-        "processor_grid": wheel_grid(ranks, dims["width"], 2 * fid.max_radius + fid.skin, freeze is not None),
+        "processor_grid": wheel_grid_for(fid, ranks, dims["width"], windowed=freeze is not None),
         "restart": str(bed.restart),
         "contact": decks.scene_contact(mat, fid, spec.gravity),
         "gravity": spec.gravity,
