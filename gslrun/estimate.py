@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from .bed import BedSpec, settle_context
 from .fidelity import BedDims, Fidelity
@@ -185,6 +186,10 @@ def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
     return out
 
 
+#: "Not given": the window is computed from the run (None is a window too: all grains active).
+_UNSET: Any = object()
+
+
 def _window(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> dict | None:
     """The run's frozen-far-field window, as the wheel deck sets it (None: all active)."""
     from .wheel_run import CHUNK_TIME, freeze_window
@@ -194,10 +199,10 @@ def _window(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> dict | None:
                          fid.start_x(wheel), bed.dims.length)
 
 
-def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate, window: dict | None = None) -> int:
+def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate, window: dict | None = _UNSET) -> int:
     """Grains in the scene while the wheel drives: the bed's, or with a parked
     far field the share of them in the window, its shells and one slab."""
-    window = window if window is not None else _window(fid, run, bed)
+    window = _window(fid, run, bed) if window is _UNSET else window
     if window is None or window["park"] is None:
         return bed.grains
     park = window["park"]
@@ -205,7 +210,7 @@ def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate, window: dict 
     return int(round(bed.grains * min(1.0, length / bed.dims.length)))
 
 
-def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int, window: dict | None = None) -> float:
+def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int, window: dict | None = _UNSET) -> float:
     """The share of a run's ranks with grains to work on at a time.
 
     1, unless a frozen far field's window travels through more slabs along x
@@ -216,7 +221,7 @@ def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int, window
     """
     from .decomposition import wheel_grid_for
 
-    window = window if window is not None else _window(fid, run, bed)
+    window = _window(fid, run, bed) if window is _UNSET else window
     if window is None:
         return 1.0
     px, _, _ = wheel_grid_for(fid, ranks, bed.dims.width, windowed=True)
