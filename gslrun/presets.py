@@ -1,4 +1,4 @@
-"""The fidelity presets: tiny, quick, standard and reference (``paper`` is in paper_scene.py).
+"""The fidelity presets: tiny, quick, standard, fine and reference (``paper`` is in paper_scene.py).
 
 Registered into :data:`gslrun.fidelity.PRESETS` when the package is imported
 (``gslrun/__init__.py``). The table lives outside ``fidelity.py`` because that
@@ -64,6 +64,12 @@ PRESETS: dict[str, Fidelity] = {
         max_bed_length=1.6,
     ),
     "standard": STANDARD,
+    # Absolute power (issue 14, docs/resolution.md, "Presets chosen from it"): the standard
+    # scene with d = 7 mm grains, the cheapest scene run whose slip, sinkage and power all lie
+    # within 10 % of the grain-size study's converged values; standard's power is about 40 %
+    # high. About 4 times standard's work a run (2.9 times the grains, 1.4 times the steps).
+    # Its soil is the material's own `grains:` entry for 7 mm, where the material has one.
+    "fine": replace(STANDARD, name="fine", particle_radius=0.0035),
     # The finest scene run here (issue 14, docs/resolution.md): the standard scene
     # with the paper's 3.5 mm-diameter parcel, nothing else changed, as the grain-size
     # convergence study runs it. Until 2026-12-23 this was d = 7 mm at E = 2e7 Pa,

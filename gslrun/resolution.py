@@ -37,7 +37,8 @@ PATCH_SINKAGE = 0.0133
 USES = {
     "tiny": "tests",
     "quick": "the demo",
-    "standard": "studies",
+    "standard": "studies (the GSL comparison)",
+    "fine": "absolute slip, sinkage and power",
     "reference": "finest run here",
     "paper": "the paper's scene, clusters",
 }

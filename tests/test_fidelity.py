@@ -18,7 +18,7 @@ def test_rayleigh_time_formula():
     assert expected == pytest.approx(4.655e-4, rel=1e-3)
 
 
-@pytest.mark.parametrize("name", ["tiny", "quick", "standard", "reference"])
+@pytest.mark.parametrize("name", ["tiny", "quick", "standard", "fine", "reference"])
 def test_presets_exist_and_use_the_smallest_grain(name):
     f = get_fidelity(name)
     dt = f.timestep(2890, 0.3)
@@ -27,7 +27,7 @@ def test_presets_exist_and_use_the_smallest_grain(name):
 
 
 def test_presets_get_finer_and_cost_more():
-    radii = [PRESETS[n].particle_radius for n in ("tiny", "quick", "standard", "reference")]
+    radii = [PRESETS[n].particle_radius for n in ("tiny", "quick", "standard", "fine", "reference")]
     assert radii == sorted(radii, reverse=True)
 
 

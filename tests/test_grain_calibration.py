@@ -112,3 +112,13 @@ def test_a_study_runs_on_the_entry_of_its_grain_only(write_study, tmp_path):
     material_file.write_text(yaml.safe_dump(data))
     on_quick = load_study(write_study({"fidelity": "quick"}, name="quick.yaml"))
     assert on_quick.material.soil_soil.rolling_friction == load_material(material_path()).soil_soil.rolling_friction
+
+
+def test_the_fine_preset_runs_on_the_shipped_7mm_entry():
+    # the `fine` preset is chosen for its absolute figures, which rest on its own calibrated soil
+    from gslrun.fidelity import get_fidelity
+    shipped = load_material(material_path())
+    fine = shipped.for_fidelity(get_fidelity("fine"))
+    assert fine is not shipped
+    assert fine.cohesion_energy_density == 2.2e5  # the 7 mm entry's, not the top level's 1.94e5
+    assert shipped.for_fidelity(get_fidelity("standard")).cohesion_energy_density == shipped.cohesion_energy_density

@@ -32,8 +32,8 @@ def test_paper_preset_has_the_papers_grain_diameter_and_box():
 def test_existing_presets_keep_their_grain_radius():
     # running studies are keyed by these values: they must not move by accident
     # (`reference` moved on purpose on 2026-12-23, from 7 mm grains to the paper's 3.5 mm)
-    radii = {n: PRESETS[n].particle_radius for n in ("tiny", "quick", "standard", "reference")}
-    assert radii == {"tiny": 0.0065, "quick": 0.006, "standard": 0.005, "reference": 0.00175}
+    radii = {n: PRESETS[n].particle_radius for n in ("tiny", "quick", "standard", "fine", "reference")}
+    assert radii == {"tiny": 0.0065, "quick": 0.006, "standard": 0.005, "fine": 0.0035, "reference": 0.00175}
 
 
 def test_a_segment_keeps_the_grain_and_time_step_on_a_small_bed():

@@ -24,7 +24,7 @@ def test_grain_sizes_are_diameters():
     assert rows.loc["paper", "grain_diameter"] == pytest.approx(PAPER_GRAIN_DIAMETER)
     assert rows.loc["reference", "over_paper_grain"] == pytest.approx(1.0)
     assert rows.loc["reference", "grouser_over_d"] > 2  # the paper's parcel in the standard's box
-    assert list(rows.index) == ["tiny", "quick", "standard", "reference", "paper"]  # coarsest first
+    assert list(rows.index) == ["tiny", "quick", "standard", "fine", "reference", "paper"]  # coarsest first
 
 
 def test_the_papers_wheel_in_paper_grains():

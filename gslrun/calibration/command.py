@@ -80,7 +80,7 @@ def calibrate_command(
              "Default: the shipped FJS-1 (studies/materials/fjs1.yaml)."),
     fidelity: str = typer.Option(
         "standard", "--fidelity", "-f",
-        help="Fidelity preset of the wheel runs (tiny, quick, standard, reference): the tests use its "
+        help="Fidelity preset of the wheel runs (tiny, quick, standard, fine, reference, paper): the tests use its "
              "grain size and Young's modulus, since cohesion and rolling resistance do not scale "
              "exactly with grain size."),
     grain_diameter: Optional[float] = typer.Option(
