@@ -6,7 +6,9 @@ Reads the per-size points (tests/convergence_table.py --csv), fits each of
 the lunar target's steady slip, sinkage and power with gslrun.convergence
 (a weighted line in d, SE = sd / sqrt(seeds)), and prints, per quantity, the
 points, the fit, the converged value and each size's offset from it with
-2 SE. ``--without`` leaves sizes out (to see what one point does).
+2 SE; then whether the GSL slip difference (Earth test against lunar run)
+depends on d (issue 14 item 4: a resolved slope says it does). ``--without``
+leaves sizes out (to see what one point does).
 """
 import math
 import sys
@@ -45,13 +47,25 @@ def report(points: pd.DataFrame) -> list[str]:
     return lines
 
 
+def gsl_report(points: pd.DataFrame) -> list[str]:
+    """The GSL slip difference against d: the same weighted line, its SE the study's own 2 SE / 2."""
+    pts = [Point(r.grain_diameter_mm / 1e3, r.gsl_slip_diff, r.gsl_slip_diff_2se / 2) for _, r in points.iterrows()]
+    fit = converged_value(pts)
+    verdict = "resolved: the law's agreement depends on d" if fit.trend else "not resolved"
+    return ["### GSL slip difference against d", "",
+            f"Slope {fit.slope / 1e3:+.4g} per mm of d (2 SE {2 * fit.slope_se / 1e3:.2g}), {verdict}; "
+            f"weighted mean {fit.value:+.4g} +- {2 * fit.se:.2g} (2 SE); reduced chi^2 of the line {fit.reduced_chi2:.2f}.",
+            "", "| d [mm] | GSL slip difference (2 SE) |", "|---|---|"] + \
+           [f"| {1e3 * p.diameter:.1f} | {p.mean:+.4g} ({2 * p.se:.2g}) |" for p in pts] + [""]
+
+
 def main(args: list[str]) -> None:
     path, rest = args[0], args[1:]
     points = pd.read_csv(path)
     if rest[:1] == ["--without"]:
         drop = [float(x) for x in rest[1:]]
         points = points[~points["grain_diameter_mm"].isin(drop)]
-    print("\n".join(report(points)))
+    print("\n".join(report(points) + gsl_report(points)))
 
 
 if __name__ == "__main__":
