@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from paired_targets import targets  # noqa: E402
+from paired_targets import mean_2se, paired_differences  # noqa: E402
 
 MASSES = (1.5, 3.0, 6.0)  # kg, the studies' wheels
 WIDTH, DIAMETER = 0.080, 0.150  # m, the paper's wheel: p = M g / (B D) on the nominal patch
@@ -34,18 +34,14 @@ def added_error(runs: Path) -> pd.DataFrame:
     rows = []
     for mass in MASSES:
         label = f"{mass:g}kg"
-        fixed, similar = targets(runs / f"mass-{label}-fixed"), targets(runs / f"mass-{label}-similar")
-        pairs = pd.DataFrame([{"omega": k[0], "theta": k[1], **{m: similar[k][m] - fixed[k][m] for m in PANELS}}
-                              for k in sorted(set(fixed) & set(similar))])
+        pairs = paired_differences(runs / f"mass-{label}-similar", runs / f"mass-{label}-fixed")
         if pairs.empty:
             raise SystemExit(f"{runs}: no paired target runs for the {label} studies")
         for (omega, theta), group in pairs.groupby(["omega", "theta"]):
             row = {"mass": mass, "c_over_p": COHESION / (mass * MOON_G / (WIDTH * DIAMETER)),
                    "omega": omega, "theta": theta, "seeds": len(group)}
             for m, (_, scale) in PANELS.items():
-                values = scale * group[m]
-                row[m] = values.mean()
-                row[f"{m}_2se"] = 2 * values.std(ddof=1) / math.sqrt(len(values)) if len(values) > 1 else math.nan
+                row[m], row[f"{m}_2se"] = mean_2se(scale * group[m])
             rows.append(row)
     return pd.DataFrame(rows)
 

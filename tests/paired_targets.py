@@ -29,19 +29,29 @@ def targets(out: Path) -> dict[tuple[float, float, int], dict[str, float]]:
             for kind, _, _, meta, series, _ in finished_runs(out) if kind == "target"}
 
 
-def main(a: Path, b: Path) -> None:
+def paired_differences(a: Path, b: Path) -> pd.DataFrame:
+    """One row per seed pair: omega, theta and A's target minus B's, per metric."""
     ta, tb = targets(a), targets(b)
-    pairs = pd.DataFrame([{"omega": k[0], "theta": k[1], **{m: ta[k][m] - tb[k][m] for m in METRICS}}
-                          for k in sorted(set(ta) & set(tb))])
+    return pd.DataFrame([{"omega": k[0], "theta": k[1], **{m: ta[k][m] - tb[k][m] for m in METRICS}}
+                         for k in sorted(set(ta) & set(tb))])
+
+
+def mean_2se(values: pd.Series) -> tuple[float, float]:
+    """The mean of paired differences and its 2 SE (nan from one pair)."""
+    half = 2 * values.std(ddof=1) / math.sqrt(len(values)) if len(values) > 1 else math.nan
+    return values.mean(), abs(half)
+
+
+def main(a: Path, b: Path) -> None:
+    pairs = paired_differences(a, b)
     print(f"{a.name} minus {b.name}, target runs paired by seed ({len(pairs)} pairs)\n")
     print("| omega | theta | seeds | " + " | ".join(f"{name} diff +- 2 SE" for name, _, _ in METRICS.values()) + " |")
     print("|---|---|---|" + "---|" * len(METRICS))
     for (omega, theta), group in pairs.groupby(["omega", "theta"]):
         cells = []
         for m, (_, scale, fmt) in METRICS.items():
-            values = scale * group[m]
-            half = 2 * values.std(ddof=1) / math.sqrt(len(values)) if len(values) > 1 else math.nan
-            cells.append(f"{fmt.format(values.mean())} +- {abs(half):.2g}")
+            mean, half = mean_2se(scale * group[m])
+            cells.append(f"{fmt.format(mean)} +- {half:.2g}")
         print(f"| {omega / math.pi:g}pi | {theta:+g} | {len(group)} | " + " | ".join(cells) + " |")
 
 
