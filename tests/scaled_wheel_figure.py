@@ -54,7 +54,7 @@ def main(out: Path, figure: Path) -> None:
             ax.errorbar([p[0] for p in points], [p[1] for p in points], yerr=[p[2] for p in points],
                         fmt="o", capsize=3, label=label)
     titles = ("GSL steady slip error (prediction - target)", "slip error added by the scaled wheel",
-              "sinkage error added by the scaled wheel [mm]")
+              "sinkage added by the scaled wheel [mm] (< 0: rim higher)")
     for ax, title in zip(axes, titles):
         ax.axhline(0, color="0.5", lw=0.8)
         ax.set_xlabel("test wheel's grouser height / grain diameter")
