@@ -9,7 +9,6 @@ of gslrun.convergence (dashed) and the converged value with its 2 SE (the
 band), i.e. the fit of tests/convergence_fit.py and the points it rests on.
 The last panel is the cost: the median solver CPU seconds of a lunar run.
 """
-import math
 import sys
 from pathlib import Path
 
@@ -20,15 +19,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from gslrun.convergence import Point, converged_value
+from convergence_fit import gsl_points, quantity_points
+from gslrun.convergence import converged_value
 
 GROUSER_MM = 8.5  # the paper's wheel (Sec. 3.3), the wheel of studies/convergence/*.yaml
 
-PANELS = [  # csv mean column, its SE (sd / sqrt(seeds) or a 2 SE column halved), label
-    ("slip_mean", lambda r: r.slip_sd / math.sqrt(r.seeds), "steady slip"),
-    ("sinkage_mm_mean", lambda r: r.sinkage_mm_sd / math.sqrt(r.seeds), "steady sinkage [mm]"),
-    ("power_w_mean", lambda r: r.power_w_sd / math.sqrt(r.seeds), "steady power [W]"),
-    ("gsl_slip_diff", lambda r: r.gsl_slip_diff_2se / 2, "GSL slip difference (Earth test - lunar)"),
+PANELS = [  # the points of each panel (tests/convergence_fit.py's), their label
+    (lambda points: quantity_points(points, "slip"), "steady slip"),
+    (lambda points: quantity_points(points, "sinkage_mm"), "steady sinkage [mm]"),
+    (lambda points: quantity_points(points, "power_w"), "steady power [W]"),
+    (gsl_points, "GSL slip difference (Earth test - lunar)"),
 ]
 
 
@@ -37,8 +37,8 @@ def main(csv: Path, figure: Path) -> None:
     ratio = GROUSER_MM / points["grain_diameter_mm"]
     fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
     d_line = np.linspace(0.0, points["grain_diameter_mm"].max(), 50)
-    for ax, (column, se_of, label) in zip(axes.flat, PANELS):
-        pts = [Point(r.grain_diameter_mm / 1e3, getattr(r, column), se_of(r)) for r in points.itertuples()]
+    for ax, (points_of, label) in zip(axes.flat, PANELS):
+        pts = points_of(points)
         fit = converged_value(pts)
         ax.errorbar(ratio, [p.mean for p in pts], yerr=[2 * p.se for p in pts], fmt="o", capsize=3, color="C0",
                     label="mean over seeds +- 2 SE")
@@ -48,9 +48,8 @@ def main(csv: Path, figure: Path) -> None:
         ax.axhspan(fit.value - 2 * fit.se, fit.value + 2 * fit.se, color="C2", alpha=0.2,
                    label=f"converged {fit.value:+.3g} +- {2 * fit.se:.2g}" + (" (line at d=0)" if fit.trend else
                                                                               " (weighted mean)"))
-        for x, r in zip(ratio, points.itertuples()):
-            ax.annotate(f"{r.grain_diameter_mm:g} mm", (x, getattr(r, column)), textcoords="offset points",
-                        xytext=(6, 4), fontsize=7)
+        for x, p in zip(ratio, pts):
+            ax.annotate(f"{1e3 * p.diameter:g} mm", (x, p.mean), textcoords="offset points", xytext=(6, 4), fontsize=7)
         ax.set_xlim(0.5, ratio.max() + 0.4)
         ax.set_title(label, fontsize=10)
         ax.legend(fontsize=7)

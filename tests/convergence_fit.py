@@ -24,11 +24,21 @@ QUANTITIES = {  # column stem, label, unit, relative offsets
 }
 
 
+def quantity_points(points: pd.DataFrame, stem: str) -> list[Point]:
+    """One size a row: the lunar target's mean of STEM over its seeds, SE = sd / sqrt(seeds)."""
+    return [Point(r.grain_diameter_mm / 1e3, r[f"{stem}_mean"], r[f"{stem}_sd"] / math.sqrt(r.seeds))
+            for _, r in points.iterrows()]
+
+
+def gsl_points(points: pd.DataFrame) -> list[Point]:
+    """One size a row: the GSL slip difference, its SE the study's own 2 SE / 2."""
+    return [Point(r.grain_diameter_mm / 1e3, r.gsl_slip_diff, r.gsl_slip_diff_2se / 2) for _, r in points.iterrows()]
+
+
 def report(points: pd.DataFrame) -> list[str]:
     lines = []
     for stem, (label, unit, relative) in QUANTITIES.items():
-        pts = [Point(r.grain_diameter_mm / 1e3, r[f"{stem}_mean"], r[f"{stem}_sd"] / math.sqrt(r.seeds))
-               for _, r in points.iterrows()]
+        pts = quantity_points(points, stem)
         fit = converged_value(pts)
         verdict = (f"trend resolved (slope {fit.slope / 1e3:+.4g} {unit} per mm of d, 2 SE {2 * fit.slope_se / 1e3:.2g}): "
                    f"the extrapolation to d -> 0" if fit.trend else
@@ -49,7 +59,7 @@ def report(points: pd.DataFrame) -> list[str]:
 
 def gsl_report(points: pd.DataFrame) -> list[str]:
     """The GSL slip difference against d: the same weighted line, its SE the study's own 2 SE / 2."""
-    pts = [Point(r.grain_diameter_mm / 1e3, r.gsl_slip_diff, r.gsl_slip_diff_2se / 2) for _, r in points.iterrows()]
+    pts = gsl_points(points)
     fit = converged_value(pts)
     verdict = "resolved: the law's agreement depends on d" if fit.trend else "not resolved"
     return ["### GSL slip difference against d", "",

@@ -15,7 +15,6 @@ cost of one run of each kind (medians over its runs under STUDY_OUT/runs:
 grains, particle-steps, solver CPU s of the deck, wall s its bed took to
 settle). Quoted in docs/scaled-wheels.md.
 """
-import json
 import math
 import sys
 from pathlib import Path
@@ -23,6 +22,7 @@ from pathlib import Path
 import pandas as pd
 
 from paired_targets import mean_2se
+from steady_counts import finished_runs
 
 METRICS = {"s": ("slip", 1.0, "{:+.3f}"), "h": ("sinkage mm", 1e3, "{:+.2f}"), "P": ("power W", 1.0, "{:+.3f}")}
 
@@ -39,16 +39,10 @@ def added_error(errors: pd.DataFrame, control: str) -> pd.DataFrame:
 
 def run_costs(out: Path) -> pd.DataFrame:
     """One row per finished run: its kind (target or a method's name) and what it cost."""
-    rows = []
-    for folder in sorted((out / "runs").iterdir()):
-        try:
-            kind = json.loads((folder / "spec.json").read_text())["label"].split()[0]
-            meta = json.loads((folder / "meta.json").read_text())
-        except (OSError, ValueError, KeyError, IndexError):
-            continue  # not a finished run
-        rows.append({"kind": kind, "grains": meta["particle_count"], "particle_steps": meta["drive"]["particle_steps"],
-                     "solver_cpu_s": meta["solver_cpu_time_s"], "bed_settle_s": meta["bed"]["settle_wall_time_s"]})
-    return pd.DataFrame(rows)
+    return pd.DataFrame([{"kind": kind, "grains": meta["particle_count"],
+                          "particle_steps": meta["drive"]["particle_steps"],
+                          "solver_cpu_s": meta["solver_cpu_time_s"], "bed_settle_s": meta["bed"]["settle_wall_time_s"]}
+                         for kind, _, _, meta, _, _ in finished_runs(out)])
 
 
 def main(out: Path, control: str = "gsl") -> None:

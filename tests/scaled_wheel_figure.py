@@ -6,10 +6,9 @@ Left: each test's steady slip difference (prediction minus lunar target)
 with 2 SE over the seeds, from report/steady_differences.csv. Middle and
 right: what the scaled test adds to the control's (gamma = 1) error in slip
 and in sinkage, paired by seed (tests/scaled_vs_control.py). The x axis is
-the test wheel's grouser height over the grain diameter, read from a run's
-meta.json (the wheel and the fidelity) and the method's gamma.
+each test wheel's grouser height over the grain diameter, read from its
+runs' meta.json (the wheel and the fidelity).
 """
-import json
 import math
 import sys
 from pathlib import Path
@@ -22,17 +21,13 @@ import pandas as pd
 
 from paired_targets import mean_2se
 from scaled_vs_control import added_error
+from steady_counts import finished_runs
 
 
-def gamma_of(method: str) -> float:
-    """gsl -> 1, gsl_g0.75 -> 0.75 (the names scaled_wheels gives its tests)."""
-    return float(method.split("_g", 1)[1]) if "_g" in method else 1.0
-
-
-def grouser_over_grain(out: Path) -> float:
-    """The full-size wheel's grouser height over the grain diameter: the tallest grouser of the finished runs."""
-    inputs = [json.loads(f.read_text())["inputs"] for f in (out / "runs").glob("*/meta.json")]
-    return max(i["wheel"]["grouser_height"] / (2 * i["fidelity"]["particle_radius"]) for i in inputs)
+def grouser_over_grain(out: Path) -> dict[str, float]:
+    """Each test's wheel's grouser height over the grain diameter, from its finished runs' inputs."""
+    return {kind: meta["inputs"]["wheel"]["grouser_height"] / (2 * meta["inputs"]["fidelity"]["particle_radius"])
+            for kind, _, _, meta, _, _ in finished_runs(out) if kind != "target"}
 
 
 def main(out: Path, figure: Path) -> None:
@@ -46,11 +41,11 @@ def main(out: Path, figure: Path) -> None:
         label = f"omega = {omega / math.pi:g} pi, theta = {theta:+g} deg"
         shift = 0.02 * (i - (len(conditions) - 1) / 2)  # side by side, not on top
         rows = steady[(steady["omega"] == omega) & (steady["theta_deg"] == theta) & (steady["metric"] == "s")]
-        x = [ratio * gamma_of(m) + shift for m in rows["method"]]
+        x = [ratio[m] + shift for m in rows["method"]]
         axes[0].errorbar(x, rows["steady_diff"], yerr=rows[half], fmt="o", capsize=3, label=label)
         for ax, metric, scale in ((axes[1], "s", 1.0), (axes[2], "h", 1e3)):
             cond = added[(added["omega"] == omega) & (added["theta_deg"] == theta) & (added["metric"] == metric)]
-            points = [(ratio * gamma_of(m) + shift, *mean_2se(scale * g["added"])) for m, g in cond.groupby("method")]
+            points = [(ratio[m] + shift, *mean_2se(scale * g["added"])) for m, g in cond.groupby("method")]
             ax.errorbar([p[0] for p in points], [p[1] for p in points], yerr=[p[2] for p in points],
                         fmt="o", capsize=3, label=label)
     titles = ("GSL steady slip error (prediction - target)", "slip error added by the scaled wheel",

@@ -22,7 +22,7 @@ import typer
 
 from ..engine import LaunchProfile
 from ..errors import ConfigError
-from ..fidelity import Fidelity, get_fidelity
+from ..fidelity import PRESETS, Fidelity, get_fidelity
 from ..materials import dump_material, load_material
 from .. import shipped
 from ..options import fidelity_with_settings, positive_seconds
@@ -80,7 +80,7 @@ def calibrate_command(
              "Default: the shipped FJS-1 (studies/materials/fjs1.yaml)."),
     fidelity: str = typer.Option(
         "standard", "--fidelity", "-f",
-        help="Fidelity preset of the wheel runs (tiny, quick, standard, fine, reference, paper): the tests use its "
+        help=f"Fidelity preset of the wheel runs ({', '.join(PRESETS)}): the tests use its "
              "grain size and Young's modulus, since cohesion and rolling resistance do not scale "
              "exactly with grain size."),
     grain_diameter: Optional[float] = typer.Option(
