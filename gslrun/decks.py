@@ -6,13 +6,18 @@ that LIGGGHTS would misread.
 """
 from __future__ import annotations
 
+import dataclasses
+import math
+import numbers
 import os
+import re
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import jinja2
 
+from .errors import ConfigError
 from .materials import Material
 from .shipped import shipped_dir
 from .workspace import atomic_write_text
@@ -50,7 +55,47 @@ def _number(value: Any) -> str:
     return f"{float(value):.10g}"
 
 
+#: A word a deck may hold: a keyword, a style or a file name in or below the deck's folder.
+#: LIGGGHTS splits a command at blanks and reads '#', '$', '&' and quotes itself, so a
+#: string outside this set could change a command or add one.
+_DECK_WORD = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.+-]*(/[A-Za-z0-9_][A-Za-z0-9_.+-]*)*")
+
+
+def deck_word(field: str, value: str) -> str:
+    """``value`` if it may stand in a deck as one word, else a ConfigError naming ``field``.
+
+    File names must be relative and stay in the folder the deck runs in.
+    """
+    if (not isinstance(value, str) or not _DECK_WORD.fullmatch(value)
+            or ".." in value.split("/")):
+        raise ConfigError(f"{field}: {value!r} cannot go into a LIGGGHTS deck; it must be a plain "
+                          "relative name (letters, digits, '_', '.', '+', '-', '/'; no '..')")
+    return value
+
+
+def check_context(context: Any, field: str = "deck") -> None:
+    """Refuse any string in a deck context that is not a :func:`deck_word`, and any
+    number that is not finite (LIGGGHTS would read 'nan' or 'inf' as a name)."""
+    if isinstance(context, dict):
+        for key, value in context.items():
+            deck_word(f"{field} key", key)
+            check_context(value, f"{field}.{key}")
+    elif dataclasses.is_dataclass(context) and not isinstance(context, type):
+        for f in dataclasses.fields(context):
+            check_context(getattr(context, f.name), f"{field}.{f.name}")
+    elif isinstance(context, (list, tuple)):
+        for i, value in enumerate(context):
+            check_context(value, f"{field}.{i}")
+    elif isinstance(context, str):
+        deck_word(field, context)
+    elif isinstance(context, numbers.Real) and not math.isfinite(context):
+        raise ConfigError(f"{field}: {context!r} cannot go into a LIGGGHTS deck; it must be finite")
+    elif not (context is None or isinstance(context, numbers.Real)):
+        raise ConfigError(f"{field}: a {type(context).__name__} cannot go into a LIGGGHTS deck")
+
+
 def render_text(template_name: str, context: dict[str, Any]) -> str:
+    check_context(context)  # every value Python hands a deck, whichever template
     template = _environment(str(templates_dir())).get_template(template_name)
     return template.render(**context)
 

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import logging
 import math
+import os
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,6 +47,9 @@ SERIES_CSV = "series.csv"
 META_JSON = "meta.json"
 DECK = "wheel_drive.in"
 STL = "wheel.stl"
+#: The bed's restart file, linked into the case folder: the deck names no path outside it
+#: (a user's folder name in a deck could add commands to it, or break it at a space)
+RESTART = "bed.restart"
 
 
 @dataclass(frozen=True)
@@ -180,7 +185,7 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, ranks: in
     freeze = freeze_window(fid, wheel, v_rim, chunk_steps * dt, x0, length)
     return {
         "processor_grid": wheel_grid_for(fid, ranks, dims["width"], windowed=freeze is not None),
-        "restart": str(bed.restart),
+        "restart": RESTART,
         "contact": decks.scene_contact(mat, fid, spec.gravity),
         "gravity": spec.gravity,
         "theta_deg": spec.theta_deg,
@@ -311,6 +316,7 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     if spec.write_vtk:
         (case_dir / "post").mkdir(exist_ok=True)
     decks.render("wheel_drive.j2", case_dir / DECK, ctx)
+    _link_bed_restart(bed, case_dir)
     for stale in ("series.txt", SERIES_CSV, META_JSON):
         (case_dir / stale).unlink(missing_ok=True)
 
@@ -326,6 +332,7 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
         finally:
             for parked in case_dir.glob("park*.dump"):
                 parked.unlink()  # the parked far field's slabs: scratch, the bed holds them
+            (case_dir / RESTART).unlink(missing_ok=True)  # the bed cache keeps the bed
     log_text = run.stdout_path.read_text(errors="replace")
     facts = parse_log(log_text)
     log_tail = tail(run.stdout_path)
@@ -393,6 +400,17 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     atomic_write_text(case_dir / SERIES_CSV, series.to_csv(index=False, float_format="%.8g"))
     atomic_write_json(case_dir / META_JSON, plain(meta))
     return WheelResult(series=series, metadata=meta, case_dir=case_dir)
+
+
+def _link_bed_restart(bed: Bed, case_dir: Path) -> Path:
+    """Put the bed's restart file into ``case_dir`` under :data:`RESTART`."""
+    link = case_dir / RESTART
+    link.unlink(missing_ok=True)
+    try:
+        os.link(bed.restart, link)  # no copy of a large file
+    except OSError:
+        shutil.copyfile(bed.restart, link)  # the cache is on another file system
+    return link
 
 
 def _sink_record(spec: WheelRunSpec, ctx: dict, totals: dict, sunk: dict) -> dict:
