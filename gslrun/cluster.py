@@ -40,9 +40,20 @@ from .yamlio import load_yaml
 RESERVED = {"partition", "account", "time", "ntasks", "ntasks-per-node", "cpus-per-task", "nodes",
             "mem", "job-name", "output", "error", "dependency", "kill-on-invalid-dep", "array",
             "signal", "open-mode", "wrap"}
-_SBATCH_ARG = re.compile(r"^--([a-z][a-z0-9-]*)(?:=(.+))?$")
-_TIME = re.compile(r"^(?:(\d+)-)?(\d+)(?::(\d+))?(?::(\d+))?$")
-_MEM = re.compile(r"^\d+[KMGT]?$")
+# Every string of a profile ends up in a job script (submitit writes one
+# "#SBATCH --name=value" line per option), so each is held to a strict pattern:
+# a newline would end sbatch's reading of the options (or add one), a blank or a
+# quote would be read by sbatch or the shell. Patterns are matched whole (fullmatch:
+# '$' would let a trailing newline through).
+_SBATCH_ARG = re.compile(r"--([a-z][a-z0-9-]*)(?:=([A-Za-z0-9_.,:=+@%/&|!*\[\]-]+))?")
+_TIME = re.compile(r"(?:(\d+)-)?(\d+)(?::(\d+))?(?::(\d+))?")
+_MEM = re.compile(r"\d+[KMGT]?")
+#: Slurm names (partition, account): letters, digits, '_', '.', '-'; partitions may be a comma list
+_NAME = re.compile(r"[A-Za-z0-9_.-]+")
+_NAMES = re.compile(r"[A-Za-z0-9_.-]+(?:,[A-Za-z0-9_.-]+)*")
+#: one argument of the launcher: no blanks (two arguments are two items) and no quotes
+_ARG = re.compile(r"[A-Za-z0-9_.,:=+@%/-]+")
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 
 
 def time_minutes(value: Any) -> int:
@@ -56,11 +67,18 @@ def time_minutes(value: Any) -> int:
     if isinstance(value, int):
         minutes = value
     elif isinstance(value, str):
-        match = _TIME.match(value.strip())
+        match = _TIME.fullmatch(value.strip())
         if not match:
             raise ValueError(f"{value!r} is not a Slurm time limit (minutes, HH:MM:SS or D-HH:MM:SS)")
         days, first, second, third = match.groups()
         parts = [int(p) for p in (first, second, third) if p is not None]
+        # each field after the first within its clock range: '1:99' is a typo, not 2:39
+        # (MM, MM:SS and HH:MM:SS all leave their first field unbounded)
+        limits = [24, 60, 60] if days is not None else [None, 60, 60]
+        for part, limit in zip(parts, limits):
+            if limit is not None and part >= limit:
+                raise ValueError(f"{value!r} is not a Slurm time limit: {part} is out of range "
+                                 f"(hours < 24 after a day count, minutes and seconds < 60)")
         if days is not None:  # D-HH[:MM[:SS]]
             hours, mins, secs = (parts + [0, 0])[:3]
             seconds = ((int(days) * 24 + hours) * 60 + mins) * 60 + secs
@@ -108,49 +126,84 @@ def time_text(minutes: int) -> str:
 
 
 def _sbatch_arg(text: str) -> str:
-    match = _SBATCH_ARG.match(text.strip())
+    match = _SBATCH_ARG.fullmatch(text)
     if not match:
-        raise ValueError(f"{text!r} is not an sbatch option: write it as --name=value or --flag")
+        raise ValueError(f"{text!r} is not an sbatch option: write it as --name=value or --flag, "
+                         "with no blanks, quotes or '#', '$' in the value")
     if match.group(1) in RESERVED:
         raise ValueError(f"{text!r}: --{match.group(1)} is set by gslrun (use the profile's own field, "
                          "or leave it to gslrun)")
-    return text.strip()
+    return text
 
 
 def _mem(text: str) -> str:
-    if not _MEM.match(text):
+    if not _MEM.fullmatch(text):
         raise ValueError(f"{text!r} is not an sbatch memory size such as 4000, 8G or 512M")
     return text
 
 
+def _matching(pattern: re.Pattern, what: str):
+    def check(text: str) -> str:
+        if not pattern.fullmatch(text):
+            raise ValueError(f"{text!r} is not {what}")
+        return text
+    return check
+
+
 def _line(text: str) -> str:
-    if "\n" in text:
+    if "\n" in text or "\r" in text:
         raise ValueError("one shell line per item")
+    if _CONTROL.search(text):
+        raise ValueError(f"{text!r} holds a control character")
     return text
+
+
+def _command(text: str) -> str:
+    if not text.strip():
+        raise ValueError("must not be empty")
+    return _line(text)
+
+
+def check_job_folder(folder: Path, field: str) -> Path:
+    """``folder`` if submitit may name it in a job script (#SBATCH --output=...), else a ConfigError.
+
+    submitit quotes it for the shell, but a line break still ends the options sbatch reads.
+    """
+    if _CONTROL.search(str(folder)):
+        raise ConfigError(f"{field}: the Slurm job folder {str(folder)!r} holds a line break or another "
+                          "control character, which would break the job script; choose another folder")
+    return folder
 
 
 TimeLimit = Annotated[int, pydantic.BeforeValidator(time_minutes)]
 SbatchArg = Annotated[Text, pydantic.AfterValidator(_sbatch_arg)]
 Mem = Annotated[Text, pydantic.AfterValidator(_mem)]
 Line = Annotated[Text, pydantic.AfterValidator(_line)]
+Command = Annotated[Text, pydantic.AfterValidator(_command)]
+Partition = Annotated[Text, pydantic.AfterValidator(_matching(
+    _NAMES, "a Slurm partition name (letters, digits, '_', '.', '-'; several joined by ',')"))]
+Account = Annotated[Text, pydantic.AfterValidator(_matching(
+    _NAME, "a Slurm account name (letters, digits, '_', '.', '-')"))]
+LauncherArg = Annotated[Text, pydantic.AfterValidator(_matching(
+    _ARG, "one launcher argument (no blanks: give two arguments as two items; no quotes, '$' or '#')"))]
 
 
 class ClusterFile(pydantic.BaseModel):
     """The profile file's schema; every field may be left out."""
 
     model_config = pydantic.ConfigDict(extra="forbid")
-    partition: Text | None = None
-    account: Text | None = None
+    partition: Partition | None = None
+    account: Account | None = None
     time: TimeLimit | None = None
     ranks: count(ge=1, le=100_000) | None = None
     cpus_per_rank: count(ge=1, le=1024) | None = None
     nodes: count(ge=1, le=10_000) | None = None
     mem: Mem | None = None
     launcher: Literal["mpirun", "srun"] | None = None
-    launcher_args: list[Text] | None = None
+    launcher_args: list[LauncherArg] | None = None
     sbatch: list[SbatchArg] | None = None
     setup: list[Line] | None = None
-    python: Text | None = None
+    python: Command | None = None
     poll_s: real(gt=0, le=3600) | None = None
 
 
@@ -211,7 +264,7 @@ def load_settings(profile: Path | None = None, **options: Any) -> SlurmSettings:
         merged.update(_checked(raw, str(profile)).model_dump(exclude_none=True))
     for name, value in options.items():
         if value is None or value == [] or value == ():
-            continue
+            continue  # not given (an empty string is given, and refused by the schema)
         flag = "--" + name.replace("_", "-")
         try:
             checked = ClusterFile.model_validate({name: list(value) if isinstance(value, tuple) else value})

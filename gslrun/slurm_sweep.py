@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import bedcache, engine, slurm_jobs, slurm_queue, sweep
-from .cluster import SlurmSettings, time_for_estimate, time_text
+from .cluster import SlurmSettings, check_job_folder, time_for_estimate, time_text
 from .errors import LaunchError
 from .store import CaseState, StoreError
 from .sweep import RunState, Status, SweepSummary
@@ -104,7 +104,8 @@ class SlurmExecutor:
     # ---- the plan -------------------------------------------------------
 
     def job_folder(self, study) -> Path:
-        return Path(self.folder or Path(study.output_dir) / "slurm").resolve()
+        folder = Path(self.folder or Path(study.output_dir) / "slurm").resolve()
+        return check_job_folder(folder, "output")
 
     def launch_profile(self) -> engine.LaunchProfile:
         s = self.settings
