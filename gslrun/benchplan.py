@@ -168,6 +168,15 @@ def load_plan(path: Path) -> BenchPlan:
     knobs = {knob: tuple(_knob_value(base, knob, value, f"{where}: knobs") for value in values)
              for knob, values in parsed.knobs.items()}
     stab = parsed.stability
+    # a value listed twice is one point run (or keyed) twice, or one silently dropped
+    for field, values in [("presets", parsed.presets), ("stability.dt_fractions", stab.dt_fractions),
+                          ("stability.stiffnesses", stab.stiffnesses), ("spread.seeds", parsed.spread.seeds),
+                          ("frozen.windows", parsed.frozen.windows),
+                          *((f"knobs.{knob}", values) for knob, values in knobs.items())]:
+        values = list(values)
+        twice = [v for i, v in enumerate(values) if v in values[:i]]  # ==: 1 and 1.0 are one value
+        if twice:
+            raise ConfigError(f"{where}: {field}: {twice[0]!r} is given twice")
     stability_condition = _stability_condition(stab.condition, conditions, f"{where}: stability.condition")
     spread = []
     for i, scene in enumerate(parsed.spread.scenes):

@@ -87,7 +87,9 @@ MAX_SECONDS = 100.0  # a phase of a run, s of target time
 Omega = Annotated[real(gt=0, le=MAX_OMEGA), pydantic.BeforeValidator(parse_angular_velocity)]
 Slope = Annotated[real(), pydantic.AfterValidator(_slope)]
 Gravity = Annotated[real(gt=0, le=1000), pydantic.BeforeValidator(_gravity)]
-Factor = real(gt=0, le=1000)  # a GSL scale factor
+# a GSL scale factor; bounded both ways, so that no scaled length, time or gravity
+# of a test over- or underflows (gamma^-2 of 1e-300 is inf)
+Factor = real(ge=1e-3, le=1000)
 
 
 class _Strict(pydantic.BaseModel):
@@ -146,11 +148,18 @@ def _drive(value: Any) -> float | dict[float, float]:
     if not value:
         raise ValueError("give one drive time per omega, e.g. {pi: 1.5, 2 pi: 3.0}")
     drives = {}
+    written = {}
     for key, seconds in value.items():
         omega = parse_angular_velocity(key)
         if not 0 < omega <= MAX_OMEGA:
             raise ValueError(f"omega {key!r}: must be greater than 0 and at most {MAX_OMEGA:g} rad/s")
+        # two spellings of one omega ("pi" and 3.14159265359): which would win is a guess
+        twin = next((w for w in drives if same_omega(w, omega)), None)
+        if twin is not None:
+            raise ValueError(f"omega {written[twin]!r} and {key!r} are the same omega ({omega:.10g} rad/s); "
+                             "give its drive time once")
         drives[omega] = _seconds(seconds, f"omega {key}: ")
+        written[omega] = key
     return drives
 
 
@@ -414,8 +423,11 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
         raise ConfigError(f"{path}: seeds.precision: is the precision of the steady GSL slip difference, "
                           "but methods has no gsl test (gsl or scaled_wheels)")
     conditions = _conditions(parsed.conditions)
-    if len(set(conditions)) != len(conditions):
-        raise ConfigError(f"{path}: conditions: the same (omega, theta) is listed twice")
+    # the same omega may be written two ways ("2 pi", 6.283185307): equal within same_omega
+    for i, c in enumerate(conditions):
+        if any(same_omega(c.omega, o.omega) and c.theta_deg == o.theta_deg for o in conditions[:i]):
+            raise ConfigError(f"{path}: conditions: the same (omega, theta) is listed twice: "
+                              f"omega = {_pi_label(c.omega)} rad/s, theta = {c.theta_deg:g} deg")
     if len(set(parsed.seeds)) != len(parsed.seeds):
         raise ConfigError(f"{path}: seeds: a seed is listed twice")
 
@@ -426,7 +438,7 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     for condition in conditions:
         for seed in parsed.seeds:
             target = _target_spec(parsed, condition, seed, fidelity)
-            tests = {m.name: _test_spec(m, target) for m in methods}
+            tests = {m.name: _scaled_test(path, m, target) for m in methods}
             cases.append(Case(condition, seed, target, tests))
     study_checks.check_runs(path, _roles(cases), fidelity)
     warnings = study_checks.slope_warnings(path, (c.theta_deg for c in conditions), material, material_path)
@@ -534,7 +546,11 @@ def _methods(parsed: StudyFile, path: Path) -> list[Method]:
         name = scaled_wheel_name(scaled.gamma)
         if any(m.name == name for m in methods):
             raise ConfigError(f"{path}: methods.scaled_wheels.{i}.gamma: gamma = {scaled.gamma:g} is listed twice")
-        methods.append(Method(name, gsl.ScalingFactors.earth_test(g, beta, scaled.gamma), "gsl"))
+        try:
+            factors = gsl.ScalingFactors.earth_test(g, beta, scaled.gamma)
+        except gsl.ScalingError as err:
+            raise ConfigError(f"{path}: methods.scaled_wheels.{i}: {err}") from None
+        methods.append(Method(name, factors, "gsl"))
     if not methods:
         raise ConfigError(f"{path}: methods: name at least one of {', '.join(METHODS)}, scaled_wheels")
     return methods
@@ -580,6 +596,27 @@ def _target_spec(parsed: StudyFile, condition: Condition, seed: int, fidelity) -
         theta_deg=condition.theta_deg, sink_time=d.sink, drive_time=d.drive_for(condition.omega),
         output_interval=interval, seed=seed, launch_slip=parsed.launch.slip,
     )
+
+
+#: What any run may be, the tests a method scales included: the study's own bounds
+#: on a target (WheelSection, Omega, Seconds), so a scaled value beyond them is refused.
+RUN_BOUNDS = {"gravity": (0, 1000), "mass": (0, 1e5), "diameter": (0, 10), "width": (0, 10),
+              "grouser_height": (0, 1), "grouser_thickness": (0, 1), "omega": (0, MAX_OMEGA),
+              "sink_time": (0, math.inf), "drive_time": (0, math.inf), "output_interval": (0, math.inf)}
+
+
+def _scaled_test(path: Path, method: Method, target: RunSpec) -> RunSpec:
+    """:func:`_test_spec`, with every number of the test finite and within :data:`RUN_BOUNDS`."""
+    where = f"{path}: methods.{method.name}"
+    try:
+        test = _test_spec(method, target)
+    except (OverflowError, ZeroDivisionError):
+        raise ConfigError(f"{where}: the test's condition overflows: its scale factors are too far "
+                          "from 1 for this target") from None
+    except gsl.ScalingError as err:
+        raise ConfigError(f"{where}: {err}") from None
+    study_checks.check_run_numbers(where, test, RUN_BOUNDS)
+    return test
 
 
 def _test_spec(method: Method, target: RunSpec) -> RunSpec:

@@ -63,7 +63,7 @@ def test_pi_expressions():
     ({"conditions": {}}, "conditions", "grid"),
     ({"target": {"gravity": "pluto"}}, "target.gravity", "pluto"),
     ({"durations": {"drive": 0}}, "durations.drive", "greater than 0"),
-    ({"methods": {"gsl": {"alpha": -6}}}, "methods.gsl.alpha", "greater than 0"),
+    ({"methods": {"gsl": {"alpha": -6}}}, "methods.gsl.alpha", "greater than or equal to 0.001"),
     ({"methods": {"magic": {}}}, "methods.magic", "unknown key"),
 ])
 def test_schema_errors_name_the_field(write_study, overrides, field, words):
