@@ -32,6 +32,7 @@ import pandas as pd
 
 from . import units
 from .errors import ConfigError
+from .yamlio import read_input_bytes
 
 #: name -> (quantity in gslrun.units, long names, what it is)
 COLUMNS: dict[str, tuple[str, tuple[str, ...], str]] = {
@@ -44,6 +45,8 @@ COLUMNS: dict[str, tuple[str, tuple[str, ...], str]] = {
 }
 OUTPUTS = ("V", "s", "h", "P", "T")
 MIN_ROWS = 2
+#: a measured test is a time series of a few thousand rows; a larger file is not one
+MAX_CSV_BYTES = 64 * 1024 * 1024
 _HEADER_CELL = re.compile(r"^(?P<name>[^\[\]]*?)\s*(?:\[(?P<unit>[^\[\]]*)\])?$")
 _BY_LONG_NAME = {alias: name for name, (_, aliases, _) in COLUMNS.items() for alias in aliases}
 
@@ -72,10 +75,8 @@ def _column(name: str) -> str | None:
 def read_measured(path: Path) -> MeasuredTest:
     """The measured test in ``path``; a bad file is a ConfigError naming its line and column."""
     path = Path(path)
-    try:
-        data = path.read_bytes()
-    except OSError as err:
-        raise ConfigError(f"{path}: cannot read the measured test: {err.strerror or err}") from None
+    # a regular file of bounded size: a FIFO or /dev/zero given here must not hang the command
+    data = read_input_bytes(path, "measured test (CSV)", MAX_CSV_BYTES)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as err:

@@ -1,7 +1,9 @@
 """Read YAML files with errors that name the file."""
 from __future__ import annotations
 
+import os
 import re
+import stat
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -51,6 +53,131 @@ def _mapping_without_duplicates(loader: _Loader, node: yaml.MappingNode, deep: b
 _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
 
 
+#: An input file is a few kB; these bounds keep a hostile one (a huge file, an alias
+#: "billion laughs", deep nesting) from hanging or exhausting gslrun. The size of a
+#: file counts its aliases expanded, as every reader after the parser sees it.
+MAX_BYTES = 4 * 1024 * 1024
+MAX_NODES = 200_000
+MAX_CHARS = 16 * 1024 * 1024  # of all scalars, aliases expanded: a long string repeated is a bomb too
+MAX_DEPTH = 64
+
+
+def read_input_bytes(path: Path, what: str = "file", limit: int = MAX_BYTES) -> bytes:
+    """The bytes of an input file, refusing what is not a regular file of at most ``limit`` bytes.
+
+    Checked before it is opened: opening a FIFO would wait for a writer, and a
+    device such as /dev/zero never ends.
+    """
+    path = Path(path)
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: cannot read the {what}: file not found") from None
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot read the {what} ({err.strerror})") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise ConfigError(f"{path}: cannot read the {what}: it is a folder, not a file")
+    if not stat.S_ISREG(info.st_mode):
+        raise ConfigError(f"{path}: cannot read the {what}: it is not a regular file (a pipe, socket or "
+                          "device)")
+    if info.st_size > limit:
+        raise ConfigError(f"{path}: {info.st_size:,} bytes is too large for a {what} (at most {limit:,})")
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(limit + 1)  # it may have grown since the stat
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot read the {what} ({err.strerror})") from None
+    if len(data) > limit:
+        raise ConfigError(f"{path}: too large for a {what} (at most {limit:,} bytes)")
+    return data
+
+
+def read_input_text(path: Path, what: str = "file", limit: int = MAX_BYTES, encoding: str = "utf-8") -> str:
+    """:func:`read_input_bytes` decoded; text that is not UTF-8 is refused with its line."""
+    data = read_input_bytes(path, what, limit)
+    try:
+        return data.decode(encoding)
+    except UnicodeDecodeError as err:
+        line = data[:err.start].count(b"\n") + 1
+        raise ConfigError(f"{path}: not UTF-8 text (byte 0x{data[err.start]:02x} on line {line}); "
+                          "save the file as UTF-8") from None
+
+
+def _check_shape(root: yaml.Node, path: Path) -> None:
+    """Refuse a node graph that, aliases expanded, holds more than MAX_NODES nodes or
+    MAX_CHARS characters, or nests deeper than MAX_DEPTH, or an alias that holds itself. Iterative: a deep file
+    must not exhaust Python's stack here."""
+    size: dict[int, int] = {}  # id(node) -> nodes below it, itself included, aliases expanded
+    chars: dict[int, int] = {}  # id(node) -> characters of the scalars below it, aliases expanded
+    depth: dict[int, int] = {}
+    on_path: set[int] = set()
+    stack: list[tuple[yaml.Node, bool, str]] = [(root, False, "")]
+    while stack:
+        node, children_done, field = stack.pop()
+        key = id(node)
+        at = f" at {field if len(field) <= 60 else field[:57] + '...'}" if field else ""
+        if children_done:
+            on_path.discard(key)
+            kids = _children(node)
+            size[key] = 1 + sum(size[id(k)] for k in kids)
+            chars[key] = (len(node.value) if isinstance(node, yaml.ScalarNode)
+                          else sum(chars[id(k)] for k in kids))
+            depth[key] = 1 + max((depth[id(k)] for k in kids), default=0)
+            if size[key] > MAX_NODES or chars[key] > MAX_CHARS:
+                raise ConfigError(f"{path}: more than {MAX_NODES:,} values or {MAX_CHARS:,} characters with "
+                                  f"its aliases (*name) expanded{at} (near line {node.start_mark.line + 1}); "
+                                  "an input file is not that large")
+            if depth[key] > MAX_DEPTH:
+                raise ConfigError(f"{path}: nested more than {MAX_DEPTH} levels deep{at} "
+                                  f"(near line {node.start_mark.line + 1})")
+            continue
+        if key in size:
+            continue  # an alias met again: its size is known
+        if key in on_path:
+            raise ConfigError(f"{path}: an alias holds itself{at} (near line {node.start_mark.line + 1})")
+        on_path.add(key)
+        stack.append((node, True, field))
+        if len(on_path) > MAX_DEPTH + 1:
+            raise ConfigError(f"{path}: nested more than {MAX_DEPTH} levels deep{at} "
+                              f"(near line {node.start_mark.line + 1})")
+        stack.extend((k, False, name) for k, name in _named_children(node, field) if id(k) not in size)
+
+
+def _children(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    if isinstance(node, yaml.MappingNode):
+        return [part for pair in node.value for part in pair]
+    return []
+
+
+def _named_children(node: yaml.Node, field: str) -> list[tuple[yaml.Node, str]]:
+    """:func:`_children` with the field each one is at (``conditions.grid.omega.0``), for messages."""
+    dot = f"{field}." if field else ""
+    if isinstance(node, yaml.SequenceNode):
+        return [(item, f"{dot}{i}") for i, item in enumerate(node.value)]
+    if isinstance(node, yaml.MappingNode):
+        named = []
+        for k, v in node.value:
+            label = k.value if isinstance(k, yaml.ScalarNode) else "?"
+            named += [(k, field), (v, f"{dot}{label}")]
+        return named
+    return []
+
+
+def _load_checked(text: str, path: Path) -> Any:
+    """yaml.load with :func:`_check_shape` between composing the nodes and building values."""
+    loader = _Loader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_shape(node, path)
+        return loader.construct_document(node)
+    finally:
+        loader.dispose()
+
+
 def parse_scalar(text: str) -> Any:
     """One value as a YAML file would read it (``2e7``, ``true``, ``null``, ``fast``)."""
     try:
@@ -72,23 +199,14 @@ def parse_assignments(items: Iterable[str], where: str) -> dict[str, Any]:
 
 def load_yaml(path: Path) -> Any:
     path = Path(path)
+    text = read_input_text(path, "YAML file")
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise ConfigError(f"{path}: is a folder, not a file") from None
-    except UnicodeDecodeError as err:
-        line = err.object[:err.start].count(b"\n") + 1
-        raise ConfigError(f"{path}: not UTF-8 text (byte 0x{err.object[err.start]:02x} on line {line}); "
-                          "save the file as UTF-8") from None
-    except OSError as err:
-        raise ConfigError(f"{path}: cannot read ({err.strerror})") from err
-    try:
-        data = yaml.load(text, Loader=_Loader)
+        data = _load_checked(text, path)
     except yaml.YAMLError as err:
         raise ConfigError(f"{path}: not valid YAML: {err}") from err
-    except (ValueError, OverflowError, RecursionError) as err:  # e.g. a date like 2001-02-30
+    except RecursionError:  # PyYAML's composer recurses once per level
+        raise ConfigError(f"{path}: nested more than {MAX_DEPTH} levels deep") from None
+    except (ValueError, OverflowError) as err:  # e.g. a date like 2001-02-30
         raise ConfigError(f"{path}: not valid YAML: {type(err).__name__}: {err}") from err
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping of keys at the top level")

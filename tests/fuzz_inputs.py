@@ -245,7 +245,7 @@ def study_cases() -> list[Case]:
         ("tab indentation", lambda b: b.replace(b"  mass: 3.0", b"\tmass: 3.0"), ("not valid YAML",)),
         ("impossible date", lambda b: b.replace(b"  sink: 0.2", b"  sink: 2001-02-30"), ("not valid YAML",)),
         ("python tag", lambda b: b + b"x: !!python/object/apply:os.system [ls]\n", ("not valid YAML",)),
-        ("nested 5000 deep", lambda b: b + b"x: " + b"[" * 5000 + b"]" * 5000 + b"\n", ("not valid YAML",)),
+        ("nested 5000 deep", lambda b: b + b"x: " + b"[" * 5000 + b"]" * 5000 + b"\n", ("nested more than",)),
         ("recursive alias", lambda b: b.replace(b"seeds:\n- 1\n", b"seeds: &s [*s]\n"), ("seeds",)),
         ("NUL bytes", lambda b: b + b"\x00\x00\n", (STUDY,)),
     ]

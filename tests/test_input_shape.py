@@ -1,0 +1,129 @@
+"""Issue 36, item 3: an input's size and shape cannot hang or exhaust gslrun.
+
+Alias bombs, deep nesting, huge files and special files (FIFOs, devices,
+folders given as files) are refused within seconds, naming the file.
+"""
+import os
+import threading
+import time
+
+import pytest
+
+from cli_checks import assert_refused, invoke
+from gslrun import yamlio
+from gslrun.errors import ConfigError
+from gslrun.measured import read_measured
+from gslrun.yamlio import load_yaml
+
+
+def _bomb(levels: int = 12, width: int = 10, leaf: str = "x") -> str:
+    """The "billion laughs": each level lists the one below ``width`` times (width^levels values)."""
+    lines = ["name: t", f"a0: &a0 [{', '.join([leaf] * width)}]"]
+    lines += [f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * width)}]" for i in range(1, levels)]
+    return "\n".join(lines) + "\n"
+
+
+def _quickly(call, seconds: float = 5.0):
+    start = time.perf_counter()
+    with pytest.raises(ConfigError) as err:
+        call()
+    assert time.perf_counter() - start < seconds
+    return str(err.value)
+
+
+def test_an_alias_bomb_is_refused_within_seconds(tmp_path):
+    path = tmp_path / "bomb.yaml"
+    path.write_text(_bomb())
+    message = _quickly(lambda: load_yaml(path))
+    assert str(path) in message and "aliases" in message
+
+
+def test_a_long_string_repeated_by_aliases_is_a_bomb_too(tmp_path):
+    path = tmp_path / "bomb.yaml"
+    path.write_text(_bomb(levels=4, leaf="y" * 100_000))  # 1e3 copies of 100 kB: 100 MB expanded
+    assert "characters" in _quickly(lambda: load_yaml(path))
+
+
+def test_an_alias_bomb_in_a_checked_study_field_is_refused_by_the_command(tmp_path):
+    path = tmp_path / "study.yaml"
+    path.write_text(_bomb() + "conditions: {grid: {omega: *a11}}\n")
+    out = tmp_path / "out"
+    start = time.perf_counter()
+    assert_refused(invoke(["sweep", path, "--dry-run", "--output", out], out), str(path), "aliases")
+    assert time.perf_counter() - start < 10
+
+
+def test_aliases_a_file_really_uses_are_fine(tmp_path):
+    path = tmp_path / "ok.yaml"
+    path.write_text("base: &b {mu: 0.3, e: 0.5}\nsoil: *b\nwall: {<<: *b, mu: 0.2}\n")
+    assert load_yaml(path) == {"base": {"mu": 0.3, "e": 0.5}, "soil": {"mu": 0.3, "e": 0.5},
+                               "wall": {"mu": 0.2, "e": 0.5}}
+
+
+def test_an_alias_that_holds_itself_is_refused(tmp_path):
+    path = tmp_path / "self.yaml"
+    path.write_text("a: &a [1, *a]\n")
+    assert "holds itself" in _quickly(lambda: load_yaml(path))
+
+
+@pytest.mark.parametrize("levels", [yamlio.MAX_DEPTH + 5, 5000, 100_000])
+def test_deep_nesting_is_refused(tmp_path, levels):
+    path = tmp_path / "deep.yaml"
+    path.write_text("a: " + "[" * levels + "]" * levels + "\n")
+    assert "nested" in _quickly(lambda: load_yaml(path))
+
+
+def test_nesting_within_the_limit_is_read(tmp_path):
+    path = tmp_path / "nested.yaml"
+    levels = yamlio.MAX_DEPTH - 5
+    path.write_text("a: " + "[" * levels + "1" + "]" * levels + "\n")
+    value = load_yaml(path)["a"]
+    for _ in range(levels):
+        value = value[0]
+    assert value == 1
+
+
+def test_a_huge_file_is_refused_before_it_is_read(tmp_path):
+    path = tmp_path / "huge.yaml"
+    with open(path, "wb") as f:
+        f.truncate(yamlio.MAX_BYTES + 1)  # sparse: nothing written
+    assert "too large" in _quickly(lambda: load_yaml(path), seconds=1.0)
+
+
+def _fifo(tmp_path, name):
+    path = tmp_path / name
+    os.mkfifo(path)
+    return path
+
+
+@pytest.mark.parametrize("reader", [load_yaml, read_measured], ids=["yaml", "measured_csv"])
+def test_a_fifo_is_refused_without_waiting_for_a_writer(tmp_path, reader):
+    path = _fifo(tmp_path, "input")
+    caught = []
+    worker = threading.Thread(target=lambda: caught.append(_quickly(lambda: reader(path))), daemon=True)
+    worker.start()
+    worker.join(5)
+    if worker.is_alive():  # unblock the reader so that the session does not hang
+        with open(path, "w"):
+            pass
+        pytest.fail(f"{reader.__name__} waited on a FIFO")
+    assert caught and "not a regular file" in caught[0]
+
+
+@pytest.mark.parametrize("reader", [load_yaml, read_measured], ids=["yaml", "measured_csv"])
+def test_a_device_or_a_folder_is_refused(tmp_path, reader):
+    assert "not a regular file" in _quickly(lambda: reader("/dev/zero"))
+    assert "is a folder" in _quickly(lambda: reader(tmp_path))
+
+
+@pytest.mark.parametrize("args", [
+    lambda d: ["sweep", d / "fifo", "--dry-run", "--output", d / "out"],
+    lambda d: ["sweep", d, "--dry-run", "--output", d / "out"],
+    lambda d: ["predict", d / "fifo", "--target", "moon", "--omega", "pi"],
+    lambda d: ["sweep", "/dev/zero", "--dry-run", "--output", d / "out"],
+], ids=["sweep-fifo", "sweep-folder", "predict-fifo", "sweep-device"])
+def test_commands_refuse_special_files_by_name(tmp_path, args):
+    _fifo(tmp_path, "fifo")
+    outcome = invoke(args(tmp_path), tmp_path / "out")
+    assert outcome.exit_code == 2 and not outcome.traceback, outcome.describe()
+    assert "not a regular file" in outcome.output or "is a folder" in outcome.output, outcome.describe()
