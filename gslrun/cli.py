@@ -827,8 +827,12 @@ def wheel_run_cmd(
     from .fidelity import get_fidelity
     from .geometry import WheelGeometry
     from .materials import load_material
+    from .study import check_run_options
     from .wheel_run import WheelRunSpec, run_summary, run_wheel
 
+    # the study file's rules, before any bed settles
+    check_run_options(gravity=gravity, theta=theta, omega=omega, mass=mass, sink=sink, drive=drive,
+                      interval=interval, seed=seed)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     from .options import fidelity_with_settings
 

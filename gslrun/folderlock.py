@@ -14,17 +14,19 @@ plans a sweep, and the sweep it calls finds it already held.
 from __future__ import annotations
 
 import contextlib
+import errno
 import fcntl
 import json
 import logging
 import os
+import stat
 import threading
 import time
 from pathlib import Path
 from typing import Callable, Iterator
 
 from . import procs
-from .errors import GslrunError
+from .errors import ConfigError, GslrunError
 
 log = logging.getLogger(__name__)
 
@@ -51,8 +53,11 @@ _HELD_LOCK = threading.Lock()
 
 def holder(folder: Path) -> dict | None:
     """The recorded holder of ``folder``'s lock (it may be gone), or None."""
+    path = Path(folder) / LOCK_NAME
     try:
-        text = (Path(folder) / LOCK_NAME).read_text()
+        if not stat.S_ISREG(os.lstat(path).st_mode):
+            return None  # a FIFO would block the read; _open refuses what is not a file
+        text = path.read_text()
         return json.loads(text) if text.strip() else None
     except (OSError, ValueError):
         return None
@@ -70,7 +75,7 @@ def hold(folder: Path, wait: bool = False, on_wait: Callable[[dict], None] | Non
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise GslrunError(f"{folder}: cannot be used as an output folder: {err.strerror or err}") from None
-    path = (folder / LOCK_NAME).resolve()
+    path = folder.resolve() / LOCK_NAME  # not the lock resolved: a symlink there is refused (_open)
     with _HELD_LOCK:
         if path in _HELD:
             _HELD[path][1] += 1
@@ -102,7 +107,7 @@ def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str) -> int:
     told = False
     suspect = None  # a dead holder seen once; taken over if seen again
     while True:
-        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+        fd = _open(path)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -141,6 +146,22 @@ def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str) -> int:
                      path.parent, procs.describe(previous))
         _write(fd, procs.me())
         return fd
+
+
+def _open(path: Path) -> int:
+    """The lock file, opened for writing: a regular file, never followed through a symlink
+    (the lock is truncated on release: a link to another file would empty that file)."""
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC | os.O_NOFOLLOW | os.O_NONBLOCK, 0o644)
+    except OSError as err:
+        why = "it is a symbolic link" if err.errno == errno.ELOOP else err.strerror or str(err)
+        raise ConfigError(f"{path}: cannot open the output folder's lock file ({why}); "
+                          "remove it or choose another output folder") from None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise ConfigError(f"{path}: the output folder's lock file is not a regular file; "
+                          "remove it or choose another output folder")
+    return fd
 
 
 def _same_file(fd: int, path: Path) -> bool:

@@ -77,6 +77,18 @@ class WheelCondition:
         return math.degrees(self.theta)
 
 
+#: The range of a scale factor a study or a command accepts: bounded both ways, so
+#: that no scaled length, mass, time or output over- or underflows (gamma^-2 of 1e-300).
+FACTOR_MIN, FACTOR_MAX = 1e-3, 1e3
+
+
+def check_factor(name: str, value: float) -> float:
+    """``value`` if it is a scale factor within [FACTOR_MIN, FACTOR_MAX], else a ScalingError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not FACTOR_MIN <= value <= FACTOR_MAX:
+        raise ScalingError(f"{name}: a scale factor must lie in [{FACTOR_MIN:g}, {FACTOR_MAX:g}], got {value!r}")
+    return float(value)
+
+
 @dataclass(frozen=True)
 class ScalingFactors:
     """alpha scales gravity, beta mass, gamma length."""

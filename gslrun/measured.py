@@ -126,6 +126,8 @@ def parse_measured(text: str, source: str = "<measured test>") -> MeasuredTest:
         for name, (index, factor) in known.items():
             label = f"{source}: line {number}, column {index + 1} ({header[index]})"
             value = _number(cells[index], label) * factor
+            if not math.isfinite(value):  # finite as written, but not in SI (1e306 kW)
+                raise ConfigError(f"{label}: {cells[index]!r} overflows once converted to SI")
             values[name].append(value)
         t_cell, t = cells[known["t"][0]], values["t"][-1]
         t_label = f"{source}: line {number}, column {known['t'][0] + 1} ({header[known['t'][0]]})"

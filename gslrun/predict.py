@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from . import gsl, integrity, measured, tables
@@ -74,14 +75,18 @@ def setup_from_options(*, target: str | float | None = None, gravity: str | floa
     elif not math.isclose(alpha * g_target, g_test, rel_tol=1e-6):
         raise ConfigError(f"--alpha {alpha:g} and --gravity {g_test:g} m/s2 disagree: alpha is the test's gravity "
                           f"over the target's ({g_target:.4g} m/s2), here {g_test / g_target:.6g}; give one of them")
-    factors = gsl.ScalingFactors(alpha, 1.0 if beta is None else beta, 1.0 if gamma is None else gamma)
+    try:
+        factors = gsl.ScalingFactors(*(gsl.check_factor(flag, value) for flag, value in (
+            ("--alpha", alpha), ("--beta", 1.0 if beta is None else beta), ("--gamma", 1.0 if gamma is None else gamma))))
+    except gsl.ScalingError as err:
+        raise ConfigError(str(err)) from None
     if omega is None:
         raise ConfigError("--omega: give the test's angular velocity (rad/s, or a multiple of pi such as '2 pi')")
     wheel = {**DEFAULT_WHEEL, **{k: v for k, v in (("mass", mass), ("diameter", diameter), ("width", width),
                                                     ("n_grousers", n_grousers)) if v is not None}}
     test = _condition(g_test, wheel["mass"], wheel["diameter"], wheel["width"], omega,
                       0.0 if theta_deg is None else theta_deg)
-    return Setup(factors, test, gsl.predicted_condition(test, factors), int(wheel["n_grousers"]), "options")
+    return Setup(factors, test, _predicted(test, factors), int(wheel["n_grousers"]), "options")
 
 
 def setup_from_study(study, *, omega: str | float | None = None, theta_deg: float | None = None) -> Setup:
@@ -105,8 +110,17 @@ def setup_from_study(study, *, omega: str | float | None = None, theta_deg: floa
     omega_value = spec.omega if omega is None else omega
     theta = (spec.theta_deg if len(tests) == 1 else 0.0) if theta_deg is None else theta_deg
     test = _condition(spec.gravity, spec.mass, spec.diameter, spec.width, omega_value, theta)
-    return Setup(method.factors, test, gsl.predicted_condition(test, method.factors), spec.n_grousers,
+    return Setup(method.factors, test, _predicted(test, method.factors), spec.n_grousers,
                  str(study.path))
+
+
+def _predicted(test: gsl.WheelCondition, factors: gsl.ScalingFactors) -> gsl.WheelCondition:
+    """The target ``test`` stands for, refused (naming the factors) when a value of it leaves the numbers."""
+    try:
+        return gsl.predicted_condition(test, factors)
+    except (gsl.ScalingError, OverflowError, ZeroDivisionError) as err:
+        raise ConfigError(f"--alpha/--beta/--gamma ({factors.alpha:g}, {factors.beta:g}, {factors.gamma:g}): "
+                          f"the target this test predicts is out of range: {err}") from None
 
 
 def _condition(gravity, mass, diameter, width, omega, theta_deg) -> gsl.WheelCondition:
@@ -135,6 +149,12 @@ def prediction_table(setup: Setup, prediction: pd.DataFrame, target: pd.DataFram
         rows = [{**head, "metric": m, "unit": UNITS[m], "steady_predicted": steady_mean(prediction, m)}
                 for m in outputs]
     else:
+        # no common instant: every error would be nan, a report that says nothing
+        lo, hi = max(prediction["t"].min(), target["t"].min()), min(prediction["t"].max(), target["t"].max())
+        if not lo < hi:
+            raise ConfigError(f"--against: the direct run's time ({target['t'].min():g} to {target['t'].max():g} s) "
+                              f"and the prediction's ({prediction['t'].min():g} to {prediction['t'].max():g} s, "
+                              "on the target's clock) do not overlap")
         common = [m for m in outputs if m in target]
         if not common:
             raise ConfigError(f"--against: the direct run has none of the predicted outputs ({', '.join(outputs)})")
@@ -156,6 +176,10 @@ def predict_file(path: Path, setup: Setup, folder: Path, against: Path | None = 
     if folder.exists() and not folder.is_dir():
         raise ConfigError(f"--out {folder}: exists and is not a folder")
     prediction = predict_series(test, setup.factors)
+    for column in prediction.columns:  # finite in the file, finite mapped: else a silent inf/nan report
+        if not np.isfinite(prediction[column].to_numpy(float)).all():
+            raise ConfigError(f"{path}: column {column}: a value overflows once mapped to the target "
+                              f"(scale factor {gsl.output_factor(column, setup.factors) if column in gsl.OUTPUT_SCALE else 1:g})")
     table = prediction_table(setup, prediction, direct.series if direct else None)
     figures: list[Path] = []
     try:

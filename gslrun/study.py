@@ -89,11 +89,14 @@ Slope = Annotated[real(), pydantic.AfterValidator(_slope)]
 Gravity = Annotated[real(gt=0, le=1000), pydantic.BeforeValidator(_gravity)]
 # a GSL scale factor; bounded both ways, so that no scaled length, time or gravity
 # of a test over- or underflows (gamma^-2 of 1e-300 is inf)
-Factor = real(ge=1e-3, le=1000)
+Factor = real(ge=gsl.FACTOR_MIN, le=gsl.FACTOR_MAX)
 
 
 class _Strict(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid")
+
+
+WheelMass = real(gt=0, le=1e5)  # kg
 
 
 class WheelSection(_Strict):
@@ -102,7 +105,7 @@ class WheelSection(_Strict):
     n_grousers: count(ge=0, le=1000) = 24
     grouser_height: real(ge=0, le=1) = 0.0085
     grouser_thickness: real(gt=0, le=1) = 0.002
-    mass: real(gt=0, le=1e5) = 3.0  # kg
+    mass: WheelMass = 3.0
 
 
 class TargetSection(_Strict):
@@ -184,6 +187,34 @@ class DurationsSection(_Strict):
     @property
     def shortest_drive(self) -> float:
         return min(self.drive.values()) if isinstance(self.drive, dict) else self.drive
+
+
+class RunOptions(_Strict):
+    """One run's numbers given on a command line (``wheel-run``), by the study file's rules."""
+
+    gravity: Gravity
+    theta: Slope = 0.0
+    omega: Omega
+    mass: WheelMass | None = None
+    sink: Seconds
+    drive: Seconds
+    interval: Seconds | None = None
+    seed: Seed = 1
+
+
+def check_run_options(**options: Any) -> RunOptions:
+    """``options`` checked as :class:`RunOptions`; a bad one is a ConfigError naming its flag."""
+    try:
+        return RunOptions.model_validate(options)
+    except pydantic.ValidationError as err:
+        problems = []
+        for item in err.errors():
+            flag = "--" + str(item["loc"][0]).replace("_", "-") if item["loc"] else "options"
+            message = item["msg"].removeprefix("Value error, ")
+            if item["type"] != "value_error" and "input" in item:
+                message += f", got {item['input']!r}"
+            problems.append(f"{flag}: {message}")
+        raise ConfigError("; ".join(problems)) from None
 
 
 class CohesionSection(_Strict):
