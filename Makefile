@@ -3,7 +3,8 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 APT_PACKAGES := liggghts liggghts-doc openmpi-bin
-# a single-node Slurm for the `slurm` tests (tests/slurm/start.sh starts it)
+# a single-node Slurm for the `slurm` tests (tests/slurm/start.sh starts it; the test
+# session stops what it started, tests/slurm/stop.sh, and says so at its end)
 APT_PACKAGES += slurmctld slurmd slurm-client munge
 # srun --mpi=pmix: Slurm's PMIx plugin loads the unversioned libpmix.so (docs/cluster.md)
 APT_PACKAGES += libpmix-dev

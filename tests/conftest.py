@@ -44,6 +44,9 @@ def tiny_drive_context(fidelity, omega: float, sink_time: float, drive_time: flo
 
 
 SLURM_START = ROOT / "tests" / "slurm" / "start.sh"
+SLURM_STOP = ROOT / "tests" / "slurm" / "stop.sh"
+#: lines for the end of the session's report (what was left running, and why)
+_SESSION_NOTES: list[str] = []
 
 
 def pytest_collection_modifyitems(config, items):
@@ -59,27 +62,64 @@ def pytest_collection_modifyitems(config, items):
                 item.add_marker(skip)
 
 
+def _pid_file_alive(path: Path) -> bool:
+    import os
+
+    try:
+        os.kill(int(path.read_text().strip()), 0)
+        return True
+    except (OSError, ValueError):
+        return False
+
+
+def _munge_answers() -> bool:
+    import subprocess
+
+    return bool(shutil.which("munge")) and subprocess.run(
+        ["munge", "-n"], capture_output=True, timeout=30).returncode == 0
+
+
 @pytest.fixture(scope="session")
 def slurm():
     """The single-node Slurm of tests/slurm/start.sh, started if it is not up; yields SLURM_CONF.
 
     Installed but failing to start is a failure, not a skip: `make test`
     installs it, so a cluster that does not come up is a bug to see.
+    What this session started it stops at its end (tests/slurm/stop.sh); a
+    cluster that was up before is someone's and is left running, as the
+    session's last lines say.
     """
     import os
     import subprocess
 
+    state = Path(os.environ.get("GSLRUN_SLURM_DIR", "/var/tmp/gslrun-slurm"))
+    was_up = all(_pid_file_alive(state / f"{d}.pid") for d in ("slurmctld", "slurmd"))
+    munge_was_up = _munge_answers()
     done = subprocess.run(["bash", str(SLURM_START)], capture_output=True, text=True, timeout=180)
     if done.returncode != 0:
         pytest.fail(f"tests/slurm/start.sh failed:\n{done.stdout}{done.stderr}")
     conf = done.stdout.strip().splitlines()[-1].removeprefix("export SLURM_CONF=")
     before = os.environ.get("SLURM_CONF")
     os.environ["SLURM_CONF"] = conf
-    yield conf
-    if before is None:
-        os.environ.pop("SLURM_CONF", None)
-    else:
-        os.environ["SLURM_CONF"] = before
+    try:
+        yield conf
+    finally:
+        if before is None:
+            os.environ.pop("SLURM_CONF", None)
+        else:
+            os.environ["SLURM_CONF"] = before
+        if was_up:
+            _SESSION_NOTES.append(f"Slurm test cluster ({state}) left running: it was up before this session")
+        else:
+            stop = subprocess.run(["bash", str(SLURM_STOP), *([] if munge_was_up else ["--munge"])],
+                                  capture_output=True, text=True, timeout=120)
+            _SESSION_NOTES.append(f"Slurm test cluster stopped (this session started it): "
+                                  f"{' '.join(stop.stderr.split()) or 'nothing was running'}")
+
+
+def pytest_terminal_summary(terminalreporter):
+    for note in _SESSION_NOTES:
+        terminalreporter.write_line(note)
 
 
 @pytest.fixture
