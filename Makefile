@@ -48,9 +48,11 @@ bench: install
 	$(BIN)/gslrun bench
 
 # The trust counts of docs/reliability.md: tracebacks, wrong acceptances,
-# silent drops, damaged results believed, orphans (all must be 0).
+# silent drops, damaged results believed, orphans (all must be 0); then the
+# generated-input properties with 10 times `make test`'s examples.
 reliability: install
 	$(BIN)/python tests/reliability_report.py
+	HYPOTHESIS_PROFILE=reliability $(BIN)/python -m pytest -q tests/test_properties.py
 
 # Solver throughput, memory and 1 against 2 MPI ranks on the paper's grain
 # (docs/cluster.md, gslrun/estimate.py); tens of minutes, best on a quiet machine.

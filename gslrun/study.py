@@ -24,6 +24,8 @@ from .schema_types import Flag, Seed, Text, count, real
 from .yamlio import load_yaml
 
 METHODS = ("gsl", "reduced_weight", "equal_mass")
+#: a number written out in ASCII: float() alone would also take "1_000", "infinity" and other scripts' digits
+_DECIMAL = re.compile(r"\s*[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?\s*")
 _PI_EXPR = re.compile(r"^\s*([0-9]*\.?[0-9]*(?:[eE][-+]?[0-9]+)?)\s*\*?\s*pi\s*(?:/\s*([0-9]*\.?[0-9]+))?\s*$")
 
 
@@ -39,10 +41,8 @@ def parse_angular_velocity(value: Any) -> float:
             if divisor == 0:
                 raise ValueError(f"{value!r} divides by zero")
             return factor * math.pi / divisor
-        try:
+        if _DECIMAL.fullmatch(value):
             return float(value)
-        except ValueError:
-            pass
     raise ValueError(f"expected rad/s as a number or a multiple of pi such as '2 pi', got {value!r}")
 
 

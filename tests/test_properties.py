@@ -1,0 +1,289 @@
+"""Issue 36, item 7: the input suite grows itself (Hypothesis).
+
+Study files, Slurm profiles, measured CSVs and material files are generated
+from a valid base by mutating one field with values drawn from everything a
+person (or an adversary) might write. For each, one property: the input is
+refused with a ConfigError that names the field, or it is taken and the plan
+holds exactly what the input says. No solver.
+
+Examples per property: ``HYPOTHESIS_PROFILE=test`` (the default, for `make
+test`) or ``reliability`` (`make reliability`, a larger budget). A failure
+Hypothesis finds is kept below as an ``@example``: a regular test from then on.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import tempfile
+from pathlib import Path
+
+import pytest
+import yaml
+
+hypothesis = pytest.importorskip("hypothesis")
+from hypothesis import HealthCheck, example, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from conftest import FJS1  # noqa: E402
+from gslrun import units  # noqa: E402
+from gslrun.cluster import load_settings, time_minutes  # noqa: E402
+from gslrun.errors import ConfigError  # noqa: E402
+from gslrun.materials import load_material  # noqa: E402
+from gslrun.measured import read_measured  # noqa: E402
+from gslrun.study import load_study  # noqa: E402
+
+settings.register_profile("test", max_examples=40, deadline=None, derandomize=True,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("reliability", max_examples=400, deadline=None,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "test"))
+
+# ---- values a person might write for a number -----------------------------------
+
+NUMBERS = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(min_value=-10, max_value=10),
+    st.floats(min_value=0, max_value=1),
+    st.integers(min_value=-10**30, max_value=10**30),
+    st.integers(min_value=-5, max_value=5),
+    st.booleans(),
+    st.none(),
+    st.sampled_from(["3", "1e3", "0x10", "1_000", "nan", ".inf", "", " ", "1,5", "2e7", "pi", "3 m"]),
+    st.text(max_size=8),
+    st.lists(st.floats(min_value=0, max_value=1), max_size=2),
+)
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _workdir() -> Path:
+    folder = Path(tempfile.mkdtemp(prefix="gslrun-prop-"))
+    (folder / "materials").mkdir()
+    shutil.copy(FJS1, folder / "materials" / "fjs1.yaml")
+    return folder
+
+
+BASE_STUDY = {
+    "name": "t",
+    "material": "materials/fjs1.yaml",
+    "target": {"gravity": "moon"},
+    "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
+    "durations": {"sink": 0.2, "drive": 0.5},
+    "fidelity": "tiny",
+    "methods": {"gsl": {}},
+}
+
+#: study field -> the RunSpec attribute of the target that must carry it when taken
+STUDY_NUMBERS = {
+    "wheel.mass": "mass", "wheel.diameter": "diameter", "wheel.width": "width",
+    "wheel.grouser_height": "grouser_height", "wheel.grouser_thickness": "grouser_thickness",
+    "wheel.n_grousers": "n_grousers", "durations.sink": "sink_time", "durations.drive": "drive_time",
+    "durations.output_interval": "output_interval", "target.gravity": "gravity",
+    "conditions.cases.0.theta_deg": "theta_deg", "conditions.cases.0.omega": "omega",
+    "launch.slip": "launch_slip",
+}
+
+
+#: fields whose null means "the default" (the fidelity's output interval)
+NULL_IS_DEFAULT = {"durations.output_interval"}
+
+
+def _set(data: dict, field: str, value) -> dict:
+    data = yaml.safe_load(yaml.safe_dump(data))  # a deep copy
+    node = data
+    parts = field.split(".")
+    for part in parts[:-1]:
+        node = node[int(part)] if part.isdigit() else node.setdefault(part, {})
+    node[int(parts[-1]) if parts[-1].isdigit() else parts[-1]] = value
+    return data
+
+
+def _load_study(data: dict):
+    folder = _workdir()
+    try:
+        path = folder / "study.yaml"
+        path.write_text(yaml.safe_dump(data))
+        return load_study(path)
+    finally:
+        shutil.rmtree(folder)
+
+
+@given(field=st.sampled_from(sorted(STUDY_NUMBERS)), value=NUMBERS)
+@example(field="wheel.mass", value=True)
+@example(field="durations.sink", value="3")
+@example(field="conditions.cases.0.omega", value=1e308)
+@example(field="durations.output_interval", value=None)
+@example(field="conditions.cases.0.omega", value="3")
+@example(field="conditions.cases.0.omega", value="3_1")
+@example(field="conditions.cases.0.omega", value="\u0663")
+def test_a_study_number_is_refused_by_name_or_planned_as_written(field, value):
+    try:
+        study = _load_study(_set(BASE_STUDY, field, value))
+    except ConfigError as err:
+        assert field in str(err) or field.rsplit(".", 1)[0] in str(err), str(err)
+        return
+    target = study.cases[0].target
+    if value is None and field in NULL_IS_DEFAULT:
+        assert target.output_interval == study.fidelity.output_interval
+        return
+    if field.endswith("omega") and isinstance(value, str):  # "2 pi", or a number written out
+        assert value.isascii() and "_" not in value, f"omega {value!r} taken"
+        if "pi" not in value:
+            assert target.omega == float(value)
+        return
+    assert _is_number(value), f"{field}: {value!r} is not a number, yet it was taken"
+    assert getattr(target, STUDY_NUMBERS[field]) == value
+    for spec in (target, *study.cases[0].tests.values()):  # and nothing downstream overflowed
+        assert all(math.isfinite(v) for v in vars(spec).values() if _is_number(v))
+
+
+# ---- omega spellings and drive maps ----------------------------------------------
+
+@st.composite
+def omega_spelling(draw):
+    """(text or number, the omega it denotes)."""
+    k = draw(st.integers(min_value=1, max_value=9))
+    d = draw(st.integers(min_value=1, max_value=4))
+    form = draw(st.sampled_from(["{k}pi", "{k} pi", "{k}*pi", "{k} * pi / {d}", "pi/{d}", "number"]))
+    if form == "number":
+        return k * math.pi / d, k * math.pi / d
+    text = form.format(k=k, d=d)
+    value = (k if "{k}" in form else 1) * math.pi / (d if "{d}" in form else 1)
+    return text, value
+
+
+@given(a=omega_spelling(), b=omega_spelling())
+@example(a=("pi", math.pi), b=(math.pi, math.pi))
+@example(a=("2pi", 2 * math.pi), b=("2*pi", 2 * math.pi))
+def test_a_drive_map_holds_one_time_per_omega_or_is_refused(a, b):
+    (key_a, omega_a), (key_b, omega_b) = a, b
+    omegas = sorted({omega_a, omega_b})
+    data = _set(BASE_STUDY, "conditions", {"grid": {"omega": [key_a, key_b], "theta_deg": [0]}})
+    data["durations"]["drive"] = {key_a: 0.5, key_b: 1.0} if key_a != key_b else {key_a: 0.5}
+    try:
+        study = _load_study(data)
+    except ConfigError as err:
+        # refused only when the two are one omega, and then by name
+        assert math.isclose(omega_a, omega_b, rel_tol=1e-9), str(err)
+        assert "durations.drive" in str(err) or "conditions" in str(err), str(err)
+        return
+    assert not math.isclose(omega_a, omega_b, rel_tol=1e-9)
+    planned = {round(c.target.omega, 9): c.target.drive_time for c in study.cases}
+    assert planned == {round(omega_a, 9): 0.5, round(omega_b, 9): 1.0}
+    assert len(omegas) == 2
+
+
+# ---- Slurm profiles ---------------------------------------------------------------
+
+SLURM_NAME = re.compile(r"[A-Za-z0-9_.-]+")
+
+
+@given(field=st.sampled_from(["partition", "account"]),
+       value=st.one_of(st.text(max_size=12), st.from_regex(SLURM_NAME, fullmatch=True), NUMBERS))
+@example(field="partition", value="a\n#SBATCH --account=x")
+@example(field="account", value="")
+@example(field="account", value=None)
+def test_a_slurm_name_is_refused_by_name_or_reaches_sbatch_unchanged(tmp_path_factory, field, value):
+    profile = tmp_path_factory.mktemp("p") / "site.yaml"
+    profile.write_text(yaml.safe_dump({field: value}))
+    try:
+        settings_ = load_settings(profile)
+    except ConfigError as err:
+        assert f"{field}:" in str(err), str(err)
+        return
+    if value is None:  # null: not given, left to the site
+        assert field not in settings_.sbatch_options()
+        return
+    assert isinstance(value, str), f"{field}: {value!r} taken"
+    names = value.split(",") if field == "partition" else [value]
+    assert all(SLURM_NAME.fullmatch(n) for n in names), f"{field}: {value!r} taken"
+    assert settings_.sbatch_options()[field] == value
+
+
+@given(fields=st.lists(st.integers(min_value=0, max_value=120), min_size=1, max_size=3),
+       days=st.one_of(st.none(), st.integers(min_value=0, max_value=30)))
+def test_a_time_limit_is_read_as_sbatch_reads_it_or_refused(fields, days):
+    text = ":".join(str(f) for f in fields)
+    if days is not None:
+        text = f"{days}-{text}"
+    limits = [24, 60, 60] if days is not None else [None, 60, 60]
+    valid = all(limit is None or f < limit for f, limit in zip(fields, limits))
+    if days is None and len(fields) == 1:  # MM
+        seconds = fields[0] * 60
+    elif days is None and len(fields) == 2:  # MM:SS
+        seconds = fields[0] * 60 + fields[1]
+    elif days is None:  # HH:MM:SS
+        seconds = (fields[0] * 60 + fields[1]) * 60 + fields[2]
+    else:
+        h, m, s = (fields + [0, 0])[:3]
+        seconds = ((days * 24 + h) * 60 + m) * 60 + s
+    minutes = -(-seconds // 60)
+    valid = valid and 1 <= minutes <= 365 * 24 * 60
+    try:
+        got = time_minutes(text)
+    except ValueError:
+        assert not valid, text
+        return
+    assert valid and got == minutes, text
+
+
+# ---- measured CSVs ----------------------------------------------------------------
+
+UNITS = {"h": ["m", "cm", "mm"], "P": ["W", "mW", "kW"], "V": ["m/s", "cm/s", "mm/s"], "s": ["1", "%"]}
+
+
+@given(column=st.sampled_from(sorted(UNITS)), data=st.data(),
+       values=st.lists(st.one_of(st.floats(allow_nan=True, allow_infinity=True),
+                                 st.floats(min_value=-1e3, max_value=1e3)), min_size=2, max_size=6))
+@example(column="P", data=None, values=[1e306, 1.0])
+def test_a_measured_csv_is_refused_by_line_or_read_as_written_in_si(tmp_path_factory, column, data, values):
+    unit = data.draw(st.sampled_from(UNITS[column])) if data is not None else "kW"
+    lines = [f"t,{column} [{unit}]"] + [f"{i * 0.1!r},{v!r}" for i, v in enumerate(values)]
+    path = tmp_path_factory.mktemp("m") / "test.csv"
+    path.write_text("\n".join(lines) + "\n")
+    quantity = {"h": "length", "P": "power", "V": "velocity", "s": "ratio"}[column]
+    factor = units.to_si(1.0, unit, quantity)[0]
+    try:
+        test = read_measured(path)
+    except ConfigError as err:
+        assert "line" in str(err) and str(path) in str(err), str(err)
+        assert not all(math.isfinite(v) and math.isfinite(v * factor) for v in values), str(err)
+        return
+    got = test.series[column].tolist()
+    assert got == pytest.approx([v * factor for v in values], rel=1e-12)
+    assert all(math.isfinite(v) for v in got)
+
+
+# ---- material files ---------------------------------------------------------------
+
+MATERIAL_NUMBERS = ["grain_density.value", "poisson_ratio.value", "soil_soil.sliding_friction.value",
+                    "soil_soil.restitution.value", "soil_wall.sliding_friction.value"]
+
+
+@given(field=st.sampled_from(MATERIAL_NUMBERS), value=NUMBERS)
+@example(field="grain_density.value", value=float("nan"))
+def test_a_material_number_is_refused_by_name_or_taken_as_written(tmp_path_factory, field, value):
+    data = yaml.safe_load(FJS1.read_text())
+    node = data
+    parts = field.split(".")
+    for part in parts[:-1]:
+        if part not in node:
+            pytest.skip(f"the shipped material has no {field}")
+        node = node[part]
+    node[parts[-1]] = value
+    path = tmp_path_factory.mktemp("mat") / "m.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    try:
+        material = load_material(path)
+    except ConfigError as err:
+        assert field.rsplit(".", 1)[0] in str(err), str(err)
+        return
+    assert _is_number(value), f"{field}: {value!r} taken"
+    obj = material
+    for part in parts[:-1]:
+        obj = getattr(obj, part)
+    assert obj == value  # in SI: these fields are written in their SI unit in fjs1.yaml
