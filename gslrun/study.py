@@ -646,7 +646,9 @@ def _scaled_test(path: Path, method: Method, target: RunSpec) -> RunSpec:
                           "from 1 for this target") from None
     except gsl.ScalingError as err:
         raise ConfigError(f"{where}: {err}") from None
-    study_checks.check_run_numbers(where, test, RUN_BOUNDS)
+    study_checks.check_run_numbers(where, test, RUN_BOUNDS,
+                                   about=f"the condition omega = {_pi_label(target.omega)} rad/s, theta = "
+                                         f"{target.theta_deg:g} deg, at g = {target.gravity:.4g} m/s2")
     return test
 
 

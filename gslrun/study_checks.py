@@ -20,14 +20,15 @@ MAX_GRAINS = 20_000_000
 _SOLID_FRACTION = 0.6
 
 
-def check_run_numbers(where: str, spec, bounds: dict[str, tuple[float, float]]) -> None:
+def check_run_numbers(where: str, spec, bounds: dict[str, tuple[float, float]], about: str = "") -> None:
     """Refuse a run (a scaled test) with a number that is not finite or lies outside
     ``bounds`` (field: (low, high], exclusive below), naming it."""
     for name, (low, high) in bounds.items():
         value = abs(getattr(spec, name)) if name == "omega" else getattr(spec, name)
         if not (math.isfinite(value) and low < value <= high) and not (name == "grouser_height" and value == 0):
             raise ConfigError(f"{where}: the test's {name} would be {getattr(spec, name):.6g}, outside "
-                              f"({low:g}, {high:g}]: its scale factors take it beyond what a run can be")
+                              f"({low:g}, {high:g}]: its scale factors take it beyond what a run can be"
+                              + (f" ({about})" if about else ""))
 
 
 def check_runs(path: Path, runs: Iterable[tuple[str, str, object]], fidelity) -> None:

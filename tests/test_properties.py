@@ -33,6 +33,7 @@ from gslrun.errors import ConfigError  # noqa: E402
 from gslrun.materials import load_material  # noqa: E402
 from gslrun.measured import read_measured  # noqa: E402
 from gslrun.study import load_study  # noqa: E402
+from gslrun.yamlio import load_yaml  # noqa: E402
 
 settings.register_profile("test", max_examples=40, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow])
@@ -88,6 +89,9 @@ STUDY_NUMBERS = {
 }
 
 
+#: fields the GSL test scales (so a value may be refused for the test it makes)
+SCALED = {"wheel.mass", "wheel.diameter", "wheel.width", "durations.sink", "durations.drive",
+          "durations.output_interval", "target.gravity", "conditions.cases.0.omega"}
 #: fields whose null means "the default" (the fidelity's output interval)
 NULL_IS_DEFAULT = {"durations.output_interval"}
 
@@ -102,12 +106,21 @@ def _set(data: dict, field: str, value) -> dict:
     return data
 
 
-def _load_study(data: dict):
+def _get(data: dict, field: str):
+    for part in field.split("."):
+        data = data[int(part)] if part.isdigit() else data[part]
+    return data
+
+
+def _load_study(data: dict, field: str | None = None):
+    """The study ``data`` plans, and the value of ``field`` as the written file says it
+    (PyYAML writes the string '1e3' unquoted, which gslrun's reader takes for a number)."""
     folder = _workdir()
     try:
         path = folder / "study.yaml"
         path.write_text(yaml.safe_dump(data))
-        return load_study(path)
+        written = _get(load_yaml(path), field) if field else None
+        return load_study(path), written
     finally:
         shutil.rmtree(folder)
 
@@ -120,11 +133,16 @@ def _load_study(data: dict):
 @example(field="conditions.cases.0.omega", value="3")
 @example(field="conditions.cases.0.omega", value="3_1")
 @example(field="conditions.cases.0.omega", value="\u0663")
+@example(field="wheel.mass", value="1e3")
+@example(field="conditions.cases.0.omega", value=409)
 def test_a_study_number_is_refused_by_name_or_planned_as_written(field, value):
     try:
-        study = _load_study(_set(BASE_STUDY, field, value))
+        study, value = _load_study(_set(BASE_STUDY, field, value), field)
     except ConfigError as err:
-        assert field in str(err) or field.rsplit(".", 1)[0] in str(err), str(err)
+        named = [field, field.rsplit(".", 1)[0]]
+        if field in SCALED:  # a value the GSL test scales beyond the scene: the method is named
+            named.append("methods.gsl: the test's")
+        assert any(n in str(err) for n in named), str(err)
         return
     target = study.cases[0].target
     if value is None and field in NULL_IS_DEFAULT:
@@ -165,7 +183,7 @@ def test_a_drive_map_holds_one_time_per_omega_or_is_refused(a, b):
     data = _set(BASE_STUDY, "conditions", {"grid": {"omega": [key_a, key_b], "theta_deg": [0]}})
     data["durations"]["drive"] = {key_a: 0.5, key_b: 1.0} if key_a != key_b else {key_a: 0.5}
     try:
-        study = _load_study(data)
+        study, _ = _load_study(data)
     except ConfigError as err:
         # refused only when the two are one omega, and then by name
         assert math.isclose(omega_a, omega_b, rel_tol=1e-9), str(err)
