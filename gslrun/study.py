@@ -454,11 +454,13 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
         raise ConfigError(f"{path}: seeds.precision: is the precision of the steady GSL slip difference, "
                           "but methods has no gsl test (gsl or scaled_wheels)")
     conditions = _conditions(parsed.conditions)
-    # the same omega may be written two ways ("2 pi", 6.283185307): equal within same_omega
-    for i, c in enumerate(conditions):
-        if any(same_omega(c.omega, o.omega) and c.theta_deg == o.theta_deg for o in conditions[:i]):
+    # the same omega may be written two ways ("2 pi", 6.283185307): equal within same_omega.
+    # Sorted, two such are neighbours: a 300 x 300 grid is checked in n log n, not n^2
+    ordered = sorted((c.theta_deg, c.omega) for c in conditions)
+    for (theta_a, omega_a), (theta_b, omega_b) in zip(ordered, ordered[1:]):
+        if theta_a == theta_b and same_omega(omega_a, omega_b):
             raise ConfigError(f"{path}: conditions: the same (omega, theta) is listed twice: "
-                              f"omega = {_pi_label(c.omega)} rad/s, theta = {c.theta_deg:g} deg")
+                              f"omega = {_pi_label(omega_b)} rad/s, theta = {theta_b:g} deg")
     if len(set(parsed.seeds)) != len(parsed.seeds):
         raise ConfigError(f"{path}: seeds: a seed is listed twice")
 
