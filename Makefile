@@ -9,7 +9,7 @@ APT_PACKAGES += slurmctld slurmd slurm-client munge
 APT_PACKAGES += libpmix-dev
 JOBS   ?= $(shell nproc)
 
-.PHONY: install apt venv test test-fast demo bench reliability scaling clean
+.PHONY: install apt venv test test-fast demo bench reliability scaling scene-code clean
 
 install: apt venv
 
@@ -55,6 +55,11 @@ reliability: install
 # (docs/cluster.md, gslrun/estimate.py); tens of minutes, best on a quiet machine.
 scaling: install
 	nice -n 19 $(BIN)/python tests/mpi_scaling.py
+
+# Re-record the scene code's hash for the guard test (tests/test_scene_version.py),
+# after bumping SCENE_VERSION in gslrun/keys.py or after a refactor that changes no result.
+scene-code: venv
+	$(BIN)/python -m gslrun.keys > tests/data/scene_code.json
 
 clean:
 	rm -rf $(VENV) runs

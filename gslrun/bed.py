@@ -23,17 +23,17 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import decks
+from . import decks, keys
 from .engine import LaunchProfile, run_deck, tail
 from .errors import ParseError, SolverBlowUp, SolverError
 from .fidelity import BedDims, Fidelity
 from .materials import Material
 from .packing import core_bulk_density
-from .workspace import atomic_write_text, code_fingerprint, stable_hash
+from .workspace import atomic_write_text
 
 log = logging.getLogger(__name__)
 
-BED_SCHEMA = 2
+BED_SCHEMA = keys.BED_SCHEMA
 RESTART = "bed.restart"
 INSERTED = "inserted.restart"  # the placed grains, before they pour: bed_insert.j2 writes it, bed_settle.j2 reads it
 DATA = "bed.data"
@@ -51,21 +51,11 @@ class BedSpec:
     seed: int = 1
 
     def key_dict(self) -> dict:
-        return {
-            "schema": BED_SCHEMA,
-            "decks": deck_fingerprint(),
-            # settle_context and the readers shape the bed as much as the templates
-            "code": stable_hash(code_fingerprint("bed.py", "decks.py", "fidelity.py")),
-            "material": self.material.physics(),
-            "fidelity": self.fidelity.settling_dict(),
-            "dims": self.dims.to_dict(),
-            "box_top": self.box_top,
-            "gravity": self.gravity,
-            "seed": self.seed,
-        }
+        """What the bed's key hashes (:func:`gslrun.keys.bed_inputs`); bed.json keeps it."""
+        return keys.bed_inputs(self)
 
     def key(self) -> str:
-        return stable_hash(self.key_dict())
+        return keys.bed_key(self)
 
 
 @dataclass(frozen=True)
@@ -97,11 +87,8 @@ class Bed:
 
 
 def deck_fingerprint() -> str:
-    """Hash of the templates a bed is made with: an edited deck settles anew."""
-    root = decks.templates_dir()
-    texts = {name: (root / name).read_text() for name in ("bed_grains.j2", "bed_insert.j2", "bed_settle.j2", "contact_model.j2")
-             if (root / name).is_file()}
-    return stable_hash(texts)
+    """Hash of the templates a bed is made with (:func:`gslrun.keys.bed_templates`)."""
+    return keys.bed_templates()
 
 
 # ---- primes for LIGGGHTS seeds ------------------------------------------------

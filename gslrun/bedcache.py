@@ -47,7 +47,7 @@ def get_bed(spec: BedSpec, cache: Path, profile: LaunchProfile = LaunchProfile()
     problem = check(final, key)
     reused = problem is None
     if not reused:
-        with _key_lock(cache / f".bed-{key}.lock"):
+        with key_lock(cache / f".bed-{key}.lock"):
             problem = check(final, key)  # someone may have settled it while we waited
             reused = problem is None
             if not reused:
@@ -137,7 +137,7 @@ def _named(err: GslrunError, kept: Path) -> GslrunError:
 
 
 @contextlib.contextmanager
-def _key_lock(path: Path):
+def key_lock(path: Path):
     """Exclusive lock on one key's bed (flock: blocks other threads and processes)."""
     with open(path, "a+") as handle:
         fcntl.flock(handle.fileno(), fcntl.LOCK_EX)

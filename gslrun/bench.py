@@ -25,7 +25,7 @@ from typing import Callable, Iterable
 
 import pandas as pd
 
-from . import frozen_cost, gsl, integrity, scoring, sweep, tables, wheel_run
+from . import frozen_cost, gsl, integrity, keys, scoring, sweep, tables, wheel_run
 from .benchplan import (BenchPlan, Condition, Durations, earth_condition, earth_test,  # noqa: F401 (re-exported)
                         full_plan, load_plan, parse_candidate, quick_plan, target_condition,
                         with_candidates)
@@ -127,8 +127,8 @@ def estimated_cost(spec) -> float:
 
 
 def point_key(spec, fingerprint: str) -> str:
-    """A point's key in the store: its run's inputs and the scene's code, as a sweep's run."""
-    return stable_hash({"inputs": spec.inputs(), "scene": fingerprint})
+    """A point's key in the store: the key a sweep's run of the same case has (:mod:`gslrun.keys`)."""
+    return keys.wheel_run_key(keys.wheel_run_inputs(spec, fingerprint))
 
 
 def point_label(point: Point) -> str:
@@ -150,7 +150,7 @@ def point_cases(bed_cache: Path) -> sweep.CaseKind:
         return {"solver_wall_s": float(walls.get("bed", 0.0)) + float(walls.get("wheel_deck", 0.0))}
 
     return sweep.CaseKind(
-        inputs=lambda state: {"label": state.label, "inputs": state.spec.inputs(), "scene": state.fingerprint},
+        inputs=lambda state: {"label": state.label, **keys.wheel_run_inputs(state.spec, state.fingerprint)},
         run=run, results=RESULT_FILES, bed_cache=bed_cache, cost=lambda state: estimated_cost(state.spec))
 
 
@@ -270,7 +270,7 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     def point(variant: Variant, cond: Condition, gravity: float, omega: float,
               durations: Durations = plan.durations, seed: int = 1, shift: float = 0.0) -> Point:
         p = Point(variant, cond, gravity, omega, durations, seed=seed, start_shift=shift)
-        return unique.setdefault(stable_hash(point_spec(p, wheel).inputs()), p)
+        return unique.setdefault(keys.wheel_run_key(keys.wheel_run_inputs(point_spec(p, wheel), "")), p)
 
     refs = {first.name: point(Variant(plan.reference.name, "reference", plan.reference, material),
                               first, first.gravity, first.omega)}

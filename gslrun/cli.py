@@ -875,3 +875,24 @@ def _smoke_run(ranks: int) -> str:
 
 if __name__ == "__main__":  # pragma: no cover
     app()
+
+
+store_app = typer.Typer(help="Work on stored results: carry them over to today's keys.",
+                        no_args_is_help=True)
+app.add_typer(store_app, name="store")
+
+
+@store_app.command("rekey")
+@reports_errors
+def store_rekey(
+    folders: list[Path] = typer.Argument(..., help="Study output folders (with runs/) or bed caches (bed-*)."),
+) -> None:
+    """Move verified runs and beds to the keys today's code gives them (after a change of key formula)."""
+    from .rekey import rekey
+
+    for folder in folders:
+        if not folder.is_dir():
+            raise ConfigError(f"{folder}: not a folder")
+        out.print(f"{folder}:")
+        for line in rekey(folder).lines():
+            out.print(line, markup=False, highlight=False)

@@ -2,8 +2,8 @@
 
 Each run lives in the study's case store (:mod:`gslrun.store`), in
 ``<output>/runs/<key>/`` where ``key`` hashes all that determines its result
-(the run's inputs, the material's physics, the fidelity preset and the
-scene's templates and code). A run is reused only when its ``done.json``,
+(the run's inputs, the material's physics, the fidelity preset, the scene's
+templates and its version: :mod:`gslrun.keys`). A run is reused only when its ``done.json``,
 written last, verifies against the files it lists; any other run (never
 started, failed, interrupted, killed mid-way or damaged) runs again, and a
 damaged one is named. One sweep at a time writes to an output folder.
@@ -15,7 +15,6 @@ points another (:mod:`gslrun.bench`).
 """
 from __future__ import annotations
 
-import dataclasses
 import enum
 import errno
 import logging
@@ -28,28 +27,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Protocol
 
-from . import bedcache, engine
-from .decks import templates_dir
+from . import bedcache, engine, keys
 from .errors import GslrunError, Interrupted
 from .store import DONE, FAILED, INTERRUPTED, SPEC, CaseState, CaseStore, Check, StoreError  # noqa: F401 (re-exported)
 from .study import RunSpec, Study
-from .workspace import canonical, code_fingerprint, stable_hash
 
 log = logging.getLogger(__name__)
 
 #: The files of a finished run whose checksums done.json records.
 RESULT_FILES = ("series.csv", "meta.json", "surface.csv", SPEC)
-#: Templates and modules whose text is part of every wheel run's key: an
-#: edit to the deck, the mesh or the parsing reruns what it may change.
-SCENE_TEMPLATES = ("contact_model.j2", "bed_*.j2", "wheel_*.j2")
-#: Preset tables (presets.py, paper_scene.py) are not among them: a run's key
-#: holds its own preset's values, so one preset's edit reruns its runs only.
-SCENE_MODULES = ("geometry.py", "bed.py", "bedcache.py", "wheel_run.py", "series.py", "fidelity.py",
-                 "decks.py", "materials.py", "decomposition.py")
-#: Bump when Python code changes a run's result without a template changing.
-SCENE_VERSION = 1
-
-
 class Status(str, enum.Enum):
     PENDING = "pending"
     QUEUED = "queued"  # submitted to a batch system, waiting there
@@ -109,37 +95,25 @@ class SweepSummary:
 
 
 def scene_fingerprint() -> str:
-    """Hash of the templates and modules that make a wheel run."""
-    root = templates_dir()
-    texts = {}
-    for pattern in SCENE_TEMPLATES:
-        for path in sorted(root.glob(pattern)):
-            texts[path.name] = path.read_text()
-    texts.update(code_fingerprint(*SCENE_MODULES))
-    return stable_hash({"templates": texts, "version": SCENE_VERSION})
+    """What every wheel run's key shares: the scene's templates and version (:func:`gslrun.keys.wheel_scene`)."""
+    return keys.wheel_scene()
 
 
 def shared_inputs(study: Study, fingerprint: str) -> dict:
     """The inputs every run of ``study`` shares (canonical: computed once per plan)."""
-    # the cohesion goes with each run, as it acts at the run's gravity (run_inputs)
-    return canonical({"material": study.material.physics_besides_cohesion(),
-                      "fidelity": study.fidelity.to_dict(), "scene": fingerprint})
+    return keys.shared_wheel_inputs(study.material, study.fidelity, fingerprint)
 
 
 def run_inputs(study: Study, spec: RunSpec, fingerprint: str, shared: dict | None = None) -> dict:
-    """Everything a run's result depends on, as plain data: what its key hashes."""
-    run = dataclasses.asdict(spec)
-    # the cohesion as it acts at this run's gravity: a soil whose cohesion is fixed and
-    # one whose cohesion scales with g share their runs at the reference gravity
-    mat = study.material
-    cohesion = mat.cohesion_acting_at(spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat))
-    return {"run": run, "cohesion": cohesion, **(shared if shared is not None else shared_inputs(study, fingerprint))}
+    """Everything a run's result depends on, as plain data: what its key hashes (:mod:`gslrun.keys`)."""
+    shared = shared if shared is not None else shared_inputs(study, fingerprint)
+    return keys.wheel_run_inputs(wheel_spec_of(study, spec), fingerprint, shared)
 
 
 def run_key(study: Study, spec: RunSpec, fingerprint: str | None = None, shared: dict | None = None) -> str:
-    """The store's key of a run: the one formula (compare and the CLI ask :func:`locate`)."""
+    """The store's key of a run (compare and the CLI ask :func:`locate`)."""
     fingerprint = fingerprint or scene_fingerprint()
-    return stable_hash(run_inputs(study, spec, fingerprint, shared))
+    return keys.wheel_run_key(run_inputs(study, spec, fingerprint, shared))
 
 
 def store_of(study: Study) -> CaseStore:
@@ -185,9 +159,13 @@ def bed_cache_dir(study: Study) -> Path:
 
 def wheel_spec(study: Study, state: RunState, write_vtk: bool = False):
     """The :class:`gslrun.wheel_run.WheelRunSpec` of one run of ``study``."""
+    return wheel_spec_of(study, state.spec, write_vtk)
+
+
+def wheel_spec_of(study: Study, s: RunSpec, write_vtk: bool = False):
+    """The :class:`gslrun.wheel_run.WheelRunSpec` of the run ``s`` of ``study``."""
     from . import geometry, wheel_run
 
-    s = state.spec
     wheel = geometry.WheelGeometry(
         diameter=s.diameter, width=s.width, n_grousers=s.n_grousers,
         grouser_height=s.grouser_height, grouser_thickness=s.grouser_thickness, mass=s.mass)

@@ -5,26 +5,22 @@
 #   bash tests/grain_campaign.sh [SEED ...]     # default: 1 2 3 4, then the whole study and its figures
 #   bash tests/grain_campaign.sh compare SEED ...   # compare the finished seeds named, print their point
 #
-# It runs the code of the campaign's pinned commit from a worktree ($PIN,
-# made if missing), so that main's scene code can move without re-keying the
-# kept runs; each seed's sweep writes into docs/resolution/grain-3.5mm, which
-# keeps its finished runs (its .gitignore). A seed's sweep writes its own
+# It runs main's code (the campaign ran on f62c163, whose runs gslrun.keys
+# vouches for as SCENE_VERSION 1: docs/explanation/keys.md); each seed's
+# sweep writes into docs/resolution/grain-3.5mm, which keeps its finished
+# runs (its .gitignore). A seed's sweep writes its own
 # study.yaml there; the script puts the whole study's back (HEAD's), which a
 # last sweep of the whole study also leaves. Finished runs are not committed
 # by this script: `git add docs/resolution/grain-3.5mm/runs/KEY`.
 set -euo pipefail
 MAIN=$(cd "$(dirname "$0")/.." && pwd)
-PIN=${PIN:-/work/pin}
-COMMIT=f62c163
 OUT=$MAIN/docs/resolution/grain-3.5mm
-STUDY=$PIN/studies/convergence/grain-3.5mm.yaml
-[ -d "$PIN" ] || git -C "$MAIN" worktree add --detach "$PIN" "$COMMIT"
-[ "$(git -C "$PIN" rev-parse --short=7 HEAD)" = "$COMMIT" ] || { echo "$PIN is not at $COMMIT" >&2; exit 2; }
+STUDY=$MAIN/studies/convergence/grain-3.5mm.yaml
 mkdir -p "$MAIN/runs/beds"
+trap 'rm -f "$MAIN"/studies/convergence/grain-3.5mm-seed*.yaml' EXIT  # seeds_study's files
 
-gslrun() {  # gslrun ARGS: the pinned code, its templates, the shared bed cache
-  (cd "$PIN" && GSLRUN_BED_CACHE="$MAIN/runs/beds" PYTHONPATH="$PIN" "$MAIN/.venv/bin/python" -c \
-    "from gslrun import cli; cli.app()" "$@")
+gslrun() {  # gslrun ARGS: main's code, the shared bed cache
+  (cd "$MAIN" && GSLRUN_BED_CACHE="$MAIN/runs/beds" "$MAIN/.venv/bin/gslrun" "$@")
 }
 # 2 ranks a run, one run at a time. On 1 rank a 3.5 mm seed's target side (bed and run) took
 # some 3.5 h, more than a session (its 257k-grain processes ran at two thirds of the 2-rank
@@ -35,9 +31,9 @@ sweep() { gslrun sweep "$1" -j 1 --ranks 2 --timeout 14400 --output "$OUT"; }
 whole_study_back() {  # the folder's study.yaml is the whole study's (a seed's sweep wrote its own)
   git -C "$MAIN" checkout HEAD -- docs/resolution/grain-3.5mm/study.yaml 2>/dev/null || true
 }
-seeds_study() {  # seeds_study NAME SEED...: the study with only those seeds, in the pin's folder
+seeds_study() {  # seeds_study NAME SEED...: the study with only those seeds, beside it (removed on exit)
   local name=$1; shift
-  local file="$PIN/studies/convergence/grain-3.5mm-$name.yaml" list
+  local file="$MAIN/studies/convergence/grain-3.5mm-$name.yaml" list
   list=$(IFS=,; echo "$*" | sed 's/,/, /g')
   sed -e "s/^seeds: 4$/seeds: [$list]/" "$STUDY" > "$file"
   grep -q "^seeds: \[$list\]$" "$file" || { echo "could not set the seeds in $file" >&2; exit 2; }

@@ -74,7 +74,7 @@ def benched(tmp_path, monkeypatch):
 def _folder_of(out, rayleigh_fraction):
     for done in sorted((out / "runs").glob("*/done.json")):
         spec = json.loads((done.parent / "spec.json").read_text())
-        if spec["inputs"]["fidelity"]["rayleigh_fraction"] == rayleigh_fraction:
+        if spec["fidelity"]["rayleigh_fraction"] == rayleigh_fraction:
             return done.parent
     raise AssertionError(rayleigh_fraction)
 

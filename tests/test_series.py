@@ -194,7 +194,7 @@ def test_bed_lock_serialises_threads(tmp_path):
     import threading
     import time as _time
 
-    from gslrun.bedcache import _key_lock
+    from gslrun.bedcache import key_lock as _key_lock
 
     inside, overlaps = [], []
 

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from .. import decks
+from .. import decks, keys
 from ..engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck
 from ..errors import GslrunError, Interrupted, ParseError, SolverBlowUp, SolverError
 from ..materials import Material
@@ -51,9 +51,8 @@ RESULT = "result.json"
 LEGACY_PARAMS = "params.json"
 PARAMS = LEGACY_PARAMS
 LOST_GRAIN_LIMIT = 0.01  # a test that loses more than 1 % of its grains is a blow-up
-# Bump when a template or a reader changes what a case produces: old case
-# folders then no longer match and are run again.
-CASE_VERSION = 2  # 2: insertion seeds from settings.prime_seed (offsets 2 and 5 collided with other streams)
+#: gslrun.keys.CALIBRATION_VERSION (bumped there, with the other versions)
+CASE_VERSION = keys.CALIBRATION_VERSION
 
 
 class Slots:
@@ -76,10 +75,8 @@ def material_identity(material: Material) -> dict[str, Any]:
 
 
 def deck_fingerprint() -> str:
-    """Hash of the templates the calibration decks are made of: an edited deck runs anew."""
-    root = decks.templates_dir()
-    names = sorted(p.name for p in root.glob("calib_*.j2")) + ["contact_model.j2"]
-    return stable_hash({name: (root / name).read_text() for name in names})
+    """Hash of the templates the calibration decks are made of (:func:`gslrun.keys.calibration_templates`)."""
+    return keys.calibration_templates()
 
 
 def store_of(root: Path) -> CaseStore:
@@ -103,9 +100,8 @@ def _key_lock(folder: Path) -> threading.Lock:
 
 
 def case_key(kind: str, identity: dict[str, Any]) -> tuple[str, dict[str, Any]]:
-    """The key of a case (its folder's name) and the inputs it hashes."""
-    full = {**identity, "case_version": CASE_VERSION, "templates": deck_fingerprint()}
-    return f"{kind}-{stable_hash(full)}", full
+    """The key of a case (its folder's name) and the inputs it hashes (:mod:`gslrun.keys`)."""
+    return keys.calibration_case_key(kind, identity)
 
 
 def run_case(root: Path, kind: str, identity: dict[str, Any],
