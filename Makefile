@@ -9,7 +9,7 @@ APT_PACKAGES += slurmctld slurmd slurm-client munge
 APT_PACKAGES += libpmix-dev
 JOBS   ?= $(shell nproc)
 
-.PHONY: install apt venv test test-fast demo bench reliability scaling scene-code clean
+.PHONY: install apt venv test test-fast demo bench reliability scaling scene-code golden golden-record clean
 
 install: apt venv
 
@@ -55,6 +55,13 @@ reliability: install
 # (docs/cluster.md, gslrun/estimate.py); tens of minutes, best on a quiet machine.
 scaling: install
 	nice -n 19 $(BIN)/python tests/mpi_scaling.py
+
+# The result regression guard (docs/explanation/golden.md): rerun the golden
+# study from an empty folder and compare it with studies/golden/record.json.
+golden: install
+	rm -rf runs/golden && GSLRUN_BED_CACHE=runs/golden/beds $(BIN)/gslrun golden --output runs/golden
+golden-record: install
+	rm -rf runs/golden && GSLRUN_BED_CACHE=runs/golden/beds $(BIN)/gslrun golden --output runs/golden --record "$(REASON)"
 
 # Re-record the scene code's hash for the guard test (tests/test_scene_version.py),
 # after bumping SCENE_VERSION in gslrun/keys.py or after a refactor that changes no result.

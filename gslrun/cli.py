@@ -896,3 +896,22 @@ def store_rekey(
         out.print(f"{folder}:")
         for line in rekey(folder).lines():
             out.print(line, markup=False, highlight=False)
+
+
+@command("golden")
+def golden_cmd(
+    output: Path = typer.Option(..., "--output", help="An empty folder for the golden study's runs."),
+    record: Optional[str] = typer.Option(None, "--record", metavar="REASON",
+                                         help="Write a new record instead of checking, with its reason."),
+    jobs: int = typer.Option(2, "--jobs", "-j", min=1, max=MAX_JOBS, help="Runs at once."),
+) -> None:
+    """Rerun the golden study and compare it with its record (the result regression guard)."""
+    from . import golden
+
+    if record is not None:
+        golden.record(output, record, jobs)
+        out.print(f"recorded {golden.record_path()}")
+        return
+    figures = golden.check(output, jobs)
+    same = "identical to the last digit" if figures == golden.recorded_runs() else "within the record's tolerance"
+    out.print(f"golden study: {len(figures)} runs {same} ({golden.record_path()})")
