@@ -383,8 +383,8 @@ def sweep_cmd(
                   f"output: {study.output_dir}")
         if study.seed_precision is not None:
             policy = study.seed_precision
-            out.print(f"seeds are added per condition, up to {policy.max}, until 2 SE of the steady GSL slip "
-                      f"difference is at most {policy.precision:g}", highlight=False)
+            out.print(f"seeds are added per condition, up to {policy.max}, until the 95 % t half-width of the "
+                      f"steady GSL slip difference is at most {policy.precision:g}", highlight=False)
         out.print(_estimate_summary(states, costs, ranks), highlight=False, markup=False, soft_wrap=True)
         if batch:
             _print_jobs(batch, study, states)
@@ -453,7 +453,7 @@ def _print_round(number: int, statuses, extra: dict) -> None:
     if statuses:
         reached = sum(c.reached for c in statuses)
         capped = sum(c.capped and not c.reached for c in statuses)
-        line += f": {reached} of {len(statuses)} conditions at 2 SE <= {statuses[0].precision:g}"
+        line += f": {reached} of {len(statuses)} conditions at 95 % half-width <= {statuses[0].precision:g}"
         if capped:
             line += f", {capped} at the seed cap"
     if extra:
@@ -466,15 +466,16 @@ def _print_seeds(precise) -> None:
     from .seeding import several_tests
 
     policy = precise.study.seed_precision
-    table = Table(title=f"seeds per condition: 2 SE of the steady GSL slip difference, target {policy.precision:g} "
+    table = Table(title="seeds per condition: 95 % t half-width of the steady GSL slip difference, "
+                        f"target {policy.precision:g} "
                         f"({precise.rounds} round(s))")
     several = several_tests(precise.conditions)
-    for col in ("condition",) + (("test",) if several else ()) + ("seeds", "pairs", "s diff", "2 SE", "reached"):
+    for col in ("condition",) + (("test",) if several else ()) + ("seeds", "pairs", "s diff", "95 % +-", "reached"):
         table.add_column(col, justify="left" if col in ("condition", "test") else "right")
     for c in precise.conditions:
         reached = "yes" if c.reached else ("no: max seeds" if c.capped else "no")
         table.add_row(c.condition.label, *((c.method,) if several else ()), str(len(c.seeds)), str(c.n),
-                      _number(c.mean), _number(c.half_width, signed=False), reached)
+                      _number(c.mean), _number(c.ci_half_width, signed=False), reached)
     out.print(table)
 
 
@@ -583,7 +584,7 @@ def compare_cmd(
     time, raw and averaged over one grouser pitch, and steady-state
     differences; figures of the time series and the RMSE.
     """
-    from .compare import compare_study
+    from .compare import bias_summary, compare_study
 
     study = _load_study_or_folder(target, output)
     report = compare_study(study, plots=plots)
@@ -598,16 +599,19 @@ def compare_cmd(
     steady = report.steady
     if steady is not None and not steady.empty:
         slip = steady[steady["metric"] == "s"]
-        table = Table(title=f"{study.name}: steady slip difference (prediction - target) with 2 SE, "
-                            "next to the pitch-averaged RMSE")
-        for col in ("method", "omega rad/s", "theta deg", "seeds", "RMSE", "s diff", "2 SE", "steady runs"):
+        table = Table(title=f"{study.name}: steady slip difference (prediction - target) with its 95 % t "
+                            "interval (n - 1 dof), next to the pitch-averaged RMSE")
+        for col in ("method", "omega rad/s", "theta deg", "seeds", "RMSE", "s diff", "95 % +-", "steady runs"):
             table.add_column(col, justify="left" if col == "method" else "right")
         for _, row in slip.iterrows():
             table.add_row(row["method"], f"{row['omega']:.4g}", f"{row['theta_deg']:+g}", str(row["seeds"]),
                           f"{row['rmse_pitch_avg']:.3g}", _number(row["steady_diff"]),
-                          _number(row["steady_diff_2se"], signed=False),
+                          _number(row["steady_diff_ci95"], signed=False),
                           f"{row['targets_steady'] + row['predictions_steady']}/{2 * row['seeds']}")
         out.print(table)
+    line = bias_summary(report.bias)
+    if line:
+        out.print(line, highlight=False, markup=False, soft_wrap=True)
     if report.seeds:
         reached = sum(c.reached for c in report.seeds)
         out.print(f"seeds: {reached} of {len(report.seeds)} conditions reached the precision "

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import cohesion_report, integrity, steady, tables
+from . import cohesion_report, gsl_stats, integrity, steady, tables
 from .errors import ConfigError, ParseError
 from .metrics import (METRICS, PRECISION_SE, STEADY_FRACTION, compare_series, difference_over_seeds,
                       grouser_pitch_time, map_to_target, seed_mean, seed_spread)
@@ -31,6 +31,7 @@ class ComparisonReport:
     missing: list[str]
     steady: pd.DataFrame | None = None  # steady differences per condition, over its seeds
     seeds: list | None = None  # seeding.ConditionSeeds per condition, for a study with a precision
+    bias: pd.DataFrame | None = None  # the common bias across conditions and their scatter (common_bias_table)
 
 
 def parse_series(data: bytes, path: Path) -> pd.DataFrame:
@@ -159,23 +160,26 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
                               "theta_deg": condition.theta_deg, "seeds": len(runs), **row})
     mean_table = pd.DataFrame(mean_rows)
     steady_table = steady_differences(table, condition_steadiness(pairs, study.cases[0].target.n_grousers))
+    bias_table = common_bias_table(table)
     seeds = seeding.evaluate(study, done) if study.seed_precision is not None else None
 
     folder = study.output_dir / "report"
     folder.mkdir(parents=True, exist_ok=True)
     atomic_write_text(folder / "errors.csv", table.to_csv(index=False))
     atomic_write_text(folder / "steady_differences.csv", steady_table.to_csv(index=False))
+    atomic_write_text(folder / "gsl_bias.csv", bias_table.to_csv(index=False))
     if not mean_table.empty:
         atomic_write_text(folder / "errors_seed_mean.csv", mean_table.to_csv(index=False))
     if seeds is not None:
         atomic_write_text(folder / "seeds.csv", pd.DataFrame([c.to_dict() for c in seeds]).to_csv(index=False))
-    atomic_write_text(folder / "errors.md", markdown_table(table, study, missing, mean_table, steady_table, seeds))
+    atomic_write_text(folder / "errors.md", markdown_table(table, study, missing, mean_table, steady_table, seeds,
+                                                           bias_table))
     cohesion_report.write(study, done, folder)
     figures: list[Path] = []
     if plots:
         from . import plots as plots_mod
         figures = plots_mod.write_figures(study, table, series_for_plots, folder)
-    return ComparisonReport(table, folder, figures, missing, steady_table, seeds)
+    return ComparisonReport(table, folder, figures, missing, steady_table, seeds, bias_table)
 
 
 def condition_steadiness(pairs: dict, n_grousers: int) -> dict:
@@ -238,7 +242,12 @@ def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> p
     ``steady_diff`` is the mean over the seeds of prediction minus target;
     ``steady_diff_se`` its standard error across seeds (with one seed, the
     pair's batch-means SE) and ``steady_diff_se_within`` the batch-means SE
-    of the mean (:func:`gslrun.metrics.difference_over_seeds`). ``steady``
+    of the mean (:func:`gslrun.metrics.difference_over_seeds`), and
+    ``steady_diff_2se`` twice the larger of the two. The 95 % interval
+    (:func:`gslrun.gsl_stats.condition_interval`) is ``steady_diff`` +-
+    ``steady_diff_ci95``: the Student t quantile ``steady_diff_t95`` at
+    ``steady_diff_dof`` = seeds - 1 degrees of freedom times the larger SE
+    (``steady_diff_ci95_low`` / ``_high`` its ends; NaN with one seed). ``steady``
     counts the runs whose steady state was reached (targets / predictions)
     and ``target_t_steady_max`` is the latest time a target reached it
     (empty when one did not). ``over_seeds`` (:func:`condition_steadiness`)
@@ -252,6 +261,7 @@ def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> p
     keys = ["method", "omega", "theta_deg", "metric"]
     for (method, omega, theta, metric), group in table.groupby(keys, sort=False):
         stats = difference_over_seeds(group["steady_diff"], group["steady_diff_se"])
+        interval = gsl_stats.condition_interval(group["steady_diff"], group["steady_diff_se"])
         t_steady = pd.to_numeric(group["target_t_steady"], errors="coerce")
         rows.append({
             "method": method, "omega": omega, "theta_deg": theta, "metric": metric,
@@ -261,6 +271,9 @@ def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> p
             "steady_predicted": float(group["steady_predicted"].mean()),
             "steady_diff": stats["mean"], "steady_diff_se": stats["se"],
             "steady_diff_se_within": stats["se_within"], f"steady_diff_{PRECISION_SE:g}se": stats["half_width"],
+            "steady_diff_dof": interval.dof if interval.n else math.nan, "steady_diff_t95": interval.t,
+            "steady_diff_ci95": interval.half_width, "steady_diff_ci95_low": interval.low,
+            "steady_diff_ci95_high": interval.high,
             "targets_steady": int(group["target_steady"].astype(bool).sum()),
             "predictions_steady": int(group["predicted_steady"].astype(bool).sum()),
             "target_t_steady_max": float(t_steady.max()) if t_steady.notna().all() else math.nan,
@@ -277,9 +290,94 @@ def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> p
     return pd.DataFrame(rows)
 
 
+BIAS_COLUMNS = ["method", "metric", "unit", "scope", "omega", "conditions", "left_out", "seeds", "seeds_common",
+                "bias", "bias_se", "bias_se_independent", "dof", "t95", "bias_ci95", "bias_ci95_low",
+                "bias_ci95_high", "bias_resolved", "spread_sd", "noise_sd", "scatter_sd", "seed_correlation",
+                "conditions_excluding_bias"]
+
+
+def common_bias_table(table: pd.DataFrame) -> pd.DataFrame:
+    """Per method and metric: the steady difference common to the conditions, and their scatter around it.
+
+    ``table`` is the per-seed table of :func:`compare_study` (``errors.csv``).
+    One row for all conditions of the study (``scope`` "all", ``omega``
+    empty) and, when the study has several omegas, one per omega (``scope``
+    "omega": the conditions that share their beds per seed).
+    :func:`gslrun.gsl_stats.common_bias` with the seed as the shared random
+    effect: ``bias`` (the mean of the condition means) +- ``bias_ci95`` (t at
+    ``dof`` = the seeds every condition has, minus one), its SE (never
+    below the runs' batch-means floor)
+    ``bias_se`` next to ``bias_se_independent`` (what it would be if the
+    conditions were independent), ``bias_resolved`` (yes: the interval
+    excludes zero); ``spread_sd`` the SD of the condition means,
+    ``noise_sd`` what noise alone would give, ``scatter_sd`` the conditions'
+    own scatter around the bias beyond the noise (moments);
+    ``seed_correlation`` the mean correlation of two conditions' differences
+    at one seed; ``conditions_excluding_bias`` how many conditions' own 95 %
+    intervals leave out the common bias.
+    """
+    rows = []
+    if table.empty or "steady_diff" not in table:
+        return pd.DataFrame(columns=BIAS_COLUMNS)
+    omegas = sorted(table["omega"].unique())
+    for (method, metric), group in table.groupby(["method", "metric"], sort=False):
+        scopes = [("all", math.nan, group)]
+        if len(omegas) > 1:
+            scopes += [("omega", omega, group[group["omega"] == omega]) for omega in omegas]
+        for scope, omega, part in scopes:
+            if part.empty:
+                continue
+            found = gsl_stats.common_bias(zip(zip(part["omega"], part["theta_deg"]), part["seed"],
+                                              part["steady_diff"], part["steady_diff_se"]))
+            excluding = 0
+            for _, cond in part.groupby(["omega", "theta_deg"]):
+                own = gsl_stats.condition_interval(cond["steady_diff"], cond["steady_diff_se"])
+                if math.isfinite(own.half_width) and math.isfinite(found.bias):
+                    excluding += abs(own.mean - found.bias) > own.half_width
+            resolved = ("" if not math.isfinite(found.half_width)
+                        else "yes" if abs(found.bias) > found.half_width else "no")
+            rows.append({
+                "method": method, "metric": metric, "unit": part["unit"].iloc[0], "scope": scope, "omega": omega,
+                "conditions": found.conditions, "left_out": found.left_out, "seeds": found.seeds,
+                "seeds_common": found.seeds_common, "bias": found.bias, "bias_se": found.se,
+                "bias_se_independent": found.se_independent, "dof": found.dof, "t95": found.t,
+                "bias_ci95": found.half_width, "bias_ci95_low": found.low, "bias_ci95_high": found.high,
+                "bias_resolved": resolved, "spread_sd": found.spread_sd, "noise_sd": found.noise_sd,
+                "scatter_sd": found.scatter_sd, "seed_correlation": found.seed_correlation,
+                "conditions_excluding_bias": excluding,
+            })
+    return pd.DataFrame(rows, columns=BIAS_COLUMNS)
+
+
+def bias_summary(bias_table: pd.DataFrame | None, method: str = "gsl", metric: str = "s") -> str:
+    """One sentence: the common GSL slip bias over all conditions with its interval, and the scatter."""
+    if bias_table is None or bias_table.empty:
+        return ""
+    rows = bias_table[(bias_table["method"] == method) & (bias_table["metric"] == metric)
+                      & (bias_table["scope"] == "all")]
+    if rows.empty:
+        return ""
+    r = rows.iloc[0]
+    if not math.isfinite(r["bias"]):
+        return f"Common {method} {metric} bias: not estimated (no condition has two seeds)."
+    if not math.isfinite(r["bias_ci95"]):
+        interval = "no interval (the conditions share fewer than two seeds)"
+    else:
+        interval = (f"+- {r['bias_ci95']:.2g} (95 %, t = {r['t95']:.3g} at {int(r['dof'])} dof: "
+                    f"{int(r['seeds_common'])} seeds shared by all conditions)")
+    line = (f"Common {method} {metric} bias over {int(r['conditions'])} conditions: {r['bias']:+.3g} {interval}; "
+            f"the conditions scatter around it by {tables.format_cell(float(r['scatter_sd']))} (SD beyond the "
+            f"noise; their means spread by {tables.format_cell(float(r['spread_sd']))}, noise alone gives "
+            f"{tables.format_cell(float(r['noise_sd']))}); {int(r['conditions_excluding_bias'])} of "
+            f"{int(r['conditions'])} conditions' own 95 % intervals leave it out.")
+    if r["left_out"]:
+        line += f" {int(r['left_out'])} condition(s) with one seed left out."
+    return line
+
+
 def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
                    mean_table: pd.DataFrame | None = None, steady_table: pd.DataFrame | None = None,
-                   seeds: list | None = None) -> str:
+                   seeds: list | None = None, bias_table: pd.DataFrame | None = None) -> str:
     lines = [
         f"# {study.name}: prediction errors",
         "",
@@ -315,7 +413,9 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
         lines += ["", "## Steady differences", "",
                   "Per condition: the mean over its seeds of the steady difference (prediction minus target), "
                   "its standard error across seeds (one seed: the pair's batch-means SE), the batch-means SE "
-                  f"of the mean, and {PRECISION_SE:g} times the larger of the two; next to the mean "
+                  f"of the mean, and {PRECISION_SE:g} times the larger of the two; the 95 % interval "
+                  "`steady_diff` +- `steady_diff_ci95`, the Student t quantile at `steady_diff_dof` = seeds - 1 "
+                  "degrees of freedom times the larger SE (with 3 seeds t = 4.30, not 2); next to the mean "
                   "pitch-averaged RMSE. `targets_steady` / `predictions_steady`: runs that reached steady "
                   "state; `target_t_steady_max`: the latest time a target reached it (empty: one did not). "
                   "`target_steady_over_seeds` / `prediction_steady_over_seeds`: the condition's own verdict, "
@@ -325,11 +425,32 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
         lines += tables.markdown(steady_table, ["method", "omega", "theta_deg", "metric", "unit", "seeds",
                                                 "rmse_pitch_avg", "steady_target", "steady_predicted",
                                                 "steady_diff", "steady_diff_se", "steady_diff_se_within", half,
+                                                "steady_diff_dof", "steady_diff_ci95",
                                                 "targets_steady", "predictions_steady", "target_t_steady_max",
                                                 "target_steady_over_seeds", "prediction_steady_over_seeds",
                                                 "target_t_steady_over_seeds"],
                                  tables.OMEGA)
         lines += ["", over_seeds_summary(steady_table)]
+    if bias_table is not None and not bias_table.empty:
+        lines += ["", "## The GSL's error: a common bias and the scatter of conditions around it", "",
+                  "The conditions of a seed share its beds (every theta of an omega runs on the same beds), so "
+                  "their differences move together and are not independent checks. Per method and metric, "
+                  "over all conditions (`scope` all) and per omega: the common bias (the mean of the condition "
+                  "means) +- its 95 % interval, with the seed as a shared random effect (its SE from the "
+                  "covariance of the conditions over their shared seeds; with every condition on the same "
+                  "seeds, the SE of the seed means), t at `dof` = the seeds all conditions share minus one; "
+                  "`bias_se_independent` is what the SE would be if the conditions were independent; "
+                  "`scatter_sd` the SD of the conditions around the bias beyond the noise (`spread_sd` of "
+                  "their means less `noise_sd`, by moments); `conditions_excluding_bias`: conditions whose own "
+                  "95 % interval leaves the bias out (gslrun/gsl_stats.py).", ""]
+        lines += tables.markdown(bias_table, ["method", "metric", "unit", "scope", "omega", "conditions",
+                                              "seeds_common", "bias", "bias_ci95", "dof", "bias_resolved",
+                                              "bias_se", "bias_se_independent", "spread_sd", "noise_sd",
+                                              "scatter_sd", "seed_correlation", "conditions_excluding_bias"],
+                                 {"omega": lambda v: "" if not math.isfinite(v) else tables.omega_in_pi(v)})
+        summary = bias_summary(bias_table)
+        if summary:
+            lines += ["", summary]
     if seeds:
         from .seeding import status_lines
 
@@ -337,8 +458,12 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
         reached = sum(c.reached for c in seeds)
         lines += ["", "## Seeds per condition", "",
                   f"`seeds: {{precision: {policy.precision:g}, min: {policy.min}, max: {policy.max}}}`: seeds "
-                  f"are added to a condition until {PRECISION_SE:g} SE of its steady GSL slip difference is at "
-                  f"most the precision, or it has max seeds. {reached} of {len(seeds)} conditions reached it.",
+                  "are added to a condition until the 95 % t half-width of its steady GSL slip difference "
+                  "(`ci95_half_width`: t at n - 1 dof times the SE, as in the steady differences above) is at "
+                  f"most the precision, or it has max seeds. {reached} of {len(seeds)} conditions reached it. "
+                  "Stopping when the seeds happen to agree costs a little coverage: on synthetic studies the "
+                  "final 95 % interval holds the truth in about 93.5-95 % of conditions "
+                  "(tests/precision_coverage.py).",
                   ""]
         lines += status_lines(seeds)
     if missing:

@@ -44,6 +44,10 @@ conditions; different seeds are (a seed is in every bed's key).
   matrix V of the condition means. Shared beds move conditions together, so
   they add to the noise of the bias but not to the scatter; independent noise
   adds to both.
+- **A floor**, as per condition: when the runs' batch-means SEs are given,
+  the bias's variance is never less than (1/C^2) sum_i se_within_i^2, the
+  conditions' batch-means variances of their means (a lower bound: it misses
+  the packing), so that seeds that agree by luck do not pass for precise.
 """
 from __future__ import annotations
 
@@ -238,7 +242,7 @@ class CommonBias:
     seeds_common: int  # seeds every counted condition has
     left_out: int  # conditions with fewer than two seeds (no variance: not counted)
     bias: float  # mean of the condition means
-    se: float  # its standard error, shared beds accounted for
+    se: float  # its standard error, shared beds accounted for (never below the batch-means floor)
     se_independent: float  # what the SE would be if the conditions were independent (for comparison)
     dof: int  # seeds_common - 1
     t: float
@@ -267,10 +271,12 @@ def _empty_bias(conditions: int, seeds: int, common: int, left_out: int, level: 
                       nan, nan, level)
 
 
-def common_bias(cells: Iterable[tuple[Hashable, Hashable, float]], level: float = LEVEL) -> CommonBias:
-    """The common bias of ``cells`` = (condition, seed, difference) with its t interval, and the scatter.
+def common_bias(cells: Iterable[tuple], level: float = LEVEL) -> CommonBias:
+    """The common bias of ``cells`` with its t interval, and the scatter of the conditions around it.
 
-    A seed is the shared random effect: the conditions of one seed share its
+    ``cells``: (condition, seed, difference) or (condition, seed,
+    difference, batch-means SE of the difference) triples / quadruples. A
+    seed is the shared random effect: the conditions of one seed share its
     beds. Non-finite differences are left out; a condition with fewer than
     two seeds is left out (counted in ``left_out``); a (condition, seed)
     given twice is an error. The estimators and the degrees of freedom are
@@ -278,7 +284,9 @@ def common_bias(cells: Iterable[tuple[Hashable, Hashable, float]], level: float 
     one condition's mean with its own t interval and no scatter.
     """
     by_condition: dict[Hashable, dict[Hashable, float]] = {}
-    for condition, seed, value in cells:
+    within: dict[Hashable, list[float]] = {}
+    for cell in cells:
+        condition, seed, value = cell[:3]
         value = float(value)
         if not math.isfinite(value):
             continue
@@ -286,8 +294,10 @@ def common_bias(cells: Iterable[tuple[Hashable, Hashable, float]], level: float 
         if seed in seeds:
             raise ValueError(f"common_bias: condition {condition!r} has seed {seed!r} twice")
         seeds[seed] = value
+        within.setdefault(condition, []).append(float(cell[3]) if len(cell) > 3 else math.nan)
     left_out = sum(len(s) < 2 for s in by_condition.values())
-    kept = [s for s in by_condition.values() if len(s) >= 2]
+    kept_keys = [c for c, s in by_condition.items() if len(s) >= 2]
+    kept = [by_condition[c] for c in kept_keys]
     all_seeds = set().union(*kept) if kept else set()
     common = set.intersection(*(set(s) for s in kept)) if kept else set()
     C = len(kept)
@@ -315,6 +325,9 @@ def common_bias(cells: Iterable[tuple[Hashable, Hashable, float]], level: float 
     var = float(V.sum()) / C ** 2
     if var <= 0:  # possible with few shared seeds and negative sample covariances: fall back
         var = var_independent
+    floors = [np.sum(np.square(within[c])) / len(within[c]) ** 2 for c in kept_keys]
+    if all(math.isfinite(f) for f in floors):
+        var = max(var, float(np.sum(floors)) / C ** 2)
     dof = len(common) - 1
     t = t_two_sided(dof, level)
     se = math.sqrt(var)

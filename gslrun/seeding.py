@@ -2,9 +2,21 @@
 
 A layer above the sweep. Each condition starts with seeds 1 .. min; after
 every round of runs the steady GSL slip difference of each condition (its
-seeds' mean, :func:`gslrun.metrics.difference_over_seeds`) is read from the
-store, and a condition whose 2-SE half-width is still above the precision
-gets more seeds, up to ``max``. One round runs the new seeds of every
+seeds' mean) is read from the store, and a condition whose 95 % Student t
+half-width (:func:`gslrun.gsl_stats.condition_interval`: t at n - 1 degrees
+of freedom times the SE across seeds, never less than the batch-means SE of
+the mean; the interval ``compare`` reports) is still above the precision
+gets more seeds, up to ``max``. One seed gives no interval: it never
+reaches a precision.
+
+What the stopping does to the interval (issue 39): a condition stops when
+its seeds happen to agree, so the final interval covers the true difference
+a little less often than a fixed number of seeds would. Measured on
+synthetic studies with a known truth (``tests/precision_coverage.py``, run
+by tests/test_seeding_coverage.py), the final 95 % interval covers the
+truth in about 93-94 % of conditions (normal noise, with or without a bed
+effect shared by the conditions of a seed), and the conditions stopped at
+``max`` cover at the nominal 95 %. One round runs the new seeds of every
 condition together (``run_round``, by default :func:`gslrun.sweep.sweep`),
 so conditions run in parallel; the sweep itself, its executor and its store
 are not touched here.
@@ -23,8 +35,9 @@ from typing import Callable
 
 import pandas as pd
 
+from . import gsl_stats
 from .metrics import PRECISION_SE, difference_over_seeds, grouser_pitch_time, map_to_target, steady_difference
-from .study import Condition, RunSpec, Study
+from .study import Condition, RunSpec, SeedPrecision, Study
 
 log = logging.getLogger(__name__)
 
@@ -43,14 +56,31 @@ class ConditionSeeds:
     mean: float  # mean steady slip difference, GSL prediction minus target
     se: float  # across seeds (n >= 2), else the pair's batch-means SE
     se_within: float  # batch-means SE of the mean
-    half_width: float  # PRECISION_SE x the larger SE
+    half_width: float  # PRECISION_SE x the larger SE (the "2 SE" of before issue 39; not what decides)
     precision: float
     max_seeds: int
     method: str = "gsl"  # the GSL test whose difference is known least well (it decides)
 
     @property
+    def dof(self) -> int:
+        """Degrees of freedom of the interval: n - 1."""
+        return self.n - 1
+
+    @property
+    def t(self) -> float:
+        """The two-sided 95 % Student t multiplier at n - 1 degrees of freedom (NaN below two pairs)."""
+        return gsl_stats.t_two_sided(self.dof)
+
+    @property
+    def ci_half_width(self) -> float:
+        """Half-width of the 95 % t interval: t(n - 1) x the larger of the two SEs; what the precision is asked of."""
+        se = max(self.se, self.se_within) if math.isfinite(self.se_within) else self.se
+        return self.t * se if self.n >= 2 else math.nan
+
+    @property
     def reached(self) -> bool:
-        return math.isfinite(self.half_width) and self.half_width <= self.precision
+        width = self.ci_half_width
+        return math.isfinite(width) and width <= self.precision
 
     @property
     def capped(self) -> bool:
@@ -64,8 +94,8 @@ class ConditionSeeds:
         row = asdict(self)
         row.pop("condition")
         return {"omega": self.condition.omega, "theta_deg": self.condition.theta_deg,
-                **row, "seeds": " ".join(str(s) for s in self.seeds), "reached": self.reached,
-                "capped": self.capped}
+                **row, "seeds": " ".join(str(s) for s in self.seeds), "dof": self.dof, "t95": self.t,
+                "ci95_half_width": self.ci_half_width, "reached": self.reached, "capped": self.capped}
 
 
 def evaluate(study: Study, series: dict[RunSpec, pd.DataFrame]) -> list[ConditionSeeds]:
@@ -79,16 +109,26 @@ def evaluate(study: Study, series: dict[RunSpec, pd.DataFrame]) -> list[Conditio
     found = []
     for condition in study.conditions:
         cases = [c for c in study.cases if c.condition == condition]
-        per_method = [(m.name, _over_seeds(cases, m, series)) for m in methods]
-        name, stats = max(per_method, key=lambda item: _widest_first(item[1]))
-        found.append(ConditionSeeds(condition, tuple(c.seed for c in cases), stats["n"], stats["mean"],
-                                    stats["se"], stats["se_within"], stats["half_width"],
-                                    policy.precision, policy.max, name))
+        seeds = tuple(c.seed for c in cases)
+        per_method = [judge(condition, seeds, *_over_seeds(cases, m, series), policy, m.name) for m in methods]
+        found.append(max(per_method, key=_widest_first))
     return found
 
 
-def _over_seeds(cases, method, series: dict[RunSpec, pd.DataFrame]) -> dict:
-    """One method's steady slip difference over a condition's finished pairs."""
+def judge(condition: Condition, seeds: tuple[int, ...], diffs, within_se, policy: SeedPrecision,
+          method: str = METHOD_KIND) -> ConditionSeeds:
+    """Where a condition stands from its finished pairs' steady differences and their batch-means SEs.
+
+    Pure: the rule of :func:`evaluate` on numbers, which the synthetic
+    studies of tests/precision_coverage.py run too.
+    """
+    stats = difference_over_seeds(diffs, within_se)
+    return ConditionSeeds(condition, tuple(seeds), stats["n"], stats["mean"], stats["se"], stats["se_within"],
+                          stats["half_width"], policy.precision, policy.max, method)
+
+
+def _over_seeds(cases, method, series: dict[RunSpec, pd.DataFrame]) -> tuple[list[float], list[float]]:
+    """One method's steady slip differences over a condition's finished pairs, and their batch-means SEs."""
     diffs, ses = [], []
     for case in cases:
         target, test = series.get(case.target), series.get(case.tests[method.name])
@@ -98,11 +138,11 @@ def _over_seeds(cases, method, series: dict[RunSpec, pd.DataFrame]) -> dict:
         diff, se = steady_difference(target, map_to_target(test, method.factors), METRIC, pitch)
         diffs.append(diff)
         ses.append(se)
-    return difference_over_seeds(diffs, ses)
+    return diffs, ses
 
 
-def _widest_first(stats: dict) -> float:
-    width = stats["half_width"]
+def _widest_first(status: ConditionSeeds) -> float:
+    width = status.ci_half_width
     return math.inf if not math.isfinite(width) else width
 
 
@@ -115,18 +155,25 @@ def several_tests(statuses: list[ConditionSeeds]) -> bool:
 def seeds_to_add(status: ConditionSeeds) -> int:
     """How many seeds a condition gets next round (0: it is done).
 
-    The half-width falls as 1 / sqrt(n), so n (h / precision)^2 pairs would
-    reach the precision; a round adds what that estimate asks for, at least
-    one seed and at most as many as the condition has (a noisy estimate
-    from few seeds does not overshoot far), and never beyond ``max``.
+    The half-width is t(n - 1) SD / sqrt(n): with the SD measured so far,
+    the smallest n' whose t(n' - 1) SD / sqrt(n') is at most the precision
+    would reach it; a round adds what that estimate asks for, at least one
+    seed and at most as many as the condition has (a noisy estimate from
+    few seeds does not overshoot far), and never beyond ``max``.
     """
     if status.done:
         return 0
     room = status.max_seeds - len(status.seeds)
-    if status.n == 0 or not math.isfinite(status.half_width):
+    width = status.ci_half_width
+    if status.n < 2 or not math.isfinite(width):
         want = 1
     else:
-        want = math.ceil(status.n * (status.half_width / status.precision) ** 2 - 1e-9) - status.n
+        sd = width / status.t * math.sqrt(status.n)
+        need = status.n + 1
+        while (need < status.max_seeds
+               and gsl_stats.t_two_sided(need - 1) * sd / math.sqrt(need) > status.precision):
+            need += 1
+        want = need - status.n
     return max(1, min(want, len(status.seeds), room))
 
 
@@ -251,7 +298,7 @@ def status_lines(statuses: list[ConditionSeeds]) -> list[str]:
     frame["capped"] = ["yes" if s.capped else "" for s in statuses]
     frame = frame.rename(columns={"mean": "steady_s_diff", "half_width": f"{PRECISION_SE:g}_se"})
     columns = ["omega", "theta_deg", "n_seeds", "n", "steady_s_diff", "se", "se_within",
-               f"{PRECISION_SE:g}_se", "precision", "reached", "capped"]
+               f"{PRECISION_SE:g}_se", "dof", "t95", "ci95_half_width", "precision", "reached", "capped"]
     if several_tests(statuses):
         columns.insert(2, "method")
     return tables.markdown(frame, columns,

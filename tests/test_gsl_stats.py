@@ -147,3 +147,16 @@ def test_common_bias_interval_covers_at_the_nominal_level_with_a_shared_seed_eff
         naive += abs(cb.bias + 0.015) <= 2 * cb.se_independent
     assert 0.935 <= hits / trials <= 0.965
     assert naive / trials < 0.80
+
+
+def test_common_bias_never_below_the_batch_means_floor():
+    """Seeds that agree by luck: the runs' own batch-means SEs bound the bias's SE from below."""
+    cells = [(c, j, 0.01) for c in ("a", "b") for j in (1, 2, 3)]
+    assert gs.common_bias(cells).se == 0
+    floored = gs.common_bias([(c, j, v, 0.006) for c, j, v in cells])
+    # each condition's mean: sqrt(3 x 0.006^2) / 3; the bias, two of them averaged
+    assert floored.se == pytest.approx(math.sqrt(2 * (0.006 ** 2 / 3)) / 2)
+    assert floored.half_width == pytest.approx(4.302652729749464 * floored.se)
+    # a spread above the floor is not touched
+    spread = [(c, j, 0.01 * j + (0.005 if c == "a" else 0.0), 1e-6) for c in ("a", "b") for j in (1, 2, 3)]
+    assert gs.common_bias(spread).se == pytest.approx(gs.common_bias([s[:3] for s in spread]).se)

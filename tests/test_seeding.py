@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import seeding, sweep
+from gslrun import gsl_stats, seeding, sweep
 from gslrun.cli import app
 from gslrun.compare import read_series
 from gslrun.errors import ConfigError, SolverError
@@ -38,19 +38,27 @@ def fake_execute(calls, fail=()):
     return execute
 
 
-def status(n_seeds=3, n=3, half_width=0.04, precision=0.02, max_seeds=12):
-    return seeding.ConditionSeeds(Condition(math.pi, 0.0), tuple(range(1, n_seeds + 1)), n, 0.0, half_width / 2,
-                                  half_width / 4, half_width, precision, max_seeds)
+def status(n_seeds=3, n=3, half_width=0.05, precision=0.02, max_seeds=12):
+    """A condition whose 95 % t half-width (t(n - 1) SE) is ``half_width``."""
+    se = half_width / gsl_stats.t_two_sided(n - 1) if n >= 2 else half_width / 2
+    return seeding.ConditionSeeds(Condition(math.pi, 0.0), tuple(range(1, n_seeds + 1)), n, 0.0, se,
+                                  se / 2, 2 * se, precision, max_seeds)
 
 
-def test_seeds_to_add_follows_one_over_sqrt_n_within_bounds():
+def test_seeds_to_add_follows_the_t_interval_within_bounds():
+    assert status(half_width=0.019).ci_half_width == pytest.approx(0.019)
     assert seeding.seeds_to_add(status(half_width=0.019)) == 0  # reached
     assert seeding.seeds_to_add(status(n_seeds=12, n=12)) == 0  # capped
-    # 0.04 at n = 3 wants 12 pairs for 0.02; one round at most doubles the seeds
-    assert seeding.seeds_to_add(status(half_width=0.04)) == 3
-    assert seeding.seeds_to_add(status(n_seeds=6, n=6, half_width=0.0225)) == 2  # 6 x 1.27 = 7.6 -> 8
+    # 0.05 at n = 3 is an SD of 0.0201: t(n - 1) SD / sqrt(n) <= 0.02 first at n = 7;
+    # one round at most doubles the seeds
+    assert seeding.seeds_to_add(status(half_width=0.05)) == 3
+    # SD 0.0225 at n = 6: t(6) / sqrt(7) = 0.925 > 0.02 / 0.0225 = 0.889 >= t(7) / sqrt(8) = 0.836 -> 8
+    assert seeding.seeds_to_add(status(n_seeds=6, n=6, half_width=2.5706 * 0.0225 / math.sqrt(6))) == 2
     assert seeding.seeds_to_add(status(n_seeds=10, n=10, half_width=0.1)) == 2  # the cap
     assert seeding.seeds_to_add(status(n=0, half_width=math.nan)) == 1  # nothing finished: one more
+    # the 2 SE of before issue 39 (0.0116 here) passed; the t interval with 2 dof (0.025) does not
+    three = status(half_width=4.3027 * 0.01 / math.sqrt(3))
+    assert three.half_width < 0.02 < three.ci_half_width and seeding.seeds_to_add(three) == 1
 
 
 def test_next_seeds_are_the_lowest_numbers_not_used():
@@ -136,8 +144,8 @@ def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, 
     assert result.exit_code == 0, result.output
     assert "seeds per condition" in result.output and "max seeds" in result.output
     # each round says where the conditions stand and what runs next
-    assert "round 1 done: 1 of 2 conditions at 2 SE <= 0.02; next round: w=1pi th=+10 +2" in result.output
-    assert "round 2 done: 1 of 2 conditions at 2 SE <= 0.02, 1 at the seed cap" in result.output
+    assert "round 1 done: 1 of 2 conditions at 95 % half-width <= 0.02; next round: w=1pi th=+10 +2" in result.output
+    assert "round 2 done: 1 of 2 conditions at 95 % half-width <= 0.02, 1 at the seed cap" in result.output
     dry = CliRunner().invoke(app, ["sweep", str(path), "--output", str(out), "--dry-run"])
     assert dry.exit_code == 0 and "0 done already" not in dry.output and "up to 4" in dry.output
     report = CliRunner().invoke(app, ["compare", str(out), "--no-plots"])
@@ -155,6 +163,25 @@ def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, 
         assert set(slip[f"{side}_steady_over_seeds"]) <= {"yes", "no"}
         assert (slip[f"{side}_drift_tolerance"] > 0).all()
     assert "target_steady_over_seeds" in text
+    # issue 39: per-condition t intervals at seeds - 1 dof, and the judge of the precision uses them
+    assert slip["steady_diff_dof"].tolist() == [1, 3]
+    se_used = np.maximum(slip["steady_diff_se"], slip["steady_diff_se_within"])
+    assert slip["steady_diff_ci95"].to_numpy() == pytest.approx(
+        [12.706204736174698 * se_used.iloc[0], 3.182446305284263 * se_used.iloc[1]])
+    assert (slip["steady_diff_ci95_high"] - slip["steady_diff_ci95_low"]).to_numpy() == pytest.approx(
+        2 * slip["steady_diff_ci95"].to_numpy())
+    assert slip["steady_diff_2se"].to_numpy() == pytest.approx(2 * se_used.to_numpy())  # unchanged meaning
+    assert seeds["ci95_half_width"].to_numpy() == pytest.approx(slip["steady_diff_ci95"].to_numpy())
+    assert seeds["dof"].tolist() == [1, 3]
+    # the common bias over the two conditions: the mean of their means, t at the 2 shared seeds - 1
+    bias = pd.read_csv(out / "report" / "gsl_bias.csv")
+    row = bias[(bias["method"] == "gsl") & (bias["metric"] == "s") & (bias["scope"] == "all")].iloc[0]
+    assert row["conditions"] == 2 and row["seeds"] == 4 and row["seeds_common"] == 2 and row["dof"] == 1
+    assert row["bias"] == pytest.approx(slip["steady_diff"].mean())
+    assert row["bias_ci95"] == pytest.approx(12.706204736174698 * row["bias_se"])
+    assert row["scatter_sd"] >= 0 and row["bias_resolved"] in ("yes", "no")
+    assert "## The GSL's error: a common bias" in text and "Common gsl s bias over 2 conditions" in text
+    assert "Common gsl s bias over 2 conditions" in report.output
 
 
 def test_every_gsl_test_counts_and_the_noisiest_decides(write_study, tmp_path, monkeypatch):
