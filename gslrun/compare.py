@@ -462,8 +462,8 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
                   "(`ci95_half_width`: t at n - 1 dof times the SE, as in the steady differences above) is at "
                   f"most the precision, or it has max seeds. {reached} of {len(seeds)} conditions reached it. "
                   "Stopping when the seeds happen to agree costs a little coverage: on synthetic studies the "
-                  "final 95 % interval holds the truth in about 93.5-95 % of conditions "
-                  "(tests/precision_coverage.py).",
+                  "final 95 % interval holds the truth in 93.8-94.4 % of conditions "
+                  "(tests/precision_coverage.py, docs/gsl-verdict.md).",
                   ""]
         lines += status_lines(seeds)
     if missing:

@@ -11,12 +11,14 @@ reaches a precision.
 
 What the stopping does to the interval (issue 39): a condition stops when
 its seeds happen to agree, so the final interval covers the true difference
-a little less often than a fixed number of seeds would. Measured on
-synthetic studies with a known truth (``tests/precision_coverage.py``, run
-by tests/test_seeding_coverage.py), the final 95 % interval covers the
-truth in about 93-94 % of conditions (normal noise, with or without a bed
-effect shared by the conditions of a seed), and the conditions stopped at
-``max`` cover at the nominal 95 %. One round runs the new seeds of every
+a little less often than a fixed number of seeds would. Measured on 20000
+synthetic studies with a known truth (``tests/precision_coverage.py``;
+tests/test_seeding_coverage.py checks 2000; docs/gsl-verdict.md), the final
+95 % interval covers the truth in 93.8 % of conditions (normal noise, one
+condition) and 94.4 % (five conditions sharing a bed effect per seed; 94.0 %
+of those that reached the precision, 98.5 % of those stopped at ``max``).
+So the rule's claim is "a 95 % interval, less 1-1.5 points for the
+stopping"; the 2 SE rule before covered 82 %. One round runs the new seeds of every
 condition together (``run_round``, by default :func:`gslrun.sweep.sweep`),
 so conditions run in parallel; the sweep itself, its executor and its store
 are not touched here.

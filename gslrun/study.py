@@ -327,7 +327,7 @@ class Case:
 class SeedPrecision:
     """A study's ``seeds: {precision, max, min}``: seeds 1, 2, ... per condition, at least
     ``min`` and at most ``max``, until the steady GSL slip difference is known to
-    ``precision`` (2 SE). :mod:`gslrun.seeding` adds them."""
+    ``precision`` (the half-width of its 95 % t interval). :mod:`gslrun.seeding` adds them."""
 
     precision: float
     min: int

@@ -68,7 +68,7 @@ def run(scenario: Scenario, studies: int, rng: np.random.Generator) -> dict:
     covered, reached, capped, seeds_used = [], [], [], []
     covered_reached, covered_capped = [], []
     bias_covered, bias_naive = [], []
-    old_covered = []
+    old_covered, old_seeds = [], []
     for _ in range(studies):
         b = scenario.seed_sd * rng.standard_normal(policy.max)
         y = deltas[:, None] + b[None, :] + sds[:, None] * rng.standard_normal((C, policy.max))
@@ -92,6 +92,7 @@ def run(scenario: Scenario, studies: int, rng: np.random.Generator) -> dict:
             d = y[i, :n_old]
             old_se = max(d.std(ddof=1) / math.sqrt(n_old), within[i] / math.sqrt(n_old))
             old_covered.append(abs(d.mean() - deltas[i]) <= 2 * old_se)
+            old_seeds.append(n_old)
         if C >= 2:
             cells = [(i, s, y[i, s - 1]) for i, c in enumerate(conditions) for s in seeds[c]]
             found = gsl_stats.common_bias(cells)
@@ -102,6 +103,7 @@ def run(scenario: Scenario, studies: int, rng: np.random.Generator) -> dict:
             "coverage": mean(covered), "coverage_reached": mean(covered_reached),
             "coverage_capped": mean(covered_capped), "reached": mean(reached), "capped": mean(capped),
             "mean_seeds": mean(seeds_used), "old_rule_coverage": mean(old_covered),
+            "old_rule_mean_seeds": mean(old_seeds),
             "bias_coverage": mean(bias_covered), "bias_naive_coverage": mean(bias_naive)}
 
 
@@ -109,13 +111,13 @@ def main(studies: int = 4000) -> None:
     rng = np.random.default_rng(39)
     print(f"95 % intervals after seeds: {{precision: 0.02, min: 3, max: 12}}; {studies} synthetic studies each\n")
     print("| scenario | intervals | coverage | of reached | of capped at max | reached | mean seeds "
-          "| old rule (2 SE) coverage | common bias coverage | naive 2 SE (independent) |")
+          "| old rule (2 SE): coverage, mean seeds | common bias coverage | naive 2 SE (independent) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for scenario in (NORMAL, SHARED):
         r = run(scenario, studies, rng)
         print(f"| {r['scenario']} | {r['intervals']} | {r['coverage']:.3f} | {r['coverage_reached']:.3f} "
               f"| {r['coverage_capped']:.3f} | {r['reached']:.2f} | {r['mean_seeds']:.1f} "
-              f"| {r['old_rule_coverage']:.3f} | {r['bias_coverage']:.3f} | {r['bias_naive_coverage']:.3f} |")
+              f"| {r['old_rule_coverage']:.3f}, {r['old_rule_mean_seeds']:.1f} | {r['bias_coverage']:.3f} | {r['bias_naive_coverage']:.3f} |")
 
 
 if __name__ == "__main__":

@@ -48,8 +48,8 @@ def test_seeds_to_add_asks_for_the_seeds_the_t_interval_needs():
 
 def test_stopping_at_the_precision_covers_close_to_nominal():
     """Sequential stopping favours seeds that agree by chance: the final 95 % interval covers the
-    true difference in about 93.5 % of studies (normal noise) and close to 95 % in five conditions
-    sharing a bed effect; the 2 SE rule before issue 39 covered about 82 %."""
+    true difference in 93.8 % of studies (normal noise; 20000 studies in tests/precision_coverage.py)
+    and 94.4 % in five conditions sharing a bed effect; the 2 SE rule before issue 39 covered 82 %."""
     normal = run(NORMAL, 2000, np.random.default_rng(1))
     assert normal["intervals"] == 2000 and 0.92 <= normal["coverage"] <= 0.955
     assert normal["reached"] > 0.95 and 5 < normal["mean_seeds"] < 8
