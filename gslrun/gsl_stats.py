@@ -55,7 +55,7 @@ import math
 from dataclasses import asdict, dataclass
 from functools import lru_cache
 from statistics import NormalDist
-from typing import Hashable, Iterable, Sequence
+from typing import Hashable, Iterable
 
 import numpy as np
 
@@ -341,8 +341,3 @@ def common_bias(cells: Iterable[tuple], level: float = LEVEL) -> CommonBias:
         spread = noise = scatter = math.nan
     return CommonBias(C, len(all_seeds), len(common), left_out, bias, se, math.sqrt(var_independent), dof, t,
                       t * se, spread, noise, scatter, float(np.mean(corr)) if corr else math.nan, level)
-
-
-def cells_of(conditions: Sequence[Hashable], seeds: Sequence[Hashable], values: Sequence[float]):
-    """(condition, seed, value) triples from three parallel columns."""
-    return list(zip(conditions, seeds, values))
