@@ -31,7 +31,8 @@ from .benchplan import (BenchPlan, Condition, Durations, earth_condition, earth_
                         with_candidates)
 from .engine import LaunchProfile
 from .errors import SolverBlowUp
-from .fidelity import Fidelity, get_fidelity
+from .fidelity import Fidelity
+from .presets import get_fidelity
 from .geometry import WheelGeometry
 from .materials import Material
 from .store import SPEC, CaseState, CaseStore, Check, StoreError

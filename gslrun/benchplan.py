@@ -20,7 +20,8 @@ import pydantic
 
 from . import gsl, shipped
 from .errors import ConfigError
-from .fidelity import Fidelity, get_fidelity
+from .fidelity import Fidelity
+from .presets import get_fidelity
 from .geometry import WheelGeometry
 from .materials import ROLLING_MODELS
 from .schema_errors import config_error

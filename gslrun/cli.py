@@ -787,7 +787,7 @@ def bench_cmd(
     plan = bench.load_plan(plan_file) if plan_file is not None else (
         bench.quick_plan() if quick else bench.full_plan())
     if candidate:
-        from .fidelity import get_fidelity
+        from .presets import get_fidelity
 
         base = get_fidelity(plan.base)
         plan = bench.with_candidates(plan, [bench.parse_candidate(c, base) for c in candidate])
@@ -828,7 +828,7 @@ def wheel_run_cmd(
     """
     import logging
 
-    from .fidelity import get_fidelity
+    from .presets import get_fidelity
     from .geometry import WheelGeometry
     from .materials import load_material
     from .wheel_run import WheelRunSpec, run_summary, run_wheel

@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass, fields, replace
 from .errors import ConfigError
 from .schema_types import within
 
-__all__ = ["Fidelity", "PRESETS", "get_fidelity", "rayleigh_time", "BedDims"]
+__all__ = ["Fidelity", "rayleigh_time", "BedDims"]
 
 
 def rayleigh_time(radius: float, density: float, youngs_modulus: float, poisson_ratio: float) -> float:
@@ -283,17 +283,3 @@ def _field_value(name: str, value, annotation: str):
 # Read by the wheel deck only; changing them must not settle a new bed.
 DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond", "park_far_field", "sink_settle_speed", "sink_settle_force",
                                "sink_check_time", "sink_settle_checks"})
-
-#: The fidelity presets by name. Their values live in gslrun/presets.py and
-#: gslrun/paper_scene.py, which the package import registers here: this file's
-#: code is part of every cached run's and bed's key, and a table edit here would
-#: re-key the runs of every preset, where a run's key already holds its own
-#: preset's values (Fidelity.to_dict).
-PRESETS: dict[str, Fidelity] = {}
-
-
-def get_fidelity(name: str) -> Fidelity:
-    try:
-        return PRESETS[name]
-    except KeyError:
-        raise ConfigError(f"unknown fidelity preset {name!r}; choose one of {', '.join(PRESETS)}") from None

@@ -5,19 +5,16 @@ Source: Omura & Ishigami, the paper in ``/work/shared/paper/``
 the paper's grain; the preset table (``gslrun presets``, docs/resolution.md)
 and the cost estimate (``gslrun sweep --dry-run``) read it from here.
 
-The preset is registered into :data:`gslrun.fidelity.PRESETS` when the
-package is imported (``gslrun/__init__.py``), not written into
-``fidelity.py``: that file's code is part of every cached run's and bed's
-key, and adding a preset there would re-key (and so rerun) all of them.
+The preset table (:mod:`gslrun.presets`) lists the ``paper`` preset built here.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .fidelity import PRESETS, Fidelity
+from .fidelity import Fidelity
 from .geometry import WheelGeometry
 
-__all__ = ["PAPER_GRAIN_DIAMETER", "PAPER_BOX", "PaperBox", "PAPER", "register"]
+__all__ = ["PAPER_GRAIN_DIAMETER", "PAPER_BOX", "PaperBox", "PAPER"]
 
 #: Mean DEM grain (parcel) DIAMETER of the paper's wheel runs [m].
 #: Sec. 3.2: "the particle diameter was set to the average grain size of
@@ -62,11 +59,6 @@ PAPER = Fidelity(
     settle_time=0.8,
     freeze_beyond=None,
 )
-
-
-def register() -> None:
-    """Add the ``paper`` preset to :data:`gslrun.fidelity.PRESETS` (idempotent)."""
-    PRESETS.setdefault(PAPER.name, PAPER)
 
 
 def segment(length: float, depth: float, width: float | None = None,

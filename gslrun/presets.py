@@ -1,19 +1,19 @@
-"""The fidelity presets: tiny, quick, standard, fine and reference (``paper`` is in paper_scene.py).
+"""The fidelity presets, all of them, by name: tiny, quick, standard, fine, reference and paper.
 
-Registered into :data:`gslrun.fidelity.PRESETS` when the package is imported
-(``gslrun/__init__.py``). The table lives outside ``fidelity.py`` because that
-file's code is part of every cached run's and bed's key; a run's key holds its
-own preset's values, so an edit to one preset here re-keys that preset's runs
-only.
+The one registry (:data:`PRESETS`, coarsest first, and :func:`get_fidelity`).
+The ``paper`` preset's values are built in :mod:`gslrun.paper_scene` from the
+paper's own box and grain. A run's key holds its own preset's values
+(:mod:`gslrun.keys`), so an edit to one preset re-keys that preset's runs only.
 """
 from __future__ import annotations
 
 from dataclasses import replace
 
-from . import fidelity
+from .errors import ConfigError
 from .fidelity import Fidelity
+from .paper_scene import PAPER
 
-__all__ = ["STANDARD", "PRESETS", "register"]
+__all__ = ["STANDARD", "PRESETS", "get_fidelity"]
 
 # Studies (d = 10 mm, 2.9 times the paper's parcel).  The 7 mm scene's bed cross-section (2.5 B x 0.5 D): the
 # narrower 2 B x 0.4 D bed slipped 0.09 more than that scene (mean of 4
@@ -76,10 +76,13 @@ PRESETS: dict[str, Fidelity] = {
     # dt 0.15 t_R and the whole bed integrated; the benchmark plan `full` keeps that
     # scene by name (studies/benchmarks/plans/full.yaml), as docs/benchmarks.md measured it.
     "reference": replace(STANDARD, name="reference", particle_radius=0.00175),
+    "paper": PAPER,
 }
 
 
-def register() -> None:
-    """Add these presets to :data:`gslrun.fidelity.PRESETS` (idempotent)."""
-    for name, preset in PRESETS.items():
-        fidelity.PRESETS.setdefault(name, preset)
+def get_fidelity(name: str) -> Fidelity:
+    """The preset ``name``; a clear error naming the presets there are."""
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ConfigError(f"unknown fidelity preset {name!r}; choose one of {', '.join(PRESETS)}") from None

@@ -165,7 +165,7 @@ def _bed_verdict(folder: Path, key: str):
         return f"{BED_META}'s inputs do not hash to the folder's name"
     if inputs.get("scene_version") == keys.SCENE_VERSION and "code" not in inputs:
         return "current" if inputs.get("decks") == keys.bed_templates() else "made with other bed templates"
-    legacy = keys.LEGACY_BED_CODES.get(inputs.get("code"))
+    legacy = keys.LEGACY_BED_CODES.get(str(inputs.get("code")))
     if legacy is None or legacy[0] != keys.SCENE_VERSION:
         return (f"made by bed code {inputs.get('code')}, which gslrun.keys does not list as giving "
                 f"version {keys.SCENE_VERSION}'s beds")

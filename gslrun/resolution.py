@@ -20,7 +20,8 @@ from typing import Iterable
 import pandas as pd
 
 from .errors import ConfigError
-from .fidelity import PRESETS, Fidelity
+from .fidelity import Fidelity
+from .presets import PRESETS
 from .geometry import WheelGeometry
 from .paper_scene import PAPER_GRAIN_DIAMETER
 

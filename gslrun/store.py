@@ -85,7 +85,7 @@ class Check:
         return f"{words}: {self.detail}" if self.detail else words
 
 
-def writes(what: str):
+def writes(what: str | Path):
     """Turn an OSError while writing ``what`` into a :class:`StoreError` naming it."""
     class _Guard:
         def __enter__(self):

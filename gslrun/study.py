@@ -503,15 +503,15 @@ def _with_cohesion_scaling(material: Material, scales: bool, path: Path) -> Mate
 
 def _fidelity(section: "str | FidelitySection", path: Path):
     """The study's fidelity: a preset, with the fields it changes checked by name and type."""
-    from . import fidelity
+    from .presets import PRESETS
 
     name, changes = (section, {}) if isinstance(section, str) else (section.preset, dict(section.model_extra or {}))
     where = "fidelity" if isinstance(section, str) else "fidelity.preset"
-    if name not in fidelity.PRESETS:
-        names = ", ".join(fidelity.PRESETS)
+    if name not in PRESETS:
+        names = ", ".join(PRESETS)
         raise ConfigError(f"{path}: {where}: unknown preset {name!r}; choose one of {names}")
     try:
-        return fidelity.PRESETS[name].with_named_changes(changes)
+        return PRESETS[name].with_named_changes(changes)
     except ConfigError as err:
         raise ConfigError(f"{path}: {err}") from None
 

@@ -113,10 +113,11 @@ def code_only(source: str) -> str:
     tree = ast.parse(source)
     for node in ast.walk(tree):
         body = getattr(node, "body", None)
-        if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
-                and isinstance(getattr(body[0], "value", None), ast.Constant)
-                and isinstance(body[0].value.value, str)):
-            node.body = body[1:] or [ast.Pass()]
+        if not (isinstance(body, list) and body and isinstance(body[0], ast.Expr)):
+            continue
+        first = body[0].value
+        if isinstance(first, ast.Constant) and isinstance(first.value, str):
+            setattr(node, "body", body[1:] or [ast.Pass()])  # noqa: B010 (any node with a body)
     return ast.dump(tree, annotate_fields=False)
 
 

@@ -25,7 +25,7 @@ from pathlib import Path
 from gslrun.calibration.runner import Slots, evaluate
 from gslrun.calibration.settings import DEFAULT_NORMAL_STRESSES, EARTH_G, settings_for
 from gslrun.engine import LaunchProfile
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.materials import load_material
 from gslrun.yamlio import parse_assignments
 

@@ -16,7 +16,7 @@ from gslrun import bedcache
 from gslrun.bed import DATA, META, RESTART, SURFACE, read_data_atoms
 from gslrun.engine import LaunchProfile
 from gslrun.errors import ParseError, SolverError
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 from gslrun.wheel_run import WheelRunSpec, bed_spec_for

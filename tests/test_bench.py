@@ -6,7 +6,7 @@ import pytest
 
 from gslrun import bench, scoring
 from gslrun.errors import ConfigError
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 
 
 def test_pareto_front_keeps_only_undominated_points():
@@ -29,7 +29,7 @@ def test_combined_error_weighs_slip_against_the_targets():
 
 
 def test_knob_variants_move_one_knob_at_a_time():
-    from gslrun.fidelity import get_fidelity
+    from gslrun.presets import get_fidelity
     from gslrun.materials import load_material
     from conftest import FJS1
 

@@ -20,7 +20,7 @@ import pytest
 from gslrun.bed import _settle_figures
 from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverBlowUp
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 from gslrun.series import RAW_COLUMNS, abort_kind

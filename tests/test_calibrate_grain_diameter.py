@@ -8,7 +8,7 @@ from cli_checks import assert_refused, invoke
 from gslrun.calibration.command import default_folder, preset_grain
 from gslrun.calibration.settings import settings_for
 from gslrun.errors import ConfigError
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.study import load_study
 
 

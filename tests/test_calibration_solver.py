@@ -142,7 +142,7 @@ def test_a_softened_soil_below_the_si_floor_is_poured_and_weighed(tmp_path):
     packing like any other, and a stiff soil's deck does not carry the switch."""
     from dataclasses import replace
 
-    from gslrun.fidelity import get_fidelity
+    from gslrun.presets import get_fidelity
 
     tiny = get_fidelity("tiny")
     soft = settings_for(replace(tiny, youngs_modulus=2.0e6))

@@ -7,7 +7,7 @@ import pytest
 from gslrun import decks, wheel_run
 from gslrun.calibration import runner
 from gslrun.calibration.settings import settings_for
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import dump_material, load_material
 

@@ -11,7 +11,7 @@ import pytest
 
 from gslrun import decks, sweep
 from gslrun.errors import ConfigError
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.materials import dump_material, load_material
 
 ROOT = Path(__file__).resolve().parents[1]

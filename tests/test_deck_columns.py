@@ -13,7 +13,7 @@ import pytest
 from gslrun import decks
 from gslrun.calibration import direct_shear, runner
 from gslrun.calibration.settings import settings_for
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.materials import load_material
 from gslrun.series import RAW_COLUMNS
 

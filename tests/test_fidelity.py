@@ -4,7 +4,8 @@ import math
 import pytest
 
 from gslrun.errors import ConfigError
-from gslrun.fidelity import PRESETS, get_fidelity, rayleigh_time
+from gslrun.fidelity import rayleigh_time
+from gslrun.presets import PRESETS, get_fidelity
 from gslrun.geometry import WheelGeometry
 
 from conftest import earth_test_of_moon
@@ -75,7 +76,7 @@ def test_stiffness_scaling_with_gravity_matches_dimensionless_time_step():
 
 def test_named_changes_are_checked_by_name_and_type():
     from gslrun.errors import ConfigError
-    from gslrun.fidelity import get_fidelity
+    from gslrun.presets import get_fidelity
 
     tiny = get_fidelity("tiny")
     changed = tiny.with_named_changes({"freeze_beyond": 1, "stiffness_scales_with_gravity": True})

@@ -88,7 +88,7 @@ def test_an_entry_without_a_source_is_refused(tmp_path):
 
 
 def test_a_study_runs_on_the_entry_of_its_grain_only(write_study, tmp_path):
-    from gslrun.fidelity import get_fidelity
+    from gslrun.presets import get_fidelity
     from gslrun.study import load_study
     from gslrun.sweep import run_key
 
@@ -116,7 +116,7 @@ def test_a_study_runs_on_the_entry_of_its_grain_only(write_study, tmp_path):
 
 def test_the_fine_preset_runs_on_the_shipped_7mm_entry():
     # the `fine` preset is chosen for its absolute figures, which rest on its own calibrated soil
-    from gslrun.fidelity import get_fidelity
+    from gslrun.presets import get_fidelity
     shipped = load_material(material_path())
     fine = shipped.for_fidelity(get_fidelity("fine"))
     assert fine is not shipped

@@ -8,7 +8,7 @@ import pytest
 
 from gslrun import decks, wheel_run
 from gslrun.errors import ConfigError
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 from gslrun.study import load_study

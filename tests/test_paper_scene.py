@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from gslrun.engine import LaunchProfile
-from gslrun.fidelity import PRESETS, get_fidelity
+from gslrun.presets import PRESETS, get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 from gslrun.paper_scene import PAPER_BOX, PAPER_GRAIN_DIAMETER, segment

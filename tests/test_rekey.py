@@ -9,7 +9,7 @@ from conftest import FJS1
 from gslrun import bedcache, keys, rekey
 from gslrun.bed import BedSpec
 from gslrun.cli import app
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.integrity import manifest
 from gslrun.materials import load_material

@@ -8,7 +8,8 @@ from typer.testing import CliRunner
 from gslrun import estimate
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.fidelity import BedDims, get_fidelity
+from gslrun.fidelity import BedDims
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.paper_scene import PAPER_GRAIN_DIAMETER
 from gslrun.resolution import PATCH_SINKAGE, contact_length, preset_row, preset_table

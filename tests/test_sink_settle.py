@@ -6,7 +6,7 @@ import pytest
 
 from gslrun import decks, gsl, wheel_run
 from gslrun.errors import ConfigError
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 
 from conftest import earth_test_of_moon, tiny_drive_context

@@ -13,7 +13,7 @@ import pytest
 
 from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverBlowUp
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 from gslrun.series import SERIES_COLUMNS

@@ -22,7 +22,8 @@ import typer
 
 from ..engine import LaunchProfile
 from ..errors import ConfigError
-from ..fidelity import PRESETS, Fidelity, get_fidelity
+from ..fidelity import Fidelity
+from ..presets import PRESETS, get_fidelity
 from ..materials import dump_material, load_material
 from .. import shipped
 from ..options import fidelity_with_settings, positive_seconds

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import ConfigError
-from ..fidelity import Fidelity, get_fidelity
+from ..fidelity import Fidelity
+from ..presets import get_fidelity
 
 EARTH_G = 9.81
 

@@ -38,7 +38,7 @@ sys.path.insert(0, str(ROOT))
 
 from gslrun.engine import STDOUT_NAME, LaunchProfile  # noqa: E402
 from gslrun.errors import SolverBlowUp  # noqa: E402
-from gslrun.fidelity import get_fidelity  # noqa: E402
+from gslrun.presets import get_fidelity  # noqa: E402
 from gslrun.geometry import WheelGeometry  # noqa: E402
 from gslrun.materials import load_material  # noqa: E402
 from gslrun.wheel_run import WheelRunSpec, run_wheel  # noqa: E402
