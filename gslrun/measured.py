@@ -1,6 +1,6 @@
 """A measured wheel test as a CSV file: the format, its reader and its writer.
 
-The format (README, "Predict from a measured test"; ``gslrun predict --help``):
+The format (docs/how-to/predict-from-a-test.md; ``gslrun predict --help``):
 
 - UTF-8 text, one sample a line, cells separated by commas. Blank lines
   and lines starting with ``#`` (comments: where the data came from) are
