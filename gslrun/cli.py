@@ -269,7 +269,7 @@ def _status_table(states, jobs: int | None, estimates=None) -> Table:
     return table
 
 
-def _estimate_summary(states, costs, ranks: int) -> str:
+def _estimate_summary(states, costs, ranks: int, measured=None) -> str:
     """Total cost of the runs still to do, and of settling their beds, at ``ranks`` ranks per run."""
     from .estimate import source_line
 
@@ -287,7 +287,7 @@ def _estimate_summary(states, costs, ranks: int) -> str:
         lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}, "
                      f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
                      f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours")
-    lines.append(source_line())
+    lines.append(source_line(measured) if measured is not None else source_line())
     return "\n".join(lines)
 
 
@@ -374,7 +374,8 @@ def sweep_cmd(
 
         states = sweep_mod.plan(seeding.realised(study))
         ranks = batch.settings.ranks if batch else ranks  # a profile's ranks per job count too
-        costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=ranks)
+        measured = estimate.learned(sweep_mod.finished_meta(study, states))
+        costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=ranks, measured=measured)
         out.print(_status_table(states, jobs, costs))
         for s in states:
             if s.warning:
@@ -385,7 +386,7 @@ def sweep_cmd(
             policy = study.seed_precision
             out.print(f"seeds are added per condition, up to {policy.max}, until the 95 % t half-width of the "
                       f"steady GSL slip difference is at most {policy.precision:g}", highlight=False)
-        out.print(_estimate_summary(states, costs, ranks), highlight=False, markup=False, soft_wrap=True)
+        out.print(_estimate_summary(states, costs, ranks, measured), highlight=False, markup=False, soft_wrap=True)
         if batch:
             _print_jobs(batch, study, states)
         return

@@ -1,8 +1,9 @@
 """What a study's runs will cost: grains, steps, memory and core-hours, before running them.
 
 An estimate, from solver throughput measured on the machine this tool was
-developed on (:data:`MEASURED`, with its date and command), not from the
-machine it runs on. Used by ``gslrun sweep --dry-run``.
+developed on (:data:`MEASURED`, read from ``studies/machines/reference.yaml``
+with its date and command) or, once a study has finished runs, from their
+own throughput (:func:`learned`). Used by ``gslrun sweep --dry-run``.
 
 - Grains: a bed holds the grains ``fix insert/pack`` puts in its fill
   region, fill_fraction x fill region volume / mean grain volume (the fill
@@ -31,16 +32,21 @@ machine it runs on. Used by ``gslrun sweep --dry-run``.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from .bed import BedSpec, settle_context
+from .errors import ConfigError
 from .fidelity import BedDims, Fidelity
 from .geometry import WheelGeometry
+from .shipped import shipped_dir
 from .study import RunSpec, Study
+from .yamlio import load_yaml
 
-__all__ = ["MEASURED", "Measured", "RunEstimate", "BedEstimate", "grains_in", "estimate_runs", "estimate_bed"]
+__all__ = ["MEASURED", "Measured", "load_measured", "learned", "RunEstimate", "BedEstimate", "grains_in", "estimate_runs", "estimate_bed"]
 
 
 @dataclass(frozen=True)
@@ -57,25 +63,45 @@ class Measured:
     machine: str
 
 
-#: Measured 2026-12-15 03:11-03:27 UTC with tests/mpi_scaling.py (``make
-#: scaling``) on this project's 2-core machine, nearly quiet by then (load
-#: average 1.6-2.8, mostly these runs): the paper grain on a 0.9 x 0.2 x
-#: 0.03 m bed segment, 115,643 grains, the wheel deck for 966 steps, twice
-#: at each rank count (docs/cluster.md, "Throughput and MPI scaling").
-#: Throughput: 2.34 and 2.24 M particle-steps per CPU second on 1 rank.
-#: Efficiency: 49.0 and 51.1 s wall on 1 rank, 25.4 and 25.5 s on 2 ranks,
-#: a speedup of 1.97. Memory: peak resident memory of a rank, 192.8 MB with
-#: 115,643 grains (1 rank) and 117.0 MB with 57,822 (2 ranks).
-MEASURED = Measured(
-    psteps_per_cpu_s=2.29e6,
-    efficiency_2=0.98,
-    memory_base_mb=41.0,
-    memory_kb_per_grain=1.34,
-    date="2026-12-15",
-    command="nice -n 19 .venv/bin/python tests/mpi_scaling.py",
-    scene="the paper grain on a 0.9 x 0.2 x 0.03 m bed, 115,643 grains",
-    machine="a 2-core Intel Xeon, nearly quiet",
-)
+def load_measured(path: Path) -> Measured:
+    """Solver figures from a machine file (``studies/machines/*.yaml``), every field checked."""
+    data = load_yaml(path)
+    fields = {f.name for f in dataclasses.fields(Measured)}
+    if not isinstance(data, dict) or set(data) != fields:
+        raise ConfigError(f"{path}: a machine file has exactly the fields {', '.join(sorted(fields))}")
+    for name in ("psteps_per_cpu_s", "memory_base_mb", "memory_kb_per_grain"):
+        value = data[name]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < math.inf:
+            raise ConfigError(f"{path}: {name}: must be a positive number, got {value!r}")
+    eff = data["efficiency_2"]
+    if eff is not None and (isinstance(eff, bool) or not isinstance(eff, (int, float)) or not 0 < eff <= 1.5):
+        raise ConfigError(f"{path}: efficiency_2: must be a number in (0, 1.5] or null, got {eff!r}")
+    return Measured(**{k: (str(v) if isinstance(v, str) else v) for k, v in data.items()})
+
+
+#: The development machine's figures (studies/machines/reference.yaml: date, command and scene there).
+MEASURED = load_measured(shipped_dir("studies") / "machines" / "reference.yaml")
+
+
+def learned(runs: list[dict], measured: Measured = MEASURED) -> Measured:
+    """``measured`` with the throughput of finished runs (their meta.json) in place of its own.
+
+    The median particle-steps per CPU second of the runs on 1 rank (the
+    figure is per CPU second, so other load on the machine counts little);
+    the parallel efficiency and the memory stay the measured ones. Without
+    such runs, ``measured`` as it is.
+    """
+    rates = sorted(float(m["particle_steps_per_cpu_s"]) for m in runs
+                   if m.get("ranks", 1) == 1 and isinstance(m.get("particle_steps_per_cpu_s"), (int, float))
+                   and m["particle_steps_per_cpu_s"] > 0)
+    if not rates:
+        return measured
+    n = len(rates)
+    median = rates[n // 2] if n % 2 else 0.5 * (rates[n // 2 - 1] + rates[n // 2])
+    return dataclasses.replace(
+        measured, psteps_per_cpu_s=median, date="the finished runs",
+        command="their meta.json (particle_steps_per_cpu_s)",
+        scene=f"the median of {n} finished run(s) of this study on 1 rank", machine="the machine that ran them")
 
 
 @dataclass(frozen=True)
@@ -241,5 +267,5 @@ def source_line(measured: Measured = MEASURED) -> str:
         scaling = f"{100 * measured.efficiency_2:.0f} % parallel efficiency measured at 2 ranks, taken for any R >= 2"
     return (f"estimate from {measured.psteps_per_cpu_s / 1e6:.3g} M particle-steps per CPU second on 1 rank, "
             f"measured {measured.date} on {measured.machine} ({measured.scene}; the command: "
-            f"gslrun/estimate.py, docs/cluster.md); {scaling}; memory {measured.memory_base_mb:g} MB + "
+            f"{measured.command}, docs/cluster.md); {scaling}; memory {measured.memory_base_mb:g} MB + "
             f"{measured.memory_kb_per_grain:g} kB per grain per rank; your machine's speed differs")

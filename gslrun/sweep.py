@@ -152,6 +152,21 @@ def plan(study: Study) -> list[RunState]:
     return list(unique.values())
 
 
+def finished_meta(study: Study, states: list[RunState]) -> list[dict]:
+    """The ``meta.json`` of every finished run among ``states``, each verified by the store."""
+    import json
+
+    store = store_of(study)
+    found = []
+    for state in states:
+        if state.status == Status.REUSED:
+            try:
+                found.append(json.loads(store.read(state.key, "meta.json")))
+            except (GslrunError, OSError, ValueError) as err:  # a damaged one teaches nothing
+                log.warning("%s: %s", state.label, err)
+    return found
+
+
 def bed_cache_dir(study: Study) -> Path:
     env = os.environ.get("GSLRUN_BED_CACHE")
     return (Path(env) if env else study.output_dir.parent / "beds").resolve()
