@@ -22,6 +22,7 @@ from rich.table import Table
 
 from . import __version__, engine, gsl, procs, shipped
 from .errors import ConfigError, GslrunError
+from .geometry import WheelGeometry
 from .options import positive_seconds
 
 app = typer.Typer(
@@ -85,9 +86,9 @@ def main(
 @command("scale")
 def scale(
     gravity: str = typer.Option("moon", help="Target gravity: moon, earth, mars, or m/s2."),
-    mass: float = typer.Option(1.5, help="Wheel mass M, kg."),
-    diameter: float = typer.Option(0.15, help="Rim diameter D, m."),
-    width: float = typer.Option(0.08, help="Wheel width B, m."),
+    mass: float = typer.Option(WheelGeometry().mass, help="Wheel mass M, kg."),
+    diameter: float = typer.Option(WheelGeometry().diameter, help="Rim diameter D, m."),
+    width: float = typer.Option(WheelGeometry().width, help="Wheel width B, m."),
     omega: float = typer.Option(math.pi, help="Angular velocity omega, rad/s."),
     theta: float = typer.Option(0.0, help="Slope, degrees (positive climbs)."),
     alpha: Optional[float] = typer.Option(None, help="Gravity factor; default: an Earth-gravity test."),
@@ -642,9 +643,10 @@ def predict_cmd(
                                                    "('2 pi'). Needed unless --study has one condition."),
     theta: Optional[float] = typer.Option(None, help="Slope of the test (and the target), degrees, > 0 climbs; "
                                                      "default: 0."),
-    mass: Optional[float] = typer.Option(None, help="The test's wheel mass, kg; default: 3.0."),
-    diameter: Optional[float] = typer.Option(None, help="The test's rim diameter, m; default: 0.15."),
-    width: Optional[float] = typer.Option(None, help="The test's wheel width, m; default: 0.08."),
+    mass: Optional[float] = typer.Option(None, help=f"The test's wheel mass, kg; default: {WheelGeometry().mass:g}."),
+    diameter: Optional[float] = typer.Option(None, help=f"The test's rim diameter, m; default: "
+                                                        f"{WheelGeometry().diameter:g}."),
+    width: Optional[float] = typer.Option(None, help=f"The test's wheel width, m; default: {WheelGeometry().width:g}."),
     grousers: Optional[int] = typer.Option(None, min=0, max=1000, help="Number of grousers; default: 24."),
     study_file: Optional[Path] = typer.Option(
         None, "--study", help="Take the factors, the target gravity and the wheel from this study's gsl method "

@@ -21,12 +21,13 @@ import pandas as pd
 
 from . import gsl, integrity, measured, tables
 from .errors import ConfigError, ParseError
+from .geometry import WheelGeometry
 from .metrics import METRICS, STEADY_FRACTION, UNITS, compare_series, grouser_pitch_time, map_to_target, steady_mean
 from .workspace import atomic_write_text
 
 METHOD = "gsl"
-#: The test's wheel unless told (the shipped studies' wheel: gslrun.study.WheelSection).
-DEFAULT_WHEEL = {"mass": 3.0, "diameter": 0.150, "width": 0.080, "n_grousers": 24}
+#: The test's wheel unless told: the one default wheel (gslrun.geometry.WheelGeometry).
+DEFAULT_WHEEL = {name: getattr(WheelGeometry(), name) for name in ("mass", "diameter", "width", "n_grousers")}
 TABLE_COLUMNS = ["method", "omega", "theta_deg", "metric", "unit", "rmse_raw", "rmse_pitch_avg", "steady_target",
                  "steady_predicted", "steady_diff", "signal_max_abs", "coverage"]
 

@@ -18,6 +18,7 @@ import pydantic
 
 from . import gsl, study_checks
 from .errors import ConfigError
+from .geometry import WheelGeometry
 from .materials import Material, load_material
 from .schema_errors import config_error
 from .schema_types import Flag, Seed, Text, count, real
@@ -94,13 +95,17 @@ class _Strict(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid")
 
 
+#: The one default wheel (the paper's, mass assumed): gslrun.geometry.WheelGeometry.
+DEFAULT_WHEEL = WheelGeometry()
+
+
 class WheelSection(_Strict):
-    diameter: real(gt=0, le=10) = 0.150  # m
-    width: real(gt=0, le=10) = 0.080
-    n_grousers: count(ge=0, le=1000) = 24
-    grouser_height: real(ge=0, le=1) = 0.0085
-    grouser_thickness: real(gt=0, le=1) = 0.002
-    mass: real(gt=0, le=1e5) = 3.0  # kg
+    diameter: real(gt=0, le=10) = DEFAULT_WHEEL.diameter  # m
+    width: real(gt=0, le=10) = DEFAULT_WHEEL.width
+    n_grousers: count(ge=0, le=1000) = DEFAULT_WHEEL.n_grousers
+    grouser_height: real(ge=0, le=1) = DEFAULT_WHEEL.grouser_height
+    grouser_thickness: real(gt=0, le=1) = DEFAULT_WHEEL.grouser_thickness
+    mass: real(gt=0, le=1e5) = DEFAULT_WHEEL.mass  # kg
 
 
 class TargetSection(_Strict):
