@@ -4,14 +4,12 @@ A run's key hashes everything that fixes its result, so a run that another
 study under the same parent folder has finished (``runs/<study>/runs/<key>``)
 is this study's run too: a fixed-cohesion variant of a study shares its Earth
 tests, a scaled-wheel study its lunar targets. A sibling's case is adopted
-only once its checksums verify; it is copied (never linked: a sibling may
-later be deleted or rerun), and verified again in its new place.
+by the store's verified copy (:meth:`gslrun.store.CaseStore.copy_from`: never
+a link, as a sibling may later be deleted or rerun).
 """
 from __future__ import annotations
 
 import logging
-import os
-import shutil
 from pathlib import Path
 
 from .store import CaseStore
@@ -43,17 +41,8 @@ def adopt(store: CaseStore, states: list, siblings: list[CaseStore]) -> list:
         if state.status is not Status.PENDING or state.found.state is not CaseState.MISSING:
             continue  # done already, or a folder of our own that the sweep must deal with
         for sibling in siblings:
-            if not sibling.check(state.key).reusable:
-                continue
-            source, target = sibling.folder(state.key), store.folder(state.key)
-            partial = target.with_name(f".{state.key}.adopting")
-            shutil.rmtree(partial, ignore_errors=True)
-            target.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copytree(source, partial)
-            os.replace(partial, target)
-            check = store.check(state.key)
-            if not check.reusable:  # changed while we copied: run it ourselves
-                shutil.rmtree(target, ignore_errors=True)
+            check = store.copy_from(sibling, state.key)
+            if not check.reusable:  # none there, or changed while we copied: run it ourselves
                 continue
             state.found, state.status = check, Status.REUSED
             log.info("%s [%s]: adopted from %s", state.label, state.key, sibling.root)

@@ -28,6 +28,7 @@ from __future__ import annotations
 import enum
 import errno
 import json
+import os
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -198,6 +199,28 @@ class CaseStore:
             for stale in (FAILED, INTERRUPTED):  # an earlier attempt's (a case read again)
                 (folder / stale).unlink(missing_ok=True)
         return done
+
+    def copy_from(self, other: "CaseStore", key: str) -> Check:
+        """Copy the verified case ``key`` of ``other`` into this store; what this store then holds.
+
+        The copy goes to a hidden sibling first and is moved into place whole;
+        it is verified again where it lands, and dropped if it does not verify
+        (the source changed while it was copied). The caller holds the lock.
+        """
+        if not other.check(key).reusable:
+            return Check(CaseState.MISSING, f"{other.folder(key)} holds no verified case")
+        target = self.folder(key)
+        partial = target.with_name(f".{key}.adopting")
+        with writes(target):
+            shutil.rmtree(partial, ignore_errors=True)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copytree(other.folder(key), partial)
+            os.replace(partial, target)
+        check = self.check(key)
+        if not check.reusable:
+            shutil.rmtree(target, ignore_errors=True)
+            return Check(CaseState.MISSING, f"the copy of {other.folder(key)} did not verify: {check.describe()}")
+        return check
 
     def fail(self, key: str, error: str) -> None:
         self._mark(key, FAILED, {"error": error})

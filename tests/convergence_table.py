@@ -14,13 +14,14 @@ a lunar run (from the runs' meta.json).
 prints the same as rows of docs/resolution/convergence-points.csv instead
 (the points tests/convergence_fit.py extrapolates).
 """
-import json
 import statistics
 import sys
 from pathlib import Path
 
 import pandas as pd
 import yaml
+
+from gslrun import results
 
 GROUSER_HEIGHT = 0.0085  # m, the paper's wheel (studies/convergence/*.yaml)
 
@@ -42,9 +43,8 @@ def figures(out: Path) -> dict:
     steady = pd.read_csv(out / "report" / "steady_differences.csv")
     s_row = steady[(steady["method"] == "gsl") & (steady["metric"] == "s")].iloc[0]
     cpu, grains = [], []
-    for meta_path in (out / "runs").glob("*/meta.json"):
-        meta = json.loads(meta_path.read_text())
-        spec = json.loads((meta_path.parent / "spec.json").read_text())["run"]
+    for run in results.finished_runs(out):
+        meta, spec = run.meta, run.spec["run"]
         if spec["gravity"] < 5:  # the lunar targets
             cpu.append(meta["solver_cpu_time_s"])
             grains.append(meta["particle_count"])

@@ -26,13 +26,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from gslrun import results
+
 METRICS = {"s": ("slip", 1.0, "{:+.3f}"), "h": ("sinkage mm", 1e3, "{:+.2f}"), "P": ("power W", 1.0, "{:+.3f}")}
 
 
 def _runs(out: Path) -> list[dict]:
     rows = []
-    for meta_path in sorted((out / "runs").glob("*/meta.json")):
-        meta = json.loads(meta_path.read_text())
+    for run in results.finished_runs(out):
+        meta = run.meta
         inputs = meta["inputs"]
         bed_json = Path(meta["bed"]["folder"]) / "bed.json"
         bed = json.loads(bed_json.read_text()) if bed_json.is_file() else {}

@@ -7,7 +7,6 @@ sinkage and power from its series.csv, per condition and kind (target or
 test), the number of runs steady in all three, and the median solver CPU
 seconds of each kind (meta.json). Quoted in docs/wheel-scene.md.
 """
-import json
 import statistics
 import sys
 from pathlib import Path
@@ -15,21 +14,17 @@ from pathlib import Path
 import pandas as pd
 
 from gslrun import steady
+from gslrun import results
 from gslrun.metrics import grouser_pitch_time
 
 
 def finished_runs(out: Path):
-    """(kind, omega label, theta label, meta, series, grouser pitch time) of each readable run under OUT/runs."""
-    for folder in sorted((out / "runs").iterdir()):
-        try:
-            spec = json.loads((folder / "spec.json").read_text())
-            meta = json.loads((folder / "meta.json").read_text())
-            series = pd.read_csv(folder / "series.csv")
-        except (OSError, ValueError):
-            continue
-        kind, omega_label, theta_label = spec["label"].split()[:3]
+    """(kind, omega label, theta label, meta, series, grouser pitch time) of each verified run under OUT/runs."""
+    for run in results.finished_runs(out):
+        kind, omega_label, theta_label = run.label.split()[:3]
+        meta = run.meta
         pitch = grouser_pitch_time(meta["inputs"]["wheel"]["n_grousers"], meta["inputs"]["omega"])
-        yield kind, omega_label, theta_label, meta, series, pitch
+        yield kind, omega_label, theta_label, meta, run.series(), pitch
 
 
 def main(out: Path) -> None:

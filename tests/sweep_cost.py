@@ -16,18 +16,16 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
+from gslrun import results
+
 
 def main(out: Path, beds: Path) -> None:
     cpu = defaultdict(list)
     throughput = []
     bed_keys = set()
-    for folder in sorted((out / "runs").iterdir()):
-        try:
-            spec = json.loads((folder / "spec.json").read_text())
-            meta = json.loads((folder / "meta.json").read_text())
-        except (OSError, ValueError):
-            continue
-        kind, omega_label = spec["label"].split()[:2]
+    for run in results.finished_runs(out):
+        meta = run.meta
+        kind, omega_label = run.label.split()[:2]
         cpu[(kind, omega_label)].append(meta["solver_cpu_time_s"])
         throughput.append(meta["particle_steps_per_cpu_s"])
         bed_keys.add(meta.get("bed", {}).get("key"))
