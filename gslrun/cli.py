@@ -355,11 +355,9 @@ def sweep_cmd(
     """
     from rich.live import Live
 
-    from . import sweep as sweep_mod
+    from . import run_study
     from .study import load_study
-    from .workspace import atomic_write_text
-
-    from . import seeding, sibling_runs
+    from .sweep import Status
 
     _log_warnings()
     batch = _batch_executor(executor, cluster, timeout, ranks=ranks, partition=partition, account=account,
@@ -371,64 +369,35 @@ def sweep_cmd(
     _warn(study)
     jobs = None if batch else (jobs or (os.cpu_count() or 1))
     if dry_run:
-        from . import estimate
-
-        states = sweep_mod.plan(seeding.realised(study))
         ranks = batch.settings.ranks if batch else ranks  # a profile's ranks per job count too
-        measured = estimate.learned(sweep_mod.finished_meta(study, states))
-        costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=ranks, measured=measured)
-        out.print(_status_table(states, jobs, costs))
-        for s in states:
-            if s.warning:
-                err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
-        out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
-                  f"output: {study.output_dir}")
-        if study.seed_precision is not None:
-            policy = study.seed_precision
-            out.print(f"seeds are added per condition, up to {policy.max}, until the 95 % t half-width of the "
-                      f"steady GSL slip difference is at most {policy.precision:g}", highlight=False)
-        out.print(_estimate_summary(states, costs, ranks, measured), highlight=False, markup=False, soft_wrap=True)
+        preview = run_study.preview(study, ranks)
+        _print_preview(study, preview, jobs, ranks)
         if batch:
-            _print_jobs(batch, study, states)
+            _print_jobs(batch, study, preview.states)
         return
-    if batch is None and any(s.status.value == "pending" for s in sweep_mod.plan(seeding.realised(study))):
+    if batch is None and run_study.has_pending(study):
         _check_solver(ranks)  # once, before any folder is made
-    store = sweep_mod.store_of(study)
-    on_wait = (lambda holder: err.print(
-        f"waiting: {study.output_dir} is in use by another sweep ({procs.describe(holder)})",
-        highlight=False, markup=False))
 
-    def one_round(round_study, states):
-        run = functools.partial(sweep_mod.sweep, round_study, jobs=jobs, ranks=ranks, timeout_s=timeout,
-                                write_vtk=vtk, states=states, executor=batch)
-        if out.is_terminal:  # a live table
+    def watch(states, run):
+        """A live table on a terminal; in a log, one line per change, then the table."""
+        if out.is_terminal:
             with Live(_status_table(states, jobs), console=out, refresh_per_second=1) as live:
-                summary = run(on_change=lambda state, all_states: live.update(_status_table(all_states, jobs)))
+                summary = run(lambda state, all_states: live.update(_status_table(all_states, jobs)))
                 live.update(_status_table(states, jobs))
-        else:  # a log: one line per change, then the table
-            summary = run(on_change=lambda state, all_states: out.print(
-                _progress_line(state, all_states, jobs), highlight=False, markup=False))
-            out.print(_status_table(states, jobs))
+            return summary
+        summary = run(lambda state, all_states: out.print(
+            _progress_line(state, all_states, jobs), highlight=False, markup=False))
+        out.print(_status_table(states, jobs))
         return summary
 
-    def planned(round_study):
-        """The runs, planned after the lock (what another sweep finished counts), with the
-        finished runs of sibling studies adopted."""
-        states = sweep_mod.plan(round_study)
-        taken = sibling_runs.adopt(store, states, sibling_runs.sibling_stores(round_study.output_dir))
-        if taken:
-            out.print(f"{len(taken)} runs adopted, finished by studies beside {round_study.output_dir}",
-                      highlight=False, markup=False)
-        return states
-
-    precise = None
-    with store.lock(wait=wait, on_wait=on_wait):
-        atomic_write_text(study.output_dir / "study.yaml", _resolved_study_text(study))
-        if study.seed_precision is None:
-            summary = one_round(study, planned(study))
-        else:  # rounds of seeds, each planned after the one before
-            precise = seeding.sweep_to_precision(study, lambda s: one_round(s, planned(s)), _print_round)
-            summary = precise.summary
+    done = run_study.run_study(
+        study, jobs=jobs, ranks=ranks, timeout_s=timeout, write_vtk=vtk, executor=batch, wait=wait,
+        on_wait=lambda holder: err.print(f"waiting: {study.output_dir} is in use by another sweep "
+                                         f"({procs.describe(holder)})", highlight=False, markup=False),
+        watch=watch, on_round=_print_round,
+        on_adopted=lambda taken, where: out.print(f"{len(taken)} runs adopted, finished by studies beside "
+                                                  f"{where}", highlight=False, markup=False))
+    summary, precise = done.summary, done.precise
     if precise is not None:
         _print_seeds(precise)
     for s in summary.runs:
@@ -436,8 +405,8 @@ def sweep_cmd(
             err.print(f"[bold red]failed:[/] {s.label}\n{s.error}", highlight=False)
     fraction = summary.overhead_fraction
     out.print(
-        f"runs: {summary.count(sweep_mod.Status.DONE)} run, {summary.count(sweep_mod.Status.REUSED)} reused, "
-        f"{summary.count(sweep_mod.Status.FAILED)} failed; wall {summary.wall_s:.1f} s"
+        f"runs: {summary.count(Status.DONE)} run, {summary.count(Status.REUSED)} reused, "
+        f"{summary.count(Status.FAILED)} failed; wall {summary.wall_s:.1f} s"
         + (f"; non-solver overhead {summary.overhead_s:.1f} s ({100 * fraction:.1f}% of the finished runs' time)"
            if fraction is not None else "")
         + f"\noutput: {study.output_dir}"
@@ -563,14 +532,21 @@ class _StderrLines(__import__("logging").Handler):
             self.handleError(record)
 
 
-def _resolved_study_text(study) -> str:
-    """The study as run, with its material path made absolute."""
-    import yaml
-
-    raw = dict(study.raw)
-    raw["material"] = str(study.material_path)
-    raw.pop("output", None)
-    return yaml.safe_dump(raw, sort_keys=False)
+def _print_preview(study, preview, jobs, ranks: int) -> None:
+    """A dry run: the runs' table, their warnings, the seed rule, the estimate."""
+    states = preview.states
+    out.print(_status_table(states, jobs, preview.costs))
+    for s in states:
+        if s.warning:
+            err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
+    out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
+              f"output: {study.output_dir}")
+    if study.seed_precision is not None:
+        policy = study.seed_precision
+        out.print(f"seeds are added per condition, up to {policy.max}, until the 95 % t half-width of the "
+                  f"steady GSL slip difference is at most {policy.precision:g}", highlight=False)
+    out.print(_estimate_summary(states, preview.costs, ranks, preview.measured),
+              highlight=False, markup=False, soft_wrap=True)
 
 
 @command("compare")
