@@ -237,7 +237,7 @@ DEFAULT_MIN_SEEDS = 3
 
 class SeedsPrecisionSection(_Strict):
     """``seeds: {precision: 0.01, max: 12}``: seeds are added to a condition until
-    the 2-SE half-width of its steady GSL slip difference is at most ``precision``
+    the 95 % t half-width of its steady GSL slip difference is at most ``precision``
     (for every GSL test of the study: ``gsl`` and each scaled wheel)."""
 
     precision: real(gt=0, le=1)  # slip, dimensionless
