@@ -9,7 +9,7 @@ APT_PACKAGES += slurmctld slurmd slurm-client munge
 APT_PACKAGES += libpmix-dev
 JOBS   ?= $(shell nproc)
 
-.PHONY: install apt venv test test-fast demo bench reliability scaling scene-code golden golden-record clean
+.PHONY: install apt venv test test-fast demo bench reliability scaling scene-code golden golden-record lint format clean
 
 install: apt venv
 
@@ -35,6 +35,16 @@ $(BIN)/.installed: pyproject.toml
 
 test: install
 	$(BIN)/python -m pytest -q
+
+# ruff (lint, import order, layout) and mypy over the modules [tool.mypy] lists
+lint: install
+	$(BIN)/ruff check gslrun tests
+	$(BIN)/ruff format --check gslrun tests
+	$(BIN)/mypy
+
+format: install
+	$(BIN)/ruff check --fix gslrun tests
+	$(BIN)/ruff format gslrun tests
 
 test-fast: install
 	$(BIN)/python -m pytest -q -m "not solver"

@@ -33,13 +33,17 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import asdict, dataclass, field, replace
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import pandas as pd
 
 from . import gsl_stats
 from .metrics import PRECISION_SE, difference_over_seeds, grouser_pitch_time, map_to_target, steady_difference
 from .study import Condition, RunSpec, SeedPrecision, Study
+
+
+if TYPE_CHECKING:  # sweep imports this module
+    from .sweep import SweepSummary
 
 log = logging.getLogger(__name__)
 
@@ -225,11 +229,11 @@ class PrecisionSweep:
 
     study: Study  # with the seeds planned at the end
     rounds: int
-    summary: "object"  # a merged gslrun.sweep.SweepSummary
+    summary: SweepSummary  # the rounds' summaries merged
     conditions: list[ConditionSeeds] = field(default_factory=list)
 
 
-RoundRunner = Callable[[Study], "object"]  # runs a study's pending runs, returns a SweepSummary
+RoundRunner = Callable[[Study], "SweepSummary"]  # runs a study's pending runs
 
 
 RoundReport = Callable[[int, list[ConditionSeeds], dict[Condition, list[int]]], None]
