@@ -38,13 +38,13 @@ test: install
 
 # ruff (lint, import order, layout) and mypy over the modules [tool.mypy] lists
 lint: install
-	$(BIN)/ruff check gslrun tests
-	$(BIN)/ruff format --check gslrun tests
+	$(BIN)/ruff check gslrun tests scripts
+	$(BIN)/ruff format --check gslrun tests scripts
 	$(BIN)/mypy
 
 format: install
-	$(BIN)/ruff check --fix gslrun tests
-	$(BIN)/ruff format gslrun tests
+	$(BIN)/ruff check --fix gslrun tests scripts
+	$(BIN)/ruff format gslrun tests scripts
 
 test-fast: install
 	$(BIN)/python -m pytest -q -m "not solver"
@@ -64,7 +64,7 @@ reliability: install
 # Solver throughput, memory and 1 against 2 MPI ranks on the paper's grain
 # (docs/cluster.md, gslrun/estimate.py); tens of minutes, best on a quiet machine.
 scaling: install
-	nice -n 19 $(BIN)/python tests/mpi_scaling.py
+	nice -n 19 $(BIN)/python scripts/mpi_scaling.py
 
 # The result regression guard (docs/explanation/golden.md): rerun the golden
 # study from an empty folder and compare it with studies/golden/record.json.

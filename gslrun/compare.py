@@ -463,7 +463,7 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
                   f"most the precision, or it has max seeds. {reached} of {len(seeds)} conditions reached it. "
                   "Stopping when the seeds happen to agree costs a little coverage: on synthetic studies the "
                   "final 95 % interval holds the truth in 93.8-94.4 % of conditions "
-                  "(tests/precision_coverage.py, docs/gsl-verdict.md).",
+                  "(scripts/precision_coverage.py, docs/gsl-verdict.md).",
                   ""]
         lines += status_lines(seeds)
     if missing:

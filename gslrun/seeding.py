@@ -12,7 +12,7 @@ reaches a precision.
 What the stopping does to the interval (issue 39): a condition stops when
 its seeds happen to agree, so the final interval covers the true difference
 a little less often than a fixed number of seeds would. Measured on 20000
-synthetic studies with a known truth (``tests/precision_coverage.py``;
+synthetic studies with a known truth (``scripts/precision_coverage.py``;
 tests/test_seeding_coverage.py checks 2000; docs/gsl-verdict.md), the final
 95 % interval covers the truth in 93.8 % of conditions (normal noise, one
 condition) and 94.4 % (five conditions sharing a bed effect per seed; 94.0 %
@@ -126,7 +126,7 @@ def judge(condition: Condition, seeds: tuple[int, ...], diffs, within_se, policy
     """Where a condition stands from its finished pairs' steady differences and their batch-means SEs.
 
     Pure: the rule of :func:`evaluate` on numbers, which the synthetic
-    studies of tests/precision_coverage.py run too.
+    studies of scripts/precision_coverage.py run too.
     """
     stats = difference_over_seeds(diffs, within_se)
     return ConditionSeeds(condition, tuple(seeds), stats["n"], stats["mean"], stats["se"], stats["se_within"],

@@ -1,8 +1,11 @@
-"""The pairing behind docs/scaled-wheels.md's "what the scaling adds" table (tests/scaled_vs_control.py)."""
+"""The pairing behind docs/scaled-wheels.md's "what the scaling adds" table (scripts/scaled_vs_control.py)."""
+import sys
+from pathlib import Path
 import pandas as pd
 import pytest
 
-from scaled_vs_control import added_error
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))  # the study scripts
+from scaled_vs_control import added_error  # noqa: E402
 
 
 def _errors(rows):

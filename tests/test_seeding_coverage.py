@@ -1,8 +1,10 @@
 """The precision rule of gslrun.seeding on synthetic studies whose truth is known (issue 39 item 2).
 
 Seeded, so deterministic; the figures for many more studies come from
-``tests/precision_coverage.py`` (quoted in gslrun/seeding.py).
+``scripts/precision_coverage.py`` (quoted in gslrun/seeding.py).
 """
+import sys
+from pathlib import Path
 import math
 
 import numpy as np
@@ -11,7 +13,8 @@ import pytest
 from gslrun import gsl_stats, seeding
 from gslrun.study import Condition, SeedPrecision
 
-from precision_coverage import NORMAL, SHARED, run
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))  # the study scripts
+from precision_coverage import NORMAL, SHARED, run  # noqa: E402
 
 POLICY = SeedPrecision(precision=0.02, min=3, max=12)
 
@@ -48,7 +51,7 @@ def test_seeds_to_add_asks_for_the_seeds_the_t_interval_needs():
 
 def test_stopping_at_the_precision_covers_close_to_nominal():
     """Sequential stopping favours seeds that agree by chance: the final 95 % interval covers the
-    true difference in 93.8 % of studies (normal noise; 20000 studies in tests/precision_coverage.py)
+    true difference in 93.8 % of studies (normal noise; 20000 studies in scripts/precision_coverage.py)
     and 94.4 % in five conditions sharing a bed effect; the 2 SE rule before issue 39 covered 82 %."""
     normal = run(NORMAL, 2000, np.random.default_rng(1))
     assert normal["intervals"] == 2000 and 0.92 <= normal["coverage"] <= 0.955

@@ -6,7 +6,7 @@
 # studies/omura2025.yaml with a 3 s drive, seeds 1-4 (their beds are
 # longer than the moonshot's, so they are new packings):
 #   .venv/bin/gslrun sweep studies/benchmarks/omura2025-2pi-long.yaml -j 2
-#   .venv/bin/python tests/steady_counts.py runs/omura2025-2pi-long
+#   .venv/bin/python scripts/steady_counts.py runs/omura2025-2pi-long
 name: omura2025-2pi-long
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,

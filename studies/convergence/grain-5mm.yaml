@@ -6,7 +6,7 @@
 # "The standard's values at 5 mm"). One paper condition (lunar, flat,
 # omega = pi) and its GSL Earth test, 4 independent beds:
 #   .venv/bin/gslrun sweep studies/convergence/grain-5mm.yaml -j 2
-#   .venv/bin/python tests/convergence_table.py runs/grain-5mm
+#   .venv/bin/python scripts/convergence_table.py runs/grain-5mm
 name: grain-5mm
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,

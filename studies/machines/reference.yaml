@@ -1,7 +1,7 @@
 # Solver figures measured on the machine gslrun was developed on: what
 # `gslrun sweep --dry-run` estimates from until a study has finished runs of
 # its own (then it uses their throughput: gslrun/estimate.py).
-# Measured 2026-12-15 03:11-03:27 UTC with tests/mpi_scaling.py (`make
+# Measured 2026-12-15 03:11-03:27 UTC with scripts/mpi_scaling.py (`make
 # scaling`) on this project's 2-core machine, nearly quiet by then (load
 # average 1.6-2.8, mostly these runs): the paper grain on a 0.9 x 0.2 x
 # 0.03 m bed segment, 115,643 grains, the wheel deck for 966 steps, twice at
@@ -15,6 +15,6 @@ efficiency_2: 0.98            # CPU per particle-step at 1 rank over the same at
 memory_base_mb: 41.0          # resident memory of one rank with no grains [MB]
 memory_kb_per_grain: 1.34     # and per grain it owns [kB]
 date: "2026-12-15"
-command: "nice -n 19 .venv/bin/python tests/mpi_scaling.py"
+command: "nice -n 19 .venv/bin/python scripts/mpi_scaling.py"
 scene: "the paper grain on a 0.9 x 0.2 x 0.03 m bed, 115,643 grains"
 machine: "a 2-core Intel Xeon, nearly quiet"

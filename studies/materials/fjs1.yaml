@@ -93,7 +93,7 @@ cohesion:
       energy_density:
         value: 3.0e+5
         unit: J/m3
-        source: 'measured 2026-12-23: a lunar direct shear (tests/lunar_shear_probe.py, one packing,
+        source: 'measured 2026-12-23: a lunar direct shear (scripts/lunar_shear_probe.py, one packing,
           stresses / 6, clock x sqrt(6)) gave peaks within +1, +10 and +17 % of the Earth soil''s
           envelope (c 2.2 kPa, phi 38.3 deg) at the same plane stresses; its own fit over them:
           c 1.25 kPa, phi 51.1 deg (docs/calibration.md, "The fixed cohesion at lunar gravity")'

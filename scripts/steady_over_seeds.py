@@ -1,7 +1,7 @@
 """Each condition's steady-state verdict over its seeds, as a Markdown table (a script, not a test).
 
     .venv/bin/gslrun compare runs/omura2025-2pi-long
-    .venv/bin/python tests/steady_over_seeds.py runs/omura2025-2pi-long
+    .venv/bin/python scripts/steady_over_seeds.py runs/omura2025-2pi-long
 
 Reads STUDY_OUT/report/steady_differences.csv (written by `gslrun compare`)
 and prints, per condition of the GSL method, for slip, sinkage and power:

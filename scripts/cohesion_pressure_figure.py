@@ -1,10 +1,10 @@
 """What a cohesion that does not scale adds to the GSL error, against c / p (a script, not a test).
 
-    .venv/bin/python tests/cohesion_pressure_figure.py runs docs/figures/cohesion_pressure_fixed_e.png
+    .venv/bin/python scripts/cohesion_pressure_figure.py runs docs/figures/cohesion_pressure_fixed_e.png
 
 Reads the three-mass studies of studies/cohesion-pressure (RUNS/mass-{M}kg-fixed
 and RUNS/mass-{M}kg-similar, which share their Earth tests), pairs their
-lunar target runs by seed (tests/paired_targets.py), and plots, per condition,
+lunar target runs by seed (scripts/paired_targets.py), and plots, per condition,
 the change in the GSL error that the fixed cohesion makes (GSL error with the
 fixed cohesion minus that with the similar one = similar target minus fixed
 target) against the lunar c / p of the fixed soil, with 2 SE. Prints the table

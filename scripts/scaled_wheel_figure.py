@@ -1,11 +1,11 @@
 """The scaled-wheel study's figure: GSL error against grouser height over grain diameter (a script, not a test).
 
-    .venv/bin/python tests/scaled_wheel_figure.py runs/scaled-wheel-precision docs/figures/scaled_wheels.png
+    .venv/bin/python scripts/scaled_wheel_figure.py runs/scaled-wheel-precision docs/figures/scaled_wheels.png
 
 Left: each test's steady slip difference (prediction minus lunar target)
 with 2 SE over the seeds, from report/steady_differences.csv. Middle and
 right: what the scaled test adds to the control's (gamma = 1) error in slip
-and in sinkage, paired by seed (tests/scaled_vs_control.py). The x axis is
+and in sinkage, paired by seed (scripts/scaled_vs_control.py). The x axis is
 each test wheel's grouser height over the grain diameter, read from its
 runs' meta.json (the wheel and the fidelity).
 """

@@ -1,8 +1,8 @@
 """The converged values of the grain-size study (a script, not a test).
 
-    .venv/bin/python tests/convergence_fit.py docs/resolution/convergence-points.csv [--without D_MM ...]
+    .venv/bin/python scripts/convergence_fit.py docs/resolution/convergence-points.csv [--without D_MM ...]
 
-Reads the per-size points (tests/convergence_table.py --csv), fits each of
+Reads the per-size points (scripts/convergence_table.py --csv), fits each of
 the lunar target's steady slip, sinkage and power with gslrun.convergence
 (a weighted line in d, SE = sd / sqrt(seeds)), and prints, per quantity, the
 points, the fit, the converged value and each size's offset from it with

@@ -1,6 +1,6 @@
 """Throughput, memory and MPI scaling of the paper's grain on this machine (make scaling).
 
-    nice -n 19 .venv/bin/python tests/mpi_scaling.py [--out runs/scaling] [--length 0.9]
+    nice -n 19 .venv/bin/python scripts/mpi_scaling.py [--out runs/scaling] [--length 0.9]
 
 One bed segment of the ``paper`` preset's grains (3.5 mm in diameter, its
 stiffness and time step; ``length`` x 0.2 x 0.03 m, about 110 k grains at
@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     fid = segment(args.length, 0.03, settle_time=0.1).with_changes(settle_ke_per_grain=1e-3)
     args.out.mkdir(parents=True, exist_ok=True)
     print(f"# {time.strftime('%Y-%m-%d %H:%M %Z')}, {os.cpu_count()} cores, load {os.getloadavg()}; "
-          f"command: nice -n 19 .venv/bin/python tests/mpi_scaling.py {' '.join(argv or sys.argv[1:])}",
+          f"command: nice -n 19 .venv/bin/python scripts/mpi_scaling.py {' '.join(argv or sys.argv[1:])}",
           flush=True)
     # the bed first, on the most ranks (its settling is not part of the figures)
     rows = [one_run(fid, args.out, max(args.ranks), "warmup", args.sink, args.drive)]

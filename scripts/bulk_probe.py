@@ -1,8 +1,8 @@
 """One loose-pour bulk density test of a material with changed contact values (a probe, not a test).
 
-usage: python tests/bulk_probe.py MATERIAL OUT [mu=..] [mur=..] [kc=..] [pd=..] [seed=..] [fidelity=..]
+usage: python scripts/bulk_probe.py MATERIAL OUT [mu=..] [mur=..] [kc=..] [pd=..] [seed=..] [fidelity=..]
 Prints the bulk density as JSON. Used for docs/calibration.md, "Cohesion after the pour":
-    python tests/bulk_probe.py studies/materials/fjs1-search-epsd2.yaml runs/probe mu=0.4 mur=0.45 kc=0 seed=1
+    python scripts/bulk_probe.py studies/materials/fjs1-search-epsd2.yaml runs/probe mu=0.4 mur=0.45 kc=0 seed=1
 """
 import dataclasses
 import json

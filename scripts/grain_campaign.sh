@@ -2,8 +2,8 @@
 # The 3.5 mm convergence runs of issue 14 (docs/resolution.md), one seed at a
 # time: each seed's lunar target, then its GSL Earth test. A script, not a test.
 #
-#   bash tests/grain_campaign.sh [SEED ...]     # default: 1 2 3 4, then the whole study and its figures
-#   bash tests/grain_campaign.sh compare SEED ...   # compare the finished seeds named, print their point
+#   bash scripts/grain_campaign.sh [SEED ...]     # default: 1 2 3 4, then the whole study and its figures
+#   bash scripts/grain_campaign.sh compare SEED ...   # compare the finished seeds named, print their point
 #
 # It runs main's code (the campaign ran on f62c163, whose runs gslrun.keys
 # vouches for as SCENE_VERSION 1: docs/explanation/keys.md); each seed's
@@ -47,7 +47,7 @@ if [ "${1:-}" = compare ]; then  # the seeds named, finished: their comparison a
   gslrun compare "$one" --output "$OUT"
   whole_study_back
   # the point is read from the report; its study.yaml gives only the grain
-  (cd "$MAIN" && .venv/bin/python tests/convergence_table.py --csv docs/resolution/grain-3.5mm)
+  (cd "$MAIN" && .venv/bin/python scripts/convergence_table.py --csv docs/resolution/grain-3.5mm)
   exit 0
 fi
 
@@ -63,6 +63,6 @@ done
 if [ $# -eq 0 ]; then
   sweep "$STUDY"
   gslrun compare "$STUDY" --output "$OUT"
-  (cd "$MAIN" && .venv/bin/python tests/convergence_table.py docs/resolution/grain-3.5mm)
-  (cd "$MAIN" && .venv/bin/python tests/convergence_table.py --csv docs/resolution/grain-3.5mm)
+  (cd "$MAIN" && .venv/bin/python scripts/convergence_table.py docs/resolution/grain-3.5mm)
+  (cd "$MAIN" && .venv/bin/python scripts/convergence_table.py --csv docs/resolution/grain-3.5mm)
 fi

@@ -1,7 +1,7 @@
 """Does ``seeds: {precision: ...}`` stop with an interval that covers the truth? (a script, and the
 helpers of tests/test_seeding_coverage.py)
 
-    .venv/bin/python tests/precision_coverage.py [studies]
+    .venv/bin/python scripts/precision_coverage.py [studies]
 
 Synthetic precision studies whose true steady GSL slip differences are
 known: every condition's seed j gives y_ij = delta_i + b_j + e_ij, b_j a bed

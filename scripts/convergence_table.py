@@ -1,6 +1,6 @@
 """The grain-size convergence table of docs/resolution.md (a script, not a test).
 
-    .venv/bin/python tests/convergence_table.py runs/grain-10mm runs/grain-7mm ...
+    .venv/bin/python scripts/convergence_table.py runs/grain-10mm runs/grain-7mm ...
 
 Each argument is the output folder of one study of studies/convergence/, swept
 and compared. Per folder: the grain diameter (from the study's resolved
@@ -9,10 +9,10 @@ sinkage and power as mean (sd over seeds), the GSL steady slip difference with
 its 2 SE (from `compare`), and the median solver CPU seconds and grain count of
 a lunar run (from the runs' meta.json).
 
-    .venv/bin/python tests/convergence_table.py --csv FOLDER ...
+    .venv/bin/python scripts/convergence_table.py --csv FOLDER ...
 
 prints the same as rows of docs/resolution/convergence-points.csv instead
-(the points tests/convergence_fit.py extrapolates).
+(the points scripts/convergence_fit.py extrapolates).
 """
 import statistics
 import sys
@@ -67,7 +67,7 @@ def csv_row(out: Path) -> str:
     stat = {k: (f[k].mean(), f[k].std(ddof=1)) for k in ("s", "h", "P")}
     return (f"{1e3 * f['d']:.1f},SOIL,{f['seeds']},{stat['s'][0]:.4f},{stat['s'][1]:.4f},"
             f"{1e3 * stat['h'][0]:.3f},{1e3 * stat['h'][1]:.3f},{stat['P'][0]:.4f},{stat['P'][1]:.4f},"
-            f"{f['gsl']:.4f},{f['gsl_2se']:.4f},{f['cpu']:.0f},{f['grains']:.0f},\"{out}; tests/convergence_table.py\"")
+            f"{f['gsl']:.4f},{f['gsl_2se']:.4f},{f['cpu']:.0f},{f['grains']:.0f},\"{out}; scripts/convergence_table.py\"")
 
 
 def main(args: list[str]) -> None:

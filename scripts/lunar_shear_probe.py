@@ -13,7 +13,7 @@ as the sixth argument keeps the lab's rate (the first probes did). Any
 FIELD=VALUE after it changes a field of the fidelity preset, as `wheel-run
 --set` does (e.g. stiffness_scales_with_gravity=true for the E ~ g soil).
 
-usage: python tests/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed] [scaled|lab] [FIELD=VALUE ...]
+usage: python scripts/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed] [scaled|lab] [FIELD=VALUE ...]
 
 PROBE_SLOTS (default 2) is how many of its LIGGGHTS cases run at once.
 """

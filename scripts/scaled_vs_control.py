@@ -1,6 +1,6 @@
 """What a scaled-down test wheel adds to the GSL error, seed by seed (a script, not a test).
 
-    .venv/bin/python tests/scaled_vs_control.py runs/scaled-wheel-precision [control]
+    .venv/bin/python scripts/scaled_vs_control.py runs/scaled-wheel-precision [control]
 
 Reads STUDY_OUT/report/errors.csv (written by `gslrun compare`). Every test
 of one seed predicts the same lunar target run, so a scaled test's error

@@ -1,12 +1,12 @@
 """The grain-size study's figure: each quantity against grouser height over grain diameter (a script, not a test).
 
-    .venv/bin/python tests/convergence_figure.py docs/resolution/convergence-points.csv docs/figures/grain_convergence.png
+    .venv/bin/python scripts/convergence_figure.py docs/resolution/convergence-points.csv docs/figures/grain_convergence.png
 
-Reads the per-size points (tests/convergence_table.py --csv) and draws, per
+Reads the per-size points (scripts/convergence_table.py --csv) and draws, per
 quantity of the lunar target (steady slip, sinkage, power) and for the GSL
 slip difference: the points with 2 SE over their seeds, the weighted line
 of gslrun.convergence (dashed) and the converged value with its 2 SE (the
-band), i.e. the fit of tests/convergence_fit.py and the points it rests on.
+band), i.e. the fit of scripts/convergence_fit.py and the points it rests on.
 The last panel is the cost: the median solver CPU seconds of a lunar run.
 """
 import sys
@@ -24,7 +24,7 @@ from gslrun.convergence import converged_value
 
 GROUSER_MM = 8.5  # the paper's wheel (Sec. 3.3), the wheel of studies/convergence/*.yaml
 
-PANELS = [  # the points of each panel (tests/convergence_fit.py's), their label
+PANELS = [  # the points of each panel (scripts/convergence_fit.py's), their label
     (lambda points: quantity_points(points, "slip"), "steady slip"),
     (lambda points: quantity_points(points, "sinkage_mm"), "steady sinkage [mm]"),
     (lambda points: quantity_points(points, "power_w"), "steady power [W]"),

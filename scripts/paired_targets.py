@@ -1,6 +1,6 @@
 """Two studies' target runs, seed by seed: what changing the target soil alone does (a script, not a test).
 
-    .venv/bin/python tests/paired_targets.py runs/omura2025-fixed-cohesion runs/omura2025
+    .venv/bin/python scripts/paired_targets.py runs/omura2025-fixed-cohesion runs/omura2025
 
 For each condition, the steady means (gslrun.metrics.steady_mean) of slip,
 sinkage and power of the target runs of A minus those of B, paired by seed:

@@ -1,6 +1,6 @@
 """A study's steady means, target against prediction, as a markdown table (a script, not a test).
 
-    .venv/bin/python tests/steady_table.py runs/omura2025 [method ...]
+    .venv/bin/python scripts/steady_table.py runs/omura2025 [method ...]
 
 Reads STUDY_OUT/report/steady_differences.csv (written by `gslrun compare`).
 Per method and condition: steady slip of target and prediction (means over

@@ -1,6 +1,6 @@
 """Common random numbers, measured: two arms of one study, beds apart and shared (a script, not a test).
 
-    .venv/bin/python tests/crn_compare.py runs/shared-packing-off runs/shared-packing-on
+    .venv/bin/python scripts/crn_compare.py runs/shared-packing-off runs/shared-packing-on
 
 Each arm's folder must hold `gslrun compare`'s report/steady_differences.csv.
 Prints, per condition and metric (GSL method): the steady difference

@@ -1,6 +1,6 @@
 """Solid fraction of settled beds along their length (a script, not a test).
 
-    .venv/bin/python tests/bed_profile.py [--bins N] LABEL=BED_FOLDER[,BED_FOLDER...] ...
+    .venv/bin/python scripts/bed_profile.py [--bins N] LABEL=BED_FOLDER[,BED_FOLDER...] ...
 
 For each labelled group of bed folders (gslrun's bed cache entries, each with
 its bed.data and bed.json): the grains' volume in N slices along x (default

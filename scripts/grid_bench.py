@@ -1,6 +1,6 @@
 """Processor grid of a windowed wheel run on 2 ranks: across the width against along x (a benchmark, not a test).
 
-    .venv/bin/python tests/grid_bench.py OUT [SEEDS] [PRESET]
+    .venv/bin/python scripts/grid_bench.py OUT [SEEDS] [PRESET]
 
 Per seed (default 3; preset default standard; the lunar, flat, omega = pi
 run of the convergence studies): `gslrun wheel-run --ranks 2` renders the

@@ -1,6 +1,6 @@
 """Where a sweep's time went (a script, not a test).
 
-    .venv/bin/python tests/sweep_cost.py runs/moonshot-quiet runs/beds-moonshot
+    .venv/bin/python scripts/sweep_cost.py runs/moonshot-quiet runs/beds-moonshot
 
 For the run folders under STUDY_OUT/runs: solver CPU seconds (meta.json)
 summed and as medians per kind (target or test) and omega, and the median

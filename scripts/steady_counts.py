@@ -1,6 +1,6 @@
 """Which runs of a study reached steady state, and what they cost (a script, not a test).
 
-    .venv/bin/python tests/steady_counts.py runs/omura2025-long
+    .venv/bin/python scripts/steady_counts.py runs/omura2025-long
 
 For each run folder under STUDY_OUT/runs: gslrun.steady's verdict on slip,
 sinkage and power from its series.csv, per condition and kind (target or

@@ -1,6 +1,6 @@
 """How long a drive each condition needs to be steady over its seeds (a script, not a test).
 
-    .venv/bin/python tests/steady_by_drive.py runs/omura2025-3s-4seeds 1.5 2 2.5 3
+    .venv/bin/python scripts/steady_by_drive.py runs/omura2025-3s-4seeds 1.5 2 2.5 3
 
 Each run's series is cut at a fraction of its drive (DRIVE / the study's
 drive, in the run's own time, so an Earth test is cut where its mapped
