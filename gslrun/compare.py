@@ -7,7 +7,6 @@ included, on the target run's time grid.
 """
 from __future__ import annotations
 
-import io
 import json
 import math
 from dataclasses import dataclass
@@ -16,11 +15,12 @@ from pathlib import Path
 import pandas as pd
 
 from . import cohesion_report, gsl_stats, integrity, steady, tables
-from .errors import ConfigError, ParseError
-from .metrics import (METRICS, PRECISION_SE, STEADY_FRACTION, compare_series, difference_over_seeds,
+from .errors import ConfigError
+from .metrics import (PRECISION_SE, STEADY_FRACTION, compare_series, difference_over_seeds,
                       grouser_pitch_time, map_to_target, seed_mean, seed_spread)
 from .study import Case, Method, RunSpec, Study
 from .workspace import atomic_write_text
+from .results import read_series
 
 
 @dataclass
@@ -34,44 +34,6 @@ class ComparisonReport:
     bias: pd.DataFrame | None = None  # the common bias across conditions and their scatter (common_bias_table)
 
 
-def parse_series(data: bytes, path: Path) -> pd.DataFrame:
-    """A run's series from the bytes of its ``series.csv`` (``path`` names it in errors)."""
-    try:
-        df = pd.read_csv(io.BytesIO(data))
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
-        raise ParseError(f"{path}: unreadable series: {err}") from err
-    missing = [c for c in ("t", *METRICS) if c not in df.columns]
-    if missing:
-        raise ParseError(f"{path}: series lacks column(s) {', '.join(missing)}")
-    return df
-
-
-def read_series(study: Study) -> tuple[dict[RunSpec, pd.DataFrame], list[str]]:
-    """The verified series of every finished run, and a line for every run without one.
-
-    The store answers: a run counts only when its ``done.json`` verifies
-    and the bytes read match it; a damaged one is named with its file and
-    left out, never used in part.
-    """
-    from . import sweep
-
-    store = sweep.store_of(study)
-    located = sweep.locate(study)
-    by_key: dict[str, pd.DataFrame | None] = {}
-    missing: list[str] = []
-    for state in {s.key: s for s in located.values()}.values():
-        if state.status != sweep.Status.REUSED:
-            missing.append(f"{state.label} [{state.key}]: {state.found.describe()}")
-            by_key[state.key] = None
-            continue
-        path = state.folder / "series.csv"
-        try:
-            by_key[state.key] = parse_series(store.read(state.key, "series.csv"), path)
-        except (integrity.DamagedFile, ParseError) as err:
-            missing.append(f"{state.label} [{state.key}]: damaged: {err}; `gslrun sweep` runs it again")
-            by_key[state.key] = None
-    series = {spec: by_key[state.key] for spec, state in located.items() if by_key[state.key] is not None}
-    return series, missing
 
 
 def read_sink_ends(study: Study) -> dict[RunSpec, dict]:

@@ -229,7 +229,7 @@ def export_run(study, label: str) -> str:
     measured columns, every number kept exactly; comment lines say which run.
     """
     from . import sweep
-    from .compare import parse_series
+    from .results import parse_series
 
     by_label = dict(study.runs())
     if label not in by_label:

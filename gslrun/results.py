@@ -1,7 +1,7 @@
 """The one way to read finished runs: through the store, every file verified.
 
-Reports, the dry run's estimate and the analysis scripts read a study's runs
-here instead of opening run folders: a run counts only when its ``done.json``
+Reports (compare, predict, seeding), the dry run's estimate and the
+analysis scripts read a study's runs here instead of opening run folders: a run counts only when its ``done.json``
 verifies, its ``spec.json`` belongs to its key, and each file read is the one
 ``done.json`` vouches for (:meth:`gslrun.store.CaseStore.read`). A run that
 does not verify is left out and named in the log.
@@ -13,12 +13,17 @@ import json
 import logging
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
 
 import pandas as pd
 
-from .errors import GslrunError
+from . import integrity
+from .errors import GslrunError, ParseError
+from .metrics import METRICS
 from .store import SPEC, CaseStore
+
+if TYPE_CHECKING:
+    from .study import RunSpec, Study
 
 log = logging.getLogger(__name__)
 
@@ -62,3 +67,43 @@ def finished_runs(output_dir: Path) -> Iterator[FinishedRun]:
             log.warning("%s: left out (%s)", folder, err)
             continue
         yield FinishedRun(store, key, str(spec.get("label", key)), spec, meta)
+
+
+def parse_series(data: bytes, path: Path) -> pd.DataFrame:
+    """A run's series from the bytes of its ``series.csv`` (``path`` names it in errors)."""
+    try:
+        df = pd.read_csv(io.BytesIO(data))
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
+        raise ParseError(f"{path}: unreadable series: {err}") from err
+    missing = [c for c in ("t", *METRICS) if c not in df.columns]
+    if missing:
+        raise ParseError(f"{path}: series lacks column(s) {', '.join(missing)}")
+    return df
+
+
+def read_series(study: "Study") -> tuple[dict["RunSpec", pd.DataFrame], list[str]]:
+    """The verified series of every finished run, and a line for every run without one.
+
+    The store answers: a run counts only when its ``done.json`` verifies
+    and the bytes read match it; a damaged one is named with its file and
+    left out, never used in part.
+    """
+    from . import sweep
+
+    store = sweep.store_of(study)
+    located = sweep.locate(study)
+    by_key: dict[str, pd.DataFrame | None] = {}
+    missing: list[str] = []
+    for state in {s.key: s for s in located.values()}.values():
+        if state.status != sweep.Status.REUSED:
+            missing.append(f"{state.label} [{state.key}]: {state.found.describe()}")
+            by_key[state.key] = None
+            continue
+        path = state.folder / "series.csv"
+        try:
+            by_key[state.key] = parse_series(store.read(state.key, "series.csv"), path)
+        except (integrity.DamagedFile, ParseError) as err:
+            missing.append(f"{state.label} [{state.key}]: damaged: {err}; `gslrun sweep` runs it again")
+            by_key[state.key] = None
+    series = {spec: by_key[state.key] for spec, state in located.items() if by_key[state.key] is not None}
+    return series, missing

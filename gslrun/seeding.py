@@ -254,7 +254,7 @@ def sweep_to_precision(study: Study, run_round: RoundRunner | None = None,
     which seeds the next round adds (none: the last round).
     """
     from . import sweep
-    from .compare import read_series
+    from .results import read_series
 
     run_round = run_round or sweep.sweep
     current = realised(study)

@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import compare, measured, metrics, predict, sweep
+from gslrun import compare, measured, metrics, predict, results, sweep
 from gslrun.cli import app
 from gslrun.errors import ConfigError
 from gslrun.gsl import EARTH_GRAVITY
@@ -108,7 +108,7 @@ def test_an_exported_earth_test_predicts_what_compare_predicts(swept):
 
     # the series: compare's mapping of the stored Earth run, every number
     (case,) = swept.cases
-    stored, _ = compare.read_series(swept)
+    stored, _ = results.read_series(swept)
     expected = metrics.map_to_target(stored[case.tests["gsl"]], swept.methods[0].factors)
     pd.testing.assert_frame_equal(prediction, expected[list(prediction.columns)], check_exact=True)
 

@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from gslrun import gsl_stats, seeding, sweep
 from gslrun.cli import app
-from gslrun.compare import read_series
+from gslrun.results import read_series
 from gslrun.errors import ConfigError, SolverError
 from gslrun.study import Condition, load_study
 
