@@ -822,10 +822,8 @@ def wheel_run_cmd(
                         sink_time=sink, drive_time=drive,
                         output_interval=interval or fid.output_interval, seed=seed, write_vtk=vtk,
                         launch_slip=launch_slip)
-    from .sweep import record_steady_state
-
     result = run_wheel(spec, case, beds, engine.LaunchProfile(ranks=ranks))
-    steady = record_steady_state(result, wheel.n_grousers, omega)["steady_state"]
+    steady = result.metadata["steady_state"]
     reached = {m: {"steady": steady[m]["steady"], "t_steady": steady[m]["t_steady"]}
                for m in ("s", "h", "P") if m in steady}
     print(json.dumps({**run_summary(result), "steady_state": reached}, indent=1))

@@ -198,29 +198,11 @@ def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,
 
     spec = wheel_spec(study, state, write_vtk)
     result = wheel_run.run_wheel(spec, state.folder.resolve(), bed_cache_dir(study), profile)
-    metadata = record_steady_state(result, state.spec.n_grousers, state.spec.omega)
+    metadata = result.metadata
     walls = metadata.get("wall_time_s", {})
     # time in LIGGGHTS (and waiting for a bed another run settles): the rest is ours
     solver = float(walls.get("bed", 0.0)) + float(walls.get("wheel_deck", 0.0))
     return {**metadata, "solver_wall_s": solver}
-
-
-def record_steady_state(result, n_grousers: int, omega: float) -> dict:
-    """Add whether the run reached steady state (:func:`gslrun.steady.record`) to its ``meta.json``.
-
-    Done here, after the scene's code, so that the criterion is not part of
-    every run's key: it is a reading of ``series.csv``, and ``compare``
-    applies it afresh to every run it reads.
-    """
-    from .metrics import grouser_pitch_time
-    from .steady import record
-    from .workspace import atomic_write_json, plain
-
-    metadata = {**result.metadata,
-                "steady_state": record(result.series, grouser_pitch_time(n_grousers, omega))}
-    atomic_write_json(result.case_dir / "meta.json", plain(metadata))
-    result.metadata = metadata
-    return metadata
 
 
 Listener = Callable[[RunState, list[RunState]], None]

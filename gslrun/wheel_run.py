@@ -2,7 +2,8 @@
 
 Steps, in the order of ASE's FileIOCalculator: get (or settle) the bed,
 write the wheel STL and the deck, run LIGGGHTS, read its series and log,
-check for blow-ups, write ``series.csv`` and ``meta.json`` atomically.
+check for blow-ups, write ``series.csv`` and ``meta.json`` (once, with the
+steady-state reading) atomically.
 
 Physics of the scene (frame: x along the bed, y the axle, z up):
 gravity g (-sin theta, 0, -cos theta), so theta > 0 climbs.  The wheel's
@@ -32,6 +33,8 @@ from .errors import ConfigError, ParseError, SolverBlowUp, SolverError, SolverTi
 from .fidelity import Fidelity
 from .geometry import WheelGeometry, mesh_report, wheel_triangles, write_wheel_stl
 from .materials import Material
+from .metrics import grouser_pitch_time
+from .steady import record as steady_record
 from .series import RAW_COLUMNS, SERIES_COLUMNS, abort_kind, parse_log, parse_raw_series, steady_summary, tidy_series
 from .workspace import atomic_write_json, atomic_write_text, plain
 
@@ -385,6 +388,8 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
         "mesh": {k: report[k] for k in ("n_triangles", "min_angle_deg", "max_neighbours", "degenerate")},
         "ranks": profile.ranks,
         "steady": steady,
+        # whether it reached steady state: a reading of series.csv, which compare makes afresh
+        "steady_state": steady_record(series, grouser_pitch_time(spec.wheel.n_grousers, spec.omega)),
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     }
     ratio = facts.rayleigh_measured
