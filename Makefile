@@ -10,7 +10,7 @@ APT_PACKAGES += slurmctld slurmd slurm-client munge
 APT_PACKAGES += libpmix-dev
 JOBS   ?= $(shell nproc)
 
-.PHONY: install apt venv test test-fast demo bench reliability scaling clean
+.PHONY: install apt venv test test-fast demo bench reliability scaling scene-code golden golden-record lint format clean
 
 install: apt venv
 
@@ -37,6 +37,16 @@ $(BIN)/.installed: pyproject.toml
 test: install
 	$(BIN)/python -m pytest -q
 
+# ruff (lint, import order, layout) and mypy over the modules [tool.mypy] lists
+lint: install
+	$(BIN)/ruff check gslrun tests scripts
+	$(BIN)/ruff format --check gslrun tests scripts
+	$(BIN)/mypy
+
+format: install
+	$(BIN)/ruff check --fix gslrun tests scripts
+	$(BIN)/ruff format gslrun tests scripts
+
 test-fast: install
 	$(BIN)/python -m pytest -q -m "not solver"
 
@@ -57,7 +67,19 @@ reliability: install
 # Solver throughput, memory and 1 against 2 MPI ranks on the paper's grain
 # (docs/cluster.md, gslrun/estimate.py); tens of minutes, best on a quiet machine.
 scaling: install
-	nice -n 19 $(BIN)/python tests/mpi_scaling.py
+	nice -n 19 $(BIN)/python scripts/mpi_scaling.py
+
+# The result regression guard (docs/explanation/golden.md): rerun the golden
+# study from an empty folder and compare it with studies/golden/record.json.
+golden: install
+	rm -rf runs/golden && GSLRUN_BED_CACHE=runs/golden/beds $(BIN)/gslrun golden --output runs/golden
+golden-record: install
+	rm -rf runs/golden && GSLRUN_BED_CACHE=runs/golden/beds $(BIN)/gslrun golden --output runs/golden --record "$(REASON)"
+
+# Re-record the scene code's hash for the guard test (tests/test_scene_version.py),
+# after bumping SCENE_VERSION in gslrun/keys.py or after a refactor that changes no result.
+scene-code: venv
+	$(BIN)/python -m gslrun.keys > tests/data/scene_code.json
 
 clean:
 	rm -rf $(VENV) runs

@@ -22,6 +22,7 @@ from rich.table import Table
 
 from . import __version__, engine, gsl, procs, shipped
 from .errors import ConfigError, GslrunError
+from .geometry import WheelGeometry
 from .options import positive_seconds
 
 app = typer.Typer(
@@ -85,9 +86,9 @@ def main(
 @command("scale")
 def scale(
     gravity: str = typer.Option("moon", help="Target gravity: moon, earth, mars, or m/s2."),
-    mass: float = typer.Option(1.5, help="Wheel mass M, kg."),
-    diameter: float = typer.Option(0.15, help="Rim diameter D, m."),
-    width: float = typer.Option(0.08, help="Wheel width B, m."),
+    mass: float = typer.Option(WheelGeometry().mass, help="Wheel mass M, kg."),
+    diameter: float = typer.Option(WheelGeometry().diameter, help="Rim diameter D, m."),
+    width: float = typer.Option(WheelGeometry().width, help="Wheel width B, m."),
     omega: float = typer.Option(math.pi, help="Angular velocity omega, rad/s."),
     theta: float = typer.Option(0.0, help="Slope, degrees (positive climbs)."),
     alpha: Optional[float] = typer.Option(None, help="Gravity factor; default: an Earth-gravity test."),
@@ -269,7 +270,7 @@ def _status_table(states, jobs: int | None, estimates=None) -> Table:
     return table
 
 
-def _estimate_summary(states, costs, ranks: int) -> str:
+def _estimate_summary(states, costs, ranks: int, measured=None) -> str:
     """Total cost of the runs still to do, and of settling their beds, at ``ranks`` ranks per run."""
     from .estimate import source_line
 
@@ -287,7 +288,7 @@ def _estimate_summary(states, costs, ranks: int) -> str:
         lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}, "
                      f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
                      f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours")
-    lines.append(source_line())
+    lines.append(source_line(measured) if measured is not None else source_line())
     return "\n".join(lines)
 
 
@@ -354,11 +355,9 @@ def sweep_cmd(
     """
     from rich.live import Live
 
-    from . import sweep as sweep_mod
+    from . import run_study
     from .study import load_study
-    from .workspace import atomic_write_text
-
-    from . import seeding, sibling_runs
+    from .sweep import Status
 
     _log_warnings()
     batch = _batch_executor(executor, cluster, timeout, ranks=ranks, partition=partition, account=account,
@@ -370,63 +369,35 @@ def sweep_cmd(
     _warn(study)
     jobs = None if batch else (jobs or (os.cpu_count() or 1))
     if dry_run:
-        from . import estimate
-
-        states = sweep_mod.plan(seeding.realised(study))
         ranks = batch.settings.ranks if batch else ranks  # a profile's ranks per job count too
-        costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=ranks)
-        out.print(_status_table(states, jobs, costs))
-        for s in states:
-            if s.warning:
-                err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
-        out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
-                  f"output: {study.output_dir}")
-        if study.seed_precision is not None:
-            policy = study.seed_precision
-            out.print(f"seeds are added per condition, up to {policy.max}, until 2 SE of the steady GSL slip "
-                      f"difference is at most {policy.precision:g}", highlight=False)
-        out.print(_estimate_summary(states, costs, ranks), highlight=False, markup=False, soft_wrap=True)
+        preview = run_study.preview(study, ranks)
+        _print_preview(study, preview, jobs, ranks)
         if batch:
-            _print_jobs(batch, study, states)
+            _print_jobs(batch, study, preview.states)
         return
-    if batch is None and any(s.status.value == "pending" for s in sweep_mod.plan(seeding.realised(study))):
+    if batch is None and run_study.has_pending(study):
         _check_solver(ranks)  # once, before any folder is made
-    store = sweep_mod.store_of(study)
-    on_wait = (lambda holder: err.print(
-        f"waiting: {study.output_dir} is in use by another sweep ({procs.describe(holder)})",
-        highlight=False, markup=False))
 
-    def one_round(round_study, states):
-        run = functools.partial(sweep_mod.sweep, round_study, jobs=jobs, ranks=ranks, timeout_s=timeout,
-                                write_vtk=vtk, states=states, executor=batch)
-        if out.is_terminal:  # a live table
+    def watch(states, run):
+        """A live table on a terminal; in a log, one line per change, then the table."""
+        if out.is_terminal:
             with Live(_status_table(states, jobs), console=out, refresh_per_second=1) as live:
-                summary = run(on_change=lambda state, all_states: live.update(_status_table(all_states, jobs)))
+                summary = run(lambda state, all_states: live.update(_status_table(all_states, jobs)))
                 live.update(_status_table(states, jobs))
-        else:  # a log: one line per change, then the table
-            summary = run(on_change=lambda state, all_states: out.print(
-                _progress_line(state, all_states, jobs), highlight=False, markup=False))
-            out.print(_status_table(states, jobs))
+            return summary
+        summary = run(lambda state, all_states: out.print(
+            _progress_line(state, all_states, jobs), highlight=False, markup=False))
+        out.print(_status_table(states, jobs))
         return summary
 
-    def planned(round_study):
-        """The runs, planned after the lock (what another sweep finished counts), with the
-        finished runs of sibling studies adopted."""
-        states = sweep_mod.plan(round_study)
-        taken = sibling_runs.adopt(store, states, sibling_runs.sibling_stores(round_study.output_dir))
-        if taken:
-            out.print(f"{len(taken)} runs adopted, finished by studies beside {round_study.output_dir}",
-                      highlight=False, markup=False)
-        return states
-
-    precise = None
-    with store.lock(wait=wait, on_wait=on_wait):
-        atomic_write_text(study.output_dir / "study.yaml", _resolved_study_text(study))
-        if study.seed_precision is None:
-            summary = one_round(study, planned(study))
-        else:  # rounds of seeds, each planned after the one before
-            precise = seeding.sweep_to_precision(study, lambda s: one_round(s, planned(s)), _print_round)
-            summary = precise.summary
+    done = run_study.run_study(
+        study, jobs=jobs, ranks=ranks, timeout_s=timeout, write_vtk=vtk, executor=batch, wait=wait,
+        on_wait=lambda holder: err.print(f"waiting: {study.output_dir} is in use by another sweep "
+                                         f"({procs.describe(holder)})", highlight=False, markup=False),
+        watch=watch, on_round=_print_round,
+        on_adopted=lambda taken, where: out.print(f"{len(taken)} runs adopted, finished by studies beside "
+                                                  f"{where}", highlight=False, markup=False))
+    summary, precise = done.summary, done.precise
     if precise is not None:
         _print_seeds(precise)
     for s in summary.runs:
@@ -434,8 +405,8 @@ def sweep_cmd(
             err.print(f"[bold red]failed:[/] {s.label}\n{s.error}", highlight=False)
     fraction = summary.overhead_fraction
     out.print(
-        f"runs: {summary.count(sweep_mod.Status.DONE)} run, {summary.count(sweep_mod.Status.REUSED)} reused, "
-        f"{summary.count(sweep_mod.Status.FAILED)} failed; wall {summary.wall_s:.1f} s"
+        f"runs: {summary.count(Status.DONE)} run, {summary.count(Status.REUSED)} reused, "
+        f"{summary.count(Status.FAILED)} failed; wall {summary.wall_s:.1f} s"
         + (f"; non-solver overhead {summary.overhead_s:.1f} s ({100 * fraction:.1f}% of the finished runs' time)"
            if fraction is not None else "")
         + f"\noutput: {study.output_dir}"
@@ -453,7 +424,7 @@ def _print_round(number: int, statuses, extra: dict) -> None:
     if statuses:
         reached = sum(c.reached for c in statuses)
         capped = sum(c.capped and not c.reached for c in statuses)
-        line += f": {reached} of {len(statuses)} conditions at 2 SE <= {statuses[0].precision:g}"
+        line += f": {reached} of {len(statuses)} conditions at 95 % half-width <= {statuses[0].precision:g}"
         if capped:
             line += f", {capped} at the seed cap"
     if extra:
@@ -466,15 +437,16 @@ def _print_seeds(precise) -> None:
     from .seeding import several_tests
 
     policy = precise.study.seed_precision
-    table = Table(title=f"seeds per condition: 2 SE of the steady GSL slip difference, target {policy.precision:g} "
+    table = Table(title="seeds per condition: 95 % t half-width of the steady GSL slip difference, "
+                        f"target {policy.precision:g} "
                         f"({precise.rounds} round(s))")
     several = several_tests(precise.conditions)
-    for col in ("condition",) + (("test",) if several else ()) + ("seeds", "pairs", "s diff", "2 SE", "reached"):
+    for col in ("condition",) + (("test",) if several else ()) + ("seeds", "pairs", "s diff", "95 % +-", "reached"):
         table.add_column(col, justify="left" if col in ("condition", "test") else "right")
     for c in precise.conditions:
         reached = "yes" if c.reached else ("no: max seeds" if c.capped else "no")
         table.add_row(c.condition.label, *((c.method,) if several else ()), str(len(c.seeds)), str(c.n),
-                      _number(c.mean), _number(c.half_width, signed=False), reached)
+                      _number(c.mean), _number(c.ci_half_width, signed=False), reached)
     out.print(table)
 
 
@@ -560,14 +532,21 @@ class _StderrLines(__import__("logging").Handler):
             self.handleError(record)
 
 
-def _resolved_study_text(study) -> str:
-    """The study as run, with its material path made absolute."""
-    import yaml
-
-    raw = dict(study.raw)
-    raw["material"] = str(study.material_path)
-    raw.pop("output", None)
-    return yaml.safe_dump(raw, sort_keys=False)
+def _print_preview(study, preview, jobs, ranks: int) -> None:
+    """A dry run: the runs' table, their warnings, the seed rule, the estimate."""
+    states = preview.states
+    out.print(_status_table(states, jobs, preview.costs))
+    for s in states:
+        if s.warning:
+            err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
+    out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
+              f"output: {study.output_dir}")
+    if study.seed_precision is not None:
+        policy = study.seed_precision
+        out.print(f"seeds are added per condition, up to {policy.max}, until the 95 % t half-width of the "
+                  f"steady GSL slip difference is at most {policy.precision:g}", highlight=False)
+    out.print(_estimate_summary(states, preview.costs, ranks, preview.measured),
+              highlight=False, markup=False, soft_wrap=True)
 
 
 @command("compare")
@@ -583,7 +562,7 @@ def compare_cmd(
     time, raw and averaged over one grouser pitch, and steady-state
     differences; figures of the time series and the RMSE.
     """
-    from .compare import compare_study
+    from .compare import bias_summary, compare_study
 
     study = _load_study_or_folder(target, output)
     report = compare_study(study, plots=plots)
@@ -598,16 +577,19 @@ def compare_cmd(
     steady = report.steady
     if steady is not None and not steady.empty:
         slip = steady[steady["metric"] == "s"]
-        table = Table(title=f"{study.name}: steady slip difference (prediction - target) with 2 SE, "
-                            "next to the pitch-averaged RMSE")
-        for col in ("method", "omega rad/s", "theta deg", "seeds", "RMSE", "s diff", "2 SE", "steady runs"):
+        table = Table(title=f"{study.name}: steady slip difference (prediction - target) with its 95 % t "
+                            "interval (n - 1 dof), next to the pitch-averaged RMSE")
+        for col in ("method", "omega rad/s", "theta deg", "seeds", "RMSE", "s diff", "95 % +-", "steady runs"):
             table.add_column(col, justify="left" if col == "method" else "right")
         for _, row in slip.iterrows():
             table.add_row(row["method"], f"{row['omega']:.4g}", f"{row['theta_deg']:+g}", str(row["seeds"]),
                           f"{row['rmse_pitch_avg']:.3g}", _number(row["steady_diff"]),
-                          _number(row["steady_diff_2se"], signed=False),
+                          _number(row["steady_diff_ci95"], signed=False),
                           f"{row['targets_steady'] + row['predictions_steady']}/{2 * row['seeds']}")
         out.print(table)
+    line = bias_summary(report.bias)
+    if line:
+        out.print(line, highlight=False, markup=False, soft_wrap=True)
     if report.seeds:
         reached = sum(c.reached for c in report.seeds)
         out.print(f"seeds: {reached} of {len(report.seeds)} conditions reached the precision "
@@ -637,9 +619,10 @@ def predict_cmd(
                                                    "('2 pi'). Needed unless --study has one condition."),
     theta: Optional[float] = typer.Option(None, help="Slope of the test (and the target), degrees, > 0 climbs; "
                                                      "default: 0."),
-    mass: Optional[float] = typer.Option(None, help="The test's wheel mass, kg; default: 3.0."),
-    diameter: Optional[float] = typer.Option(None, help="The test's rim diameter, m; default: 0.15."),
-    width: Optional[float] = typer.Option(None, help="The test's wheel width, m; default: 0.08."),
+    mass: Optional[float] = typer.Option(None, help=f"The test's wheel mass, kg; default: {WheelGeometry().mass:g}."),
+    diameter: Optional[float] = typer.Option(None, help=f"The test's rim diameter, m; default: "
+                                                        f"{WheelGeometry().diameter:g}."),
+    width: Optional[float] = typer.Option(None, help=f"The test's wheel width, m; default: {WheelGeometry().width:g}."),
     grousers: Optional[int] = typer.Option(None, min=0, max=1000, help="Number of grousers; default: 24."),
     study_file: Optional[Path] = typer.Option(
         None, "--study", help="Take the factors, the target gravity and the wheel from this study's gsl method "
@@ -783,7 +766,7 @@ def bench_cmd(
     plan = bench.load_plan(plan_file) if plan_file is not None else (
         bench.quick_plan() if quick else bench.full_plan())
     if candidate:
-        from .fidelity import get_fidelity
+        from .presets import get_fidelity
 
         base = get_fidelity(plan.base)
         plan = bench.with_candidates(plan, [bench.parse_candidate(c, base) for c in candidate])
@@ -824,7 +807,7 @@ def wheel_run_cmd(
     """
     import logging
 
-    from .fidelity import get_fidelity
+    from .presets import get_fidelity
     from .geometry import WheelGeometry
     from .materials import load_material
     from .study import check_run_options
@@ -843,10 +826,8 @@ def wheel_run_cmd(
                         sink_time=sink, drive_time=drive,
                         output_interval=interval or fid.output_interval, seed=seed, write_vtk=vtk,
                         launch_slip=launch_slip)
-    from .sweep import record_steady_state
-
     result = run_wheel(spec, case, beds, engine.LaunchProfile(ranks=ranks))
-    steady = record_steady_state(result, wheel.n_grousers, omega)["steady_state"]
+    steady = result.metadata["steady_state"]
     reached = {m: {"steady": steady[m]["steady"], "t_steady": steady[m]["t_steady"]}
                for m in ("s", "h", "P") if m in steady}
     print(json.dumps({**run_summary(result), "steady_state": reached}, indent=1))
@@ -879,3 +860,43 @@ def _smoke_run(ranks: int) -> str:
 
 if __name__ == "__main__":  # pragma: no cover
     app()
+
+
+store_app = typer.Typer(help="Work on stored results: carry them over to today's keys.",
+                        no_args_is_help=True)
+app.add_typer(store_app, name="store")
+
+
+@store_app.command("rekey")
+@reports_errors
+def store_rekey(
+    folders: list[Path] = typer.Argument(..., help="Study output folders (with runs/) or bed caches (bed-*)."),
+) -> None:
+    """Move verified runs and beds to the keys today's code gives them (after a change of key formula)."""
+    from .rekey import rekey
+
+    for folder in folders:
+        if not folder.is_dir():
+            raise ConfigError(f"{folder}: not a folder")
+        out.print(f"{folder}:")
+        for line in rekey(folder).lines():
+            out.print(line, markup=False, highlight=False)
+
+
+@command("golden")
+def golden_cmd(
+    output: Path = typer.Option(..., "--output", help="An empty folder for the golden study's runs."),
+    record: Optional[str] = typer.Option(None, "--record", metavar="REASON",
+                                         help="Write a new record instead of checking, with its reason."),
+    jobs: int = typer.Option(2, "--jobs", "-j", min=1, max=MAX_JOBS, help="Runs at once."),
+) -> None:
+    """Rerun the golden study and compare it with its record (the result regression guard)."""
+    from . import golden
+
+    if record is not None:
+        golden.record(output, record, jobs)
+        out.print(f"recorded {golden.record_path()}")
+        return
+    figures = golden.check(output, jobs)
+    same = "identical to the last digit" if figures == golden.recorded_runs() else "within the record's tolerance"
+    out.print(f"golden study: {len(figures)} runs {same} ({golden.record_path()})")

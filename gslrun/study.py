@@ -18,6 +18,7 @@ import pydantic
 
 from . import gsl, study_checks
 from .errors import ConfigError
+from .geometry import WheelGeometry
 from .materials import Material, load_material
 from .schema_errors import config_error
 from .schema_types import Flag, Seed, Text, count, real
@@ -96,16 +97,18 @@ class _Strict(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid")
 
 
+#: The one default wheel (the paper's, mass assumed): gslrun.geometry.WheelGeometry.
+DEFAULT_WHEEL = WheelGeometry()
 WheelMass = real(gt=0, le=1e5)  # kg
 
 
 class WheelSection(_Strict):
-    diameter: real(gt=0, le=10) = 0.150  # m
-    width: real(gt=0, le=10) = 0.080
-    n_grousers: count(ge=0, le=1000) = 24
-    grouser_height: real(ge=0, le=1) = 0.0085
-    grouser_thickness: real(gt=0, le=1) = 0.002
-    mass: WheelMass = 3.0
+    diameter: real(gt=0, le=10) = DEFAULT_WHEEL.diameter  # m
+    width: real(gt=0, le=10) = DEFAULT_WHEEL.width
+    n_grousers: count(ge=0, le=1000) = DEFAULT_WHEEL.n_grousers
+    grouser_height: real(ge=0, le=1) = DEFAULT_WHEEL.grouser_height
+    grouser_thickness: real(gt=0, le=1) = DEFAULT_WHEEL.grouser_thickness
+    mass: WheelMass = DEFAULT_WHEEL.mass
 
 
 class TargetSection(_Strict):
@@ -272,7 +275,7 @@ DEFAULT_MIN_SEEDS = 3
 
 class SeedsPrecisionSection(_Strict):
     """``seeds: {precision: 0.01, max: 12}``: seeds are added to a condition until
-    the 2-SE half-width of its steady GSL slip difference is at most ``precision``
+    the 95 % t half-width of its steady GSL slip difference is at most ``precision``
     (for every GSL test of the study: ``gsl`` and each scaled wheel)."""
 
     precision: real(gt=0, le=1)  # slip, dimensionless
@@ -367,7 +370,7 @@ class Case:
 class SeedPrecision:
     """A study's ``seeds: {precision, max, min}``: seeds 1, 2, ... per condition, at least
     ``min`` and at most ``max``, until the steady GSL slip difference is known to
-    ``precision`` (2 SE). :mod:`gslrun.seeding` adds them."""
+    ``precision`` (the half-width of its 95 % t interval). :mod:`gslrun.seeding` adds them."""
 
     precision: float
     min: int
@@ -548,15 +551,15 @@ def _with_cohesion_scaling(material: Material, scales: bool, path: Path) -> Mate
 
 def _fidelity(section: "str | FidelitySection", path: Path):
     """The study's fidelity: a preset, with the fields it changes checked by name and type."""
-    from . import fidelity
+    from .presets import PRESETS
 
     name, changes = (section, {}) if isinstance(section, str) else (section.preset, dict(section.model_extra or {}))
     where = "fidelity" if isinstance(section, str) else "fidelity.preset"
-    if name not in fidelity.PRESETS:
-        names = ", ".join(fidelity.PRESETS)
+    if name not in PRESETS:
+        names = ", ".join(PRESETS)
         raise ConfigError(f"{path}: {where}: unknown preset {name!r}; choose one of {names}")
     try:
-        return fidelity.PRESETS[name].with_named_changes(changes)
+        return PRESETS[name].with_named_changes(changes)
     except ConfigError as err:
         raise ConfigError(f"{path}: {err}") from None
 

@@ -16,7 +16,7 @@ from gslrun import decks, wheel_run
 from gslrun.bed import Bed
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.fidelity import get_fidelity
+from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 

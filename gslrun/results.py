@@ -1,0 +1,109 @@
+"""The one way to read finished runs: through the store, every file verified.
+
+Reports (compare, predict, seeding), the dry run's estimate and the
+analysis scripts read a study's runs here instead of opening run folders: a run counts only when its ``done.json``
+verifies, its ``spec.json`` belongs to its key, and each file read is the one
+``done.json`` vouches for (:meth:`gslrun.store.CaseStore.read`). A run that
+does not verify is left out and named in the log.
+"""
+from __future__ import annotations
+
+import io
+import json
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Iterator
+
+import pandas as pd
+
+from . import integrity
+from .errors import GslrunError, ParseError
+from .metrics import METRICS
+from .store import SPEC, CaseStore
+
+if TYPE_CHECKING:
+    from .study import RunSpec, Study
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class FinishedRun:
+    """A verified finished run: its key, label, inputs (spec.json) and record (meta.json)."""
+
+    store: CaseStore
+    key: str
+    label: str
+    spec: dict
+    meta: dict
+
+    @property
+    def folder(self) -> Path:
+        return self.store.folder(self.key)
+
+    def series(self) -> pd.DataFrame:
+        """The run's ``series.csv``, verified against its checksum."""
+        return pd.read_csv(io.BytesIO(self.store.read(self.key, "series.csv")))
+
+    def read_json(self, name: str) -> dict:
+        return json.loads(self.store.read(self.key, name))
+
+
+def finished_runs(output_dir: Path) -> Iterator[FinishedRun]:
+    """Every verified finished wheel run of the study output folder ``output_dir``, by key."""
+    store = CaseStore(Path(output_dir))
+    if not store.cases.is_dir():
+        return
+    for folder in sorted(p for p in store.cases.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        key = folder.name
+        if not store.check(key).reusable:
+            continue
+        try:
+            store.open(key)  # spec.json belongs to this key
+            spec = json.loads(store.read(key, SPEC))
+            meta = json.loads(store.read(key, "meta.json"))
+        except (GslrunError, ValueError) as err:
+            log.warning("%s: left out (%s)", folder, err)
+            continue
+        yield FinishedRun(store, key, str(spec.get("label", key)), spec, meta)
+
+
+def parse_series(data: bytes, path: Path) -> pd.DataFrame:
+    """A run's series from the bytes of its ``series.csv`` (``path`` names it in errors)."""
+    try:
+        df = pd.read_csv(io.BytesIO(data))
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
+        raise ParseError(f"{path}: unreadable series: {err}") from err
+    missing = [c for c in ("t", *METRICS) if c not in df.columns]
+    if missing:
+        raise ParseError(f"{path}: series lacks column(s) {', '.join(missing)}")
+    return df
+
+
+def read_series(study: "Study") -> tuple[dict["RunSpec", pd.DataFrame], list[str]]:
+    """The verified series of every finished run, and a line for every run without one.
+
+    The store answers: a run counts only when its ``done.json`` verifies
+    and the bytes read match it; a damaged one is named with its file and
+    left out, never used in part.
+    """
+    from . import sweep
+
+    store = sweep.store_of(study)
+    located = sweep.locate(study)
+    by_key: dict[str, pd.DataFrame | None] = {}
+    missing: list[str] = []
+    for state in {s.key: s for s in located.values()}.values():
+        if state.status != sweep.Status.REUSED:
+            missing.append(f"{state.label} [{state.key}]: {state.found.describe()}")
+            by_key[state.key] = None
+            continue
+        path = state.folder / "series.csv"
+        try:
+            by_key[state.key] = parse_series(store.read(state.key, "series.csv"), path)
+        except (integrity.DamagedFile, ParseError) as err:
+            missing.append(f"{state.label} [{state.key}]: damaged: {err}; `gslrun sweep` runs it again")
+            by_key[state.key] = None
+    series = {spec: by_key[state.key] for spec, state in located.items() if by_key[state.key] is not None}
+    return series, missing
