@@ -77,8 +77,9 @@ def setup_from_options(*, target: str | float | None = None, gravity: str | floa
         raise ConfigError(f"--alpha {alpha:g} and --gravity {g_test:g} m/s2 disagree: alpha is the test's gravity "
                           f"over the target's ({g_target:.4g} m/s2), here {g_test / g_target:.6g}; give one of them")
     try:
-        factors = gsl.ScalingFactors(*(gsl.check_factor(flag, value) for flag, value in (
-            ("--alpha", alpha), ("--beta", 1.0 if beta is None else beta), ("--gamma", 1.0 if gamma is None else gamma))))
+        given = (("--alpha", alpha), ("--beta", 1.0 if beta is None else beta),
+                 ("--gamma", 1.0 if gamma is None else gamma))
+        factors = gsl.ScalingFactors(*(gsl.check_factor(flag, value) for flag, value in given))
     except gsl.ScalingError as err:
         raise ConfigError(str(err)) from None
     if omega is None:
@@ -179,8 +180,9 @@ def predict_file(path: Path, setup: Setup, folder: Path, against: Path | None = 
     prediction = predict_series(test, setup.factors)
     for column in prediction.columns:  # finite in the file, finite mapped: else a silent inf/nan report
         if not np.isfinite(prediction[column].to_numpy(float)).all():
+            scale = gsl.output_factor(column, setup.factors) if column in gsl.OUTPUT_SCALE else 1.0
             raise ConfigError(f"{path}: column {column}: a value overflows once mapped to the target "
-                              f"(scale factor {gsl.output_factor(column, setup.factors) if column in gsl.OUTPUT_SCALE else 1:g})")
+                              f"(scale factor {scale:g})")
     table = prediction_table(setup, prediction, direct.series if direct else None)
     figures: list[Path] = []
     try:

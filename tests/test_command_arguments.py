@@ -4,8 +4,8 @@
 import os
 
 import pytest
-
 from cli_checks import assert_refused, invoke
+
 from gslrun import engine
 
 

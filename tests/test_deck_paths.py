@@ -9,16 +9,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import FJS1, tiny_drive_context
 from typer.testing import CliRunner
 
-from conftest import FJS1, tiny_drive_context
 from gslrun import decks, wheel_run
 from gslrun.bed import Bed
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 
 #: Folder names an adversary (or an unlucky user) may pick: each would split,
 #: comment out, expand or extend a LIGGGHTS command if it reached a deck.

@@ -8,8 +8,8 @@ import threading
 import time
 
 import pytest
-
 from cli_checks import assert_refused, invoke
+
 from gslrun import yamlio
 from gslrun.errors import ConfigError
 from gslrun.measured import read_measured

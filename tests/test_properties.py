@@ -23,10 +23,10 @@ import pytest
 import yaml
 
 hypothesis = pytest.importorskip("hypothesis")
+from conftest import FJS1  # noqa: E402
 from hypothesis import HealthCheck, example, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from conftest import FJS1  # noqa: E402
 from gslrun import units  # noqa: E402
 from gslrun.cluster import load_settings, time_minutes  # noqa: E402
 from gslrun.errors import ConfigError  # noqa: E402

@@ -6,8 +6,8 @@ import math
 
 import pytest
 import yaml
-
 from cli_checks import assert_refused, invoke
+
 from gslrun import benchplan
 from gslrun.errors import ConfigError
 from gslrun.study import load_study
