@@ -93,6 +93,7 @@ def deck_fingerprint() -> str:
 
 # ---- primes for LIGGGHTS seeds ------------------------------------------------
 
+
 def _is_prime(n: int) -> bool:
     if n < 2:
         return False
@@ -122,6 +123,7 @@ def seed_primes(seed: int, count: int = 5) -> list[int]:
 
 # ---- surface profile ------------------------------------------------------------
 
+
 def read_data_atoms(text: str, source: Path | str = "data file") -> pd.DataFrame:
     """Atoms section of a LIGGGHTS ``write_data`` file (granular style).
 
@@ -135,7 +137,7 @@ def read_data_atoms(text: str, source: Path | str = "data file") -> pd.DataFrame
         raise ParseError(f"{source}: no Atoms section (file cut short?)")
     rows = []
     first = text.count("\n", 0, m.end())  # lines before the rest of the Atoms line
-    for number, line in enumerate(text[m.end():].splitlines(), start=first + 1):
+    for number, line in enumerate(text[m.end() :].splitlines(), start=first + 1):
         line = line.strip()
         if not line:
             if rows:
@@ -154,17 +156,24 @@ def read_data_atoms(text: str, source: Path | str = "data file") -> pd.DataFrame
     if not rows:
         raise ParseError(f"{source}: empty Atoms section")
     if header and int(header.group(1)) != len(rows):
-        raise ParseError(f"{source}: {len(rows)} atoms listed, the header says {header.group(1)} "
-                         "(file cut short?)")
+        raise ParseError(f"{source}: {len(rows)} atoms listed, the header says {header.group(1)} (file cut short?)")
     arr = np.array(rows, dtype=float)
     return pd.DataFrame(
-        {"id": arr[:, 0].astype(int), "type": arr[:, 1].astype(int), "diameter": arr[:, 2],
-         "density": arr[:, 3], "x": arr[:, 4], "y": arr[:, 5], "z": arr[:, 6]}
+        {
+            "id": arr[:, 0].astype(int),
+            "type": arr[:, 1].astype(int),
+            "diameter": arr[:, 2],
+            "density": arr[:, 3],
+            "x": arr[:, 4],
+            "y": arr[:, 5],
+            "z": arr[:, 6],
+        }
     )
 
 
-def surface_profile(atoms: pd.DataFrame, length: float, track_halfwidth: float,
-                    radius: float, bin_width: float | None = None) -> pd.DataFrame:
+def surface_profile(
+    atoms: pd.DataFrame, length: float, track_halfwidth: float, radius: float, bin_width: float | None = None
+) -> pd.DataFrame:
     """Settled surface height along x under the wheel track.
 
     The track (|y| < track_halfwidth) is cut into cells of about two grain
@@ -227,10 +236,15 @@ def _inserted(text: str, marker) -> int | None:
 
 # ---- the bed deck ---------------------------------------------------------------
 
+
 def hub_park(spec: BedSpec) -> dict:
     """Where the bed deck parks the wheel's hub atom (type 3), clear of the soil."""
-    return {"x": spec.dims.length / 2, "y": 0.0, "z": spec.box_top - 2 * spec.fidelity.max_radius,
-            "diameter": spec.fidelity.min_radius}
+    return {
+        "x": spec.dims.length / 2,
+        "y": 0.0,
+        "z": spec.box_top - 2 * spec.fidelity.max_radius,
+        "diameter": spec.fidelity.min_radius,
+    }
 
 
 def settle_context(spec: BedSpec) -> dict:
@@ -252,14 +266,20 @@ def settle_context(spec: BedSpec) -> dict:
         "bed": dims,
         "walls": {"x0": 0.0, "x1": dims.length, "y0": -dims.width / 2, "y1": dims.width / 2, "z0": 0.0},
         "box": {
-            "xlo": -pad, "xhi": dims.length + pad,
-            "ylo": -dims.width / 2 - pad, "yhi": dims.width / 2 + pad,
-            "zlo": -pad, "zhi": max(spec.box_top, fill_top + pad),
+            "xlo": -pad,
+            "xhi": dims.length + pad,
+            "ylo": -dims.width / 2 - pad,
+            "yhi": dims.width / 2 + pad,
+            "zlo": -pad,
+            "zhi": max(spec.box_top, fill_top + pad),
         },
         "fill": {
-            "xlo": pad * 0.05, "xhi": dims.length - pad * 0.05,
-            "ylo": -dims.width / 2 + pad * 0.05, "yhi": dims.width / 2 - pad * 0.05,
-            "zlo": pad * 0.05, "zhi": fill_top,
+            "xlo": pad * 0.05,
+            "xhi": dims.length - pad * 0.05,
+            "ylo": -dims.width / 2 + pad * 0.05,
+            "yhi": dims.width / 2 - pad * 0.05,
+            "zlo": pad * 0.05,
+            "zhi": fill_top,
         },
         "hub_park": hub_park(spec),
         "pour_steps": thermo_every,  # one chunk pours the grains, before the settling chunks
@@ -292,8 +312,9 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     """
     ctx = settle_context(spec)
     # the grains are placed on one rank (bed_insert.j2 says why), then poured on the profile's ranks
-    placed = run_deck(decks.render("bed_insert.j2", folder / "bed_insert.in", ctx), folder,
-                      dataclasses.replace(profile, ranks=1))
+    placed = run_deck(
+        decks.render("bed_insert.j2", folder / "bed_insert.in", ctx), folder, dataclasses.replace(profile, ranks=1)
+    )
     placed_text = placed.stdout_path.read_text(errors="replace")
     for name in (placed.stdout_path, placed.log_path):  # kept beside the settle deck's own
         name.replace(folder / f"bed_insert.{name.name}")
@@ -305,21 +326,28 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     (folder / INSERTED).unlink(missing_ok=True)  # scratch: bed.restart holds the bed
     data_path = folder / DATA
     if not (folder / RESTART).is_file() or not data_path.is_file():
-        raise SolverError("settle run left no bed.restart/bed.data", folder=folder,
-                          log_tail=tail(run.stdout_path))
+        raise SolverError("settle run left no bed.restart/bed.data", folder=folder, log_tail=tail(run.stdout_path))
     atoms = read_data_atoms(data_path.read_text(errors="replace"), source=data_path)
     if not figs["quiet"]:
-        log.warning("bed %s did not get quiet within %d chunks (KE per grain %.3g J, threshold %.3g J); "
-                    "using it anyway", spec.key(), figs["settle_chunks"], figs["ke_per_grain"],
-                    ctx["ke_threshold"])
+        log.warning(
+            "bed %s did not get quiet within %d chunks (KE per grain %.3g J, threshold %.3g J); using it anyway",
+            spec.key(),
+            figs["settle_chunks"],
+            figs["ke_per_grain"],
+            ctx["ke_threshold"],
+        )
     n_lost = (figs["n_inserted"] or figs["n_grains"]) - figs["n_grains"]
     # An unstable time step or stiffness throws grains out of the box while
     # settling: a blow-up, not a bed to drive on.
     allowed = max(5, int(0.001 * (figs["n_inserted"] or figs["n_grains"])))
     if n_lost > allowed:
-        raise SolverBlowUp("lost_grains", f"{n_lost} grains left the box while the bed settled "
-                           f"(allowed {allowed}); time step {ctx['rayleigh_fraction']:g} t_R",
-                           folder=folder, log_tail=tail(run.stdout_path))
+        raise SolverBlowUp(
+            "lost_grains",
+            f"{n_lost} grains left the box while the bed settled "
+            f"(allowed {allowed}); time step {ctx['rayleigh_fraction']:g} t_R",
+            folder=folder,
+            log_tail=tail(run.stdout_path),
+        )
     fid = spec.fidelity
     # central band clear of the side walls; wheel runs recompute it for their track
     track = max(spec.dims.width / 2 - 2 * fid.max_radius, fid.max_radius)
@@ -327,8 +355,9 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     atomic_write_text(folder / SURFACE, surf.to_csv(index=False, float_format="%.7g"))
     soil = atoms[atoms["type"] == 1]
     if (atoms["type"] == 3).sum() != 1:
-        raise SolverError("settled bed does not hold exactly one hub atom", folder=folder,
-                          log_tail=tail(run.stdout_path))
+        raise SolverError(
+            "settled bed does not hold exactly one hub atom", folder=folder, log_tail=tail(run.stdout_path)
+        )
     zt = soil["z"] + soil["diameter"] / 2
     dims = spec.dims
     # the bed's own bulk density, clear of walls, floor and surface by two grains
@@ -336,8 +365,7 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     # the calibrated minimum bulk density in docs/calibration.md
     top = float(surf["z"].mean())
     margin = min(4 * fid.particle_radius, 0.25 * min(top, dims.width))
-    core = core_bulk_density(atoms, (0.0, dims.length, -dims.width / 2, dims.width / 2, 0.0, top),
-                             margin=margin)
+    core = core_bulk_density(atoms, (0.0, dims.length, -dims.width / 2, dims.width / 2, 0.0, top), margin=margin)
     meta = {
         "key": spec.key(),
         "inputs": spec.key_dict(),
@@ -363,4 +391,3 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
         "built_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     }
     return meta
-

@@ -13,6 +13,7 @@ error names it, with its log tail); an interrupted one is removed. A temp
 folder whose key nobody holds the lock of was left by a process that died:
 :func:`remove_stale_temps` removes it.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -54,19 +55,16 @@ def get_bed(spec: BedSpec, cache: Path, profile: LaunchProfile = LaunchProfile()
                 if final.exists():
                     log.warning("bed %s is damaged (%s); settling it again", final, problem)
                     shutil.rmtree(final)
-                log.info("settling bed %s (%s, g=%.4g, seed %d)", key, spec.fidelity.name,
-                         spec.gravity, spec.seed)
+                log.info("settling bed %s (%s, g=%.4g, seed %d)", key, spec.fidelity.name, spec.gravity, spec.seed)
                 _settle(spec, cache, final, profile)
                 after = check(final, key)
                 if after is not None:
-                    raise SolverError(f"bed cache entry {final} does not verify after settling: {after}",
-                                      folder=final)
+                    raise SolverError(f"bed cache entry {final} does not verify after settling: {after}", folder=final)
     if reused:
         log.info("reusing bed %s", key)
     meta = json.loads((final / META).read_text())
     surface = pd.read_csv(final / SURFACE)
-    return Bed(folder=final, spec_key=key, restart=final / RESTART, surface=surface,
-               meta=meta, reused=reused)
+    return Bed(folder=final, spec_key=key, restart=final / RESTART, surface=surface, meta=meta, reused=reused)
 
 
 def check(folder: Path, key: str) -> str | None:
@@ -161,7 +159,7 @@ def remove_stale_temps(cache: Path) -> list[Path]:
     for tmp in sorted(cache.glob(".bed-*.tmp")):
         if not tmp.is_dir():
             continue
-        key = tmp.name[len(".bed-"):].split(".")[0]
+        key = tmp.name[len(".bed-") :].split(".")[0]
         with open(cache / f".bed-{key}.lock", "a+") as handle:
             try:
                 fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)

@@ -12,6 +12,7 @@ taken against the finest scene of the same condition (the plan's
 ``reference``); the metrics are in :mod:`gslrun.scoring`, the Pareto figure
 in :mod:`gslrun.plots`.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -19,24 +20,34 @@ import io
 import json
 import logging
 import time
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterable
 
 import pandas as pd
 
 from . import frozen_cost, gsl, integrity, keys, scoring, sweep, tables, wheel_run
-from .benchplan import (BenchPlan, Condition, Durations, earth_condition, earth_test,  # noqa: F401 (re-exported)
-                        full_plan, load_plan, parse_candidate, quick_plan, target_condition,
-                        with_candidates)
+from .benchplan import (  # noqa: F401 (re-exported)
+    BenchPlan,
+    Condition,
+    Durations,
+    earth_condition,
+    earth_test,
+    full_plan,
+    load_plan,
+    parse_candidate,
+    quick_plan,
+    target_condition,
+    with_candidates,
+)
 from .engine import LaunchProfile
 from .errors import SolverBlowUp
 from .fidelity import Fidelity
-from .presets import get_fidelity
 from .geometry import WheelGeometry
 from .materials import Material
+from .presets import get_fidelity
 from .store import SPEC, CaseState, CaseStore, Check, StoreError
-from .workspace import atomic_write_json, atomic_write_text, stable_hash
+from .workspace import atomic_write_json, atomic_write_text
 
 log = logging.getLogger(__name__)
 
@@ -108,22 +119,32 @@ def preset_variants(names: Iterable[str], material: Material) -> list[Variant]:
 def point_spec(point: Point, wheel: WheelGeometry):
     """The wheel run of a point; a GSL test point runs in its own (scaled) time."""
     v, d = point.variant, point.durations
-    times = gsl.predicting_test(target_condition(point.condition, wheel), point.factors,
-                                times={"sink": d.sink, "drive": d.drive,
-                                       "output_interval": v.fidelity.output_interval}).times
+    times = gsl.predicting_test(
+        target_condition(point.condition, wheel),
+        point.factors,
+        times={"sink": d.sink, "drive": d.drive, "output_interval": v.fidelity.output_interval},
+    ).times
     return wheel_run.WheelRunSpec(
-        gravity=point.gravity, theta_deg=point.condition.theta_deg, omega=point.omega,
-        wheel=wheel, material=v.material.for_fidelity(v.fidelity), fidelity=v.fidelity,
-        sink_time=times["sink"], drive_time=times["drive"],
-        output_interval=times["output_interval"], bed_length=v.bed_length,
-        seed=point.seed, start_shift=point.start_shift)
+        gravity=point.gravity,
+        theta_deg=point.condition.theta_deg,
+        omega=point.omega,
+        wheel=wheel,
+        material=v.material.for_fidelity(v.fidelity),
+        fidelity=v.fidelity,
+        sink_time=times["sink"],
+        drive_time=times["drive"],
+        output_interval=times["output_interval"],
+        bed_length=v.bed_length,
+        seed=point.seed,
+        start_shift=point.start_shift,
+    )
 
 
 def estimated_cost(spec) -> float:
     """Grain-steps a point's run will take, roughly: to start the longest first."""
     fid, mat = spec.fidelity, spec.material
     dims = fid.bed_dims(spec.wheel, spec.omega, spec.drive_time, spec.bed_length)
-    grains = dims.length * dims.width * dims.depth / fid.particle_radius ** 3
+    grains = dims.length * dims.width * dims.depth / fid.particle_radius**3
     return grains * (spec.sink_time + spec.drive_time) / fid.timestep(mat.grain_density, mat.poisson_ratio)
 
 
@@ -134,25 +155,32 @@ def point_key(spec, fingerprint: str) -> str:
 
 def point_label(point: Point) -> str:
     extra = (f" seed {point.seed}" if point.seed != 1 else "") + (
-        f" shift {point.start_shift * 1e3:g} mm" if point.start_shift else "")
+        f" shift {point.start_shift * 1e3:g} mm" if point.start_shift else ""
+    )
     return f"{point.variant.name} / {point.condition.name} g={point.gravity:.4g}{extra}"
 
 
 def point_cases(bed_cache: Path) -> sweep.CaseKind:
     """The benchmark's points as a kind of case for the sweep's executor."""
+
     def run(state: sweep.RunState, profile: LaunchProfile) -> dict:
         try:
             result = wheel_run.run_wheel(state.spec, state.folder.resolve(), bed_cache, profile)
         except SolverBlowUp as exc:  # what the stability section looks for: a result, kept
-            atomic_write_json(state.folder / OUTCOME, {"status": f"blow-up: {exc.kind}",
-                                                       "message": str(exc).splitlines()[0]})
+            atomic_write_json(
+                state.folder / OUTCOME, {"status": f"blow-up: {exc.kind}", "message": str(exc).splitlines()[0]}
+            )
             return {"solver_wall_s": 0.0}
         walls = result.metadata.get("wall_time_s", {})
         return {"solver_wall_s": float(walls.get("bed", 0.0)) + float(walls.get("wheel_deck", 0.0))}
 
     return sweep.CaseKind(
         inputs=lambda state: {"label": state.label, **keys.wheel_run_inputs(state.spec, state.fingerprint)},
-        run=run, results=RESULT_FILES, bed_cache=bed_cache, cost=lambda state: estimated_cost(state.spec))
+        run=run,
+        results=RESULT_FILES,
+        bed_cache=bed_cache,
+        cost=lambda state: estimated_cost(state.spec),
+    )
 
 
 def read_point(store: CaseStore, point: Point, check: Check) -> Point:
@@ -184,9 +212,15 @@ def read_point(store: CaseStore, point: Point, check: Check) -> Point:
 Listener = Callable[[str], None]
 
 
-def run_points(points: list[Point], out: Path, wheel: WheelGeometry, jobs: int = 1,
-               profile: LaunchProfile = LaunchProfile(), on_progress: Listener | None = None,
-               run: bool = True) -> sweep.SweepSummary | None:
+def run_points(
+    points: list[Point],
+    out: Path,
+    wheel: WheelGeometry,
+    jobs: int = 1,
+    profile: LaunchProfile = LaunchProfile(),
+    on_progress: Listener | None = None,
+    run: bool = True,
+) -> sweep.SweepSummary | None:
     """Run (or, with ``run=False``, only read) the points through the store; fill them in.
 
     Points with one key are one run. Holds ``out``'s lock throughout.
@@ -208,17 +242,28 @@ def run_points(points: list[Point], out: Path, wheel: WheelGeometry, jobs: int =
         if run:
             say = on_progress or (lambda msg: None)
             pending = sum(s.status == sweep.Status.PENDING for s in states.values())
-            say(f"{len(states)} distinct wheel runs ({len(states) - pending} done already), "
-                f"{jobs} at a time, costliest first")
+            say(
+                f"{len(states)} distinct wheel runs ({len(states) - pending} done already), "
+                f"{jobs} at a time, costliest first"
+            )
 
             def changed(state: sweep.RunState, _all) -> None:
                 if state.status in (sweep.Status.DONE, sweep.Status.FAILED):
                     outcome = "failed" if state.status == sweep.Status.FAILED else _outcome(state.folder)
-                    say(f"{time.strftime('%H:%M:%S')} {outcome:<18} {state.label}"
-                        + (f" ({state.wall_s:.0f} s)" if state.wall_s else ""))
+                    say(
+                        f"{time.strftime('%H:%M:%S')} {outcome:<18} {state.label}"
+                        + (f" ({state.wall_s:.0f} s)" if state.wall_s else "")
+                    )
 
-            summary = sweep.execute(store, list(states.values()), point_cases(out / "beds"), jobs=jobs,
-                                    ranks=profile.ranks, timeout_s=profile.timeout_s, on_change=changed)
+            summary = sweep.execute(
+                store,
+                list(states.values()),
+                point_cases(out / "beds"),
+                jobs=jobs,
+                ranks=profile.ranks,
+                timeout_s=profile.timeout_s,
+                on_change=changed,
+            )
             if summary.stopped:
                 raise StoreError(summary.stopped, disk_full=True)
         checks = {key: store.check(key) for key in states}
@@ -252,9 +297,17 @@ def write_table(rows: list[dict], path_stem: Path, title: str, notes: list[str])
 SECTIONS = ("knobs", "presets", "gsl", "stability", "spread", "frozen")
 
 
-def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS, jobs: int = 1,
-              wheel: WheelGeometry = WheelGeometry(), profile: LaunchProfile = LaunchProfile(),
-              on_progress: Listener | None = None, run: bool = True) -> dict[str, Path]:
+def run_bench(
+    material: Material,
+    out: Path,
+    plan: BenchPlan,
+    sections=SECTIONS,
+    jobs: int = 1,
+    wheel: WheelGeometry = WheelGeometry(),
+    profile: LaunchProfile = LaunchProfile(),
+    on_progress: Listener | None = None,
+    run: bool = True,
+) -> dict[str, Path]:
     """Run the chosen sections; write tables, plots and a summary. Returns written files.
 
     All points of all sections go to the sweep's executor at once, the
@@ -268,42 +321,83 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     base = get_fidelity(plan.base)
     unique: dict[str, Point] = {}
 
-    def point(variant: Variant, cond: Condition, gravity: float, omega: float,
-              durations: Durations = plan.durations, seed: int = 1, shift: float = 0.0) -> Point:
+    def point(
+        variant: Variant,
+        cond: Condition,
+        gravity: float,
+        omega: float,
+        durations: Durations = plan.durations,
+        seed: int = 1,
+        shift: float = 0.0,
+    ) -> Point:
         p = Point(variant, cond, gravity, omega, durations, seed=seed, start_shift=shift)
         return unique.setdefault(keys.wheel_run_key(keys.wheel_run_inputs(point_spec(p, wheel), "")), p)
 
-    refs = {first.name: point(Variant(plan.reference.name, "reference", plan.reference, material),
-                              first, first.gravity, first.omega)}
+    refs = {
+        first.name: point(
+            Variant(plan.reference.name, "reference", plan.reference, material), first, first.gravity, first.omega
+        )
+    }
     knobs = [point(v, first, first.gravity, first.omega) for v in knob_variants(base, material, plan.knob_steps)]
     presets = preset_variants(plan.presets, material)
     targets = {(v.name, c.name): point(v, c, c.gravity, c.omega) for c in plan.conditions for v in presets}
     earth = {c.name: earth_test(c, wheel) for c in plan.conditions}
-    tests = {key: point(t.variant, t.condition, earth[t.condition.name].gravity, earth[t.condition.name].omega)
-             for key, t in targets.items()}
+    tests = {
+        key: point(t.variant, t.condition, earth[t.condition.name].gravity, earth[t.condition.name].omega)
+        for key, t in targets.items()
+    }
     cond_s = plan.stability_condition or first
     stab_d = plan.stability_durations
-    stability = [point(Variant(f"dt={f:g} t_R", "rayleigh_fraction", dataclasses.replace(base, rayleigh_fraction=f),
-                               material), cond_s, cond_s.gravity, cond_s.omega, stab_d) for f in plan.dt_fractions]
-    stability += [point(Variant(f"E={e:.0e}", "youngs_modulus", dataclasses.replace(base, youngs_modulus=e),
-                                material), cond_s, cond_s.gravity, cond_s.omega, stab_d) for e in plan.stiffnesses]
+    stability = [
+        point(
+            Variant(f"dt={f:g} t_R", "rayleigh_fraction", dataclasses.replace(base, rayleigh_fraction=f), material),
+            cond_s,
+            cond_s.gravity,
+            cond_s.omega,
+            stab_d,
+        )
+        for f in plan.dt_fractions
+    ]
+    stability += [
+        point(
+            Variant(f"E={e:.0e}", "youngs_modulus", dataclasses.replace(base, youngs_modulus=e), material),
+            cond_s,
+            cond_s.gravity,
+            cond_s.omega,
+            stab_d,
+        )
+        for e in plan.stiffnesses
+    ]
 
     spread_variants = [refs[first.name].variant] + [
-        Variant(name, "spread", base.with_named_changes(changes, where=name), material)
-        for name, changes in plan.spread]
-    replicas = {v.name: [point(v, first, first.gravity, first.omega, shift=k * REPLICA_SHIFT)
-                         for k in range(plan.replicas)] for v in spread_variants}
+        Variant(name, "spread", base.with_named_changes(changes, where=name), material) for name, changes in plan.spread
+    ]
+    replicas = {
+        v.name: [point(v, first, first.gravity, first.omega, shift=k * REPLICA_SHIFT) for k in range(plan.replicas)]
+        for v in spread_variants
+    }
     base_variant = Variant(plan.base, "preset", base, material)
     seeded = [point(base_variant, first, first.gravity, first.omega, seed=sd) for sd in plan.seeds]
 
     def repeats(variant: Variant) -> list[Point]:
-        return [point(variant, first, first.gravity, first.omega, shift=k * REPLICA_SHIFT)
-                for k in range(plan.frozen_repeats)]
+        return [
+            point(variant, first, first.gravity, first.omega, shift=k * REPLICA_SHIFT)
+            for k in range(plan.frozen_repeats)
+        ]
 
     unfrozen = repeats(Variant("nothing frozen", "frozen", dataclasses.replace(base, freeze_beyond=None), material))
-    frozen = [repeats(Variant(f"frozen beyond {w:g} D, {'parked' if parked else 'resident'}", "frozen",
-                              dataclasses.replace(base, freeze_beyond=w, park_far_field=parked), material))
-              for w in plan.frozen_windows for parked in (True, False)]
+    frozen = [
+        repeats(
+            Variant(
+                f"frozen beyond {w:g} D, {'parked' if parked else 'resident'}",
+                "frozen",
+                dataclasses.replace(base, freeze_beyond=w, park_far_field=parked),
+                material,
+            )
+        )
+        for w in plan.frozen_windows
+        for parked in (True, False)
+    ]
 
     wanted: list[Point] = []
     if {"knobs", "presets", "gsl"} & set(sections):
@@ -327,61 +421,103 @@ def run_bench(material: Material, out: Path, plan: BenchPlan, sections=SECTIONS,
     n = wheel.n_grousers
     if "knobs" in sections:
         rows = scoring.score(knobs, refs, n)
-        write_table(rows, out / "knobs", f"Fidelity knobs, one at a time from `{plan.base}`",
-                    [f"Condition `{first.name}`: g = {first.gravity:.4g} m/s2, omega = {first.omega:.4g} rad/s, "
-                     f"theta = {first.theta_deg:+g} deg; errors against `{plan.reference.name}` "
-                     f"({_describe(refs[first.name])})."])
+        write_table(
+            rows,
+            out / "knobs",
+            f"Fidelity knobs, one at a time from `{plan.base}`",
+            [
+                f"Condition `{first.name}`: g = {first.gravity:.4g} m/s2, omega = {first.omega:.4g} rad/s, "
+                f"theta = {first.theta_deg:+g} deg; errors against `{plan.reference.name}` "
+                f"({_describe(refs[first.name])})."
+            ],
+        )
         written["knobs"] = out / "knobs.md"
         from . import plots  # matplotlib only when a figure is drawn
 
-        written["pareto"] = plots.pareto_figure(rows, out / "pareto.png", f"Runtime against error ({first.name} condition)")
+        written["pareto"] = plots.pareto_figure(
+            rows, out / "pareto.png", f"Runtime against error ({first.name} condition)"
+        )
     if "presets" in sections:
         rows = scoring.score(list(targets.values()), refs, n)
-        write_table(rows, out / "presets", "Presets at every condition",
-                    [f"Errors against `{plan.reference.name}` where it ran (the `{first.name}` condition)."])
+        write_table(
+            rows,
+            out / "presets",
+            "Presets at every condition",
+            [f"Errors against `{plan.reference.name}` where it ran (the `{first.name}` condition)."],
+        )
         written["presets"] = out / "presets.md"
     if "gsl" in sections:
         rows = [scoring.gsl_row(key, targets[key], test, refs.get(key[1]), n) for key, test in tests.items()]
-        write_table(rows, out / "gsl_error", "GSL error against fidelity",
-                    ["`gsl_*`: the Earth test mapped by Eq. 4 against the direct lunar run of the same preset "
-                     "(RMSE of grouser-pitch-averaged series; h and P relative to the steady target value). "
-                     f"`*_vs_reference`: steady slip error against the `{plan.reference.name}` lunar run, where "
-                     "it ran."])
+        write_table(
+            rows,
+            out / "gsl_error",
+            "GSL error against fidelity",
+            [
+                "`gsl_*`: the Earth test mapped by Eq. 4 against the direct lunar run of the same preset "
+                "(RMSE of grouser-pitch-averaged series; h and P relative to the steady target value). "
+                f"`*_vs_reference`: steady slip error against the `{plan.reference.name}` lunar run, where "
+                "it ran."
+            ],
+        )
         written["gsl"] = out / "gsl_error.md"
     if "stability" in sections:
         rows = scoring.stability_rows(stability, n)
-        write_table(rows, out / "stability", "Stability: time step and stiffness sweeps",
-                    [f"Condition `{cond_s.name}` (g = {cond_s.gravity:.4g} m/s2, omega = {cond_s.omega:.4g} rad/s), "
-                     f"base `{plan.base}`, driving {stab_d.drive} s. Time-step errors are against the smallest "
-                     "time step that ran. A run that blew up was stopped by the runner with a typed error "
-                     "(status `blow-up: kind`) instead of returning numbers."])
+        write_table(
+            rows,
+            out / "stability",
+            "Stability: time step and stiffness sweeps",
+            [
+                f"Condition `{cond_s.name}` (g = {cond_s.gravity:.4g} m/s2, omega = {cond_s.omega:.4g} rad/s), "
+                f"base `{plan.base}`, driving {stab_d.drive} s. Time-step errors are against the smallest "
+                "time step that ran. A run that blew up was stopped by the runner with a typed error "
+                "(status `blow-up: kind`) instead of returning numbers."
+            ],
+        )
         written["stability"] = out / "stability.md"
     if "spread" in sections:
         rows = scoring.spread_rows(replicas, refs[first.name].variant.name, seeded, plan.base, n)
-        write_table(rows, out / "spread", "Spread of repeated runs, and errors of means",
-                    [f"Condition `{first.name}`. Each scene ran {plan.replicas} times on one bed, the wheel "
-                     f"started {REPLICA_SHIFT * 1e3:g} mm further each time; `{plan.base} (bed seeds)` ran on "
-                     f"{len(plan.seeds)} independently packed beds instead. sd: standard deviation of the runs' "
-                     "steady values; err_*: difference of means against the reference's mean (h, P relative); "
-                     "noise_*: two standard errors of that difference, so an error below it is noise. "
-                     "rmse_s_between_runs: mean pairwise RMSE of the pitch-averaged slip series, the floor "
-                     "under an RMSE between two single runs."])
+        write_table(
+            rows,
+            out / "spread",
+            "Spread of repeated runs, and errors of means",
+            [
+                f"Condition `{first.name}`. Each scene ran {plan.replicas} times on one bed, the wheel "
+                f"started {REPLICA_SHIFT * 1e3:g} mm further each time; `{plan.base} (bed seeds)` ran on "
+                f"{len(plan.seeds)} independently packed beds instead. sd: standard deviation of the runs' "
+                "steady values; err_*: difference of means against the reference's mean (h, P relative); "
+                "noise_*: two standard errors of that difference, so an error below it is noise. "
+                "rmse_s_between_runs: mean pairwise RMSE of the pitch-averaged slip series, the floor "
+                "under an RMSE between two single runs."
+            ],
+        )
         written["spread"] = out / "spread.md"
     if "frozen" in sections and frozen:
         rows = frozen_cost.frozen_cost_rows(frozen, unfrozen)
-        write_table(rows, out / "frozen_cost", "What frozen soil costs",
-                    [f"Condition `{first.name}`, base `{plan.base}`, one bed. cost_vs_active_only: solver CPU per "
-                     "step over what the run's mean active grains cost at the nothing-frozen run's CPU per "
-                     "grain-step (1: frozen soil is free). frozen_cost_share: a frozen grain's cost as a share "
-                     "of an active one's (both from the median CPU per step of each scene's runs, "
-                     f"{plan.frozen_repeats} each, the wheel started {REPLICA_SHIFT * 1e3:g} mm further each "
-                     "time; cpu_spread: their range over the median). parked: only a shell of frozen grains "
-                     "is in the scene (gslrun/wheel_run.py, freeze_window); resident: every frozen grain is."])
+        write_table(
+            rows,
+            out / "frozen_cost",
+            "What frozen soil costs",
+            [
+                f"Condition `{first.name}`, base `{plan.base}`, one bed. cost_vs_active_only: solver CPU per "
+                "step over what the run's mean active grains cost at the nothing-frozen run's CPU per "
+                "grain-step (1: frozen soil is free). frozen_cost_share: a frozen grain's cost as a share "
+                "of an active one's (both from the median CPU per step of each scene's runs, "
+                f"{plan.frozen_repeats} each, the wheel started {REPLICA_SHIFT * 1e3:g} mm further each "
+                "time; cpu_spread: their range over the median). parked: only a shell of frozen grains "
+                "is in the scene (gslrun/wheel_run.py, freeze_window); resident: every frozen grain is."
+            ],
+        )
         written["frozen"] = out / "frozen_cost.md"
-    atomic_write_json(out / "bench.json", {
-        "sections": list(sections), "wall_s": time.perf_counter() - start, "jobs": jobs,
-        "reference": _describe(refs[first.name]) if refs[first.name].status == "ok" else None,
-        "written": {k: str(v) for k, v in written.items()}})
+    atomic_write_json(
+        out / "bench.json",
+        {
+            "sections": list(sections),
+            "wall_s": time.perf_counter() - start,
+            "jobs": jobs,
+            "reference": _describe(refs[first.name]) if refs[first.name].status == "ok" else None,
+            "written": {k: str(v) for k, v in written.items()},
+        },
+    )
     return written
 
 
@@ -389,7 +525,7 @@ def _describe(p: Point) -> str:
     if p.status != "ok":
         return p.status
     r = scoring.point_row(p)
-    return (f"{r['grains']} grains, wheel run {r['wall_s']:.0f} s wall / {r['cpu_s']:.0f} s CPU, "
-            f"settling {r['settle_s']:.0f} s")
-
-
+    return (
+        f"{r['grains']} grains, wheel run {r['wall_s']:.0f} s wall / {r['cpu_s']:.0f} s CPU, "
+        f"settling {r['settle_s']:.0f} s"
+    )

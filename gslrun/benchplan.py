@@ -8,22 +8,24 @@ stability sweeps and the spread section. The shipped plans are
 Every bad field is a :class:`~gslrun.errors.ConfigError` naming the file
 and the field, before any run starts.
 """
+
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import pydantic
 
 from . import gsl, shipped
 from .errors import ConfigError
 from .fidelity import Fidelity
-from .presets import get_fidelity
 from .geometry import WheelGeometry
 from .materials import ROLLING_MODELS
+from .presets import get_fidelity
 from .schema_errors import config_error
 from .schema_types import Seed, Text, count, real
 from .study import Gravity, Omega, Slope
@@ -71,6 +73,7 @@ class BenchPlan:
 
 
 # ---- the file's schema -------------------------------------------------------------
+
 
 class _Strict(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid")
@@ -142,6 +145,7 @@ class PlanFile(_Strict):
 
 # ---- reading a plan -------------------------------------------------------------
 
+
 def plan_path(name: str) -> Path:
     """A shipped plan by name (``full``, ``quick``)."""
     path = shipped.shipped_dir("studies") / "benchmarks" / "plans" / f"{name}.yaml"
@@ -166,14 +170,20 @@ def load_plan(path: Path) -> BenchPlan:
         raise ConfigError(f"{where}: conditions: the name {_first_repeat(names)!r} is given twice")
     for i, preset in enumerate(parsed.presets):
         _preset(preset, f"{where}: presets[{i}]")
-    knobs = {knob: tuple(_knob_value(base, knob, value, f"{where}: knobs") for value in values)
-             for knob, values in parsed.knobs.items()}
+    knobs = {
+        knob: tuple(_knob_value(base, knob, value, f"{where}: knobs") for value in values)
+        for knob, values in parsed.knobs.items()
+    }
     stab = parsed.stability
     # a value listed twice is one point run (or keyed) twice, or one silently dropped
-    for field, values in [("presets", parsed.presets), ("stability.dt_fractions", stab.dt_fractions),
-                          ("stability.stiffnesses", stab.stiffnesses), ("spread.seeds", parsed.spread.seeds),
-                          ("frozen.windows", parsed.frozen.windows),
-                          *((f"knobs.{knob}", values) for knob, values in knobs.items())]:
+    for field, values in [
+        ("presets", parsed.presets),
+        ("stability.dt_fractions", stab.dt_fractions),
+        ("stability.stiffnesses", stab.stiffnesses),
+        ("spread.seeds", parsed.spread.seeds),
+        ("frozen.windows", parsed.frozen.windows),
+        *((f"knobs.{knob}", values) for knob, values in knobs.items()),
+    ]:
         values = list(values)
         twice = [v for i, v in enumerate(values) if v in values[:i]]  # ==: 1 and 1.0 are one value
         if twice:
@@ -185,17 +195,28 @@ def load_plan(path: Path) -> BenchPlan:
         spread.append((scene.name, dict(scene.changes)))
     scene_names = [name for name, _ in spread] + [reference.name]
     if len(set(scene_names)) != len(scene_names):
-        raise ConfigError(f"{where}: spread.scenes: the name {_first_repeat(scene_names)!r} is given twice "
-                          "(the reference's name counts too)")
+        raise ConfigError(
+            f"{where}: spread.scenes: the name {_first_repeat(scene_names)!r} is given twice "
+            "(the reference's name counts too)"
+        )
     return BenchPlan(
-        base=parsed.base, reference=reference, conditions=conditions,
+        base=parsed.base,
+        reference=reference,
+        conditions=conditions,
         durations=Durations(parsed.durations.sink, parsed.durations.drive),
-        knob_steps=knobs, presets=tuple(parsed.presets),
-        dt_fractions=tuple(stab.dt_fractions), stiffnesses=tuple(stab.stiffnesses),
+        knob_steps=knobs,
+        presets=tuple(parsed.presets),
+        dt_fractions=tuple(stab.dt_fractions),
+        stiffnesses=tuple(stab.stiffnesses),
         stability_durations=Durations(stab.durations.sink, stab.durations.drive),
         stability_condition=stability_condition,
-        replicas=parsed.spread.replicas, spread=tuple(spread), seeds=tuple(parsed.spread.seeds),
-        frozen_windows=tuple(parsed.frozen.windows), frozen_repeats=parsed.frozen.repeats, source=path)
+        replicas=parsed.spread.replicas,
+        spread=tuple(spread),
+        seeds=tuple(parsed.spread.seeds),
+        frozen_windows=tuple(parsed.frozen.windows),
+        frozen_repeats=parsed.frozen.repeats,
+        source=path,
+    )
 
 
 def full_plan() -> BenchPlan:
@@ -235,8 +256,9 @@ def _stability_condition(item, conditions: tuple[Condition, ...], where: str) ->
         return Condition(item.name, item.gravity, item.omega, item.theta_deg)
     by_name = {c.name: c for c in conditions}
     if item.earth_test_of not in by_name:
-        raise ConfigError(f"{where}.earth_test_of: {item.earth_test_of!r} is not one of the conditions "
-                          f"({', '.join(by_name)})")
+        raise ConfigError(
+            f"{where}.earth_test_of: {item.earth_test_of!r} is not one of the conditions ({', '.join(by_name)})"
+        )
     return earth_condition(item.name, by_name[item.earth_test_of])
 
 
@@ -251,16 +273,19 @@ def _first_repeat(names: list[str]) -> str:
 
 # ---- conditions and the scaling law ------------------------------------------------------
 
+
 def target_condition(condition: Condition, wheel: WheelGeometry) -> gsl.WheelCondition:
     """A benchmark condition with the benchmark's wheel, as the scaling law sees it."""
-    return gsl.WheelCondition(condition.gravity, wheel.mass, wheel.diameter, wheel.width,
-                              condition.omega, math.radians(condition.theta_deg))
+    return gsl.WheelCondition(
+        condition.gravity, wheel.mass, wheel.diameter, wheel.width, condition.omega, math.radians(condition.theta_deg)
+    )
 
 
 def earth_test(condition: Condition, wheel: WheelGeometry) -> gsl.WheelCondition:
     """The Earth-gravity test that predicts ``condition`` by the scaling law (alpha = 9.81 / g)."""
-    return gsl.predicting_test(target_condition(condition, wheel),
-                               gsl.ScalingFactors.earth_test(condition.gravity)).condition
+    return gsl.predicting_test(
+        target_condition(condition, wheel), gsl.ScalingFactors.earth_test(condition.gravity)
+    ).condition
 
 
 def earth_condition(name: str, condition: Condition) -> Condition:
@@ -270,6 +295,7 @@ def earth_condition(name: str, condition: Condition) -> Condition:
 
 
 # ---- candidates from the command line ------------------------------------------------------
+
 
 def parse_candidate(text: str, base: Fidelity) -> tuple[str, dict]:
     """``"NAME: field=value, field=value"`` as a spread candidate (name, changes).

@@ -12,6 +12,7 @@ being the wheel width times the chord of a rigid wheel sunk by ``sinkage``,
 sqrt(D h - h^2) on the leading side (the rear of a driven wheel carries little
 load). It is an order-of-magnitude figure, not a stress measurement.
 """
+
 from __future__ import annotations
 
 import math
@@ -35,8 +36,9 @@ def ground_pressure(mass: float, gravity: float, width: float, diameter: float, 
     return mass * gravity / (width * contact_length(diameter, sinkage))
 
 
-def cohesion_ratio(cohesion: float, mass: float, gravity: float, width: float, diameter: float,
-                   sinkage: float) -> float:
+def cohesion_ratio(
+    cohesion: float, mass: float, gravity: float, width: float, diameter: float, sinkage: float
+) -> float:
     """c / p: the soil's cohesion [Pa] over the wheel's ground pressure."""
     if not (math.isfinite(cohesion) and cohesion >= 0):
         raise ConfigError(f"cohesion ratio: the cohesion must be >= 0 Pa, got {cohesion!r}")

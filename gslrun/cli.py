@@ -4,6 +4,7 @@ Commands parse options, call one library function, and print. Only here is
 :class:`GslrunError` caught: its message goes to stderr and its exit code is
 used, without a traceback.
 """
+
 from __future__ import annotations
 
 import functools
@@ -12,8 +13,9 @@ import math
 import os
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Optional
 
 import typer
 from rich.console import Console
@@ -77,8 +79,9 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def main(
-    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
-                                 help="Print the version and exit."),
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
 ) -> None:
     """Granular-scaling-law studies of a rover wheel on loose soil, run in LIGGGHTS."""
 
@@ -99,8 +102,9 @@ def scale(
     """Print the test condition that predicts a target, by the scaling law (Eq. 4)."""
     g = gsl.parse_gravity(gravity)
     target = gsl.WheelCondition(g, mass, diameter, width, omega, math.radians(theta))
-    factors = (gsl.ScalingFactors(alpha, beta, gamma) if alpha is not None
-               else gsl.ScalingFactors.earth_test(g, beta, gamma))
+    factors = (
+        gsl.ScalingFactors(alpha, beta, gamma) if alpha is not None else gsl.ScalingFactors.earth_test(g, beta, gamma)
+    )
     test = gsl.predicting_test(target, factors).condition
     rows = [
         ("gravity g", "m/s2", target.gravity, test.gravity),
@@ -112,15 +116,22 @@ def scale(
     ]
     back = {name: gsl.output_factor(name, factors) for name in ("t", "V", "s", "h", "P", "Fx", "T")}
     if as_json:
-        print(json.dumps({
-            "factors": {"alpha": factors.alpha, "beta": factors.beta, "gamma": factors.gamma},
-            "target": {r[0].split()[0]: r[2] for r in rows},
-            "test": {r[0].split()[0]: r[3] for r in rows},
-            "target_over_test": back,
-        }, indent=2))
+        print(
+            json.dumps(
+                {
+                    "factors": {"alpha": factors.alpha, "beta": factors.beta, "gamma": factors.gamma},
+                    "target": {r[0].split()[0]: r[2] for r in rows},
+                    "test": {r[0].split()[0]: r[3] for r in rows},
+                    "target_over_test": back,
+                },
+                indent=2,
+            )
+        )
         return
-    table = Table(title=f"Test predicting the target (alpha={factors.alpha:.4g}, "
-                        f"beta={factors.beta:.4g}, gamma={factors.gamma:.4g})")
+    table = Table(
+        title=f"Test predicting the target (alpha={factors.alpha:.4g}, "
+        f"beta={factors.beta:.4g}, gamma={factors.gamma:.4g})"
+    )
     for col in ("input", "unit", "target", "test"):
         table.add_column(col, justify="right" if col in ("target", "test") else "left")
     for name, unit, a, b in rows:
@@ -168,7 +179,9 @@ def doctor() -> None:
 def presets_cmd(
     markdown: bool = typer.Option(False, "--markdown", help="Print a Markdown table (as in docs/resolution.md)."),
     sinkage: Optional[float] = typer.Option(
-        None, help="Sinkage h for the contact patch, m; default: 13.3 mm, measured on the 7 mm scene (docs/resolution.md)."),
+        None,
+        help="Sinkage h for the contact patch, m; default: 13.3 mm, measured on the 7 mm scene (docs/resolution.md).",
+    ),
 ) -> None:
     """List the fidelity presets: grain DIAMETER, stiffness, time step, bed, and how fine each is
     against the paper's wheel (grouser height and width in grains, grains under the contact patch)."""
@@ -194,12 +207,15 @@ def presets_cmd(
 def init_cmd(
     folder: Path = typer.Argument(..., help="Folder for the new study (made if missing)."),
     example: str = typer.Option(
-        shipped.DEFAULT_EXAMPLE, "--from",
+        shipped.DEFAULT_EXAMPLE,
+        "--from",
         help="The shipped example to start from: quick (2 lunar conditions, a few minutes), "
-             "omura2025 (the paper's 10 conditions), or a study of studies/benchmarks/ by its "
-             "name (omura2025-seeds, ...)."),
+        "omura2025 (the paper's 10 conditions), or a study of studies/benchmarks/ by its "
+        "name (omura2025-seeds, ...).",
+    ),
     name: Optional[str] = typer.Option(
-        None, help="The study's name (its output folder is runs/<name>); default: the folder's name."),
+        None, help="The study's name (its output folder is runs/<name>); default: the folder's name."
+    ),
 ) -> None:
     """Start a study of your own: a shipped example's study file and its material, in FOLDER.
 
@@ -208,8 +224,9 @@ def init_cmd(
     from .starter import init_study
 
     study, material = init_study(folder, example, name)
-    out.print(f"study: {study}\nmaterial: {material}\n"
-              f"next: gslrun sweep {study} --dry-run", highlight=False, markup=False)
+    out.print(
+        f"study: {study}\nmaterial: {material}\nnext: gslrun sweep {study} --dry-run", highlight=False, markup=False
+    )
 
 
 def _load_study_or_folder(path: Path, output: Path | None = None):
@@ -240,16 +257,32 @@ def _status_table(states, jobs: int | None, estimates=None) -> Table:
     """The runs and their states; with ``estimates`` (gslrun.estimate), their cost instead of wall times."""
     from .sweep import Status, eta_seconds
 
-    colours = {Status.PENDING: "dim", Status.QUEUED: "blue", Status.RUNNING: "yellow", Status.DONE: "green",
-               Status.REUSED: "cyan", Status.FAILED: "bold red", Status.INTERRUPTED: "magenta"}
+    colours = {
+        Status.PENDING: "dim",
+        Status.QUEUED: "blue",
+        Status.RUNNING: "yellow",
+        Status.DONE: "green",
+        Status.REUSED: "cyan",
+        Status.FAILED: "bold red",
+        Status.INTERRUPTED: "magenta",
+    }
     now = time.perf_counter()
     table = Table(expand=False)
     batch = any(s.job for s in states)  # a batch executor: each run's job id
     cost = ("grains", "steps", "MB/rank", "core-h") if estimates else ("wall s",)
-    for col in ("run", "g m/s2", "M kg", "omega rad/s", "theta deg", "sink s", "drive s",
-                "status", *(("job",) if batch else ()), *cost):
-        table.add_column(col, justify="left" if col in ("run", "status") else "right",
-                         no_wrap=col == "run")
+    for col in (
+        "run",
+        "g m/s2",
+        "M kg",
+        "omega rad/s",
+        "theta deg",
+        "sink s",
+        "drive s",
+        "status",
+        *(("job",) if batch else ()),
+        *cost,
+    ):
+        table.add_column(col, justify="left" if col in ("run", "status") else "right", no_wrap=col == "run")
     for i, s in enumerate(states):
         wall = s.wall_s if s.wall_s is not None else (now - s.started if s.started else None)
         if estimates:
@@ -258,15 +291,22 @@ def _status_table(states, jobs: int | None, estimates=None) -> Table:
         else:
             cells = ("" if wall is None else f"{wall:.0f}",)
         table.add_row(
-            s.label, f"{s.spec.gravity:.4g}", f"{s.spec.mass:.4g}",
-            f"{s.spec.omega:.4g}", f"{s.spec.theta_deg:+g}", f"{s.spec.sink_time:.3g}",
+            s.label,
+            f"{s.spec.gravity:.4g}",
+            f"{s.spec.mass:.4g}",
+            f"{s.spec.omega:.4g}",
+            f"{s.spec.theta_deg:+g}",
+            f"{s.spec.sink_time:.3g}",
             f"{s.spec.drive_time:.3g}",
-            f"[{colours[s.status]}]{s.status.value}[/]", *((s.job or "",) if batch else ()), *cells,
+            f"[{colours[s.status]}]{s.status.value}[/]",
+            *((s.job or "",) if batch else ()),
+            *cells,
         )
     eta = eta_seconds(states, _at_once(states, jobs))
     done = sum(s.status.value in ("done", "reused", "failed") for s in states)
     table.caption = f"{done}/{len(states)} finished; " + (
-        f"about {eta / 60:.1f} min left" if eta is not None else "estimating time left after the first run")
+        f"about {eta / 60:.1f} min left" if eta is not None else "estimating time left after the first run"
+    )
     return table
 
 
@@ -278,16 +318,21 @@ def _estimate_summary(states, costs, ranks: int, measured=None) -> str:
     beds = {c.bed.key: c.bed for c in todo}
     run_h = sum(c.core_hours for c in todo)
     lo, hi = sum(b.core_hours_min for b in beds.values()), sum(b.core_hours_max for b in beds.values())
+
     def h(x: float) -> str:
         return f"{x:,.0f}" if x >= 100 else f"{x:.3g}"
 
-    lines = [f"estimate at {ranks} rank(s) per run: {len(todo)} runs to do, {h(run_h)} core-hours "
-             f"({h(run_h / ranks)} h of wall time one after another on {ranks} rank(s) each); "
-             f"{len(beds)} beds to settle if not cached ({h(lo)}-{h(hi)} core-hours):"]
+    lines = [
+        f"estimate at {ranks} rank(s) per run: {len(todo)} runs to do, {h(run_h)} core-hours "
+        f"({h(run_h / ranks)} h of wall time one after another on {ranks} rank(s) each); "
+        f"{len(beds)} beds to settle if not cached ({h(lo)}-{h(hi)} core-hours):"
+    ]
     for b in beds.values():
-        lines.append(f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}, "
-                     f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
-                     f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours")
+        lines.append(
+            f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}, "
+            f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
+            f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours"
+        )
     lines.append(source_line(measured) if measured is not None else source_line())
     return "\n".join(lines)
 
@@ -300,8 +345,9 @@ def _progress_line(state, states, jobs: int) -> str:
     wall = f" in {state.wall_s:.0f} s" if state.wall_s is not None else ""
     job = f" (job {state.job})" if state.job else ""
     left = f"; about {eta / 60:.1f} min left" if eta is not None else ""
-    return (f"{time.strftime('%H:%M:%S')} [{finished}/{len(states)}] {state.status.value:<7} "
-            f"{state.label}{job}{wall}{left}")
+    return (
+        f"{time.strftime('%H:%M:%S')} [{finished}/{len(states)}] {state.status.value:<7} {state.label}{job}{wall}{left}"
+    )
 
 
 def _at_once(states, jobs: int | None) -> int:
@@ -315,34 +361,57 @@ def _at_once(states, jobs: int | None) -> int:
 def sweep_cmd(
     study_file: Path = typer.Argument(..., help="Study YAML (see studies/)."),
     jobs: int = typer.Option(0, "--jobs", "-j", min=0, max=MAX_JOBS, help="Runs at once; 0: one per core."),
-    ranks: Optional[int] = typer.Option(None, min=1, max=MAX_JOBS,
-                                        help="MPI ranks per run (default 1, or the cluster profile's)."),
-    dry_run: bool = typer.Option(False, "--dry-run",
-                                 help="List the runs (with --executor slurm: the jobs and their sbatch "
-                                      "options) and exit; run nothing."),
-    timeout: Optional[float] = typer.Option(None, callback=positive_seconds, help="Wall-time limit per solver call, s."),
+    ranks: Optional[int] = typer.Option(
+        None, min=1, max=MAX_JOBS, help="MPI ranks per run (default 1, or the cluster profile's)."
+    ),
+    dry_run: bool = typer.Option(
+        False,
+        "--dry-run",
+        help="List the runs (with --executor slurm: the jobs and their sbatch options) and exit; run nothing.",
+    ),
+    timeout: Optional[float] = typer.Option(
+        None, callback=positive_seconds, help="Wall-time limit per solver call, s."
+    ),
     vtk: bool = typer.Option(False, "--vtk", help="Also write particle and wheel VTK files for ParaView."),
     output: Optional[Path] = typer.Option(None, help="Output folder; default runs/<study name>."),
-    wait: bool = typer.Option(False, "--wait",
-                              help="If another sweep is writing to the output folder, wait for it to end "
-                                   "(default: say who holds it and exit with code 6)."),
-    executor: str = typer.Option("local", "--executor", metavar="local|slurm",
-                                 help="local: run on this machine (default). slurm: one Slurm job per run "
-                                      "and per bed to settle (docs/cluster.md)."),
-    cluster: Optional[Path] = typer.Option(None, "--cluster", metavar="PROFILE.yaml",
-                                           help="Slurm settings from a profile file (docs/cluster.md); "
-                                                "the options below override it."),
+    wait: bool = typer.Option(
+        False,
+        "--wait",
+        help="If another sweep is writing to the output folder, wait for it to end "
+        "(default: say who holds it and exit with code 6).",
+    ),
+    executor: str = typer.Option(
+        "local",
+        "--executor",
+        metavar="local|slurm",
+        help="local: run on this machine (default). slurm: one Slurm job per run "
+        "and per bed to settle (docs/cluster.md).",
+    ),
+    cluster: Optional[Path] = typer.Option(
+        None,
+        "--cluster",
+        metavar="PROFILE.yaml",
+        help="Slurm settings from a profile file (docs/cluster.md); the options below override it.",
+    ),
     partition: Optional[str] = typer.Option(None, help="Slurm partition of every job."),
     account: Optional[str] = typer.Option(None, help="Slurm account charged for the jobs."),
-    time_limit: Optional[str] = typer.Option(None, "--time", metavar="LIMIT",
-                                             help="Slurm time limit of each job: minutes or [D-]HH:MM:SS "
-                                                  "(default: 3 x the job's estimated wall time, rounded up "
-                                                  "to 15 min, at least 30 min; --dry-run shows it)."),
-    cpus_per_rank: Optional[int] = typer.Option(None, min=1, max=1024,
-                                                help="CPUs per MPI rank (sbatch --cpus-per-task; default 1)."),
-    sbatch_args: list[str] = typer.Option(None, "--sbatch", metavar="--NAME=VALUE",
-                                          help="Another sbatch option for every job (repeatable), "
-                                               "e.g. --sbatch=--qos=short."),
+    time_limit: Optional[str] = typer.Option(
+        None,
+        "--time",
+        metavar="LIMIT",
+        help="Slurm time limit of each job: minutes or [D-]HH:MM:SS "
+        "(default: 3 x the job's estimated wall time, rounded up "
+        "to 15 min, at least 30 min; --dry-run shows it).",
+    ),
+    cpus_per_rank: Optional[int] = typer.Option(
+        None, min=1, max=1024, help="CPUs per MPI rank (sbatch --cpus-per-task; default 1)."
+    ),
+    sbatch_args: list[str] = typer.Option(
+        None,
+        "--sbatch",
+        metavar="--NAME=VALUE",
+        help="Another sbatch option for every job (repeatable), e.g. --sbatch=--qos=short.",
+    ),
 ) -> None:
     """Run every case of a study: direct target runs and one test per method.
 
@@ -360,8 +429,17 @@ def sweep_cmd(
     from .sweep import Status
 
     _log_warnings()
-    batch = _batch_executor(executor, cluster, timeout, ranks=ranks, partition=partition, account=account,
-                            time=time_limit, cpus_per_rank=cpus_per_rank, sbatch=sbatch_args or None)
+    batch = _batch_executor(
+        executor,
+        cluster,
+        timeout,
+        ranks=ranks,
+        partition=partition,
+        account=account,
+        time=time_limit,
+        cpus_per_rank=cpus_per_rank,
+        sbatch=sbatch_args or None,
+    )
     ranks = ranks or 1
     if batch and jobs:
         raise ConfigError("--jobs: with --executor slurm, Slurm decides how many runs go at once")
@@ -385,18 +463,31 @@ def sweep_cmd(
                 summary = run(lambda state, all_states: live.update(_status_table(all_states, jobs)))
                 live.update(_status_table(states, jobs))
             return summary
-        summary = run(lambda state, all_states: out.print(
-            _progress_line(state, all_states, jobs), highlight=False, markup=False))
+        summary = run(
+            lambda state, all_states: out.print(_progress_line(state, all_states, jobs), highlight=False, markup=False)
+        )
         out.print(_status_table(states, jobs))
         return summary
 
     done = run_study.run_study(
-        study, jobs=jobs, ranks=ranks, timeout_s=timeout, write_vtk=vtk, executor=batch, wait=wait,
-        on_wait=lambda holder: err.print(f"waiting: {study.output_dir} is in use by another sweep "
-                                         f"({procs.describe(holder)})", highlight=False, markup=False),
-        watch=watch, on_round=_print_round,
-        on_adopted=lambda taken, where: out.print(f"{len(taken)} runs adopted, finished by studies beside "
-                                                  f"{where}", highlight=False, markup=False))
+        study,
+        jobs=jobs,
+        ranks=ranks,
+        timeout_s=timeout,
+        write_vtk=vtk,
+        executor=batch,
+        wait=wait,
+        on_wait=lambda holder: err.print(
+            f"waiting: {study.output_dir} is in use by another sweep ({procs.describe(holder)})",
+            highlight=False,
+            markup=False,
+        ),
+        watch=watch,
+        on_round=_print_round,
+        on_adopted=lambda taken, where: out.print(
+            f"{len(taken)} runs adopted, finished by studies beside {where}", highlight=False, markup=False
+        ),
+    )
     summary, precise = done.summary, done.precise
     if precise is not None:
         _print_seeds(precise)
@@ -407,8 +498,11 @@ def sweep_cmd(
     out.print(
         f"runs: {summary.count(Status.DONE)} run, {summary.count(Status.REUSED)} reused, "
         f"{summary.count(Status.FAILED)} failed; wall {summary.wall_s:.1f} s"
-        + (f"; non-solver overhead {summary.overhead_s:.1f} s ({100 * fraction:.1f}% of the finished runs' time)"
-           if fraction is not None else "")
+        + (
+            f"; non-solver overhead {summary.overhead_s:.1f} s ({100 * fraction:.1f}% of the finished runs' time)"
+            if fraction is not None
+            else ""
+        )
         + f"\noutput: {study.output_dir}"
     )
     if summary.stopped:
@@ -437,16 +531,25 @@ def _print_seeds(precise) -> None:
     from .seeding import several_tests
 
     policy = precise.study.seed_precision
-    table = Table(title="seeds per condition: 95 % t half-width of the steady GSL slip difference, "
-                        f"target {policy.precision:g} "
-                        f"({precise.rounds} round(s))")
+    table = Table(
+        title="seeds per condition: 95 % t half-width of the steady GSL slip difference, "
+        f"target {policy.precision:g} "
+        f"({precise.rounds} round(s))"
+    )
     several = several_tests(precise.conditions)
     for col in ("condition",) + (("test",) if several else ()) + ("seeds", "pairs", "s diff", "95 % +-", "reached"):
         table.add_column(col, justify="left" if col in ("condition", "test") else "right")
     for c in precise.conditions:
         reached = "yes" if c.reached else ("no: max seeds" if c.capped else "no")
-        table.add_row(c.condition.label, *((c.method,) if several else ()), str(len(c.seeds)), str(c.n),
-                      _number(c.mean), _number(c.ci_half_width, signed=False), reached)
+        table.add_row(
+            c.condition.label,
+            *((c.method,) if several else ()),
+            str(len(c.seeds)),
+            str(c.n),
+            _number(c.mean),
+            _number(c.ci_half_width, signed=False),
+            reached,
+        )
     out.print(table)
 
 
@@ -459,8 +562,7 @@ def _batch_executor(name: str, profile: Optional[Path], timeout: Optional[float]
     given = sorted(f"--{k.replace('_', '-')}" for k, v in options.items() if v is not None and k != "ranks")
     if name == "local":
         if profile is not None or given:
-            raise ConfigError(f"{', '.join(['--cluster'] * (profile is not None) + given)}: "
-                              "only with --executor slurm")
+            raise ConfigError(f"{', '.join(['--cluster'] * (profile is not None) + given)}: only with --executor slurm")
         return None
     if name != "slurm":
         raise ConfigError(f"--executor: unknown executor {name!r}; choose local or slurm")
@@ -481,21 +583,33 @@ def _print_jobs(executor, study, states) -> None:
     for col in ("job name", "does", "sbatch options of its own"):
         table.add_column(col, no_wrap=col == "job name")
     for job in jobs:
-        what = (f"settles the bed of {len(job.runs)} run(s)" if job.kind == "bed" else job.runs[0].label)
+        what = f"settles the bed of {len(job.runs)} run(s)" if job.kind == "bed" else job.runs[0].label
         own = {k: v for k, v in executor.sbatch_options(job).items() if k not in common and k != "job-name"}
         table.add_row(job.name, what, " ".join(_flag(k, v) for k, v in own.items()))
     out.print(table)
-    out.print("sbatch options of every job: " + " ".join(_flag(k, v) for k, v in common.items()),
-              highlight=False, markup=False, soft_wrap=True)
+    out.print(
+        "sbatch options of every job: " + " ".join(_flag(k, v) for k, v in common.items()),
+        highlight=False,
+        markup=False,
+        soft_wrap=True,
+    )
     if executor.settings.time_min is None:
         from .cluster import TIME_FLOOR_MIN, TIME_SAFETY, TIME_STEP_MIN
 
-        out.print(f"time limits (no --time given): {TIME_SAFETY:g} x each job's estimated wall time at "
-                  f"{executor.settings.ranks} rank(s), rounded up to {TIME_STEP_MIN} min, at least "
-                  f"{TIME_FLOOR_MIN} min (a bed's: its most settling chunks)",
-                  highlight=False, markup=False, soft_wrap=True)
-    out.print(f"in each job: {executor.solver_command()}; job files in {executor.job_folder(study)}",
-              highlight=False, markup=False, soft_wrap=True)
+        out.print(
+            f"time limits (no --time given): {TIME_SAFETY:g} x each job's estimated wall time at "
+            f"{executor.settings.ranks} rank(s), rounded up to {TIME_STEP_MIN} min, at least "
+            f"{TIME_FLOOR_MIN} min (a bed's: its most settling chunks)",
+            highlight=False,
+            markup=False,
+            soft_wrap=True,
+        )
+    out.print(
+        f"in each job: {executor.solver_command()}; job files in {executor.job_folder(study)}",
+        highlight=False,
+        markup=False,
+        soft_wrap=True,
+    )
 
 
 def _flag(name: str, value) -> str:
@@ -539,14 +653,20 @@ def _print_preview(study, preview, jobs, ranks: int) -> None:
     for s in states:
         if s.warning:
             err.print(f"warning: {s.warning}", highlight=False, markup=False, soft_wrap=True)
-    out.print(f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
-              f"output: {study.output_dir}")
+    out.print(
+        f"{len(states)} runs ({sum(s.status.value == 'reused' for s in states)} done already); "
+        f"output: {study.output_dir}"
+    )
     if study.seed_precision is not None:
         policy = study.seed_precision
-        out.print(f"seeds are added per condition, up to {policy.max}, until the 95 % t half-width of the "
-                  f"steady GSL slip difference is at most {policy.precision:g}", highlight=False)
-    out.print(_estimate_summary(states, preview.costs, ranks, preview.measured),
-              highlight=False, markup=False, soft_wrap=True)
+        out.print(
+            f"seeds are added per condition, up to {policy.max}, until the 95 % t half-width of the "
+            f"steady GSL slip difference is at most {policy.precision:g}",
+            highlight=False,
+        )
+    out.print(
+        _estimate_summary(states, preview.costs, ranks, preview.measured), highlight=False, markup=False, soft_wrap=True
+    )
 
 
 @command("compare")
@@ -554,7 +674,8 @@ def compare_cmd(
     target: Path = typer.Argument(..., help="A study YAML, or the output folder of a sweep."),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write figures too."),
     output: Optional[Path] = typer.Option(
-        None, help="The sweep's output folder, as given to `sweep --output`; default: the study's."),
+        None, help="The sweep's output folder, as given to `sweep --output`; default: the study's."
+    ),
 ) -> None:
     """Map each test to the target by its method and tabulate the errors.
 
@@ -566,8 +687,7 @@ def compare_cmd(
 
     study = _load_study_or_folder(target, output)
     report = compare_study(study, plots=plots)
-    summary = (report.table.groupby(["method", "metric"])[["rmse_raw", "rmse_pitch_avg"]]
-               .agg(["mean", "max"]))
+    summary = report.table.groupby(["method", "metric"])[["rmse_raw", "rmse_pitch_avg"]].agg(["mean", "max"])
     table = Table(title=f"{study.name}: RMSE over conditions, in target units (s: -, h: m, P: W, V: m/s)")
     for col in ("method", "metric", "raw mean", "raw max", "pitch-avg mean", "pitch-avg max"):
         table.add_column(col, justify="left" if col in ("method", "metric") else "right")
@@ -577,29 +697,39 @@ def compare_cmd(
     steady = report.steady
     if steady is not None and not steady.empty:
         slip = steady[steady["metric"] == "s"]
-        table = Table(title=f"{study.name}: steady slip difference (prediction - target) with its 95 % t "
-                            "interval (n - 1 dof), next to the pitch-averaged RMSE")
+        table = Table(
+            title=f"{study.name}: steady slip difference (prediction - target) with its 95 % t "
+            "interval (n - 1 dof), next to the pitch-averaged RMSE"
+        )
         for col in ("method", "omega rad/s", "theta deg", "seeds", "RMSE", "s diff", "95 % +-", "steady runs"):
             table.add_column(col, justify="left" if col == "method" else "right")
         for _, row in slip.iterrows():
-            table.add_row(row["method"], f"{row['omega']:.4g}", f"{row['theta_deg']:+g}", str(row["seeds"]),
-                          f"{row['rmse_pitch_avg']:.3g}", _number(row["steady_diff"]),
-                          _number(row["steady_diff_ci95"], signed=False),
-                          f"{row['targets_steady'] + row['predictions_steady']}/{2 * row['seeds']}")
+            table.add_row(
+                row["method"],
+                f"{row['omega']:.4g}",
+                f"{row['theta_deg']:+g}",
+                str(row["seeds"]),
+                f"{row['rmse_pitch_avg']:.3g}",
+                _number(row["steady_diff"]),
+                _number(row["steady_diff_ci95"], signed=False),
+                f"{row['targets_steady'] + row['predictions_steady']}/{2 * row['seeds']}",
+            )
         out.print(table)
     line = bias_summary(report.bias)
     if line:
         out.print(line, highlight=False, markup=False, soft_wrap=True)
     if report.seeds:
         reached = sum(c.reached for c in report.seeds)
-        out.print(f"seeds: {reached} of {len(report.seeds)} conditions reached the precision "
-                  f"{study.seed_precision.precision:g}; n per condition: "
-                  + ", ".join(f"{c.condition.label}: {len(c.seeds)}" for c in report.seeds), highlight=False)
+        out.print(
+            f"seeds: {reached} of {len(report.seeds)} conditions reached the precision "
+            f"{study.seed_precision.precision:g}; n per condition: "
+            + ", ".join(f"{c.condition.label}: {len(c.seeds)}" for c in report.seeds),
+            highlight=False,
+        )
     if report.missing:
         for line in report.missing:
             err.print(f"left out: {line}", highlight=False, markup=False, soft_wrap=True)
-        err.print(f"{len(report.missing)} run(s) without a usable result were left out; "
-                  "run `gslrun sweep` again.")
+        err.print(f"{len(report.missing)} run(s) without a usable result were left out; run `gslrun sweep` again.")
     out.print(f"report: {report.folder / 'errors.md'}")
     for fig in report.figures:
         out.print(f"figure: {fig}")
@@ -610,27 +740,39 @@ def predict_cmd(
     measured_file: Path = typer.Argument(..., metavar="MEASURED", help="CSV of the measured test (format above)."),
     target: Optional[str] = typer.Option(None, help="Target gravity: moon, mars, earth or m/s2; default: moon."),
     gravity: Optional[str] = typer.Option(
-        None, help="The test's gravity (name or m/s2); default: earth; alpha x target with --alpha only."),
+        None, help="The test's gravity (name or m/s2); default: earth; alpha x target with --alpha only."
+    ),
     alpha: Optional[float] = typer.Option(None, help="Gravity factor: the test's gravity over the target's."),
     beta: Optional[float] = typer.Option(None, help="Mass factor: the test's mass over the target's; default: 1."),
-    gamma: Optional[float] = typer.Option(None, help="Length factor: the test's wheel size over the target's; "
-                                                     "default: 1."),
-    omega: Optional[str] = typer.Option(None, help="The test's angular velocity, rad/s or a multiple of pi "
-                                                   "('2 pi'). Needed unless --study has one condition."),
-    theta: Optional[float] = typer.Option(None, help="Slope of the test (and the target), degrees, > 0 climbs; "
-                                                     "default: 0."),
+    gamma: Optional[float] = typer.Option(
+        None, help="Length factor: the test's wheel size over the target's; default: 1."
+    ),
+    omega: Optional[str] = typer.Option(
+        None,
+        help="The test's angular velocity, rad/s or a multiple of pi "
+        "('2 pi'). Needed unless --study has one condition.",
+    ),
+    theta: Optional[float] = typer.Option(
+        None, help="Slope of the test (and the target), degrees, > 0 climbs; default: 0."
+    ),
     mass: Optional[float] = typer.Option(None, help=f"The test's wheel mass, kg; default: {WheelGeometry().mass:g}."),
-    diameter: Optional[float] = typer.Option(None, help=f"The test's rim diameter, m; default: "
-                                                        f"{WheelGeometry().diameter:g}."),
+    diameter: Optional[float] = typer.Option(
+        None, help=f"The test's rim diameter, m; default: {WheelGeometry().diameter:g}."
+    ),
     width: Optional[float] = typer.Option(None, help=f"The test's wheel width, m; default: {WheelGeometry().width:g}."),
     grousers: Optional[int] = typer.Option(None, min=0, max=1000, help="Number of grousers; default: 24."),
     study_file: Optional[Path] = typer.Option(
-        None, "--study", help="Take the factors, the target gravity and the wheel from this study's gsl method "
-                              "(then give none of --target, --gravity, --alpha, --beta, --gamma and the wheel)."),
+        None,
+        "--study",
+        help="Take the factors, the target gravity and the wheel from this study's gsl method "
+        "(then give none of --target, --gravity, --alpha, --beta, --gamma and the wheel).",
+    ),
     against: Optional[Path] = typer.Option(
-        None, help="A direct run at the target, in the same format, to compare the prediction with."),
-    folder: Optional[Path] = typer.Option(None, "--out",
-                                          help="Report folder; default: runs/predict/<MEASURED's name>."),
+        None, help="A direct run at the target, in the same format, to compare the prediction with."
+    ),
+    folder: Optional[Path] = typer.Option(
+        None, "--out", help="Report folder; default: runs/predict/<MEASURED's name>."
+    ),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write figures too."),
 ) -> None:
     """Predict a low-gravity run from a measured test by the GSL (Eq. 4); report it as compare does.
@@ -659,9 +801,17 @@ def predict_cmd(
     """
     from . import predict
 
-    test_options = {"--target": target, "--gravity": gravity, "--alpha": alpha, "--beta": beta,
-                    "--gamma": gamma, "--mass": mass, "--diameter": diameter, "--width": width,
-                    "--grousers": grousers}
+    test_options = {
+        "--target": target,
+        "--gravity": gravity,
+        "--alpha": alpha,
+        "--beta": beta,
+        "--gamma": gamma,
+        "--mass": mass,
+        "--diameter": diameter,
+        "--width": width,
+        "--grousers": grousers,
+    }
     if study_file is not None:
         given = [name for name, value in test_options.items() if value is not None]
         if given:
@@ -669,30 +819,54 @@ def predict_cmd(
         study = _load_study_or_folder(study_file)
         setup = predict.setup_from_study(study, omega=omega, theta_deg=theta)
     else:
-        setup = predict.setup_from_options(target=target, gravity=gravity, alpha=alpha, beta=beta, gamma=gamma,
-                                           mass=mass, diameter=diameter, width=width, n_grousers=grousers,
-                                           omega=omega, theta_deg=theta)
-    report = predict.predict_file(measured_file, setup, folder or Path("runs/predict") / measured_file.stem,
-                                  against=against, plots=plots)
+        setup = predict.setup_from_options(
+            target=target,
+            gravity=gravity,
+            alpha=alpha,
+            beta=beta,
+            gamma=gamma,
+            mass=mass,
+            diameter=diameter,
+            width=width,
+            n_grousers=grousers,
+            omega=omega,
+            theta_deg=theta,
+        )
+    report = predict.predict_file(
+        measured_file, setup, folder or Path("runs/predict") / measured_file.stem, against=against, plots=plots
+    )
     for column in report.measured.ignored:
-        err.print(f"warning: {measured_file}: {column} is not an output gslrun maps; left out",
-                  highlight=False, markup=False, soft_wrap=True)
+        err.print(
+            f"warning: {measured_file}: {column} is not an output gslrun maps; left out",
+            highlight=False,
+            markup=False,
+            soft_wrap=True,
+        )
     f, tgt = setup.factors, setup.target
-    out.print(f"GSL (alpha {f.alpha:.4g}, beta {f.beta:.4g}, gamma {f.gamma:.4g}): the test predicts "
-              f"g = {tgt.gravity:.4g} m/s2, M = {tgt.mass:.4g} kg, D = {tgt.diameter:.4g} m, "
-              f"omega = {tgt.omega:.4g} rad/s, theta = {tgt.theta_deg:+g} deg", highlight=False, markup=False)
+    out.print(
+        f"GSL (alpha {f.alpha:.4g}, beta {f.beta:.4g}, gamma {f.gamma:.4g}): the test predicts "
+        f"g = {tgt.gravity:.4g} m/s2, M = {tgt.mass:.4g} kg, D = {tgt.diameter:.4g} m, "
+        f"omega = {tgt.omega:.4g} rad/s, theta = {tgt.theta_deg:+g} deg",
+        highlight=False,
+        markup=False,
+    )
     table = Table()
     with_errors = against is not None
-    for col in ("output", "unit", "steady predicted") + (("steady direct", "rmse raw", "rmse pitch-avg")
-                                                         if with_errors else ()):
+    for col in ("output", "unit", "steady predicted") + (
+        ("steady direct", "rmse raw", "rmse pitch-avg") if with_errors else ()
+    ):
         table.add_column(col, justify="left" if col in ("output", "unit") else "right")
     for _, row in report.table.iterrows():
-        cells = [row["steady_predicted"]] + ([row["steady_target"], row["rmse_raw"], row["rmse_pitch_avg"]]
-                                             if with_errors else [])
+        cells = [row["steady_predicted"]] + (
+            [row["steady_target"], row["rmse_raw"], row["rmse_pitch_avg"]] if with_errors else []
+        )
         table.add_row(row["metric"], row["unit"], *(f"{v:.4g}" for v in cells))
     out.print(table)
-    out.print(f"prediction: {report.folder / 'prediction.csv'}\nreport: {report.folder / 'errors.md'}",
-              highlight=False, markup=False)
+    out.print(
+        f"prediction: {report.folder / 'prediction.csv'}\nreport: {report.folder / 'errors.md'}",
+        highlight=False,
+        markup=False,
+    )
     for fig in report.figures:
         out.print(f"figure: {fig}", highlight=False, markup=False)
 
@@ -701,10 +875,12 @@ def predict_cmd(
 def export_cmd(
     target: Path = typer.Argument(..., help="A study YAML, or the output folder of a sweep."),
     run: str = typer.Option(..., "--run", help="The run, as the sweep names it: 'gsl w=1pi th=+0 s1'."),
-    output_file: Optional[Path] = typer.Option(None, "-o", "--output-file",
-                                               help="Write here (replaced if it exists); default: stdout."),
+    output_file: Optional[Path] = typer.Option(
+        None, "-o", "--output-file", help="Write here (replaced if it exists); default: stdout."
+    ),
     output: Optional[Path] = typer.Option(
-        None, help="The sweep's output folder, as given to `sweep --output`; default: the study's."),
+        None, help="The sweep's output folder, as given to `sweep --output`; default: the study's."
+    ),
 ) -> None:
     """Write a finished run's series as a measured test (t, V, s, h, P, T in SI), for `gslrun predict`.
 
@@ -726,25 +902,42 @@ def export_cmd(
 
 @command("bench")
 def bench_cmd(
-    quick: bool = typer.Option(False, "--quick", help="The shipped quick plan: tiny scenes, the pipeline in about "
-                                                      "a minute."),
+    quick: bool = typer.Option(
+        False, "--quick", help="The shipped quick plan: tiny scenes, the pipeline in about a minute."
+    ),
     plan_file: Optional[Path] = typer.Option(
-        None, "--plan", help="A benchmark plan (YAML, like the shipped studies/benchmarks/plans/full.yaml). "
-                             "Default: the shipped full plan."),
+        None,
+        "--plan",
+        help="A benchmark plan (YAML, like the shipped studies/benchmarks/plans/full.yaml). "
+        "Default: the shipped full plan.",
+    ),
     section: list[str] = typer.Option(
-        None, "--section", "-s",
-        help="Run only these sections (repeatable): knobs, presets, gsl, stability, spread, frozen. Default: all."),
+        None,
+        "--section",
+        "-s",
+        help="Run only these sections (repeatable): knobs, presets, gsl, stability, spread, frozen. Default: all.",
+    ),
     folder: Path = typer.Option(Path("runs/bench"), "--out", help="Folder for points, tables and plots."),
     material: Optional[Path] = typer.Option(
-        None, help="Material file. Default: the shipped FJS-1 (studies/materials/fjs1.yaml)."),
-    jobs: int = typer.Option(1, "--jobs", "-j", min=1, max=MAX_JOBS,
-                             help="Runs at once. 1 keeps wall times comparable; more share the cores."),
-    report_only: bool = typer.Option(False, "--report-only",
-                                     help="Run nothing: rewrite the tables from the finished points."),
+        None, help="Material file. Default: the shipped FJS-1 (studies/materials/fjs1.yaml)."
+    ),
+    jobs: int = typer.Option(
+        1,
+        "--jobs",
+        "-j",
+        min=1,
+        max=MAX_JOBS,
+        help="Runs at once. 1 keeps wall times comparable; more share the cores.",
+    ),
+    report_only: bool = typer.Option(
+        False, "--report-only", help="Run nothing: rewrite the tables from the finished points."
+    ),
     candidate: list[str] = typer.Option(
-        None, "--try",
+        None,
+        "--try",
         help="A candidate scene for the spread section, as 'NAME: field=value, ...' changes to the base "
-             "preset (repeatable), e.g. --try 'finer: particle_radius=0.00425'."),
+        "preset (repeatable), e.g. --try 'finer: particle_radius=0.00425'.",
+    ),
 ) -> None:
     """Benchmark runtime against error: fidelity knobs, presets, GSL error, stability.
 
@@ -763,17 +956,22 @@ def bench_cmd(
         _check_solver(ranks=1)
     if quick and plan_file is not None:
         raise ConfigError("--quick and --plan: give one of them")
-    plan = bench.load_plan(plan_file) if plan_file is not None else (
-        bench.quick_plan() if quick else bench.full_plan())
+    plan = bench.load_plan(plan_file) if plan_file is not None else (bench.quick_plan() if quick else bench.full_plan())
     if candidate:
         from .presets import get_fidelity
 
         base = get_fidelity(plan.base)
         plan = bench.with_candidates(plan, [bench.parse_candidate(c, base) for c in candidate])
     mat = load_material(material or shipped.material_path())
-    written = bench.run_bench(mat, folder, plan, sections, jobs=jobs,
-                              on_progress=lambda msg: out.print(msg, highlight=False, markup=False),
-                              run=not report_only)
+    written = bench.run_bench(
+        mat,
+        folder,
+        plan,
+        sections,
+        jobs=jobs,
+        on_progress=lambda msg: out.print(msg, highlight=False, markup=False),
+        run=not report_only,
+    )
     for name, path in written.items():
         out.print(f"{name}: {path}", highlight=False, markup=False)
 
@@ -792,13 +990,14 @@ def wheel_run_cmd(
     drive: float = typer.Option(1.5, help="Driving time, s."),
     interval: Optional[float] = typer.Option(None, help="Output interval, s; default: the preset's."),
     seed: int = typer.Option(1, help="Bed seed."),
-    launch_slip: float = typer.Option(1.0, "--launch-slip", min=0.0, max=1.0,
-                                      help="Slip the drive starts at: V = (1 - s) omega D/2 (1: from rest)."),
+    launch_slip: float = typer.Option(
+        1.0, "--launch-slip", min=0.0, max=1.0, help="Slip the drive starts at: V = (1 - s) omega D/2 (1: from rest)."
+    ),
     ranks: int = typer.Option(1, min=1, max=MAX_JOBS, help="MPI ranks."),
     vtk: bool = typer.Option(False, "--vtk", help="Write VTK/STL frames to CASE/post."),
     assignments: list[str] = typer.Option(
-        None, "--set", metavar="FIELD=VALUE",
-        help="Override a fidelity field, e.g. freeze_beyond=1.0 (repeatable)."),
+        None, "--set", metavar="FIELD=VALUE", help="Override a fidelity field, e.g. freeze_beyond=1.0 (repeatable)."
+    ),
 ) -> None:
     """One wheel run on its own, outside a study (a developer's tool; studies use `gslrun sweep`).
 
@@ -807,29 +1006,40 @@ def wheel_run_cmd(
     """
     import logging
 
-    from .presets import get_fidelity
     from .geometry import WheelGeometry
     from .materials import load_material
+    from .presets import get_fidelity
     from .study import check_run_options
     from .wheel_run import WheelRunSpec, run_summary, run_wheel
 
     # the study file's rules, before any bed settles
-    check_run_options(gravity=gravity, theta=theta, omega=omega, mass=mass, sink=sink, drive=drive,
-                      interval=interval, seed=seed)
+    check_run_options(
+        gravity=gravity, theta=theta, omega=omega, mass=mass, sink=sink, drive=drive, interval=interval, seed=seed
+    )
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     from .options import fidelity_with_settings
 
     fid = fidelity_with_settings(get_fidelity(fidelity), assignments or [])
     wheel = WheelGeometry() if mass is None else WheelGeometry(mass=mass)
-    spec = WheelRunSpec(gravity=gravity, theta_deg=theta, omega=omega, wheel=wheel,
-                        material=load_material(material or shipped.material_path()).for_fidelity(fid), fidelity=fid,
-                        sink_time=sink, drive_time=drive,
-                        output_interval=interval or fid.output_interval, seed=seed, write_vtk=vtk,
-                        launch_slip=launch_slip)
+    spec = WheelRunSpec(
+        gravity=gravity,
+        theta_deg=theta,
+        omega=omega,
+        wheel=wheel,
+        material=load_material(material or shipped.material_path()).for_fidelity(fid),
+        fidelity=fid,
+        sink_time=sink,
+        drive_time=drive,
+        output_interval=interval or fid.output_interval,
+        seed=seed,
+        write_vtk=vtk,
+        launch_slip=launch_slip,
+    )
     result = run_wheel(spec, case, beds, engine.LaunchProfile(ranks=ranks))
     steady = result.metadata["steady_state"]
-    reached = {m: {"steady": steady[m]["steady"], "t_steady": steady[m]["t_steady"]}
-               for m in ("s", "h", "P") if m in steady}
+    reached = {
+        m: {"steady": steady[m]["steady"], "t_steady": steady[m]["t_steady"]} for m in ("s", "h", "P") if m in steady
+    }
     print(json.dumps({**run_summary(result), "steady_state": reached}, indent=1))
 
 
@@ -849,8 +1059,9 @@ def _smoke_run(ranks: int) -> str:
     from . import decks
 
     with tempfile.TemporaryDirectory(prefix="gslrun-doctor-") as tmp:
-        deck = decks.render("doctor_probe.j2", Path(tmp) / "probe.in",
-                            {"steps": 1000, "timestep": 1e-5, "atom_type": 1})
+        deck = decks.render(
+            "doctor_probe.j2", Path(tmp) / "probe.in", {"steps": 1000, "timestep": 1e-5, "atom_type": 1}
+        )
         try:
             run = engine.run_deck(deck, Path(tmp), engine.LaunchProfile(ranks=ranks, timeout_s=120))
         except GslrunError as exc:
@@ -862,8 +1073,7 @@ if __name__ == "__main__":  # pragma: no cover
     app()
 
 
-store_app = typer.Typer(help="Work on stored results: carry them over to today's keys.",
-                        no_args_is_help=True)
+store_app = typer.Typer(help="Work on stored results: carry them over to today's keys.", no_args_is_help=True)
 app.add_typer(store_app, name="store")
 
 
@@ -886,8 +1096,9 @@ def store_rekey(
 @command("golden")
 def golden_cmd(
     output: Path = typer.Option(..., "--output", help="An empty folder for the golden study's runs."),
-    record: Optional[str] = typer.Option(None, "--record", metavar="REASON",
-                                         help="Write a new record instead of checking, with its reason."),
+    record: Optional[str] = typer.Option(
+        None, "--record", metavar="REASON", help="Write a new record instead of checking, with its reason."
+    ),
     jobs: int = typer.Option(2, "--jobs", "-j", min=1, max=MAX_JOBS, help="Runs at once."),
 ) -> None:
     """Rerun the golden study and compare it with its record (the result regression guard)."""

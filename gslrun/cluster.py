@@ -21,6 +21,7 @@ wrong type or an impossible value is one message naming the field)::
 Options given on the command line win over the profile's; the profile's win
 over these defaults.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,9 +38,25 @@ from .schema_types import Text, count, real
 from .yamlio import load_yaml
 
 #: sbatch options gslrun sets itself (from the fields above, or per job).
-RESERVED = {"partition", "account", "time", "ntasks", "ntasks-per-node", "cpus-per-task", "nodes",
-            "mem", "job-name", "output", "error", "dependency", "kill-on-invalid-dep", "array",
-            "signal", "open-mode", "wrap"}
+RESERVED = {
+    "partition",
+    "account",
+    "time",
+    "ntasks",
+    "ntasks-per-node",
+    "cpus-per-task",
+    "nodes",
+    "mem",
+    "job-name",
+    "output",
+    "error",
+    "dependency",
+    "kill-on-invalid-dep",
+    "array",
+    "signal",
+    "open-mode",
+    "wrap",
+}
 # Every string of a profile ends up in a job script (submitit writes one
 # "#SBATCH --name=value" line per option), so each is held to a strict pattern:
 # a newline would end sbatch's reading of the options (or add one), a blank or a
@@ -77,8 +94,10 @@ def time_minutes(value: Any) -> int:
         limits = [24, 60, 60] if days is not None else [None, 60, 60]
         for part, limit in zip(parts, limits):
             if limit is not None and part >= limit:
-                raise ValueError(f"{value!r} is not a Slurm time limit: {part} is out of range "
-                                 f"(hours < 24 after a day count, minutes and seconds < 60)")
+                raise ValueError(
+                    f"{value!r} is not a Slurm time limit: {part} is out of range "
+                    f"(hours < 24 after a day count, minutes and seconds < 60)"
+                )
         if days is not None:  # D-HH[:MM[:SS]]
             hours, mins, secs = (parts + [0, 0])[:3]
             seconds = ((int(days) * 24 + hours) * 60 + mins) * 60 + secs
@@ -128,11 +147,14 @@ def time_text(minutes: int) -> str:
 def _sbatch_arg(text: str) -> str:
     match = _SBATCH_ARG.fullmatch(text)
     if not match:
-        raise ValueError(f"{text!r} is not an sbatch option: write it as --name=value or --flag, "
-                         "with no blanks, quotes or '#', '$' in the value")
+        raise ValueError(
+            f"{text!r} is not an sbatch option: write it as --name=value or --flag, "
+            "with no blanks, quotes or '#', '$' in the value"
+        )
     if match.group(1) in RESERVED:
-        raise ValueError(f"{text!r}: --{match.group(1)} is set by gslrun (use the profile's own field, "
-                         "or leave it to gslrun)")
+        raise ValueError(
+            f"{text!r}: --{match.group(1)} is set by gslrun (use the profile's own field, or leave it to gslrun)"
+        )
     return text
 
 
@@ -147,6 +169,7 @@ def _matching(pattern: re.Pattern, what: str):
         if not pattern.fullmatch(text):
             raise ValueError(f"{text!r} is not {what}")
         return text
+
     return check
 
 
@@ -170,8 +193,10 @@ def check_job_folder(folder: Path, field: str) -> Path:
     submitit quotes it for the shell, but a line break still ends the options sbatch reads.
     """
     if _CONTROL.search(str(folder)):
-        raise ConfigError(f"{field}: the Slurm job folder {str(folder)!r} holds a line break or another "
-                          "control character, which would break the job script; choose another folder")
+        raise ConfigError(
+            f"{field}: the Slurm job folder {str(folder)!r} holds a line break or another "
+            "control character, which would break the job script; choose another folder"
+        )
     return folder
 
 
@@ -180,12 +205,21 @@ SbatchArg = Annotated[Text, pydantic.AfterValidator(_sbatch_arg)]
 Mem = Annotated[Text, pydantic.AfterValidator(_mem)]
 Line = Annotated[Text, pydantic.AfterValidator(_line)]
 Command = Annotated[Text, pydantic.AfterValidator(_command)]
-Partition = Annotated[Text, pydantic.AfterValidator(_matching(
-    _NAMES, "a Slurm partition name (letters, digits, '_', '.', '-'; several joined by ',')"))]
-Account = Annotated[Text, pydantic.AfterValidator(_matching(
-    _NAME, "a Slurm account name (letters, digits, '_', '.', '-')"))]
-LauncherArg = Annotated[Text, pydantic.AfterValidator(_matching(
-    _ARG, "one launcher argument (no blanks: give two arguments as two items; no quotes, '$' or '#')"))]
+Partition = Annotated[
+    Text,
+    pydantic.AfterValidator(
+        _matching(_NAMES, "a Slurm partition name (letters, digits, '_', '.', '-'; several joined by ',')")
+    ),
+]
+Account = Annotated[
+    Text, pydantic.AfterValidator(_matching(_NAME, "a Slurm account name (letters, digits, '_', '.', '-')"))
+]
+LauncherArg = Annotated[
+    Text,
+    pydantic.AfterValidator(
+        _matching(_ARG, "one launcher argument (no blanks: give two arguments as two items; no quotes, '$' or '#')")
+    ),
+]
 
 
 class ClusterFile(pydantic.BaseModel):
@@ -279,8 +313,9 @@ def load_settings(profile: Path | None = None, **options: Any) -> SlurmSettings:
         merged["time_min"] = merged.pop("time")
     settings = SlurmSettings(**merged)
     if settings.ranks % settings.nodes:
-        raise ConfigError(f"ranks ({settings.ranks}) must be a multiple of nodes ({settings.nodes}), "
-                          "so every node runs as many ranks")
+        raise ConfigError(
+            f"ranks ({settings.ranks}) must be a multiple of nodes ({settings.nodes}), so every node runs as many ranks"
+        )
     return settings
 
 

@@ -7,6 +7,7 @@ c * g / g_ref under gravity g: that is what the paper's constant-adhesion
 model intends; an SJKR soil with k_c ~ g holds it only approximately (its
 contact areas also depend on the load), which the table does not measure.
 """
+
 from __future__ import annotations
 
 import math
@@ -40,17 +41,24 @@ def _row(role: str, spec: RunSpec, series: pd.DataFrame, c_ref: float, study: St
     mat = study.material
     h = steady_mean(series, "h")
     # the cohesion the contact law makes at this gravity (Material.macroscopic_cohesion_ratio)
-    c = c_ref * mat.macroscopic_cohesion_ratio(
-        spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat))
+    c = c_ref * mat.macroscopic_cohesion_ratio(spec.gravity, study.fidelity.youngs_ratio(spec.gravity, mat))
     try:
         p = bond.ground_pressure(spec.mass, spec.gravity, spec.width, spec.diameter, h)
     except ConfigError:
         return None  # no positive steady sinkage: no contact patch to speak of
-    return {"omega": spec.omega, "theta_deg": spec.theta_deg, "run": role, "seed": spec.seed,
-            "gravity": spec.gravity, "sinkage_mm": 1e3 * h, "ground_pressure_kpa": p / 1e3,
-            "cohesion_kpa": c / 1e3, "c_over_p": c / p,
-            # a physical cohesion keeps its Earth value under every gravity
-            "c_over_p_unscaled": c_ref / p}
+    return {
+        "omega": spec.omega,
+        "theta_deg": spec.theta_deg,
+        "run": role,
+        "seed": spec.seed,
+        "gravity": spec.gravity,
+        "sinkage_mm": 1e3 * h,
+        "ground_pressure_kpa": p / 1e3,
+        "cohesion_kpa": c / 1e3,
+        "c_over_p": c / p,
+        # a physical cohesion keeps its Earth value under every gravity
+        "c_over_p_unscaled": c_ref / p,
+    }
 
 
 def cohesion_table(study: Study, done: dict[RunSpec, pd.DataFrame]) -> pd.DataFrame:
@@ -58,8 +66,7 @@ def cohesion_table(study: Study, done: dict[RunSpec, pd.DataFrame]) -> pd.DataFr
     c_ref, _ = calibrated_cohesion(study)
     rows = []
     for case in study.cases:
-        for role, spec in [("target", case.target)] + [(f"test {m}", s) for m, s in case.tests.items()
-                                                        if m == "gsl"]:
+        for role, spec in [("target", case.target)] + [(f"test {m}", s) for m, s in case.tests.items() if m == "gsl"]:
             if spec in done:
                 row = _row(role, spec, done[spec], c_ref, study)
                 if row:
@@ -77,29 +84,56 @@ def markdown(study: Study, table: pd.DataFrame) -> str:
     c_ref, source = calibrated_cohesion(study)
     mat = study.material
     if mat.cohesion_gravity_exponent is not None:
-        law = (f"its k_c is prescribed to go like g^{mat.cohesion_gravity_exponent:g}, so c goes with "
-               "k_c times the contact area (Material.cohesion_at). ")
+        law = (
+            f"its k_c is prescribed to go like g^{mat.cohesion_gravity_exponent:g}, so c goes with "
+            "k_c times the contact area (Material.cohesion_at). "
+        )
     elif mat.cohesion_scales_with_gravity:
         law = "it scales with gravity in these runs (c g / g_ref, k_c set for it by the contact law). "
     else:
         law = "it does not scale with gravity in these runs (k_c set for a fixed c by the contact law). "
     softened = study.fidelity.stiffness_scales_with_gravity  # the measurement must have had the runs' E
-    measured = [m for m in mat.cohesion_measured_here if m.scales_with_gravity == mat.cohesion_scales_with_gravity
-                and m.stiffness_scales_with_gravity == softened]
+    measured = [
+        m
+        for m in mat.cohesion_measured_here
+        if m.scales_with_gravity == mat.cohesion_scales_with_gravity and m.stiffness_scales_with_gravity == softened
+    ]
     if measured and mat.cohesion_gravity_exponent is None:
-        law += "Where the law does not hold, k_c is the one measured to make that c: " + "; ".join(
-            f"{m.energy_density:.3g} J/m3 at {m.gravity:g} m/s2{' on grains softened with g' if softened else ''} "
-            f"({m.sources.get('energy_density', 'no source')})"
-            for m in measured) + ". "
-    lines = [f"# {study.name}: cohesion against ground pressure", "",
-             f"c = {c_ref / 1e3:.3g} kPa at {study.material.reference_gravity:g} m/s2 ({source}); "
-             + law
-             + "Ground pressure p = M g / (B sqrt(D h - h^2)), h the steady sinkage (gslrun/bond.py). "
-             "`c_over_p_unscaled` is the ratio a physical cohesion, the same under every gravity, "
-             "would give. Means over seeds.", ""]
-    lines += tables.markdown(table, ["omega", "theta_deg", "run", "gravity", "seeds", "sinkage_mm",
-                                     "ground_pressure_kpa", "cohesion_kpa", "c_over_p", "c_over_p_unscaled"],
-                             tables.OMEGA)
+        law += (
+            "Where the law does not hold, k_c is the one measured to make that c: "
+            + "; ".join(
+                f"{m.energy_density:.3g} J/m3 at {m.gravity:g} m/s2{' on grains softened with g' if softened else ''} "
+                f"({m.sources.get('energy_density', 'no source')})"
+                for m in measured
+            )
+            + ". "
+        )
+    lines = [
+        f"# {study.name}: cohesion against ground pressure",
+        "",
+        f"c = {c_ref / 1e3:.3g} kPa at {study.material.reference_gravity:g} m/s2 ({source}); "
+        + law
+        + "Ground pressure p = M g / (B sqrt(D h - h^2)), h the steady sinkage (gslrun/bond.py). "
+        "`c_over_p_unscaled` is the ratio a physical cohesion, the same under every gravity, "
+        "would give. Means over seeds.",
+        "",
+    ]
+    lines += tables.markdown(
+        table,
+        [
+            "omega",
+            "theta_deg",
+            "run",
+            "gravity",
+            "seeds",
+            "sinkage_mm",
+            "ground_pressure_kpa",
+            "cohesion_kpa",
+            "c_over_p",
+            "c_over_p_unscaled",
+        ],
+        tables.OMEGA,
+    )
     return "\n".join(lines) + "\n"
 
 

@@ -5,6 +5,7 @@ applies the arithmetic of :mod:`gslrun.metrics` and writes the report and
 its figures. Every error is computed over the whole driving time, transient
 included, on the target run's time grid.
 """
+
 from __future__ import annotations
 
 import json
@@ -16,11 +17,19 @@ import pandas as pd
 
 from . import cohesion_report, gsl_stats, integrity, steady, tables
 from .errors import ConfigError
-from .metrics import (PRECISION_SE, STEADY_FRACTION, compare_series, difference_over_seeds,
-                      grouser_pitch_time, map_to_target, seed_mean, seed_spread)
+from .metrics import (
+    PRECISION_SE,
+    STEADY_FRACTION,
+    compare_series,
+    difference_over_seeds,
+    grouser_pitch_time,
+    map_to_target,
+    seed_mean,
+    seed_spread,
+)
+from .results import read_series
 from .study import Case, Method, RunSpec, Study
 from .workspace import atomic_write_text
-from .results import read_series
 
 
 @dataclass
@@ -32,8 +41,6 @@ class ComparisonReport:
     steady: pd.DataFrame | None = None  # steady differences per condition, over its seeds
     seeds: list | None = None  # seeding.ConditionSeeds per condition, for a study with a precision
     bias: pd.DataFrame | None = None  # the common bias across conditions and their scatter (common_bias_table)
-
-
 
 
 def read_sink_ends(study: Study) -> dict[RunSpec, dict]:
@@ -54,12 +61,17 @@ def read_sink_ends(study: Study) -> dict[RunSpec, dict]:
 
 def _sink_columns(target: dict, test: dict, time_factor: float) -> dict:
     """When the target and the test began to drive, in target time, and whether each had settled."""
+
     def end(record: dict, factor: float) -> float:
         value = record.get("end_time")
         return float(value) * factor if isinstance(value, (int, float)) else math.nan
 
-    return {"target_sink_end": end(target, 1.0), "predicted_sink_end": end(test, time_factor),
-            "target_settled": target.get("settled"), "predicted_settled": test.get("settled")}
+    return {
+        "target_sink_end": end(target, 1.0),
+        "predicted_sink_end": end(test, time_factor),
+        "target_settled": target.get("settled"),
+        "predicted_settled": test.get("settled"),
+    }
 
 
 def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
@@ -72,8 +84,9 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     if not done:
         listed = "".join(f"\n  {line}" for line in missing[:20])
         more = f"\n  ... and {len(missing) - 20} more" if len(missing) > 20 else ""
-        raise ConfigError(f"{study.path}: no finished runs under {study.output_dir}; "
-                          f"run `gslrun sweep` first{listed}{more}")
+        raise ConfigError(
+            f"{study.path}: no finished runs under {study.output_dir}; run `gslrun sweep` first{listed}{more}"
+        )
 
     rows: list[dict] = []
     series_for_plots: list[tuple[Case, Method, pd.DataFrame, pd.DataFrame]] = []
@@ -92,8 +105,16 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
             prediction = map_to_target(done[spec], method.factors)
             sink = _sink_columns(sinks.get(case.target, {}), sinks.get(spec, {}), method.factors.time)
             for row in compare_series(target, prediction, pitch):
-                rows.append({"method": method.name, "omega": case.condition.omega,
-                             "theta_deg": case.condition.theta_deg, "seed": case.seed, **row, **sink})
+                rows.append(
+                    {
+                        "method": method.name,
+                        "omega": case.condition.omega,
+                        "theta_deg": case.condition.theta_deg,
+                        "seed": case.seed,
+                        **row,
+                        **sink,
+                    }
+                )
             series_for_plots.append((case, method, target, prediction))
             pairs.setdefault((case.condition, method.name), []).append((target, prediction))
 
@@ -105,8 +126,11 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
             continue
         pitch = grouser_pitch_time(study.cases[0].target.n_grousers, condition.omega)
         for metric, values in seed_spread(targets, pitch).items():
-            sel = ((table["omega"] == condition.omega) & (table["theta_deg"] == condition.theta_deg)
-                   & (table["metric"] == metric))
+            sel = (
+                (table["omega"] == condition.omega)
+                & (table["theta_deg"] == condition.theta_deg)
+                & (table["metric"] == metric)
+            )
             for name, value in values.items():
                 table.loc[sel, name] = value
 
@@ -118,8 +142,15 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
             continue
         pitch = grouser_pitch_time(study.cases[0].target.n_grousers, condition.omega)
         for row in compare_series(seed_mean([t for t, _ in runs]), seed_mean([p for _, p in runs]), pitch):
-            mean_rows.append({"method": method_name, "omega": condition.omega,
-                              "theta_deg": condition.theta_deg, "seeds": len(runs), **row})
+            mean_rows.append(
+                {
+                    "method": method_name,
+                    "omega": condition.omega,
+                    "theta_deg": condition.theta_deg,
+                    "seeds": len(runs),
+                    **row,
+                }
+            )
     mean_table = pd.DataFrame(mean_rows)
     steady_table = steady_differences(table, condition_steadiness(pairs, study.cases[0].target.n_grousers))
     bias_table = common_bias_table(table)
@@ -134,12 +165,14 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
         atomic_write_text(folder / "errors_seed_mean.csv", mean_table.to_csv(index=False))
     if seeds is not None:
         atomic_write_text(folder / "seeds.csv", pd.DataFrame([c.to_dict() for c in seeds]).to_csv(index=False))
-    atomic_write_text(folder / "errors.md", markdown_table(table, study, missing, mean_table, steady_table, seeds,
-                                                           bias_table))
+    atomic_write_text(
+        folder / "errors.md", markdown_table(table, study, missing, mean_table, steady_table, seeds, bias_table)
+    )
     cohesion_report.write(study, done, folder)
     figures: list[Path] = []
     if plots:
         from . import plots as plots_mod
+
         figures = plots_mod.write_figures(study, table, series_for_plots, folder)
     return ComparisonReport(table, folder, figures, missing, steady_table, seeds, bias_table)
 
@@ -162,7 +195,8 @@ def condition_steadiness(pairs: dict, n_grousers: int) -> dict:
                 targets_found[same] = steady.ensemble_steady([(t["t"], t[metric]) for t in targets], pitch, metric)
             found[(method_name, condition.omega, condition.theta_deg, metric)] = (
                 targets_found[same],
-                steady.ensemble_steady([(p["t"], p[metric]) for p in predictions], pitch, metric))
+                steady.ensemble_steady([(p["t"], p[metric]) for p in predictions], pitch, metric),
+            )
     return found
 
 
@@ -193,9 +227,11 @@ def over_seeds_summary(steady_table: pd.DataFrame) -> str:
     if not verdicts:
         return "Steady over seeds: not judged (one seed per condition)."
     failed = sum(v == "no" for v in verdicts)
-    return (f"Steady over seeds: {failed} of {len(verdicts)} verdicts (slip, sinkage and power of the targets "
-            f"and the predictions) are \"no\"; at a 95 % test chance alone fails about "
-            f"{0.05 * len(verdicts):.1f} of {len(verdicts)} where every quantity is steady.")
+    return (
+        f"Steady over seeds: {failed} of {len(verdicts)} verdicts (slip, sinkage and power of the targets "
+        f'and the predictions) are "no"; at a 95 % test chance alone fails about '
+        f"{0.05 * len(verdicts):.1f} of {len(verdicts)} where every quantity is steady."
+    )
 
 
 def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> pd.DataFrame:
@@ -225,37 +261,71 @@ def steady_differences(table: pd.DataFrame, over_seeds: dict | None = None) -> p
         stats = difference_over_seeds(group["steady_diff"], group["steady_diff_se"])
         interval = gsl_stats.condition_interval(group["steady_diff"], group["steady_diff_se"])
         t_steady = pd.to_numeric(group["target_t_steady"], errors="coerce")
-        rows.append({
-            "method": method, "omega": omega, "theta_deg": theta, "metric": metric,
-            "unit": group["unit"].iloc[0], "seeds": len(group),
-            "rmse_pitch_avg": float(group["rmse_pitch_avg"].mean()),
-            "steady_target": float(group["steady_target"].mean()),
-            "steady_predicted": float(group["steady_predicted"].mean()),
-            "steady_diff": stats["mean"], "steady_diff_se": stats["se"],
-            "steady_diff_se_within": stats["se_within"], f"steady_diff_{PRECISION_SE:g}se": stats["half_width"],
-            "steady_diff_dof": interval.dof if interval.n else math.nan, "steady_diff_t95": interval.t,
-            "steady_diff_ci95": interval.half_width, "steady_diff_ci95_low": interval.low,
-            "steady_diff_ci95_high": interval.high,
-            "targets_steady": int(group["target_steady"].astype(bool).sum()),
-            "predictions_steady": int(group["predicted_steady"].astype(bool).sum()),
-            "target_t_steady_max": float(t_steady.max()) if t_steady.notna().all() else math.nan,
-        })
+        rows.append(
+            {
+                "method": method,
+                "omega": omega,
+                "theta_deg": theta,
+                "metric": metric,
+                "unit": group["unit"].iloc[0],
+                "seeds": len(group),
+                "rmse_pitch_avg": float(group["rmse_pitch_avg"].mean()),
+                "steady_target": float(group["steady_target"].mean()),
+                "steady_predicted": float(group["steady_predicted"].mean()),
+                "steady_diff": stats["mean"],
+                "steady_diff_se": stats["se"],
+                "steady_diff_se_within": stats["se_within"],
+                f"steady_diff_{PRECISION_SE:g}se": stats["half_width"],
+                "steady_diff_dof": interval.dof if interval.n else math.nan,
+                "steady_diff_t95": interval.t,
+                "steady_diff_ci95": interval.half_width,
+                "steady_diff_ci95_low": interval.low,
+                "steady_diff_ci95_high": interval.high,
+                "targets_steady": int(group["target_steady"].astype(bool).sum()),
+                "predictions_steady": int(group["predicted_steady"].astype(bool).sum()),
+                "target_t_steady_max": float(t_steady.max()) if t_steady.notna().all() else math.nan,
+            }
+        )
         target_found, predicted_found = over_seeds.get((method, omega, theta, metric), (None, None))
         for side, found in (("target", target_found), ("prediction", predicted_found)):
-            rows[-1].update({
-                f"{side}_steady_over_seeds": _verdict(found),
-                f"{side}_drift_over_seeds": found.drift if found else math.nan,
-                f"{side}_drift_tolerance": found.tolerance if found else math.nan,
-                f"{side}_t_steady_over_seeds": (found.t_steady if found and found.t_steady is not None
-                                                else math.nan),
-            })
+            rows[-1].update(
+                {
+                    f"{side}_steady_over_seeds": _verdict(found),
+                    f"{side}_drift_over_seeds": found.drift if found else math.nan,
+                    f"{side}_drift_tolerance": found.tolerance if found else math.nan,
+                    f"{side}_t_steady_over_seeds": (
+                        found.t_steady if found and found.t_steady is not None else math.nan
+                    ),
+                }
+            )
     return pd.DataFrame(rows)
 
 
-BIAS_COLUMNS = ["method", "metric", "unit", "scope", "omega", "conditions", "left_out", "seeds", "seeds_common",
-                "bias", "bias_se", "bias_se_independent", "dof", "t95", "bias_ci95", "bias_ci95_low",
-                "bias_ci95_high", "bias_resolved", "spread_sd", "noise_sd", "scatter_sd", "seed_correlation",
-                "conditions_excluding_bias"]
+BIAS_COLUMNS = [
+    "method",
+    "metric",
+    "unit",
+    "scope",
+    "omega",
+    "conditions",
+    "left_out",
+    "seeds",
+    "seeds_common",
+    "bias",
+    "bias_se",
+    "bias_se_independent",
+    "dof",
+    "t95",
+    "bias_ci95",
+    "bias_ci95_low",
+    "bias_ci95_high",
+    "bias_resolved",
+    "spread_sd",
+    "noise_sd",
+    "scatter_sd",
+    "seed_correlation",
+    "conditions_excluding_bias",
+]
 
 
 def common_bias_table(table: pd.DataFrame) -> pd.DataFrame:
@@ -289,25 +359,44 @@ def common_bias_table(table: pd.DataFrame) -> pd.DataFrame:
         for scope, omega, part in scopes:
             if part.empty:
                 continue
-            found = gsl_stats.common_bias(zip(zip(part["omega"], part["theta_deg"]), part["seed"],
-                                              part["steady_diff"], part["steady_diff_se"]))
+            found = gsl_stats.common_bias(
+                zip(zip(part["omega"], part["theta_deg"]), part["seed"], part["steady_diff"], part["steady_diff_se"])
+            )
             excluding = 0
             for _, cond in part.groupby(["omega", "theta_deg"]):
                 own = gsl_stats.condition_interval(cond["steady_diff"], cond["steady_diff_se"])
                 if math.isfinite(own.half_width) and math.isfinite(found.bias):
                     excluding += abs(own.mean - found.bias) > own.half_width
-            resolved = ("" if not math.isfinite(found.half_width)
-                        else "yes" if abs(found.bias) > found.half_width else "no")
-            rows.append({
-                "method": method, "metric": metric, "unit": part["unit"].iloc[0], "scope": scope, "omega": omega,
-                "conditions": found.conditions, "left_out": found.left_out, "seeds": found.seeds,
-                "seeds_common": found.seeds_common, "bias": found.bias, "bias_se": found.se,
-                "bias_se_independent": found.se_independent, "dof": found.dof, "t95": found.t,
-                "bias_ci95": found.half_width, "bias_ci95_low": found.low, "bias_ci95_high": found.high,
-                "bias_resolved": resolved, "spread_sd": found.spread_sd, "noise_sd": found.noise_sd,
-                "scatter_sd": found.scatter_sd, "seed_correlation": found.seed_correlation,
-                "conditions_excluding_bias": excluding,
-            })
+            resolved = (
+                "" if not math.isfinite(found.half_width) else "yes" if abs(found.bias) > found.half_width else "no"
+            )
+            rows.append(
+                {
+                    "method": method,
+                    "metric": metric,
+                    "unit": part["unit"].iloc[0],
+                    "scope": scope,
+                    "omega": omega,
+                    "conditions": found.conditions,
+                    "left_out": found.left_out,
+                    "seeds": found.seeds,
+                    "seeds_common": found.seeds_common,
+                    "bias": found.bias,
+                    "bias_se": found.se,
+                    "bias_se_independent": found.se_independent,
+                    "dof": found.dof,
+                    "t95": found.t,
+                    "bias_ci95": found.half_width,
+                    "bias_ci95_low": found.low,
+                    "bias_ci95_high": found.high,
+                    "bias_resolved": resolved,
+                    "spread_sd": found.spread_sd,
+                    "noise_sd": found.noise_sd,
+                    "scatter_sd": found.scatter_sd,
+                    "seed_correlation": found.seed_correlation,
+                    "conditions_excluding_bias": excluding,
+                }
+            )
     return pd.DataFrame(rows, columns=BIAS_COLUMNS)
 
 
@@ -315,8 +404,9 @@ def bias_summary(bias_table: pd.DataFrame | None, method: str = "gsl", metric: s
     """One sentence: the common GSL slip bias over all conditions with its interval, and the scatter."""
     if bias_table is None or bias_table.empty:
         return ""
-    rows = bias_table[(bias_table["method"] == method) & (bias_table["metric"] == metric)
-                      & (bias_table["scope"] == "all")]
+    rows = bias_table[
+        (bias_table["method"] == method) & (bias_table["metric"] == metric) & (bias_table["scope"] == "all")
+    ]
     if rows.empty:
         return ""
     r = rows.iloc[0]
@@ -325,21 +415,31 @@ def bias_summary(bias_table: pd.DataFrame | None, method: str = "gsl", metric: s
     if not math.isfinite(r["bias_ci95"]):
         interval = "no interval (the conditions share fewer than two seeds)"
     else:
-        interval = (f"+- {r['bias_ci95']:.2g} (95 %, t = {r['t95']:.3g} at {int(r['dof'])} dof: "
-                    f"{int(r['seeds_common'])} seeds shared by all conditions)")
-    line = (f"Common {method} {metric} bias over {int(r['conditions'])} conditions: {r['bias']:+.3g} {interval}; "
-            f"the conditions scatter around it by {tables.format_cell(float(r['scatter_sd']))} (SD beyond the "
-            f"noise; their means spread by {tables.format_cell(float(r['spread_sd']))}, noise alone gives "
-            f"{tables.format_cell(float(r['noise_sd']))}); {int(r['conditions_excluding_bias'])} of "
-            f"{int(r['conditions'])} conditions' own 95 % intervals leave it out.")
+        interval = (
+            f"+- {r['bias_ci95']:.2g} (95 %, t = {r['t95']:.3g} at {int(r['dof'])} dof: "
+            f"{int(r['seeds_common'])} seeds shared by all conditions)"
+        )
+    line = (
+        f"Common {method} {metric} bias over {int(r['conditions'])} conditions: {r['bias']:+.3g} {interval}; "
+        f"the conditions scatter around it by {tables.format_cell(float(r['scatter_sd']))} (SD beyond the "
+        f"noise; their means spread by {tables.format_cell(float(r['spread_sd']))}, noise alone gives "
+        f"{tables.format_cell(float(r['noise_sd']))}); {int(r['conditions_excluding_bias'])} of "
+        f"{int(r['conditions'])} conditions' own 95 % intervals leave it out."
+    )
     if r["left_out"]:
         line += f" {int(r['left_out'])} condition(s) with one seed left out."
     return line
 
 
-def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
-                   mean_table: pd.DataFrame | None = None, steady_table: pd.DataFrame | None = None,
-                   seeds: list | None = None, bias_table: pd.DataFrame | None = None) -> str:
+def markdown_table(
+    table: pd.DataFrame,
+    study: Study,
+    missing: list[str],
+    mean_table: pd.DataFrame | None = None,
+    steady_table: pd.DataFrame | None = None,
+    seeds: list | None = None,
+    bias_table: pd.DataFrame | None = None,
+) -> str:
     lines = [
         f"# {study.name}: prediction errors",
         "",
@@ -352,64 +452,146 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
         "`steady_diff_se` is the standard error of their difference from batch means over whole",
         "grouser pitches of both runs. `target_steady` and `predicted_steady` say whether each run",
         "reached steady state: its last two quarter-windows agree within their noise",
-        "(docs/wheel-scene.md, \"Steady state, measured\"). `target_sink_end` and",
+        '(docs/wheel-scene.md, "Steady state, measured"). `target_sink_end` and',
         "`predicted_sink_end`: when each run began to drive, in target time (the test's mapped",
         "by the GSL); each sink-in ends when its wheel has settled, or at the cap.",
         "",
     ]
-    cols = ["method", "omega", "theta_deg", "seed", "metric", "unit", "rmse_raw", "rmse_pitch_avg",
-            "steady_target", "steady_predicted", "steady_diff", "steady_diff_se", "target_steady",
-            "predicted_steady", "target_sink_end", "predicted_sink_end"]
+    cols = [
+        "method",
+        "omega",
+        "theta_deg",
+        "seed",
+        "metric",
+        "unit",
+        "rmse_raw",
+        "rmse_pitch_avg",
+        "steady_target",
+        "steady_predicted",
+        "steady_diff",
+        "steady_diff_se",
+        "target_steady",
+        "predicted_steady",
+        "target_sink_end",
+        "predicted_sink_end",
+    ]
     if "seed_rmse_pitch_avg" in table:
         cols += ["seed_rmse_pitch_avg", "seed_steady_std"]
     lines += tables.markdown(table, cols, tables.OMEGA)
     if mean_table is not None and not mean_table.empty:
-        lines += ["", "## Means over seeds", "",
-                  "The mean of the seeds' target series against the mean of their predictions "
-                  "(on the first target's time grid): the scatter of single runs averages out.", ""]
-        lines += tables.markdown(mean_table, ["method", "omega", "theta_deg", "seeds", "metric", "unit", "rmse_raw",
-                                              "rmse_pitch_avg", "steady_target", "steady_predicted", "steady_diff"],
-                                 tables.OMEGA)
+        lines += [
+            "",
+            "## Means over seeds",
+            "",
+            "The mean of the seeds' target series against the mean of their predictions "
+            "(on the first target's time grid): the scatter of single runs averages out.",
+            "",
+        ]
+        lines += tables.markdown(
+            mean_table,
+            [
+                "method",
+                "omega",
+                "theta_deg",
+                "seeds",
+                "metric",
+                "unit",
+                "rmse_raw",
+                "rmse_pitch_avg",
+                "steady_target",
+                "steady_predicted",
+                "steady_diff",
+            ],
+            tables.OMEGA,
+        )
     if steady_table is not None and not steady_table.empty:
         half = f"steady_diff_{PRECISION_SE:g}se"
-        lines += ["", "## Steady differences", "",
-                  "Per condition: the mean over its seeds of the steady difference (prediction minus target), "
-                  "its standard error across seeds (one seed: the pair's batch-means SE), the batch-means SE "
-                  f"of the mean, and {PRECISION_SE:g} times the larger of the two; the 95 % interval "
-                  "`steady_diff` +- `steady_diff_ci95`, the Student t quantile at `steady_diff_dof` = seeds - 1 "
-                  "degrees of freedom times the larger SE (with 3 seeds t = 4.30, not 2); next to the mean "
-                  "pitch-averaged RMSE. `targets_steady` / `predictions_steady`: runs that reached steady "
-                  "state; `target_t_steady_max`: the latest time a target reached it (empty: one did not). "
-                  "`target_steady_over_seeds` / `prediction_steady_over_seeds`: the condition's own verdict, "
-                  "the seeds' mean drift between the last two quarters against its noise over the seeds "
-                  "(a slow wander of either sign averages out, a transient does not; empty with one seed), "
-                  "and `target_t_steady_over_seeds`, when the seed-averaged target reached steady state.", ""]
-        lines += tables.markdown(steady_table, ["method", "omega", "theta_deg", "metric", "unit", "seeds",
-                                                "rmse_pitch_avg", "steady_target", "steady_predicted",
-                                                "steady_diff", "steady_diff_se", "steady_diff_se_within", half,
-                                                "steady_diff_dof", "steady_diff_ci95",
-                                                "targets_steady", "predictions_steady", "target_t_steady_max",
-                                                "target_steady_over_seeds", "prediction_steady_over_seeds",
-                                                "target_t_steady_over_seeds"],
-                                 tables.OMEGA)
+        lines += [
+            "",
+            "## Steady differences",
+            "",
+            "Per condition: the mean over its seeds of the steady difference (prediction minus target), "
+            "its standard error across seeds (one seed: the pair's batch-means SE), the batch-means SE "
+            f"of the mean, and {PRECISION_SE:g} times the larger of the two; the 95 % interval "
+            "`steady_diff` +- `steady_diff_ci95`, the Student t quantile at `steady_diff_dof` = seeds - 1 "
+            "degrees of freedom times the larger SE (with 3 seeds t = 4.30, not 2); next to the mean "
+            "pitch-averaged RMSE. `targets_steady` / `predictions_steady`: runs that reached steady "
+            "state; `target_t_steady_max`: the latest time a target reached it (empty: one did not). "
+            "`target_steady_over_seeds` / `prediction_steady_over_seeds`: the condition's own verdict, "
+            "the seeds' mean drift between the last two quarters against its noise over the seeds "
+            "(a slow wander of either sign averages out, a transient does not; empty with one seed), "
+            "and `target_t_steady_over_seeds`, when the seed-averaged target reached steady state.",
+            "",
+        ]
+        lines += tables.markdown(
+            steady_table,
+            [
+                "method",
+                "omega",
+                "theta_deg",
+                "metric",
+                "unit",
+                "seeds",
+                "rmse_pitch_avg",
+                "steady_target",
+                "steady_predicted",
+                "steady_diff",
+                "steady_diff_se",
+                "steady_diff_se_within",
+                half,
+                "steady_diff_dof",
+                "steady_diff_ci95",
+                "targets_steady",
+                "predictions_steady",
+                "target_t_steady_max",
+                "target_steady_over_seeds",
+                "prediction_steady_over_seeds",
+                "target_t_steady_over_seeds",
+            ],
+            tables.OMEGA,
+        )
         lines += ["", over_seeds_summary(steady_table)]
     if bias_table is not None and not bias_table.empty:
-        lines += ["", "## The GSL's error: a common bias and the scatter of conditions around it", "",
-                  "The conditions of a seed share its beds (every theta of an omega runs on the same beds), so "
-                  "their differences move together and are not independent checks. Per method and metric, "
-                  "over all conditions (`scope` all) and per omega: the common bias (the mean of the condition "
-                  "means) +- its 95 % interval, with the seed as a shared random effect (its SE from the "
-                  "covariance of the conditions over their shared seeds; with every condition on the same "
-                  "seeds, the SE of the seed means), t at `dof` = the seeds all conditions share minus one; "
-                  "`bias_se_independent` is what the SE would be if the conditions were independent; "
-                  "`scatter_sd` the SD of the conditions around the bias beyond the noise (`spread_sd` of "
-                  "their means less `noise_sd`, by moments); `conditions_excluding_bias`: conditions whose own "
-                  "95 % interval leaves the bias out (gslrun/gsl_stats.py).", ""]
-        lines += tables.markdown(bias_table, ["method", "metric", "unit", "scope", "omega", "conditions",
-                                              "seeds_common", "bias", "bias_ci95", "dof", "bias_resolved",
-                                              "bias_se", "bias_se_independent", "spread_sd", "noise_sd",
-                                              "scatter_sd", "seed_correlation", "conditions_excluding_bias"],
-                                 {"omega": lambda v: "" if not math.isfinite(v) else tables.omega_in_pi(v)})
+        lines += [
+            "",
+            "## The GSL's error: a common bias and the scatter of conditions around it",
+            "",
+            "The conditions of a seed share its beds (every theta of an omega runs on the same beds), so "
+            "their differences move together and are not independent checks. Per method and metric, "
+            "over all conditions (`scope` all) and per omega: the common bias (the mean of the condition "
+            "means) +- its 95 % interval, with the seed as a shared random effect (its SE from the "
+            "covariance of the conditions over their shared seeds; with every condition on the same "
+            "seeds, the SE of the seed means), t at `dof` = the seeds all conditions share minus one; "
+            "`bias_se_independent` is what the SE would be if the conditions were independent; "
+            "`scatter_sd` the SD of the conditions around the bias beyond the noise (`spread_sd` of "
+            "their means less `noise_sd`, by moments); `conditions_excluding_bias`: conditions whose own "
+            "95 % interval leaves the bias out (gslrun/gsl_stats.py).",
+            "",
+        ]
+        lines += tables.markdown(
+            bias_table,
+            [
+                "method",
+                "metric",
+                "unit",
+                "scope",
+                "omega",
+                "conditions",
+                "seeds_common",
+                "bias",
+                "bias_ci95",
+                "dof",
+                "bias_resolved",
+                "bias_se",
+                "bias_se_independent",
+                "spread_sd",
+                "noise_sd",
+                "scatter_sd",
+                "seed_correlation",
+                "conditions_excluding_bias",
+            ],
+            {"omega": lambda v: "" if not math.isfinite(v) else tables.omega_in_pi(v)},
+        )
         summary = bias_summary(bias_table)
         if summary:
             lines += ["", summary]
@@ -418,15 +600,19 @@ def markdown_table(table: pd.DataFrame, study: Study, missing: list[str],
 
         policy = study.seed_precision
         reached = sum(c.reached for c in seeds)
-        lines += ["", "## Seeds per condition", "",
-                  f"`seeds: {{precision: {policy.precision:g}, min: {policy.min}, max: {policy.max}}}`: seeds "
-                  "are added to a condition until the 95 % t half-width of its steady GSL slip difference "
-                  "(`ci95_half_width`: t at n - 1 dof times the SE, as in the steady differences above) is at "
-                  f"most the precision, or it has max seeds. {reached} of {len(seeds)} conditions reached it. "
-                  "Stopping when the seeds happen to agree costs a little coverage: on synthetic studies the "
-                  "final 95 % interval holds the truth in 93.8-94.4 % of conditions "
-                  "(scripts/precision_coverage.py, docs/gsl-verdict.md).",
-                  ""]
+        lines += [
+            "",
+            "## Seeds per condition",
+            "",
+            f"`seeds: {{precision: {policy.precision:g}, min: {policy.min}, max: {policy.max}}}`: seeds "
+            "are added to a condition until the 95 % t half-width of its steady GSL slip difference "
+            "(`ci95_half_width`: t at n - 1 dof times the SE, as in the steady differences above) is at "
+            f"most the precision, or it has max seeds. {reached} of {len(seeds)} conditions reached it. "
+            "Stopping when the seeds happen to agree costs a little coverage: on synthetic studies the "
+            "final 95 % interval holds the truth in 93.8-94.4 % of conditions "
+            "(scripts/precision_coverage.py, docs/gsl-verdict.md).",
+            "",
+        ]
         lines += status_lines(seeds)
     if missing:
         lines += ["", f"Runs without a usable result ({len(missing)}, left out):", *[f"- {m}" for m in missing]]

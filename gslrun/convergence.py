@@ -12,6 +12,7 @@ of the fit are widened by sqrt(chi^2 / dof).
 
 Pure arithmetic; `docs/resolution.md` shows the points each estimate rests on.
 """
+
 from __future__ import annotations
 
 import math
@@ -25,6 +26,7 @@ __all__ = ["Point", "Convergence", "converged_value"]
 @dataclass(frozen=True)
 class Point:
     """One grain size: its diameter [m] and a quantity's mean over seeds with the standard error."""
+
     diameter: float
     mean: float
     se: float
@@ -72,5 +74,13 @@ def converged_value(points: list[Point]) -> Convergence:
         value = float(np.sum(w * y) / np.sum(w))
         scatter = float(np.sum(w * (y - value) ** 2)) / (len(points) - 1)
         se = math.sqrt(1.0 / np.sum(w)) * (math.sqrt(scatter) if scatter > 1 else 1.0)
-    return Convergence(value=value, se=se, slope=float(slope), slope_se=slope_se, intercept=float(intercept),
-                       intercept_se=intercept_se, reduced_chi2=reduced, trend=trend)
+    return Convergence(
+        value=value,
+        se=se,
+        slope=float(slope),
+        slope_se=slope_se,
+        intercept=float(intercept),
+        intercept_se=intercept_se,
+        reduced_chi2=reduced,
+        trend=trend,
+    )

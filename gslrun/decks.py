@@ -4,6 +4,7 @@ All LIGGGHTS syntax lives in the templates; Python hands them numbers.
 StrictUndefined turns a missing variable into an error instead of a blank
 that LIGGGHTS would misread.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -66,10 +67,11 @@ def deck_word(field: str, value: str) -> str:
 
     File names must be relative and stay in the folder the deck runs in.
     """
-    if (not isinstance(value, str) or not _DECK_WORD.fullmatch(value)
-            or ".." in value.split("/")):
-        raise ConfigError(f"{field}: {value!r} cannot go into a LIGGGHTS deck; it must be a plain "
-                          "relative name (letters, digits, '_', '.', '+', '-', '/'; no '..')")
+    if not isinstance(value, str) or not _DECK_WORD.fullmatch(value) or ".." in value.split("/"):
+        raise ConfigError(
+            f"{field}: {value!r} cannot go into a LIGGGHTS deck; it must be a plain "
+            "relative name (letters, digits, '_', '.', '+', '-', '/'; no '..')"
+        )
     return value
 
 
@@ -108,12 +110,14 @@ def render(template_name: str, out_path: Path, context: dict[str, Any]) -> Path:
 
 def scene_contact(material: Material, fidelity, gravity: float) -> dict[str, Any]:
     """:func:`contact_context` with a fidelity preset's E (and its scaling with g) at ``gravity``."""
-    return contact_context(material, fidelity.youngs_modulus_at(gravity), gravity,
-                           fidelity.youngs_ratio(gravity, material))
+    return contact_context(
+        material, fidelity.youngs_modulus_at(gravity), gravity, fidelity.youngs_ratio(gravity, material)
+    )
 
 
-def contact_context(material: Material, youngs_modulus: float, gravity: float,
-                    youngs_ratio: float = 1.0) -> dict[str, Any]:
+def contact_context(
+    material: Material, youngs_modulus: float, gravity: float, youngs_ratio: float = 1.0
+) -> dict[str, Any]:
     """Numbers for ``contact_model.j2``: per-type and per-type-pair tables.
 
     ``youngs_ratio``: E here over the E at which the material's cohesion
@@ -128,8 +132,10 @@ def contact_context(material: Material, youngs_modulus: float, gravity: float,
 
     def table(soil_soil: float, soil_wall: float) -> list[list[float]]:
         # wall-wall and hub pairs never interact; they repeat the soil-wall value
-        return [[soil_soil if (i == SOIL and j == SOIL) else soil_wall
-                 for j in range(1, N_TYPES + 1)] for i in range(1, N_TYPES + 1)]
+        return [
+            [soil_soil if (i == SOIL and j == SOIL) else soil_wall for j in range(1, N_TYPES + 1)]
+            for i in range(1, N_TYPES + 1)
+        ]
 
     return {
         "n_types": N_TYPES,

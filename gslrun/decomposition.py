@@ -17,6 +17,7 @@ is kept at least :data:`MIN_SLAB_CUTOFFS` neighbour cutoffs wide (thinner
 ones would be mostly ghost grains); ranks beyond that go to x, where they
 idle part of the time.
 """
+
 from __future__ import annotations
 
 __all__ = ["MIN_SLAB_CUTOFFS", "wheel_grid", "wheel_grid_for"]
@@ -32,8 +33,9 @@ def wheel_grid(ranks: int, bed_width: float, cutoff: float, windowed: bool) -> t
         raise ValueError(f"ranks must be 1 or more, not {ranks}")
     if not windowed:
         return (ranks, 1, 1)
-    across = max(p for p in range(1, ranks + 1)
-                 if ranks % p == 0 and (p == 1 or bed_width / p >= MIN_SLAB_CUTOFFS * cutoff))
+    across = max(
+        p for p in range(1, ranks + 1) if ranks % p == 0 and (p == 1 or bed_width / p >= MIN_SLAB_CUTOFFS * cutoff)
+    )
     return (ranks // across, across, 1)
 
 

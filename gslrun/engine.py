@@ -4,6 +4,7 @@ Three separate steps, as in ASE's calculators: the caller writes the deck,
 :func:`run_deck` executes it, a reader parses the files it left. The command
 line is built from a :class:`LaunchProfile`, never through a shell.
 """
+
 from __future__ import annotations
 
 import os
@@ -49,11 +50,22 @@ class LaunchProfile:
         # stdio and then calls MPI_Abort, which would lose it.
         cmd = [find_executable("stdbuf", "stdbuf (coreutils)"), "-oL"]
         if self.ranks > 1 and self.launcher == "srun":
-            cmd += [find_executable("srun", "srun (Slurm)"), "--ntasks", str(self.ranks),
-                    "--kill-on-bad-exit=1", *self.launcher_args]
+            cmd += [
+                find_executable("srun", "srun (Slurm)"),
+                "--ntasks",
+                str(self.ranks),
+                "--kill-on-bad-exit=1",
+                *self.launcher_args,
+            ]
         elif self.ranks > 1:
-            cmd += [find_executable(self.mpirun, "mpirun (OpenMPI)"),
-                    "--allow-run-as-root", "--oversubscribe", "-np", str(self.ranks), *self.launcher_args]
+            cmd += [
+                find_executable(self.mpirun, "mpirun (OpenMPI)"),
+                "--allow-run-as-root",
+                "--oversubscribe",
+                "-np",
+                str(self.ranks),
+                *self.launcher_args,
+            ]
         cmd += [binary, "-in", str(deck), "-log", LOG_NAME]
         return cmd
 
@@ -106,8 +118,12 @@ def run_deck(deck: Path, cwd: Path, profile: LaunchProfile = LaunchProfile()) ->
     with open(stdout_path, "wb") as out:
         try:
             proc = subprocess.Popen(
-                cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
-                stdin=subprocess.DEVNULL, start_new_session=True,
+                cmd,
+                cwd=cwd,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+                start_new_session=True,
                 preexec_fn=die_with_parent(),
                 env={**os.environ, "OMPI_MCA_btl_vader_single_copy_mechanism": "none"},
             )
@@ -123,7 +139,8 @@ def run_deck(deck: Path, cwd: Path, profile: LaunchProfile = LaunchProfile()) ->
             _kill_group(proc)
             raise SolverTimeout(
                 f"LIGGGHTS exceeded its time limit of {profile.timeout_s:.0f} s",
-                folder=cwd, log_tail=tail(stdout_path),
+                folder=cwd,
+                log_tail=tail(stdout_path),
             ) from err
         except BaseException:
             _kill_group(proc)
@@ -138,7 +155,9 @@ def run_deck(deck: Path, cwd: Path, profile: LaunchProfile = LaunchProfile()) ->
     if returncode != 0 or error_line:
         raise SolverError(
             error_line or _exit_message(returncode),
-            folder=cwd, returncode=returncode, log_tail=tail(stdout_path),
+            folder=cwd,
+            returncode=returncode,
+            log_tail=tail(stdout_path),
         )
     return SolverRun(wall_time_s=wall, log_path=log_path, stdout_path=stdout_path)
 
@@ -149,9 +168,12 @@ def _exit_message(returncode: int) -> str:
             name = signal.Signals(-returncode).name
         except ValueError:
             name = f"signal {-returncode}"
-        what = {"SIGSEGV": " (a segmentation fault: the solver crashed)",
-                "SIGKILL": " (killed from outside, or out of memory)",
-                "SIGABRT": " (aborted)", "SIGBUS": " (a bus error: the solver crashed)"}.get(name, "")
+        what = {
+            "SIGSEGV": " (a segmentation fault: the solver crashed)",
+            "SIGKILL": " (killed from outside, or out of memory)",
+            "SIGABRT": " (aborted)",
+            "SIGBUS": " (a bus error: the solver crashed)",
+        }.get(name, "")
         return f"LIGGGHTS was killed by {name}{what}"
     return f"LIGGGHTS exited with code {returncode}"
 
@@ -237,8 +259,7 @@ def _first_line(cmd: list[str]) -> str:
 def _liggghts_version(binary: str) -> str:
     # `liggghts -h` prints "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, ...)".
     try:
-        out = subprocess.run([binary, "-h"], capture_output=True, text=True, timeout=60,
-                             stdin=subprocess.DEVNULL)
+        out = subprocess.run([binary, "-h"], capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
     except (OSError, subprocess.TimeoutExpired) as err:
         return f"found, but `liggghts -h` failed: {err}"
     match = re.search(r"LIGGGHTS[^\n]*Version[^\n]*", out.stdout)
@@ -379,7 +400,7 @@ class CpuSampler(SolverSampler):
 
     def _read(self, proc: Path) -> float:
         stat = (proc / "stat").read_text()
-        fields = stat[stat.rindex(")") + 2:].split()
+        fields = stat[stat.rindex(")") + 2 :].split()
         return (int(fields[11]) + int(fields[12])) / self._tick
 
 

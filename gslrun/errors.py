@@ -3,6 +3,7 @@
 Only the CLI catches :class:`GslrunError`; it prints the message and exits
 with the error's ``exit_code``. Library code raises, never prints.
 """
+
 from __future__ import annotations
 
 from pathlib import Path

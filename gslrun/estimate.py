@@ -30,6 +30,7 @@ own throughput (:func:`learned`). Used by ``gslrun sweep --dry-run``.
   resident memory of runs of 5 k and 110 k grains; ghost grains at the
   ranks' faces are left out (thin slabs of a long box have few).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -46,7 +47,17 @@ from .shipped import shipped_dir
 from .study import RunSpec, Study
 from .yamlio import load_yaml
 
-__all__ = ["MEASURED", "Measured", "load_measured", "learned", "RunEstimate", "BedEstimate", "grains_in", "estimate_runs", "estimate_bed"]
+__all__ = [
+    "MEASURED",
+    "Measured",
+    "load_measured",
+    "learned",
+    "RunEstimate",
+    "BedEstimate",
+    "grains_in",
+    "estimate_runs",
+    "estimate_bed",
+]
 
 
 @dataclass(frozen=True)
@@ -91,17 +102,25 @@ def learned(runs: list[dict], measured: Measured = MEASURED) -> Measured:
     the parallel efficiency and the memory stay the measured ones. Without
     such runs, ``measured`` as it is.
     """
-    rates = sorted(float(m["particle_steps_per_cpu_s"]) for m in runs
-                   if m.get("ranks", 1) == 1 and isinstance(m.get("particle_steps_per_cpu_s"), (int, float))
-                   and m["particle_steps_per_cpu_s"] > 0)
+    rates = sorted(
+        float(m["particle_steps_per_cpu_s"])
+        for m in runs
+        if m.get("ranks", 1) == 1
+        and isinstance(m.get("particle_steps_per_cpu_s"), (int, float))
+        and m["particle_steps_per_cpu_s"] > 0
+    )
     if not rates:
         return measured
     n = len(rates)
     median = rates[n // 2] if n % 2 else 0.5 * (rates[n // 2 - 1] + rates[n // 2])
     return dataclasses.replace(
-        measured, psteps_per_cpu_s=median, date="the finished runs",
+        measured,
+        psteps_per_cpu_s=median,
+        date="the finished runs",
         command="their meta.json (particle_steps_per_cpu_s)",
-        scene=f"the median of {n} finished run(s) of this study on 1 rank", machine="the machine that ran them")
+        scene=f"the median of {n} finished run(s) of this study on 1 rank",
+        machine="the machine that ran them",
+    )
 
 
 @dataclass(frozen=True)
@@ -131,7 +150,7 @@ class RunEstimate:
 def mean_grain_volume(fid: Fidelity) -> float:
     """Mean volume of a grain [m3]: the preset's weights are shares of MASS
     (LIGGGHTS' particledistribution/discrete), so small grains are more numerous."""
-    volumes = [4.0 / 3.0 * math.pi * r ** 3 for r in fid.radii]
+    volumes = [4.0 / 3.0 * math.pi * r**3 for r in fid.radii]
     return 1.0 / sum(w / v for w, v in zip(fid.radius_weights, volumes))
 
 
@@ -160,20 +179,35 @@ def _steps(duration: float, dt: float) -> int:
 
 
 def _wheel(run: RunSpec) -> WheelGeometry:
-    return WheelGeometry(diameter=run.diameter, width=run.width, n_grousers=run.n_grousers,
-                         grouser_height=run.grouser_height, grouser_thickness=run.grouser_thickness,
-                         mass=run.mass)
+    return WheelGeometry(
+        diameter=run.diameter,
+        width=run.width,
+        n_grousers=run.n_grousers,
+        grouser_height=run.grouser_height,
+        grouser_thickness=run.grouser_thickness,
+        mass=run.mass,
+    )
 
 
 def _bed_spec(study: Study, run: RunSpec) -> BedSpec:
     from .wheel_run import WheelRunSpec, bed_spec_for
 
     wheel = _wheel(run)
-    return bed_spec_for(WheelRunSpec(
-        gravity=run.gravity, theta_deg=run.theta_deg, omega=run.omega, wheel=wheel,
-        material=study.material, fidelity=study.fidelity, sink_time=run.sink_time,
-        drive_time=run.drive_time, output_interval=run.output_interval, seed=run.seed,
-        launch_slip=run.launch_slip))
+    return bed_spec_for(
+        WheelRunSpec(
+            gravity=run.gravity,
+            theta_deg=run.theta_deg,
+            omega=run.omega,
+            wheel=wheel,
+            material=study.material,
+            fidelity=study.fidelity,
+            sink_time=run.sink_time,
+            drive_time=run.drive_time,
+            output_interval=run.output_interval,
+            seed=run.seed,
+            launch_slip=run.launch_slip,
+        )
+    )
 
 
 def estimate_bed(spec: BedSpec, ranks: int = 1, measured: Measured = MEASURED) -> BedEstimate:
@@ -187,12 +221,22 @@ def _bed(spec: BedSpec, ranks: int, measured: Measured) -> BedEstimate:
     # one chunk pours, then min_chunks..max_chunks chunks settle (templates/bed_settle.j2)
     lo = ctx["pour_steps"] + ctx["min_chunks"] * ctx["chunk_steps"]
     hi = ctx["pour_steps"] + ctx["max_chunks"] * ctx["chunk_steps"]
-    return BedEstimate(spec.key(), spec.dims, spec.gravity, spec.seed, grains, lo, hi,
-                       core_hours(grains * lo, ranks, measured), core_hours(grains * hi, ranks, measured))
+    return BedEstimate(
+        spec.key(),
+        spec.dims,
+        spec.gravity,
+        spec.seed,
+        grains,
+        lo,
+        hi,
+        core_hours(grains * lo, ranks, measured),
+        core_hours(grains * hi, ranks, measured),
+    )
 
 
-def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
-                  measured: Measured = MEASURED) -> list[RunEstimate]:
+def estimate_runs(
+    study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1, measured: Measured = MEASURED
+) -> list[RunEstimate]:
     """The cost of each of ``runs`` (label, spec) of ``study`` at ``ranks`` MPI ranks."""
     fid, mat = study.fidelity, study.material
     beds: dict[str, BedEstimate] = {}
@@ -207,8 +251,11 @@ def estimate_runs(study: Study, runs: list[tuple[str, RunSpec]], ranks: int = 1,
         in_scene = resident_grains(fid, run, bed, window)
         hours = core_hours(in_scene * steps, ranks, measured) / busy_share(fid, run, bed, ranks, window)
         # memory: the deck reads the whole bed before it parks the far field
-        out.append(RunEstimate(label, in_scene, steps, memory_per_rank(bed.grains, ranks, measured),
-                               hours, hours / max(1, ranks), bed))
+        out.append(
+            RunEstimate(
+                label, in_scene, steps, memory_per_rank(bed.grains, ranks, measured), hours, hours / max(1, ranks), bed
+            )
+        )
     return out
 
 
@@ -221,8 +268,9 @@ def _window(fid: Fidelity, run: RunSpec, bed: BedEstimate) -> dict | None:
     from .wheel_run import CHUNK_TIME, freeze_window
 
     wheel = _wheel(run)
-    return freeze_window(fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME,
-                         fid.start_x(wheel), bed.dims.length)
+    return freeze_window(
+        fid, wheel, abs(run.omega) * wheel.outer_radius, CHUNK_TIME, fid.start_x(wheel), bed.dims.length
+    )
 
 
 def resident_grains(fid: Fidelity, run: RunSpec, bed: BedEstimate, window: dict | None = _UNSET) -> int:
@@ -261,11 +309,15 @@ def busy_share(fid: Fidelity, run: RunSpec, bed: BedEstimate, ranks: int, window
 def source_line(measured: Measured = MEASURED) -> str:
     """Where the estimate comes from, for the output that shows it."""
     if measured.efficiency_2 is None:
-        scaling = ("parallel efficiency not measured on a quiet machine: taken as 100 %, so the core-hours "
-                   "at R >= 2 ranks are a lower bound")
+        scaling = (
+            "parallel efficiency not measured on a quiet machine: taken as 100 %, so the core-hours "
+            "at R >= 2 ranks are a lower bound"
+        )
     else:
         scaling = f"{100 * measured.efficiency_2:.0f} % parallel efficiency measured at 2 ranks, taken for any R >= 2"
-    return (f"estimate from {measured.psteps_per_cpu_s / 1e6:.3g} M particle-steps per CPU second on 1 rank, "
-            f"measured {measured.date} on {measured.machine} ({measured.scene}; the command: "
-            f"{measured.command}, docs/cluster.md); {scaling}; memory {measured.memory_base_mb:g} MB + "
-            f"{measured.memory_kb_per_grain:g} kB per grain per rank; your machine's speed differs")
+    return (
+        f"estimate from {measured.psteps_per_cpu_s / 1e6:.3g} M particle-steps per CPU second on 1 rank, "
+        f"measured {measured.date} on {measured.machine} ({measured.scene}; the command: "
+        f"{measured.command}, docs/cluster.md); {scaling}; memory {measured.memory_base_mb:g} MB + "
+        f"{measured.memory_kb_per_grain:g} kB per grain per rank; your machine's speed differs"
+    )

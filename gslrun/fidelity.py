@@ -65,7 +65,8 @@ class Fidelity:
     skin_factor: float = 0.4  # neighbour skin / mean radius
     settle_time: float = 0.4  # settling time at 9.81 m/s2 [s]; scaled by sqrt(9.81/g)
     settle_ke_per_grain: float = 1e-5  # settled when KE per grain < this * m g r
-    fill_fraction: float = 0.30  # insert/pack volume fraction (0.45 is not reached: LIGGGHTS inserts large grains first and drops the small ones)
+    # insert/pack volume fraction (0.45 is not reached: LIGGGHTS inserts large grains first and drops the small ones)
+    fill_fraction: float = 0.30
     # Softened grains are not scaled by the GSL: E/(rho g d) differs by alpha
     # between a target and its test.  With this switch on, E is taken at
     # stiffness_reference_gravity and scaled with g, so relative overlaps (and
@@ -136,8 +137,9 @@ class Fidelity:
     def youngs_ratio(self, gravity: float, material) -> float:
         """E under ``gravity`` over the E at which ``material``'s cohesion holds
         (what its cohesion scaling needs, Material.youngs_ratio)."""
-        return material.youngs_ratio(self.youngs_modulus_at(gravity),
-                                     self.youngs_modulus_at(material.reference_gravity))
+        return material.youngs_ratio(
+            self.youngs_modulus_at(gravity), self.youngs_modulus_at(material.reference_gravity)
+        )
 
     def rayleigh_time(self, grain_density: float, poisson_ratio: float, gravity: float | None = None) -> float:
         return rayleigh_time(self.min_radius, grain_density, self.youngs_modulus_at(gravity), poisson_ratio)
@@ -186,10 +188,10 @@ class Fidelity:
         """The fields a bed's settling can depend on (drive-only knobs left out, so they reuse beds)."""
         return {k: v for k, v in asdict(self).items() if k not in DRIVE_ONLY_FIELDS}
 
-    def with_changes(self, **changes) -> "Fidelity":
+    def with_changes(self, **changes) -> Fidelity:
         return replace(self, **changes)
 
-    def with_named_changes(self, changes: dict, where: str = "fidelity") -> "Fidelity":
+    def with_named_changes(self, changes: dict, where: str = "fidelity") -> Fidelity:
         """``with_changes`` for values read from a file or the command line.
 
         Each name must be a field and each value fit its annotation ("float",
@@ -281,5 +283,13 @@ def _field_value(name: str, value, annotation: str):
 
 
 # Read by the wheel deck only; changing them must not settle a new bed.
-DRIVE_ONLY_FIELDS = frozenset({"freeze_beyond", "park_far_field", "sink_settle_speed", "sink_settle_force",
-                               "sink_check_time", "sink_settle_checks"})
+DRIVE_ONLY_FIELDS = frozenset(
+    {
+        "freeze_beyond",
+        "park_far_field",
+        "sink_settle_speed",
+        "sink_settle_force",
+        "sink_check_time",
+        "sink_settle_checks",
+    }
+)

@@ -11,6 +11,7 @@ file is unlinked and a fresh one taken (the stale lock is taken over).
 Locks are re-entrant within one process: the CLI takes the lock before it
 plans a sweep, and the sweep it calls finds it already held.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -22,8 +23,8 @@ import os
 import stat
 import threading
 import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Callable, Iterator
 
 from . import procs
 from .errors import ConfigError, GslrunError
@@ -44,7 +45,8 @@ class FolderBusy(GslrunError):
         hint = ", or pass --wait to start when it does" if what == "sweep" else ""
         super().__init__(
             f"{self.folder} is in use by another {what} ({procs.describe(holder)}). "
-            f"Its finished runs are kept; wait for it to end{hint}.")
+            f"Its finished runs are kept; wait for it to end{hint}."
+        )
 
 
 _HELD: dict[Path, list] = {}  # lock path -> [fd, depth]
@@ -64,8 +66,13 @@ def holder(folder: Path) -> dict | None:
 
 
 @contextlib.contextmanager
-def hold(folder: Path, wait: bool = False, on_wait: Callable[[dict], None] | None = None,
-         poll_s: float = 0.5, what: str = "sweep") -> Iterator[None]:
+def hold(
+    folder: Path,
+    wait: bool = False,
+    on_wait: Callable[[dict], None] | None = None,
+    poll_s: float = 0.5,
+    what: str = "sweep",
+) -> Iterator[None]:
     """Hold ``folder``'s lock for the block; raise :class:`FolderBusy` or wait.
 
     ``what`` names the kind of writer (a sweep, a benchmark, a calibration) in the message.
@@ -123,8 +130,7 @@ def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str) -> int:
             if stale:
                 # the holder is dead, yet the lock is held: a child of it
                 # inherited the file. Take a fresh lock file over.
-                log.warning("taking over the lock of %s from %s, which is gone",
-                            path.parent, procs.describe(current))
+                log.warning("taking over the lock of %s from %s, which is gone", path.parent, procs.describe(current))
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(path)
                 os.close(fd)
@@ -142,8 +148,7 @@ def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str) -> int:
             continue
         previous = _read(fd)
         if previous and previous.get("pid") and not procs.alive(previous):
-            log.info("previous holder of %s (%s) is gone; lock taken over",
-                     path.parent, procs.describe(previous))
+            log.info("previous holder of %s (%s) is gone; lock taken over", path.parent, procs.describe(previous))
         _write(fd, procs.me())
         return fd
 
@@ -155,12 +160,14 @@ def _open(path: Path) -> int:
         fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC | os.O_NOFOLLOW | os.O_NONBLOCK, 0o644)
     except OSError as err:
         why = "it is a symbolic link" if err.errno == errno.ELOOP else err.strerror or str(err)
-        raise ConfigError(f"{path}: cannot open the output folder's lock file ({why}); "
-                          "remove it or choose another output folder") from None
+        raise ConfigError(
+            f"{path}: cannot open the output folder's lock file ({why}); remove it or choose another output folder"
+        ) from None
     if not stat.S_ISREG(os.fstat(fd).st_mode):
         os.close(fd)
-        raise ConfigError(f"{path}: the output folder's lock file is not a regular file; "
-                          "remove it or choose another output folder")
+        raise ConfigError(
+            f"{path}: the output folder's lock file is not a regular file; remove it or choose another output folder"
+        )
     return fd
 
 

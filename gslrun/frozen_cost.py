@@ -14,6 +14,7 @@ grains on average out of ``N``, costing ``C`` CPU s per step, then shows
 - ``frozen_cost_share = (C - c0 A) / (c0 (N - A))``: what one frozen grain
   costs as a share of an active one (0: free, 1: as dear).
 """
+
 from __future__ import annotations
 
 import math
@@ -38,8 +39,7 @@ def _layout(meta: dict) -> str:
 def frozen_cost_rows(scenes: list[list], unfrozen: list) -> list[dict]:
     """One row per scene (the nothing-frozen one first); each scene is the list of its runs."""
     done = [p for p in unfrozen if p.status == "ok"]
-    c0 = (statistics.median(_cpu_per_step(p.meta) / p.meta["particle_count"] for p in done)
-          if done else math.nan)
+    c0 = statistics.median(_cpu_per_step(p.meta) / p.meta["particle_count"] for p in done) if done else math.nan
     rows = []
     for runs in [unfrozen] + list(scenes):
         ok = [p for p in runs if p.status == "ok"]
@@ -52,17 +52,19 @@ def frozen_cost_rows(scenes: list[list], unfrozen: list) -> list[dict]:
             resident = statistics.mean(w.get("mean_resident_grains", n) for w in windows)
             per_step = [_cpu_per_step(p.meta) for p in ok]
             cost = statistics.median(per_step)
-            row.update({
-                "layout": _layout(ok[0].meta),
-                "grains": n,
-                "active_share": active / n,
-                "resident_share": resident / n,
-                "cpu_s_median": statistics.median(p.meta.get("solver_cpu_time_s") for p in ok),
-                "cpu_spread": (max(per_step) - min(per_step)) / cost,
-                "steps": _steps(ok[0].meta),
-                "us_per_active_grain_step": 1e6 * cost / active,
-                "cost_vs_active_only": cost / (c0 * active),
-                "frozen_cost_share": ((cost - c0 * active) / (c0 * (n - active))) if n > active else math.nan,
-            })
+            row.update(
+                {
+                    "layout": _layout(ok[0].meta),
+                    "grains": n,
+                    "active_share": active / n,
+                    "resident_share": resident / n,
+                    "cpu_s_median": statistics.median(p.meta.get("solver_cpu_time_s") for p in ok),
+                    "cpu_spread": (max(per_step) - min(per_step)) / cost,
+                    "steps": _steps(ok[0].meta),
+                    "us_per_active_grain_step": 1e6 * cost / active,
+                    "cost_vs_active_only": cost / (c0 * active),
+                    "frozen_cost_share": ((cost - c0 * active) / (c0 * (n - active))) if n > active else math.nan,
+                }
+            )
         rows.append(row)
     return rows

@@ -68,10 +68,12 @@ class WheelGeometry:
         if self.n_grousers and self.grouser_thickness * self.n_grousers >= math.pi * self.diameter:
             raise ConfigError(
                 f"n_grousers: {self.n_grousers} grousers {self.grouser_thickness * 1e3:g} mm thick do not fit "
-                f"around a rim of {math.pi * self.diameter * 1e3:.0f} mm")
+                f"around a rim of {math.pi * self.diameter * 1e3:.0f} mm"
+            )
         if self.grouser_height > self.diameter:
-            raise ConfigError(f"grouser_height: {self.grouser_height:g} m is taller than the rim's "
-                              f"diameter ({self.diameter:g} m)")
+            raise ConfigError(
+                f"grouser_height: {self.grouser_height:g} m is taller than the rim's diameter ({self.diameter:g} m)"
+            )
 
     @property
     def radius(self) -> float:
@@ -178,7 +180,7 @@ def wheel_triangles(geom: WheelGeometry, center=(0.0, 0.0, 0.0)) -> np.ndarray:
             et = np.array([-math.sin(phi), 0.0, math.cos(phi)])  # tangential
             ey = np.array([0.0, 1.0, 0.0])
 
-            def p(rad, tan, yy):
+            def p(rad, tan, yy, er=er, et=et, ey=ey):  # this grouser's frame, bound now
                 return rad * er + tan * et + yy * ey
 
             # corners: inner face first, then the tip face above it

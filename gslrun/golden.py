@@ -13,12 +13,12 @@ so an unchanged scene reproduces the record to the last digit; the tolerance
 only absorbs a different CPU's floating point, and is far below the spread
 across seeds that a real change of the scene shows.
 """
+
 from __future__ import annotations
 
 import json
 import math
 import subprocess
-from dataclasses import dataclass
 from pathlib import Path
 
 from . import keys, sweep
@@ -30,8 +30,7 @@ from .study import load_study
 FIGURES = ("s_mean", "h_mean", "P_mean", "Fz_mean")
 #: Allowed move per figure: absolute for slip (dimensionless) and sinkage (m),
 #: relative for power and normal force.
-TOLERANCE = {"s_mean": ("abs", 0.005), "h_mean": ("abs", 5e-4), "P_mean": ("rel", 0.05),
-             "Fz_mean": ("rel", 0.05)}
+TOLERANCE = {"s_mean": ("abs", 0.005), "h_mean": ("abs", 5e-4), "P_mean": ("rel", 0.05), "Fz_mean": ("rel", 0.05)}
 
 
 class ResultMoved(GslrunError):
@@ -71,8 +70,10 @@ def differences(now: dict, record: dict) -> list[str]:
     """What moved beyond the tolerance, one line per figure (empty: nothing)."""
     lines = []
     if record.get("scene_version") != keys.SCENE_VERSION:
-        lines.append(f"the record is of SCENE_VERSION {record.get('scene_version')}, the code's is "
-                     f"{keys.SCENE_VERSION}: record the golden study again with its reason")
+        lines.append(
+            f"the record is of SCENE_VERSION {record.get('scene_version')}, the code's is "
+            f"{keys.SCENE_VERSION}: record the golden study again with its reason"
+        )
     then = record["runs"]
     for label in sorted(set(then) | set(now)):
         if label not in now or label not in then:
@@ -93,9 +94,12 @@ def check(out: Path, jobs: int = 2) -> dict[str, dict[str, float]]:
     now = run(out, jobs)
     moved = differences(now, record)
     if moved:
-        raise ResultMoved("the golden study's results moved:\n  " + "\n  ".join(moved)
-                          + "\nIf the move is intended, bump SCENE_VERSION (gslrun/keys.py) and record the "
-                            "study again with its reason: make golden-record REASON=\"...\"")
+        raise ResultMoved(
+            "the golden study's results moved:\n  "
+            + "\n  ".join(moved)
+            + "\nIf the move is intended, bump SCENE_VERSION (gslrun/keys.py) and record the "
+            'study again with its reason: make golden-record REASON="..."'
+        )
     return now
 
 
@@ -104,11 +108,17 @@ def record(out: Path, reason: str, jobs: int = 2) -> dict:
     if not reason.strip():
         raise GslrunError("a golden record needs its reason (REASON=...)")
     try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                                cwd=study_path().parent, timeout=10).stdout.strip()
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=study_path().parent, timeout=10
+        ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         commit = ""
-    data = {"scene_version": keys.SCENE_VERSION, "reason": reason, "recorded_at": commit,
-            "tolerance": {k: list(v) for k, v in TOLERANCE.items()}, "runs": run(out, jobs)}
+    data = {
+        "scene_version": keys.SCENE_VERSION,
+        "reason": reason,
+        "recorded_at": commit,
+        "tolerance": {k: list(v) for k, v in TOLERANCE.items()},
+        "runs": run(out, jobs),
+    }
     record_path().write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
     return data

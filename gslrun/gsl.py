@@ -9,11 +9,12 @@ and the test's outputs map back as V = (alpha gamma)^-1/2 V', s = s',
 h = h'/gamma, P = alpha^-3/2 beta^-1 gamma^-1/2 P', t = (alpha/gamma)^1/2 t'.
 Forces keep F/(M g) and torques T/(M g D). No I/O here.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping
 
 from .errors import ConfigError
 
@@ -102,7 +103,7 @@ class ScalingFactors:
             object.__setattr__(self, name, _positive(name, getattr(self, name)))
 
     @classmethod
-    def earth_test(cls, target_gravity: float, beta: float = 1.0, gamma: float = 1.0) -> "ScalingFactors":
+    def earth_test(cls, target_gravity: float, beta: float = 1.0, gamma: float = 1.0) -> ScalingFactors:
         """Factors whose test runs under Earth gravity."""
         return cls(alpha=EARTH_GRAVITY / _positive("target gravity", target_gravity), beta=beta, gamma=gamma)
 
@@ -117,7 +118,7 @@ class ScalingFactors:
 
     @property
     def power(self) -> float:
-        return self.alpha ** -1.5 / self.beta * self.gamma ** -0.5
+        return self.alpha**-1.5 / self.beta * self.gamma**-0.5
 
     @property
     def time(self) -> float:
@@ -139,7 +140,7 @@ def predicting_condition(target: WheelCondition, factors: ScalingFactors) -> Whe
         gravity=a * target.gravity,
         mass=b * target.mass,
         diameter=c * target.diameter,
-        width=b * c ** -2 * target.width,
+        width=b * c**-2 * target.width,
         omega=(a / c) ** 0.5 * target.omega,
         theta=target.theta,
     )
@@ -156,7 +157,7 @@ def predicted_condition(test: WheelCondition, factors: ScalingFactors) -> WheelC
         gravity=test.gravity / a,
         mass=test.mass / b,
         diameter=test.diameter / c,
-        width=test.width * c ** 2 / b,
+        width=test.width * c**2 / b,
         omega=test.omega * (c / a) ** 0.5,
         theta=test.theta,
     )
@@ -176,9 +177,13 @@ class PredictingTest:
     times: dict[str, float] = field(default_factory=dict)
 
 
-def predicting_test(target: WheelCondition, factors: ScalingFactors, *,
-                    lengths: Mapping[str, float] | None = None,
-                    times: Mapping[str, float] | None = None) -> PredictingTest:
+def predicting_test(
+    target: WheelCondition,
+    factors: ScalingFactors,
+    *,
+    lengths: Mapping[str, float] | None = None,
+    times: Mapping[str, float] | None = None,
+) -> PredictingTest:
     """The whole scaling law in one step: the test that predicts ``target`` (Eq. 4).
 
     The condition is :func:`predicting_condition`'s (g, M, D, B, omega,
@@ -199,12 +204,15 @@ def predicting_test(target: WheelCondition, factors: ScalingFactors, *,
 #: multiplier. Slip is dimensionless and maps unchanged.
 OUTPUT_SCALE = {
     "t": "time",
-    "x": "length", "z": "length", "h": "length",
+    "x": "length",
+    "z": "length",
+    "h": "length",
     "V": "velocity",
     "s": None,
     "P": "power",
     "T": "torque",
-    "Fx": "force", "Fz": "force",
+    "Fx": "force",
+    "Fz": "force",
 }
 
 

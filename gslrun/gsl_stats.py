@@ -49,24 +49,35 @@ conditions; different seeds are (a seed is in every bed's key).
   conditions' batch-means variances of their means (a lower bound: it misses
   the packing), so that seeds that agree by luck do not pass for precise.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Hashable, Iterable
 from dataclasses import asdict, dataclass
 from functools import lru_cache
 from statistics import NormalDist
-from typing import Hashable, Iterable
 
 import numpy as np
 
-__all__ = ["LEVEL", "t_cdf", "t_ppf", "t_two_sided", "betainc", "ConditionInterval", "condition_interval",
-           "CommonBias", "common_bias"]
+__all__ = [
+    "LEVEL",
+    "t_cdf",
+    "t_ppf",
+    "t_two_sided",
+    "betainc",
+    "ConditionInterval",
+    "condition_interval",
+    "CommonBias",
+    "common_bias",
+]
 
 #: The confidence level of every interval reported (two-sided).
 LEVEL = 0.95
 
 
 # --- Student t, without scipy -------------------------------------------------------------------
+
 
 def _betacf(a: float, b: float, x: float) -> float:
     """Continued fraction of the incomplete beta (modified Lentz; Numerical Recipes 6.4)."""
@@ -101,8 +112,7 @@ def betainc(a: float, b: float, x: float) -> float:
         raise ValueError(f"betainc: need a, b > 0 and 0 <= x <= 1, got a={a}, b={b}, x={x}")
     if x == 0.0 or x == 1.0:
         return x
-    log_front = (math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
-                 + a * math.log(x) + b * math.log1p(-x))
+    log_front = math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)
     if x < (a + 1.0) / (a + b + 2.0):
         return math.exp(log_front) * _betacf(a, b, x) / a
     return 1.0 - math.exp(log_front) * _betacf(b, a, 1.0 - x) / b
@@ -141,10 +151,10 @@ def t_ppf(p: float, dof: float) -> float:
         return -t_ppf(1.0 - p, dof)
     z = NormalDist().inv_cdf(p)
     # Cornish-Fisher (Abramowitz & Stegun 26.7.5), good to a few digits already for dof >= 3
-    g1 = (z ** 3 + z) / 4
-    g2 = (5 * z ** 5 + 16 * z ** 3 + 3 * z) / 96
-    g3 = (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / 384
-    x = z + g1 / dof + g2 / dof ** 2 + g3 / dof ** 3
+    g1 = (z**3 + z) / 4
+    g2 = (5 * z**5 + 16 * z**3 + 3 * z) / 96
+    g3 = (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / 384
+    x = z + g1 / dof + g2 / dof**2 + g3 / dof**3
     lo, hi = 0.0, max(2 * x, 1.0)
     while t_cdf(hi, dof) < p:
         lo, hi = hi, 2 * hi
@@ -176,6 +186,7 @@ def t_two_sided(dof: float, level: float = LEVEL) -> float:
 
 # --- one condition --------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class ConditionInterval:
     """A condition's steady difference over its seeds and its t interval."""
@@ -203,8 +214,9 @@ class ConditionInterval:
         return {**asdict(self), "low": self.low, "high": self.high}
 
 
-def condition_interval(diffs: Iterable[float], within_se: Iterable[float] | None = None,
-                       level: float = LEVEL) -> ConditionInterval:
+def condition_interval(
+    diffs: Iterable[float], within_se: Iterable[float] | None = None, level: float = LEVEL
+) -> ConditionInterval:
     """The mean of a condition's seeds' differences with its Student t interval (n - 1 dof).
 
     ``within_se``: each seed's batch-means SE of its difference (optional);
@@ -220,10 +232,9 @@ def condition_interval(diffs: Iterable[float], within_se: Iterable[float] | None
     n = len(d)
     if n == 0:
         return ConditionInterval(0, math.nan, math.nan, math.nan, math.nan, math.nan, -1, math.nan, math.nan, level)
-    se_within = float(math.sqrt(np.sum(e ** 2)) / n) if len(e) and np.isfinite(e).all() else math.nan
+    se_within = float(math.sqrt(np.sum(e**2)) / n) if len(e) and np.isfinite(e).all() else math.nan
     if n == 1:
-        return ConditionInterval(1, float(d[0]), math.nan, se_within, se_within, math.nan, 0, math.nan, math.nan,
-                                 level)
+        return ConditionInterval(1, float(d[0]), math.nan, se_within, se_within, math.nan, 0, math.nan, math.nan, level)
     sd = float(d.std(ddof=1))
     se = sd / math.sqrt(n)
     used = max(se, se_within) if math.isfinite(se_within) else se
@@ -232,6 +243,7 @@ def condition_interval(diffs: Iterable[float], within_se: Iterable[float] | None
 
 
 # --- across conditions ----------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class CommonBias:
@@ -267,8 +279,9 @@ class CommonBias:
 
 def _empty_bias(conditions: int, seeds: int, common: int, left_out: int, level: float) -> CommonBias:
     nan = math.nan
-    return CommonBias(conditions, seeds, common, left_out, nan, nan, nan, max(common - 1, -1), nan, nan, nan, nan,
-                      nan, nan, level)
+    return CommonBias(
+        conditions, seeds, common, left_out, nan, nan, nan, max(common - 1, -1), nan, nan, nan, nan, nan, nan, level
+    )
 
 
 def common_bias(cells: Iterable[tuple], level: float = LEVEL) -> CommonBias:
@@ -321,13 +334,13 @@ def common_bias(cells: Iterable[tuple], level: float = LEVEL) -> CommonBias:
                 sa, sb = a.std(ddof=1), b.std(ddof=1)
                 if sa > 0 and sb > 0:
                     corr.append(c_ik / (sa * sb))
-    var_independent = float(np.trace(V)) / C ** 2
-    var = float(V.sum()) / C ** 2
+    var_independent = float(np.trace(V)) / C**2
+    var = float(V.sum()) / C**2
     if var <= 0:  # possible with few shared seeds and negative sample covariances: fall back
         var = var_independent
     floors = [np.sum(np.square(within[c])) / len(within[c]) ** 2 for c in kept_keys]
     if all(math.isfinite(f) for f in floors):
-        var = max(var, float(np.sum(floors)) / C ** 2)
+        var = max(var, float(np.sum(floors)) / C**2)
     dof = len(common) - 1
     t = t_two_sided(dof, level)
     se = math.sqrt(var)
@@ -339,5 +352,20 @@ def common_bias(cells: Iterable[tuple], level: float = LEVEL) -> CommonBias:
         spread, noise = math.sqrt(spread2), math.sqrt(noise2)
     else:
         spread = noise = scatter = math.nan
-    return CommonBias(C, len(all_seeds), len(common), left_out, bias, se, math.sqrt(var_independent), dof, t,
-                      t * se, spread, noise, scatter, float(np.mean(corr)) if corr else math.nan, level)
+    return CommonBias(
+        C,
+        len(all_seeds),
+        len(common),
+        left_out,
+        bias,
+        se,
+        math.sqrt(var_independent),
+        dof,
+        t,
+        t * se,
+        spread,
+        noise,
+        scatter,
+        float(np.mean(corr)) if corr else math.nan,
+        level,
+    )

@@ -7,6 +7,7 @@ a marker with a manifest vouches for exactly those bytes. A reader checks
 the bytes it reads against the manifest, so a file deleted, emptied, torn,
 halved or overwritten after the fact is named, never used.
 """
+
 from __future__ import annotations
 
 import hashlib

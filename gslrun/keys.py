@@ -20,6 +20,7 @@ A key of an older formula is carried to today's by ``gslrun store rekey``
 :data:`LEGACY_WHEEL_SCENES` / :data:`LEGACY_BED_CODES`: code states whose
 results were shown equal to a version of today's.
 """
+
 from __future__ import annotations
 
 import json
@@ -50,10 +51,26 @@ BED_SCHEMA = 2
 #: group: what the guard test hashes. Presets are not here: a run's key holds
 #: its preset's values.
 CODE_GROUPS: dict[str, tuple[str, ...]] = {
-    "scene": ("geometry.py", "bed.py", "bedcache.py", "wheel_run.py", "series.py", "fidelity.py",
-              "decks.py", "materials.py", "decomposition.py"),
-    "calibration": ("calibration/settings.py", "calibration/meshes.py", "calibration/bulk_density.py",
-                    "calibration/direct_shear.py", "calibration/runner.py", "decks.py", "materials.py"),
+    "scene": (
+        "geometry.py",
+        "bed.py",
+        "bedcache.py",
+        "wheel_run.py",
+        "series.py",
+        "fidelity.py",
+        "decks.py",
+        "materials.py",
+        "decomposition.py",
+    ),
+    "calibration": (
+        "calibration/settings.py",
+        "calibration/meshes.py",
+        "calibration/bulk_density.py",
+        "calibration/direct_shear.py",
+        "calibration/runner.py",
+        "decks.py",
+        "materials.py",
+    ),
 }
 VERSIONS = {"scene": "SCENE_VERSION", "calibration": "CALIBRATION_VERSION"}
 
@@ -61,9 +78,12 @@ VERSIONS = {"scene": "SCENE_VERSION", "calibration": "CALIBRATION_VERSION"}
 #: scene modules) whose runs equal runs of today's SCENE_VERSION, with why.
 LEGACY_WHEEL_SCENES: dict[str, tuple[int, str]] = {
     "40c218387d35f6bb": (1, "main at 1260aca, where the key policy began"),
-    "16244b204d52cd7d": (1, "f62c163, the 3.5 mm campaign's pin: its wheel deck renders as at 1260aca, "
-                            "and a bed settled there is byte-identical to one settled at 1260aca "
-                            "(docs/explanation/keys.md)"),
+    "16244b204d52cd7d": (
+        1,
+        "f62c163, the 3.5 mm campaign's pin: its wheel deck renders as at 1260aca, "
+        "and a bed settled there is byte-identical to one settled at 1260aca "
+        "(docs/explanation/keys.md)",
+    ),
 }
 #: Bed code hashes of the former bed key formula whose beds equal today's, with why.
 LEGACY_BED_CODES: dict[str, tuple[int, str]] = {
@@ -85,6 +105,7 @@ def template_texts(patterns: tuple[str, ...]) -> dict[str, str]:
 
 # ---- wheel runs ---------------------------------------------------------------
 
+
 def wheel_scene() -> str:
     """What every wheel run's key shares besides its inputs: the scene's templates and version."""
     return stable_hash({"templates": template_texts(WHEEL_TEMPLATES), "version": SCENE_VERSION})
@@ -93,15 +114,19 @@ def wheel_scene() -> str:
 def shared_wheel_inputs(material, fidelity, scene: str | None = None) -> dict[str, Any]:
     """The inputs all runs of one material and fidelity share (canonical: computed once per plan)."""
     # the cohesion goes with each run, as it acts at the run's gravity (wheel_run_inputs)
-    return canonical({"material": material.physics_besides_cohesion(),
-                      "fidelity": fidelity.to_dict(), "scene": scene or wheel_scene()})
+    return canonical(
+        {
+            "material": material.physics_besides_cohesion(),
+            "fidelity": fidelity.to_dict(),
+            "scene": scene or wheel_scene(),
+        }
+    )
 
 
 #: Fields of a wheel run that only a benchmark sets, with their defaults. A run
 #: at the defaults has no entry for them, so a benchmark point equal to a sweep's
 #: run has the sweep run's key.
-_RUN_EXTRAS = (("start_shift", 0.0), ("bed_length", None), ("max_lost_grains", None),
-               ("ke_blowup_factor", 100.0))
+_RUN_EXTRAS = (("start_shift", 0.0), ("bed_length", None), ("max_lost_grains", None), ("ke_blowup_factor", 100.0))
 _WHEEL_EXTRAS = (("rim_segments_per_grouser", 4),)
 
 
@@ -113,11 +138,20 @@ def wheel_run_inputs(spec, scene: str | None = None, shared: dict | None = None)
     """
     wheel = spec.wheel
     run: dict[str, Any] = {
-        "gravity": spec.gravity, "mass": wheel.mass, "diameter": wheel.diameter, "width": wheel.width,
-        "n_grousers": wheel.n_grousers, "grouser_height": wheel.grouser_height,
-        "grouser_thickness": wheel.grouser_thickness, "omega": spec.omega, "theta_deg": spec.theta_deg,
-        "sink_time": spec.sink_time, "drive_time": spec.drive_time, "output_interval": spec.output_interval,
-        "seed": spec.seed, "launch_slip": spec.launch_slip,
+        "gravity": spec.gravity,
+        "mass": wheel.mass,
+        "diameter": wheel.diameter,
+        "width": wheel.width,
+        "n_grousers": wheel.n_grousers,
+        "grouser_height": wheel.grouser_height,
+        "grouser_thickness": wheel.grouser_thickness,
+        "omega": spec.omega,
+        "theta_deg": spec.theta_deg,
+        "sink_time": spec.sink_time,
+        "drive_time": spec.drive_time,
+        "output_interval": spec.output_interval,
+        "seed": spec.seed,
+        "launch_slip": spec.launch_slip,
     }
     for owner, extras in ((spec, _RUN_EXTRAS), (wheel, _WHEEL_EXTRAS)):
         for name, default in extras:
@@ -137,6 +171,7 @@ def wheel_run_key(inputs: dict[str, Any]) -> str:
 
 
 # ---- beds ---------------------------------------------------------------------
+
 
 def bed_templates() -> str:
     """Hash of the templates a bed is made with: an edited deck settles anew."""
@@ -164,6 +199,7 @@ def bed_key(spec) -> str:
 
 # ---- calibration cases --------------------------------------------------------
 
+
 def calibration_templates() -> str:
     """Hash of the calibration decks' templates: an edited deck reruns its cases."""
     return stable_hash(template_texts(CALIBRATION_TEMPLATES))
@@ -176,6 +212,7 @@ def calibration_case_key(kind: str, identity: dict[str, Any]) -> tuple[str, dict
 
 
 # ---- the guard's code hashes --------------------------------------------------
+
 
 def code_hashes() -> dict[str, dict[str, Any]]:
     """Per code group, its version and the hash of its modules' code (comments,

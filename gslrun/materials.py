@@ -5,6 +5,7 @@ A material file (``studies/materials/*.yaml``) gives every value as
 :class:`Material` and the sources beside them, so reports can say which
 numbers were measured and which were assumed.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -26,6 +27,7 @@ ROLLING_MODELS = ("cdt", "epsd2", "none")
 
 
 # ---- the file's schema -----------------------------------------------------
+
 
 class _Strict(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid")
@@ -62,6 +64,7 @@ class SourcedFlag(_Strict):
 class _MeasuredCohesionFile(_Strict):
     """k_c that a shear at another gravity found to make the cohesion the soil's
     kind asks there, on one grain (mean radius, preset E at the reference gravity)."""
+
     gravity: Sourced
     particle_radius: Sourced
     youngs_modulus: Sourced
@@ -98,6 +101,7 @@ class _GrainFile(_Strict):
     """Soil-soil contact values calibrated at one grain other than the file's own:
     a grain (mean radius, preset Young's modulus at the reference gravity) on
     which the file's top-level values do not reproduce the targets."""
+
     particle_radius: Sourced
     youngs_modulus: Sourced
     sliding_friction: Sourced
@@ -123,9 +127,11 @@ class _MaterialFile(_Strict):
 
 
 #: Each number of a material file: its quantity (units.QUANTITIES) and where it may lie, in SI.
-_PAIR = {"restitution": ("dimensionless", "(0, 1]"),
-         "sliding_friction": ("dimensionless", "[0, 2]"),
-         "rolling_friction": ("dimensionless", "[0, 1]")}
+_PAIR = {
+    "restitution": ("dimensionless", "(0, 1]"),
+    "sliding_friction": ("dimensionless", "[0, 2]"),
+    "rolling_friction": ("dimensionless", "[0, 1]"),
+}
 FIELDS: dict[str, tuple[str, str]] = {
     "grain_density": ("density", "[100, 30000]"),
     "poisson_ratio": ("dimensionless", "(0, 0.5)"),
@@ -157,11 +163,11 @@ MEASURED_COHESION_FIELDS: dict[str, tuple[str, str]] = {
     "energy_density": ("energy_density", "[0, 1e7]"),
 }
 #: calibrate --search's parameters (SI, no units) and where their bounds may lie.
-SEARCH_BOUNDS = {"sliding_friction": "[0, 2]", "rolling_friction": "[0, 1]",
-                 "cohesion_energy_density": "[0, 1e7]"}
+SEARCH_BOUNDS = {"sliding_friction": "[0, 2]", "rolling_friction": "[0, 1]", "cohesion_energy_density": "[0, 1e7]"}
 
 
 # ---- the values the code uses ------------------------------------------------
+
 
 @dataclass(frozen=True)
 class ContactPair:
@@ -190,6 +196,7 @@ def _same_grain(radius_a: float, youngs_a: float, radius_b: float, youngs_b: flo
 @dataclass(frozen=True)
 class GrainCalibration:
     """Contact values of one grain (a ``grains:`` entry), in SI."""
+
     particle_radius: float
     youngs_modulus: float
     sliding_friction: float
@@ -207,6 +214,7 @@ class MeasuredCohesion:
     """A ``cohesion.measured_at`` entry in SI: the k_c that makes the soil's
     kind of cohesion (c ~ g, or c fixed) at ``gravity``, on one grain at the E
     it was measured with."""
+
     gravity: float
     particle_radius: float
     youngs_modulus: float  # the grain's preset E at the reference gravity
@@ -253,7 +261,7 @@ class Material:
     cohesion_measurements: tuple[MeasuredCohesion, ...] = field(default=(), compare=False, hash=False)
     cohesion_measured_here: tuple[MeasuredCohesion, ...] = ()
 
-    def for_grain(self, particle_radius: float, youngs_modulus: float) -> "Material":
+    def for_grain(self, particle_radius: float, youngs_modulus: float) -> Material:
         """The soil on a scene of this grain (mean radius, preset E at the reference gravity).
 
         A ``grains:`` entry for exactly that grain replaces the soil-soil
@@ -267,16 +275,24 @@ class Material:
         here = tuple(m for m in self.cohesion_measurements if m.matches_grain(particle_radius, youngs_modulus))
         entry = self.calibrated_grain(particle_radius, youngs_modulus)
         if entry is None:
-            return self if here == self.cohesion_measured_here else dataclasses.replace(self, cohesion_measured_here=here)
+            return (
+                self if here == self.cohesion_measured_here else dataclasses.replace(self, cohesion_measured_here=here)
+            )
         # the entry's field names, as the file's top-level fields
-        named = {"sliding_friction": "soil_soil.sliding_friction", "rolling_friction": "soil_soil.rolling_friction",
-                 "cohesion_energy_density": "cohesion.energy_density"}
+        named = {
+            "sliding_friction": "soil_soil.sliding_friction",
+            "rolling_friction": "soil_soil.rolling_friction",
+            "cohesion_energy_density": "cohesion.energy_density",
+        }
         sources = {**self.sources, **{named[k]: v for k, v in entry.sources.items() if k in named}}
-        picked = self.with_contact(sliding_friction=entry.sliding_friction, rolling_friction=entry.rolling_friction,
-                                   cohesion_energy_density=entry.cohesion_energy_density)
+        picked = self.with_contact(
+            sliding_friction=entry.sliding_friction,
+            rolling_friction=entry.rolling_friction,
+            cohesion_energy_density=entry.cohesion_energy_density,
+        )
         return dataclasses.replace(picked, sources=sources, grains=(), cohesion_measured_here=here)
 
-    def for_fidelity(self, fidelity) -> "Material":
+    def for_fidelity(self, fidelity) -> Material:
         """:meth:`for_grain` of a fidelity preset's grain: its mean radius and its E at the reference gravity."""
         return self.for_grain(fidelity.particle_radius, fidelity.youngs_modulus_at(self.reference_gravity))
 
@@ -327,7 +343,8 @@ class Material:
         if self.measured_cohesion(gravity, youngs_ratio) is not None:
             return gravity / self.reference_gravity if self.cohesion_scales_with_gravity else 1.0
         return self._energy_density_ratio(gravity, youngs_ratio) * _contact_area_ratio(
-            gravity / self.reference_gravity, youngs_ratio)
+            gravity / self.reference_gravity, youngs_ratio
+        )
 
     def measured_cohesion(self, gravity: float, youngs_ratio: float = 1.0) -> MeasuredCohesion | None:
         """The ``measured_at`` entry that sets k_c under ``gravity`` on this scene's grain, if any:
@@ -336,15 +353,18 @@ class Material:
         for m in self.cohesion_measured_here:
             # the run's E: youngs_ratio times the E at which k_c holds (the grain's own, unless the file names one)
             run_e = youngs_ratio * (self.cohesion_reference_youngs_modulus or m.youngs_modulus)
-            if (math.isclose(m.gravity, gravity, rel_tol=1e-6) and m.scales_with_gravity == self.cohesion_scales_with_gravity
-                    and math.isclose(run_e, m.acting_youngs_modulus(self.reference_gravity), rel_tol=1e-6)):
+            if (
+                math.isclose(m.gravity, gravity, rel_tol=1e-6)
+                and m.scales_with_gravity == self.cohesion_scales_with_gravity
+                and math.isclose(run_e, m.acting_youngs_modulus(self.reference_gravity), rel_tol=1e-6)
+            ):
                 return m
         return None
 
     def _energy_density_ratio(self, gravity: float, youngs_ratio: float) -> float:
         g_ratio = gravity / self.reference_gravity
         if self.cohesion_gravity_exponent is not None:
-            return g_ratio ** self.cohesion_gravity_exponent
+            return g_ratio**self.cohesion_gravity_exponent
         measured = self.measured_cohesion(gravity, youngs_ratio)
         if measured is not None and self.cohesion_energy_density > 0:  # the wall's k_c follows by the same factor
             return measured.energy_density / self.cohesion_energy_density
@@ -369,9 +389,15 @@ class Material:
             data.pop("cohesion_reference_youngs_modulus")  # absent before the option: cases keep their keys
         return data
 
-    _COHESION_FIELDS = ("cohesion_energy_density", "wall_cohesion_energy_density",
-                        "cohesion_scales_with_gravity", "reference_gravity", "cohesion_gravity_exponent",
-                        "cohesion_reference_youngs_modulus", "cohesion_measured_here")
+    _COHESION_FIELDS = (
+        "cohesion_energy_density",
+        "wall_cohesion_energy_density",
+        "cohesion_scales_with_gravity",
+        "reference_gravity",
+        "cohesion_gravity_exponent",
+        "cohesion_reference_youngs_modulus",
+        "cohesion_measured_here",
+    )
 
     def physics_besides_cohesion(self) -> dict[str, Any]:
         """:meth:`physics` without the cohesion fields: what runs at every gravity share."""
@@ -386,10 +412,12 @@ class Material:
         A soil whose cohesion scales with g and one whose cohesion is fixed are
         the same soil at the reference gravity, so their Earth runs share a key.
         """
-        return {"cohesion_energy_density_at_g": self.cohesion_at(gravity, youngs_ratio),
-                "wall_cohesion_energy_density_at_g": self.wall_cohesion_at(gravity, youngs_ratio)}
+        return {
+            "cohesion_energy_density_at_g": self.cohesion_at(gravity, youngs_ratio),
+            "wall_cohesion_energy_density_at_g": self.wall_cohesion_at(gravity, youngs_ratio),
+        }
 
-    def as_poured(self) -> "Material":
+    def as_poured(self) -> Material:
         """The soil as it is poured and settled: without cohesion if it acts only after the pour.
 
         Decks that pour (the mould, the shear fill, the wheel bed) take this;
@@ -398,14 +426,25 @@ class Material:
         if not self.cohesion_after_pour:
             return self
         # no cohesion: how it would scale no longer matters, so every variant pours one bed
-        return dataclasses.replace(self, cohesion_energy_density=0.0, wall_cohesion_energy_density=0.0,
-                                   cohesion_after_pour=False, cohesion_scales_with_gravity=True,
-                                   reference_gravity=9.81, cohesion_gravity_exponent=None,
-                                   cohesion_reference_youngs_modulus=None, cohesion_measured_here=())
+        return dataclasses.replace(
+            self,
+            cohesion_energy_density=0.0,
+            wall_cohesion_energy_density=0.0,
+            cohesion_after_pour=False,
+            cohesion_scales_with_gravity=True,
+            reference_gravity=9.81,
+            cohesion_gravity_exponent=None,
+            cohesion_reference_youngs_modulus=None,
+            cohesion_measured_here=(),
+        )
 
-    def with_contact(self, *, sliding_friction: float | None = None,
-                     rolling_friction: float | None = None,
-                     cohesion_energy_density: float | None = None) -> "Material":
+    def with_contact(
+        self,
+        *,
+        sliding_friction: float | None = None,
+        rolling_friction: float | None = None,
+        cohesion_energy_density: float | None = None,
+    ) -> Material:
         """A copy with soil-soil contact parameters changed (for calibration)."""
         pair = self.soil_soil
         if sliding_friction is not None:
@@ -444,33 +483,37 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
         return value
 
     values = {}
-    for field, (quantity, interval) in FIELDS.items():
+    for name, (quantity, interval) in FIELDS.items():
         item = m
-        for part in field.split("."):
+        for part in name.split("."):
             item = getattr(item, part)
         if item is not None:
-            values[field] = si(field, item, quantity, interval)
+            values[name] = si(name, item, quantity, interval)
     targets = {}
     for key, item in m.targets.items():
         if key not in TARGETS:
             problems.append(f"targets.{key}: unknown target; the calibration matches {', '.join(TARGETS)}")
             continue
         quantity, interval = TARGETS[key]
-        targets[key] = Target(si(f"targets.{key}", item, quantity, interval),
-                              units.QUANTITIES[quantity][0], item.source, item.state)
+        targets[key] = Target(
+            si(f"targets.{key}", item, quantity, interval), units.QUANTITIES[quantity][0], item.source, item.state
+        )
     bulk, grain = targets.get("min_bulk_density"), values.get("grain_density")
     if bulk is not None and grain is not None and bulk.value >= grain:
-        problems.append("targets.min_bulk_density.value: must be below grain_density "
-                        f"({bulk.value:g} >= {grain:g} kg/m3)")
+        problems.append(
+            f"targets.min_bulk_density.value: must be below grain_density ({bulk.value:g} >= {grain:g} kg/m3)"
+        )
     if m.rolling_model.value not in ROLLING_MODELS:
-        problems.append(f"rolling_model.value: must be one of {', '.join(ROLLING_MODELS)}, "
-                        f"got {m.rolling_model.value!r}")
+        problems.append(
+            f"rolling_model.value: must be one of {', '.join(ROLLING_MODELS)}, got {m.rolling_model.value!r}"
+        )
     for key, (low, high) in m.search_bounds.items():
         if key not in SEARCH_BOUNDS:
             problems.append(f"search_bounds.{key}: unknown parameter; choose from {', '.join(SEARCH_BOUNDS)}")
         elif not (within(low, SEARCH_BOUNDS[key]) and within(high, SEARCH_BOUNDS[key])):
-            problems.append(f"search_bounds.{key}: both bounds must lie in {SEARCH_BOUNDS[key]}, "
-                            f"got [{low:g}, {high:g}]")
+            problems.append(
+                f"search_bounds.{key}: both bounds must lie in {SEARCH_BOUNDS[key]}, got [{low:g}, {high:g}]"
+            )
         elif not low <= high:
             problems.append(f"search_bounds.{key}: lower bound above upper bound")
     seen: list[tuple[float, float]] = []
@@ -479,28 +522,39 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
             values[f"grains[{i}].{name}"] = si(f"grains[{i}].{name}", getattr(entry, name), quantity, interval)
         grain = (values[f"grains[{i}].particle_radius"], values[f"grains[{i}].youngs_modulus"])
         if any(_same_grain(*grain, r, e) for r, e in seen):
-            problems.append(f"grains[{i}]: a second entry for the grain of radius {grain[0]:g} m "
-                            f"and E {grain[1]:g} Pa; give each grain once")
+            problems.append(
+                f"grains[{i}]: a second entry for the grain of radius {grain[0]:g} m "
+                f"and E {grain[1]:g} Pa; give each grain once"
+            )
         seen.append(grain)
     points: list[tuple[float, float, float, bool]] = []
     for i, entry in enumerate(m.cohesion.measured_at):
         where = f"cohesion.measured_at[{i}]"
         for name, (quantity, interval) in MEASURED_COHESION_FIELDS.items():
             values[f"{where}.{name}"] = si(f"{where}.{name}", getattr(entry, name), quantity, interval)
-        point = (values[f"{where}.gravity"], values[f"{where}.particle_radius"],
-                 values[f"{where}.youngs_modulus"], (entry.scales_with_gravity, entry.stiffness_scales_with_gravity))
+        point = (
+            values[f"{where}.gravity"],
+            values[f"{where}.particle_radius"],
+            values[f"{where}.youngs_modulus"],
+            (entry.scales_with_gravity, entry.stiffness_scales_with_gravity),
+        )
         reference = values.get("cohesion.reference_gravity")
         if reference is not None and math.isclose(point[0], reference, rel_tol=1e-6):
-            problems.append(f"{where}.gravity: the reference gravity, where cohesion.energy_density holds; "
-                            "give another gravity")
-        if any(math.isclose(point[0], q[0], rel_tol=1e-6) and _same_grain(*point[1:3], *q[1:3]) and point[3] == q[3]
-               for q in points):
-            problems.append(f"{where}: a second entry for this gravity, grain, kind of cohesion and of stiffness; "
-                            "give each once")
+            problems.append(
+                f"{where}.gravity: the reference gravity, where cohesion.energy_density holds; give another gravity"
+            )
+        if any(
+            math.isclose(point[0], q[0], rel_tol=1e-6) and _same_grain(*point[1:3], *q[1:3]) and point[3] == q[3]
+            for q in points
+        ):
+            problems.append(
+                f"{where}: a second entry for this gravity, grain, kind of cohesion and of stiffness; give each once"
+            )
         points.append(point)
     if m.cohesion.measured_at and m.cohesion.gravity_exponent is not None:
-        problems.append("cohesion.measured_at: a prescribed cohesion.gravity_exponent sets k_c at every gravity; "
-                        "drop one of them")
+        problems.append(
+            "cohesion.measured_at: a prescribed cohesion.gravity_exponent sets k_c at every gravity; drop one of them"
+        )
     if m.cohesion.measured_at and values.get("cohesion.energy_density", 1.0) <= 0:
         problems.append("cohesion.measured_at: the soil has no cohesion (cohesion.energy_density 0) to carry")
     if problems:
@@ -536,9 +590,12 @@ def load_material(path: Path) -> Material:
     exponent = parsed.cohesion.gravity_exponent
     youngs = parsed.cohesion.reference_youngs_modulus
     from .errors import ConfigError
+
     if exponent is not None and not parsed.cohesion.scales_with_gravity:
-        raise ConfigError(f"{path}: cohesion.gravity_exponent: a prescribed k_c ~ g^n scales with gravity; "
-                          "drop it, or set cohesion.scales_with_gravity: true")
+        raise ConfigError(
+            f"{path}: cohesion.gravity_exponent: a prescribed k_c ~ g^n scales with gravity; "
+            "drop it, or set cohesion.scales_with_gravity: true"
+        )
     if after_pour:
         sources["cohesion.after_pour"] = after_pour.source
     return Material(
@@ -553,23 +610,30 @@ def load_material(path: Path) -> Material:
         cohesion_scales_with_gravity=parsed.cohesion.scales_with_gravity,
         reference_gravity=take("cohesion.reference_gravity", parsed.cohesion.reference_gravity),
         cohesion_after_pour=after_pour.value if after_pour else False,
-        cohesion_gravity_exponent=(take("cohesion.gravity_exponent", exponent)
-                                   if exponent is not None else None),
-        cohesion_reference_youngs_modulus=(take("cohesion.reference_youngs_modulus", youngs)
-                                           if youngs is not None else None),
+        cohesion_gravity_exponent=(take("cohesion.gravity_exponent", exponent) if exponent is not None else None),
+        cohesion_reference_youngs_modulus=(
+            take("cohesion.reference_youngs_modulus", youngs) if youngs is not None else None
+        ),
         targets=targets,
         search_bounds={k: (float(a), float(b)) for k, (a, b) in parsed.search_bounds.items()},
         sources=sources,
-        grains=tuple(GrainCalibration(
-            **{name: values[f"grains[{i}].{name}"] for name in GRAIN_FIELDS},
-            sources={name: getattr(entry, name).source for name in GRAIN_FIELDS},
-            provenance=entry.provenance) for i, entry in enumerate(parsed.grains)),
-        cohesion_measurements=tuple(MeasuredCohesion(
-            **{name: values[f"cohesion.measured_at[{i}].{name}"] for name in MEASURED_COHESION_FIELDS},
-            scales_with_gravity=entry.scales_with_gravity,
-            stiffness_scales_with_gravity=entry.stiffness_scales_with_gravity,
-            sources={name: getattr(entry, name).source for name in MEASURED_COHESION_FIELDS})
-            for i, entry in enumerate(parsed.cohesion.measured_at)),
+        grains=tuple(
+            GrainCalibration(
+                **{name: values[f"grains[{i}].{name}"] for name in GRAIN_FIELDS},
+                sources={name: getattr(entry, name).source for name in GRAIN_FIELDS},
+                provenance=entry.provenance,
+            )
+            for i, entry in enumerate(parsed.grains)
+        ),
+        cohesion_measurements=tuple(
+            MeasuredCohesion(
+                **{name: values[f"cohesion.measured_at[{i}].{name}"] for name in MEASURED_COHESION_FIELDS},
+                scales_with_gravity=entry.scales_with_gravity,
+                stiffness_scales_with_gravity=entry.stiffness_scales_with_gravity,
+                sources={name: getattr(entry, name).source for name in MEASURED_COHESION_FIELDS},
+            )
+            for i, entry in enumerate(parsed.cohesion.measured_at)
+        ),
     )
 
 
@@ -604,17 +668,35 @@ def material_to_dict(m: Material, provenance: dict[str, Any] | None = None) -> d
             "scales_with_gravity": m.cohesion_scales_with_gravity,
             "reference_gravity": s("cohesion.reference_gravity", m.reference_gravity, "m/s2"),
             **({"after_pour": s("cohesion.after_pour", True)} if m.cohesion_after_pour else {}),
-            **({"gravity_exponent": s("cohesion.gravity_exponent", m.cohesion_gravity_exponent)}
-               if m.cohesion_gravity_exponent is not None else {}),
-            **({"reference_youngs_modulus": s("cohesion.reference_youngs_modulus",
-                                              m.cohesion_reference_youngs_modulus, "Pa")}
-               if m.cohesion_reference_youngs_modulus is not None else {}),
-            **({"measured_at": [measured_cohesion_to_dict(c) for c in m.cohesion_measurements]}
-               if m.cohesion_measurements else {}),
+            **(
+                {"gravity_exponent": s("cohesion.gravity_exponent", m.cohesion_gravity_exponent)}
+                if m.cohesion_gravity_exponent is not None
+                else {}
+            ),
+            **(
+                {
+                    "reference_youngs_modulus": s(
+                        "cohesion.reference_youngs_modulus", m.cohesion_reference_youngs_modulus, "Pa"
+                    )
+                }
+                if m.cohesion_reference_youngs_modulus is not None
+                else {}
+            ),
+            **(
+                {"measured_at": [measured_cohesion_to_dict(c) for c in m.cohesion_measurements]}
+                if m.cohesion_measurements
+                else {}
+            ),
         },
-        "targets": {k: {"value": t.value, **({"unit": t.unit} if t.unit else {}),
-                        **({"state": t.state} if t.state else {}), "source": t.source}
-                    for k, t in m.targets.items()},
+        "targets": {
+            k: {
+                "value": t.value,
+                **({"unit": t.unit} if t.unit else {}),
+                **({"state": t.state} if t.state else {}),
+                "source": t.source,
+            }
+            for k, t in m.targets.items()
+        },
         "search_bounds": {k: list(v) for k, v in m.search_bounds.items()},
     }
     if m.grains:
@@ -628,8 +710,13 @@ def grain_to_dict(g: GrainCalibration) -> dict[str, Any]:
     """The file form of one ``grains:`` entry (SI units)."""
     unit = {"particle_radius": "m", "youngs_modulus": "Pa", "cohesion_energy_density": "J/m3"}
     data: dict[str, Any] = {
-        name: {"value": getattr(g, name), **({"unit": unit[name]} if name in unit else {}),
-               "source": g.sources.get(name, "assumed")} for name in GRAIN_FIELDS}
+        name: {
+            "value": getattr(g, name),
+            **({"unit": unit[name]} if name in unit else {}),
+            "source": g.sources.get(name, "assumed"),
+        }
+        for name in GRAIN_FIELDS
+    }
     if g.provenance:
         data["provenance"] = g.provenance
     return data
@@ -638,8 +725,10 @@ def grain_to_dict(g: GrainCalibration) -> dict[str, Any]:
 def measured_cohesion_to_dict(c: MeasuredCohesion) -> dict[str, Any]:
     """The file form of one ``cohesion.measured_at`` entry (SI units)."""
     unit = {"gravity": "m/s2", "particle_radius": "m", "youngs_modulus": "Pa", "energy_density": "J/m3"}
-    data: dict[str, Any] = {name: {"value": getattr(c, name), "unit": unit[name],
-                                   "source": c.sources.get(name, "assumed")} for name in MEASURED_COHESION_FIELDS}
+    data: dict[str, Any] = {
+        name: {"value": getattr(c, name), "unit": unit[name], "source": c.sources.get(name, "assumed")}
+        for name in MEASURED_COHESION_FIELDS
+    }
     data["scales_with_gravity"] = c.scales_with_gravity
     if c.stiffness_scales_with_gravity:
         data["stiffness_scales_with_gravity"] = True
@@ -653,8 +742,7 @@ def dump_material(m: Material, path: Path, provenance: dict[str, Any] | None = N
     path = Path(path)
     if path.exists():
         raise ConfigError(f"{path}: exists already; a material file is never overwritten")
-    text = yaml.dump(material_to_dict(m, provenance), Dumper=_PlainDumper, sort_keys=False,
-                     allow_unicode=True)
+    text = yaml.dump(material_to_dict(m, provenance), Dumper=_PlainDumper, sort_keys=False, allow_unicode=True)
     atomic_write_text(path, text)
 
 

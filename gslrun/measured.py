@@ -20,6 +20,7 @@ The format (docs/how-to/predict-from-a-test.md; ``gslrun predict --help``):
 Pure: text in, a :class:`MeasuredTest` out (or a :class:`ConfigError` that
 names the line and column); :func:`format_measured` writes the same format.
 """
+
 from __future__ import annotations
 
 import csv
@@ -80,7 +81,7 @@ def read_measured(path: Path) -> MeasuredTest:
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as err:
-        line = data[:err.start].count(b"\n") + 1
+        line = data[: err.start].count(b"\n") + 1
         raise ConfigError(f"{path}: line {line}: not UTF-8 text (byte {err.start})") from None
     return parse_measured(text, str(path))
 
@@ -108,21 +109,25 @@ def parse_measured(text: str, source: str = "<measured test>") -> MeasuredTest:
     known, ignored, file_units = _read_header(header, where)
     left_out = f" (left out as unknown: {', '.join(ignored)})" if ignored else ""
     if "t" not in known:
-        raise ConfigError(f"{where}: no time column: name one 't' or 'time' (s, since driving started)"
-                          + left_out)
+        raise ConfigError(f"{where}: no time column: name one 't' or 'time' (s, since driving started)" + left_out)
     if len(known) < 2:
-        raise ConfigError(f"{where}: no output column: give one or more of {', '.join(OUTPUTS)} "
-                          "(V speed, s slip, h sinkage, P power, T torque)" + left_out)
+        raise ConfigError(
+            f"{where}: no output column: give one or more of {', '.join(OUTPUTS)} "
+            "(V speed, s slip, h sinkage, P power, T torque)" + left_out
+        )
     data = rows[1:]
     if len(data) < MIN_ROWS:
-        raise ConfigError(f"{source}: {len(data)} data row(s) after the header on line {header_line}; "
-                          f"a series needs at least {MIN_ROWS}")
+        raise ConfigError(
+            f"{source}: {len(data)} data row(s) after the header on line {header_line}; "
+            f"a series needs at least {MIN_ROWS}"
+        )
     values: dict[str, list[float]] = {name: [] for name in known}
     previous: tuple[int, str, float] | None = None  # the last row's line, time cell and time in s
     for number, cells in data:
         if len(cells) != len(header):
-            raise ConfigError(f"{source}: line {number}: {len(cells)} cell(s), the header on line "
-                              f"{header_line} has {len(header)}")
+            raise ConfigError(
+                f"{source}: line {number}: {len(cells)} cell(s), the header on line {header_line} has {len(header)}"
+            )
         for name, (index, factor) in known.items():
             label = f"{source}: line {number}, column {index + 1} ({header[index]})"
             value = _number(cells[index], label) * factor
@@ -134,8 +139,10 @@ def parse_measured(text: str, source: str = "<measured test>") -> MeasuredTest:
         if t < 0:
             raise ConfigError(f"{t_label}: negative time {t_cell}; t is the time since the wheel started driving")
         if previous is not None and t <= previous[2]:
-            raise ConfigError(f"{t_label}: time {t_cell} does not come after {previous[1]} on line "
-                              f"{previous[0]}; the rows must be in increasing time")
+            raise ConfigError(
+                f"{t_label}: time {t_cell} does not come after {previous[1]} on line "
+                f"{previous[0]}; the rows must be in increasing time"
+            )
         previous = (number, t_cell, t)
     order = [name for name in COLUMNS if name in known]
     series = pd.DataFrame({name: values[name] for name in order})

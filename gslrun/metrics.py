@@ -7,6 +7,7 @@ run's time grid; steady values come from the one steady window of
 series reached steady state, and the noise of its steady mean, come from
 :mod:`gslrun.steady`.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -18,9 +19,23 @@ import pandas as pd
 from . import gsl, steady
 from .series import STEADY_FRACTION, steady_window
 
-__all__ = ["METRICS", "UNITS", "STEADY_FRACTION", "map_to_target", "interpolate_onto", "pitch_average",
-           "rmse", "steady_mean", "grouser_pitch_time", "compare_series", "seed_spread", "seed_mean",
-           "steady_difference", "difference_over_seeds", "PRECISION_SE"]
+__all__ = [
+    "METRICS",
+    "UNITS",
+    "STEADY_FRACTION",
+    "map_to_target",
+    "interpolate_onto",
+    "pitch_average",
+    "rmse",
+    "steady_mean",
+    "grouser_pitch_time",
+    "compare_series",
+    "seed_spread",
+    "seed_mean",
+    "steady_difference",
+    "difference_over_seeds",
+    "PRECISION_SE",
+]
 
 METRICS = ("s", "h", "P", "V")
 UNITS = {"s": "-", "h": "m", "P": "W", "V": "m/s", "T": "N m"}
@@ -83,8 +98,7 @@ def grouser_pitch_time(n_grousers: int, omega: float) -> float:
     return 2 * math.pi / (n_grousers * omega) if n_grousers else 0.0
 
 
-def compare_series(target: pd.DataFrame, prediction: pd.DataFrame, pitch_s: float,
-                   metrics=METRICS) -> list[dict]:
+def compare_series(target: pd.DataFrame, prediction: pd.DataFrame, pitch_s: float, metrics=METRICS) -> list[dict]:
     """Errors of ``prediction`` (already in target units) against ``target``, per metric.
 
     ``metrics``: the columns compared (both frames have them); a measured
@@ -102,30 +116,34 @@ def compare_series(target: pd.DataFrame, prediction: pd.DataFrame, pitch_s: floa
         scale = float(np.nanmax(np.abs(target[metric].to_numpy(float)))) or 1.0
         state_t = steady.steady_state(target["t"], target[metric], pitch_s, metric)
         state_p = steady.steady_state(on_grid["t"], on_grid[metric], pitch_s, metric)
-        rows.append({
-            "metric": metric,
-            "unit": UNITS[metric],
-            "rmse_raw": rmse(target[metric], on_grid[metric]),
-            "rmse_pitch_avg": rmse(smooth_target[metric], smooth_pred[metric]),
-            "steady_target": steady_t,
-            "steady_predicted": steady_p,
-            "steady_diff": steady_p - steady_t,
-            # batch-means standard errors of the steady means (gslrun.steady); the
-            # two runs are independent, so their variances add
-            "steady_target_se": state_t.se,
-            "steady_predicted_se": state_p.se,
-            "steady_diff_se": math.hypot(state_t.se, state_p.se),
-            "target_steady": state_t.steady,
-            "predicted_steady": state_p.steady,
-            "target_t_steady": state_t.t_steady,
-            "predicted_t_steady": state_p.t_steady,
-            "signal_max_abs": scale,
-            "coverage": coverage,
-        })
+        rows.append(
+            {
+                "metric": metric,
+                "unit": UNITS[metric],
+                "rmse_raw": rmse(target[metric], on_grid[metric]),
+                "rmse_pitch_avg": rmse(smooth_target[metric], smooth_pred[metric]),
+                "steady_target": steady_t,
+                "steady_predicted": steady_p,
+                "steady_diff": steady_p - steady_t,
+                # batch-means standard errors of the steady means (gslrun.steady); the
+                # two runs are independent, so their variances add
+                "steady_target_se": state_t.se,
+                "steady_predicted_se": state_p.se,
+                "steady_diff_se": math.hypot(state_t.se, state_p.se),
+                "target_steady": state_t.steady,
+                "predicted_steady": state_p.steady,
+                "target_t_steady": state_t.t_steady,
+                "predicted_t_steady": state_p.t_steady,
+                "signal_max_abs": scale,
+                "coverage": coverage,
+            }
+        )
     return rows
 
 
-def steady_difference(target: pd.DataFrame, prediction: pd.DataFrame, metric: str, pitch_s: float) -> tuple[float, float]:
+def steady_difference(
+    target: pd.DataFrame, prediction: pd.DataFrame, metric: str, pitch_s: float
+) -> tuple[float, float]:
     """Steady ``metric`` of ``prediction`` (in target units) minus the target's, and its batch-means SE.
 
     The same numbers as :func:`compare_series`'s ``steady_diff`` and
@@ -163,11 +181,16 @@ def difference_over_seeds(diffs, within_se) -> dict:
     n = len(d)
     if n == 0:
         return {"n": 0, "mean": math.nan, "se": math.nan, "se_within": math.nan, "half_width": math.nan}
-    se_within = float(math.sqrt(np.sum(e ** 2)) / n) if np.isfinite(e).all() else math.nan
+    se_within = float(math.sqrt(np.sum(e**2)) / n) if np.isfinite(e).all() else math.nan
     se = float(d.std(ddof=1) / math.sqrt(n)) if n >= 2 else se_within
     both = [v for v in (se, se_within) if math.isfinite(v)]
-    return {"n": n, "mean": float(d.mean()), "se": se, "se_within": se_within,
-            "half_width": PRECISION_SE * max(both) if both else math.nan}
+    return {
+        "n": n,
+        "mean": float(d.mean()),
+        "se": se,
+        "se_within": se_within,
+        "half_width": PRECISION_SE * max(both) if both else math.nan,
+    }
 
 
 def seed_spread(targets: list[pd.DataFrame], pitch_s: float) -> dict[str, dict[str, float]]:

@@ -4,6 +4,7 @@ Typer (click) ranges let NaN through (every comparison with NaN is false)
 and cannot say "finite"; these callbacks refuse such values with the
 option's name, as a usage error (exit 2).
 """
+
 from __future__ import annotations
 
 import math

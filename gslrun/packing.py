@@ -13,8 +13,9 @@ import numpy as np
 import pandas as pd
 
 
-def core_bulk_density(atoms: pd.DataFrame, box: tuple[float, float, float, float, float, float],
-                      margin: float) -> dict[str, float]:
+def core_bulk_density(
+    atoms: pd.DataFrame, box: tuple[float, float, float, float, float, float], margin: float
+) -> dict[str, float]:
     """Bulk density [kg/m3] of the grains whose centres lie in ``box`` shrunk by ``margin``.
 
     ``box`` is (xlo, xhi, ylo, yhi, zlo, ztop). Counting whole grains by their
@@ -35,8 +36,7 @@ def core_bulk_density(atoms: pd.DataFrame, box: tuple[float, float, float, float
     mass = float(np.sum(rho * math.pi / 6.0 * d**3))
     volume = float(np.prod(hi - lo))
     solid = float(np.sum(math.pi / 6.0 * d**3)) / volume
-    return {"bulk_density": mass / volume, "solid_fraction": solid, "grains": int(inside.sum()),
-            "volume": volume}
+    return {"bulk_density": mass / volume, "solid_fraction": solid, "grains": int(inside.sum()), "volume": volume}
 
 
 __all__ = ["core_bulk_density"]

@@ -7,6 +7,7 @@ and the cost estimate (``gslrun sweep --dry-run``) read it from here.
 
 The preset table (:mod:`gslrun.presets`) lists the ``paper`` preset built here.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -46,7 +47,8 @@ PAPER = Fidelity(
     name="paper",
     particle_radius=PAPER_GRAIN_DIAMETER / 2,
     polydispersity=0.1,  # assumed: as every preset (radii r(1-p), r, r(1+p)); the paper gives one size
-    youngs_modulus=2e7,  # assumed: the 7 mm scene's (the reference preset until 2026-12-23); the paper's Table 2 is not in our copy
+    # assumed: the 7 mm scene's (the reference preset until 2026-12-23); the paper's Table 2 is not in our copy
+    youngs_modulus=2e7,
     rayleigh_fraction=0.15,  # as the 7 mm scene (dt / t_R of the smallest grain)
     bed_width_factor=round(PAPER_BOX.width / _WHEEL.width, 9),  # 0.2 m / 0.08 m
     bed_depth_factor=round(PAPER_BOX.depth / _WHEEL.diameter, 9),  # 0.3 m / 0.15 m
@@ -61,8 +63,7 @@ PAPER = Fidelity(
 )
 
 
-def segment(length: float, depth: float, width: float | None = None,
-            settle_time: float | None = None) -> Fidelity:
+def segment(length: float, depth: float, width: float | None = None, settle_time: float | None = None) -> Fidelity:
     """A piece of the paper scene: its grain, stiffness and time step on a shorter, shallower bed.
 
     For smoke tests and throughput measurements, never for results. The bed
@@ -79,7 +80,6 @@ def segment(length: float, depth: float, width: float | None = None,
         "min_bed_length_factor": length / wheel.diameter,
         "bed_depth_factor": depth / wheel.diameter,
         "bed_width_factor": (PAPER_BOX.width if width is None else width) / wheel.width,
-        "settle_time": settle_time if settle_time is not None
-        else PAPER.settle_time * (depth / PAPER_BOX.depth) ** 0.5,
+        "settle_time": settle_time if settle_time is not None else PAPER.settle_time * (depth / PAPER_BOX.depth) ** 0.5,
     }
     return PAPER.with_named_changes(changes, where="paper segment").with_changes(name="paper-segment")

@@ -1,4 +1,5 @@
 """Figures of a comparison, in the spirit of the paper's Figs. 3 and 4, and of the benchmark."""
+
 from __future__ import annotations
 
 import math
@@ -30,7 +31,7 @@ METHOD_TITLES = {
 
 def method_title(method: str) -> str:
     if method.startswith("gsl_g"):  # study.scaled_wheel_name
-        return f"GSL prediction from an Earth test of a wheel scaled by gamma = {method[len('gsl_g'):]}"
+        return f"GSL prediction from an Earth test of a wheel scaled by gamma = {method[len('gsl_g') :]}"
     return METHOD_TITLES.get(method, method)
 
 
@@ -52,9 +53,17 @@ def write_figures(study, table: pd.DataFrame, series, folder: Path) -> list[Path
     return paths
 
 
-def single_run_figures(name: str, target_gravity: float, method: str, omega: float, theta_deg: float,
-                       target: pd.DataFrame | None, prediction: pd.DataFrame, table: pd.DataFrame,
-                       folder: Path) -> list[Path]:
+def single_run_figures(
+    name: str,
+    target_gravity: float,
+    method: str,
+    omega: float,
+    theta_deg: float,
+    target: pd.DataFrame | None,
+    prediction: pd.DataFrame,
+    table: pd.DataFrame,
+    folder: Path,
+) -> list[Path]:
     """The figures of :func:`write_figures` for one prediction (``gslrun predict``).
 
     ``target`` is the direct run to compare with, or None: then the time
@@ -70,20 +79,31 @@ def _timeseries_figure(name, target_gravity, method, omega, items, folder: Path)
     """Panels of METRICS (rows) per slope (columns); items are (theta_deg, target or None, prediction)."""
     items = sorted(items, key=lambda x: x[0])
     ncols = len(items)
-    fig, axes = plt.subplots(len(METRICS), ncols, figsize=(3.2 * ncols + 1, 2.3 * len(METRICS)),
-                             sharex="col", squeeze=False)
+    fig, axes = plt.subplots(
+        len(METRICS), ncols, figsize=(3.2 * ncols + 1, 2.3 * len(METRICS)), sharex="col", squeeze=False
+    )
     for j, (theta_deg, target, prediction) in enumerate(items):
         for i, metric in enumerate(METRICS):
             ax = axes[i][j]
             if target is not None and metric in target:
-                ax.plot(target["t"], target[metric] * SCALE[metric], color="tab:red", lw=1.2,
-                        label=f"direct run, g={target_gravity:.3g} m/s$^2$")
+                ax.plot(
+                    target["t"],
+                    target[metric] * SCALE[metric],
+                    color="tab:red",
+                    lw=1.2,
+                    label=f"direct run, g={target_gravity:.3g} m/s$^2$",
+                )
             if metric in prediction:
-                ax.plot(prediction["t"], prediction[metric] * SCALE[metric], color="black", lw=1.0,
-                        ls="--", label="prediction")
+                ax.plot(
+                    prediction["t"],
+                    prediction[metric] * SCALE[metric],
+                    color="black",
+                    lw=1.0,
+                    ls="--",
+                    label="prediction",
+                )
             else:
-                ax.text(0.5, 0.5, "not measured", transform=ax.transAxes, ha="center", va="center",
-                        color="grey")
+                ax.text(0.5, 0.5, "not measured", transform=ax.transAxes, ha="center", va="center", color="grey")
             if i == 0:
                 ax.set_title(f"$\\theta$ = {theta_deg:+g}$^\\circ$")
             if j == 0:
@@ -117,10 +137,8 @@ def _rmse_figure(name, method, rows: pd.DataFrame, folder: Path) -> Path:
             avg = per["rmse_pitch_avg"].mean().reindex(thetas) * SCALE[metric]
             raw = per["rmse_raw"].mean().reindex(thetas) * SCALE[metric]
             pos = x + (n - (len(omegas) - 1) / 2) * width
-            ax.bar(pos, raw, width, color=f"C{n}", alpha=0.3,
-                   label=f"raw, $\\omega$={_omega_label(omega)}")
-            ax.bar(pos, avg, width * 0.6, color=f"C{n}",
-                   label=f"pitch-averaged, $\\omega$={_omega_label(omega)}")
+            ax.bar(pos, raw, width, color=f"C{n}", alpha=0.3, label=f"raw, $\\omega$={_omega_label(omega)}")
+            ax.bar(pos, avg, width * 0.6, color=f"C{n}", label=f"pitch-averaged, $\\omega$={_omega_label(omega)}")
         ax.set_xticks(x, [f"{t:+g}" for t in thetas])
         ax.set_xlabel("slope $\\theta$ [deg]")
         ax.set_ylabel("RMSE of " + LABELS[metric])
@@ -143,8 +161,13 @@ def pareto_figure(rows: list[dict], path: Path, title: str) -> Path:
     for cond, sub in df.groupby("condition"):
         ax.scatter(sub["cpu_s"], 100 * sub["error"], label=f"{cond} condition", s=28)
     for _, r in df.iterrows():
-        ax.annotate(r["variant"].split(" ", 1)[-1], (r["cpu_s"], 100 * r["error"]), fontsize=6,
-                    xytext=(3, 2), textcoords="offset points")
+        ax.annotate(
+            r["variant"].split(" ", 1)[-1],
+            (r["cpu_s"], 100 * r["error"]),
+            fontsize=6,
+            xytext=(3, 2),
+            textcoords="offset points",
+        )
     ax.step(front["cpu_s"], 100 * front["error"], where="post", color="black", lw=1, label="Pareto front")
     ax.set_xscale("log")
     ax.set_xlabel("solver CPU time of the wheel run [s] (log)")

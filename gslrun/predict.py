@@ -11,6 +11,7 @@ target given, its RMSE and steady differences as well),
 ``rmse_gsl.png``; plus ``prediction.csv``, the predicted series in the
 measured format.
 """
+
 from __future__ import annotations
 
 import math
@@ -29,8 +30,20 @@ from .workspace import atomic_write_text
 METHOD = "gsl"
 #: The test's wheel unless told: the one default wheel (gslrun.geometry.WheelGeometry).
 DEFAULT_WHEEL = {name: getattr(WheelGeometry(), name) for name in ("mass", "diameter", "width", "n_grousers")}
-TABLE_COLUMNS = ["method", "omega", "theta_deg", "metric", "unit", "rmse_raw", "rmse_pitch_avg", "steady_target",
-                 "steady_predicted", "steady_diff", "signal_max_abs", "coverage"]
+TABLE_COLUMNS = [
+    "method",
+    "omega",
+    "theta_deg",
+    "metric",
+    "unit",
+    "rmse_raw",
+    "rmse_pitch_avg",
+    "steady_target",
+    "steady_predicted",
+    "steady_diff",
+    "signal_max_abs",
+    "coverage",
+]
 
 
 @dataclass(frozen=True)
@@ -54,11 +67,20 @@ class PredictionReport:
     measured: measured.MeasuredTest
 
 
-def setup_from_options(*, target: str | float | None = None, gravity: str | float | None = None,
-                       alpha: float | None = None, beta: float | None = None, gamma: float | None = None,
-                       mass: float | None = None, diameter: float | None = None, width: float | None = None,
-                       n_grousers: int | None = None, omega: str | float | None = None,
-                       theta_deg: float | None = None) -> Setup:
+def setup_from_options(
+    *,
+    target: str | float | None = None,
+    gravity: str | float | None = None,
+    alpha: float | None = None,
+    beta: float | None = None,
+    gamma: float | None = None,
+    mass: float | None = None,
+    diameter: float | None = None,
+    width: float | None = None,
+    n_grousers: int | None = None,
+    omega: str | float | None = None,
+    theta_deg: float | None = None,
+) -> Setup:
     """The setup from command-line values; None takes the default.
 
     Target gravity: the Moon unless told. The test's gravity is Earth's
@@ -74,20 +96,32 @@ def setup_from_options(*, target: str | float | None = None, gravity: str | floa
     if alpha is None:
         alpha = g_test / g_target
     elif not math.isclose(alpha * g_target, g_test, rel_tol=1e-6):
-        raise ConfigError(f"--alpha {alpha:g} and --gravity {g_test:g} m/s2 disagree: alpha is the test's gravity "
-                          f"over the target's ({g_target:.4g} m/s2), here {g_test / g_target:.6g}; give one of them")
+        raise ConfigError(
+            f"--alpha {alpha:g} and --gravity {g_test:g} m/s2 disagree: alpha is the test's gravity "
+            f"over the target's ({g_target:.4g} m/s2), here {g_test / g_target:.6g}; give one of them"
+        )
     try:
-        given = (("--alpha", alpha), ("--beta", 1.0 if beta is None else beta),
-                 ("--gamma", 1.0 if gamma is None else gamma))
+        given = (
+            ("--alpha", alpha),
+            ("--beta", 1.0 if beta is None else beta),
+            ("--gamma", 1.0 if gamma is None else gamma),
+        )
         factors = gsl.ScalingFactors(*(gsl.check_factor(flag, value) for flag, value in given))
     except gsl.ScalingError as err:
         raise ConfigError(str(err)) from None
     if omega is None:
         raise ConfigError("--omega: give the test's angular velocity (rad/s, or a multiple of pi such as '2 pi')")
-    wheel = {**DEFAULT_WHEEL, **{k: v for k, v in (("mass", mass), ("diameter", diameter), ("width", width),
-                                                    ("n_grousers", n_grousers)) if v is not None}}
-    test = _condition(g_test, wheel["mass"], wheel["diameter"], wheel["width"], omega,
-                      0.0 if theta_deg is None else theta_deg)
+    wheel = {
+        **DEFAULT_WHEEL,
+        **{
+            k: v
+            for k, v in (("mass", mass), ("diameter", diameter), ("width", width), ("n_grousers", n_grousers))
+            if v is not None
+        },
+    }
+    test = _condition(
+        g_test, wheel["mass"], wheel["diameter"], wheel["width"], omega, 0.0 if theta_deg is None else theta_deg
+    )
     return Setup(factors, test, _predicted(test, factors), int(wheel["n_grousers"]), "options")
 
 
@@ -103,8 +137,10 @@ def setup_from_study(study, *, omega: str | float | None = None, theta_deg: floa
     tests = {case.condition: case.tests[METHOD] for case in study.cases}
     if omega is None and len(tests) > 1:
         listed = ", ".join(sorted({f"{spec.omega:.6g}" for spec in tests.values()}))
-        raise ConfigError(f"--omega: {study.path} has {len(tests)} conditions; give the test's --omega "
-                          f"(rad/s; its GSL tests run at {listed}) and --theta")
+        raise ConfigError(
+            f"--omega: {study.path} has {len(tests)} conditions; give the test's --omega "
+            f"(rad/s; its GSL tests run at {listed}) and --theta"
+        )
     case = study.cases[0]
     spec = case.tests[METHOD]
     if omega is None and theta_deg is None:  # the study's own condition, its target exactly as it ran
@@ -112,8 +148,7 @@ def setup_from_study(study, *, omega: str | float | None = None, theta_deg: floa
     omega_value = spec.omega if omega is None else omega
     theta = (spec.theta_deg if len(tests) == 1 else 0.0) if theta_deg is None else theta_deg
     test = _condition(spec.gravity, spec.mass, spec.diameter, spec.width, omega_value, theta)
-    return Setup(method.factors, test, _predicted(test, method.factors), spec.n_grousers,
-                 str(study.path))
+    return Setup(method.factors, test, _predicted(test, method.factors), spec.n_grousers, str(study.path))
 
 
 def _predicted(test: gsl.WheelCondition, factors: gsl.ScalingFactors) -> gsl.WheelCondition:
@@ -121,8 +156,10 @@ def _predicted(test: gsl.WheelCondition, factors: gsl.ScalingFactors) -> gsl.Whe
     try:
         return gsl.predicted_condition(test, factors)
     except (gsl.ScalingError, OverflowError, ZeroDivisionError) as err:
-        raise ConfigError(f"--alpha/--beta/--gamma ({factors.alpha:g}, {factors.beta:g}, {factors.gamma:g}): "
-                          f"the target this test predicts is out of range: {err}") from None
+        raise ConfigError(
+            f"--alpha/--beta/--gamma ({factors.alpha:g}, {factors.beta:g}, {factors.gamma:g}): "
+            f"the target this test predicts is out of range: {err}"
+        ) from None
 
 
 def _condition(gravity, mass, diameter, width, omega, theta_deg) -> gsl.WheelCondition:
@@ -148,15 +185,18 @@ def prediction_table(setup: Setup, prediction: pd.DataFrame, target: pd.DataFram
     head = {"method": METHOD, "omega": setup.target.omega, "theta_deg": setup.target.theta_deg}
     outputs = [m for m in (*METRICS, "T") if m in prediction]
     if target is None:
-        rows = [{**head, "metric": m, "unit": UNITS[m], "steady_predicted": steady_mean(prediction, m)}
-                for m in outputs]
+        rows = [
+            {**head, "metric": m, "unit": UNITS[m], "steady_predicted": steady_mean(prediction, m)} for m in outputs
+        ]
     else:
         # no common instant: every error would be nan, a report that says nothing
         lo, hi = max(prediction["t"].min(), target["t"].min()), min(prediction["t"].max(), target["t"].max())
         if not lo < hi:
-            raise ConfigError(f"--against: the direct run's time ({target['t'].min():g} to {target['t'].max():g} s) "
-                              f"and the prediction's ({prediction['t'].min():g} to {prediction['t'].max():g} s, "
-                              "on the target's clock) do not overlap")
+            raise ConfigError(
+                f"--against: the direct run's time ({target['t'].min():g} to {target['t'].max():g} s) "
+                f"and the prediction's ({prediction['t'].min():g} to {prediction['t'].max():g} s, "
+                "on the target's clock) do not overlap"
+            )
         common = [m for m in outputs if m in target]
         if not common:
             raise ConfigError(f"--against: the direct run has none of the predicted outputs ({', '.join(outputs)})")
@@ -165,8 +205,9 @@ def prediction_table(setup: Setup, prediction: pd.DataFrame, target: pd.DataFram
     return pd.DataFrame(rows).reindex(columns=TABLE_COLUMNS)
 
 
-def predict_file(path: Path, setup: Setup, folder: Path, against: Path | None = None,
-                 plots: bool = True) -> PredictionReport:
+def predict_file(
+    path: Path, setup: Setup, folder: Path, against: Path | None = None, plots: bool = True
+) -> PredictionReport:
     """Read the measured test (and the direct run), map it, write the report in ``folder``.
 
     Every file is read and checked before anything is written: a refused
@@ -181,8 +222,9 @@ def predict_file(path: Path, setup: Setup, folder: Path, against: Path | None = 
     for column in prediction.columns:  # finite in the file, finite mapped: else a silent inf/nan report
         if not np.isfinite(prediction[column].to_numpy(float)).all():
             scale = gsl.output_factor(column, setup.factors) if column in gsl.OUTPUT_SCALE else 1.0
-            raise ConfigError(f"{path}: column {column}: a value overflows once mapped to the target "
-                              f"(scale factor {scale:g})")
+            raise ConfigError(
+                f"{path}: column {column}: a value overflows once mapped to the target (scale factor {scale:g})"
+            )
     table = prediction_table(setup, prediction, direct.series if direct else None)
     figures: list[Path] = []
     try:
@@ -193,9 +235,17 @@ def predict_file(path: Path, setup: Setup, folder: Path, against: Path | None = 
         if plots:
             from . import plots as plots_mod
 
-            figures = plots_mod.single_run_figures(Path(test.source).stem, setup.target.gravity, METHOD,
-                                                   setup.target.omega, setup.target.theta_deg,
-                                                   direct.series if direct else None, prediction, table, folder)
+            figures = plots_mod.single_run_figures(
+                Path(test.source).stem,
+                setup.target.gravity,
+                METHOD,
+                setup.target.omega,
+                setup.target.theta_deg,
+                direct.series if direct else None,
+                prediction,
+                table,
+                folder,
+            )
     except OSError as err:
         raise ConfigError(f"--out {folder}: cannot write the report: {err.strerror or err}") from None
     return PredictionReport(folder, setup, prediction, table, figures, test)
@@ -203,24 +253,38 @@ def predict_file(path: Path, setup: Setup, folder: Path, against: Path | None = 
 
 def _provenance(test: measured.MeasuredTest, setup: Setup) -> list[str]:
     f = setup.factors
-    return [f"predicted by gslrun predict from {test.source} (GSL, Eq. 4: alpha {f.alpha:.6g}, beta {f.beta:.6g}, "
-            f"gamma {f.gamma:.6g}, from {setup.origin})",
-            f"target: {_describe(setup.target)}", f"test: {_describe(setup.test)}"]
+    return [
+        f"predicted by gslrun predict from {test.source} (GSL, Eq. 4: alpha {f.alpha:.6g}, beta {f.beta:.6g}, "
+        f"gamma {f.gamma:.6g}, from {setup.origin})",
+        f"target: {_describe(setup.target)}",
+        f"test: {_describe(setup.test)}",
+    ]
 
 
 def _describe(c: gsl.WheelCondition) -> str:
-    return (f"g {c.gravity:.6g} m/s2, M {c.mass:.6g} kg, D {c.diameter:.6g} m, B {c.width:.6g} m, "
-            f"omega {c.omega:.6g} rad/s, theta {c.theta_deg:+.6g} deg")
+    return (
+        f"g {c.gravity:.6g} m/s2, M {c.mass:.6g} kg, D {c.diameter:.6g} m, B {c.width:.6g} m, "
+        f"omega {c.omega:.6g} rad/s, theta {c.theta_deg:+.6g} deg"
+    )
 
 
-def markdown_report(test: measured.MeasuredTest, setup: Setup, table: pd.DataFrame,
-                    direct: measured.MeasuredTest | None) -> str:
+def markdown_report(
+    test: measured.MeasuredTest, setup: Setup, table: pd.DataFrame, direct: measured.MeasuredTest | None
+) -> str:
     f = setup.factors
-    conditions = pd.DataFrame([
-        {"": name, "unit": unit, "test": getattr(setup.test, attr), "target": getattr(setup.target, attr)}
-        for name, unit, attr in (("gravity g", "m/s2", "gravity"), ("mass M", "kg", "mass"),
-                                 ("diameter D", "m", "diameter"), ("width B", "m", "width"),
-                                 ("omega", "rad/s", "omega"), ("theta", "deg", "theta_deg"))])
+    conditions = pd.DataFrame(
+        [
+            {"": name, "unit": unit, "test": getattr(setup.test, attr), "target": getattr(setup.target, attr)}
+            for name, unit, attr in (
+                ("gravity g", "m/s2", "gravity"),
+                ("mass M", "kg", "mass"),
+                ("diameter D", "m", "diameter"),
+                ("width B", "m", "width"),
+                ("omega", "rad/s", "omega"),
+                ("theta", "deg", "theta_deg"),
+            )
+        ]
+    )
     lines = [
         f"# {Path(test.source).stem}: GSL prediction from a measured test",
         "",
@@ -236,9 +300,12 @@ def markdown_report(test: measured.MeasuredTest, setup: Setup, table: pd.DataFra
         lines += ["No direct run at the target was given (`--against`): the prediction's steady values only.", ""]
         cols = ["metric", "unit", "steady_predicted"]
     else:
-        lines += [f"Compared with the direct run `{direct.source}` on its time grid. `rmse_raw` compares the "
-                  "series as they are; `rmse_pitch_avg` both after a centred moving average over one grouser "
-                  "pitch, 2 pi / (N omega).", ""]
+        lines += [
+            f"Compared with the direct run `{direct.source}` on its time grid. `rmse_raw` compares the "
+            "series as they are; `rmse_pitch_avg` both after a centred moving average over one grouser "
+            "pitch, 2 pi / (N omega).",
+            "",
+        ]
         cols = ["metric", "unit", "rmse_raw", "rmse_pitch_avg", "steady_target", "steady_predicted", "steady_diff"]
     lines += tables.markdown(table, cols)
     if test.ignored:
@@ -247,6 +314,7 @@ def markdown_report(test: measured.MeasuredTest, setup: Setup, table: pd.DataFra
 
 
 # ---- a study's run as a measured test ------------------------------------------
+
 
 def export_run(study, label: str) -> str:
     """The finished run ``label`` of ``study`` (as `gslrun sweep` names it) in the measured format.
@@ -261,8 +329,7 @@ def export_run(study, label: str) -> str:
     if label not in by_label:
         names = list(by_label)
         more = f", ... ({len(names)} runs)" if len(names) > 12 else ""
-        raise ConfigError(f"--run {label!r}: no such run in {study.path}; its runs are: "
-                          f"{', '.join(names[:12])}{more}")
+        raise ConfigError(f"--run {label!r}: no such run in {study.path}; its runs are: {', '.join(names[:12])}{more}")
     spec = by_label[label]
     state = sweep.locate(study)[spec]
     if state.status != sweep.Status.REUSED:
@@ -273,7 +340,9 @@ def export_run(study, label: str) -> str:
     except (integrity.DamagedFile, ParseError) as err:
         raise ConfigError(f"--run {label!r} [{state.key}]: damaged: {err}; `gslrun sweep` runs it again") from None
     columns = [c for c in measured.COLUMNS if c in series.columns]
-    comments = [f"run {label!r} [{state.key}] of study {study.name} ({study.path}), exported by gslrun export",
-                f"condition: {_describe(spec.condition)}; {spec.n_grousers} grousers",
-                f"fidelity preset {study.fidelity.name}, seed {spec.seed}; t is the time since driving started"]
+    comments = [
+        f"run {label!r} [{state.key}] of study {study.name} ({study.path}), exported by gslrun export",
+        f"condition: {_describe(spec.condition)}; {spec.n_grousers} grousers",
+        f"fidelity preset {study.fidelity.name}, seed {spec.seed}; t is the time since driving started",
+    ]
     return measured.format_measured(series[columns], comments)

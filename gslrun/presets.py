@@ -5,6 +5,7 @@ The ``paper`` preset's values are built in :mod:`gslrun.paper_scene` from the
 paper's own box and grain. A run's key holds its own preset's values
 (:mod:`gslrun.keys`), so an edit to one preset re-keys that preset's runs only.
 """
+
 from __future__ import annotations
 
 from dataclasses import replace

@@ -5,6 +5,7 @@ of that pid (``/proc/<pid>/stat`` field 22), so a pid the kernel has reused
 for another process does not pass for the owner. Twenty lines of /proc
 reading; psutil would add a compiled dependency for the same two facts.
 """
+
 from __future__ import annotations
 
 import os
@@ -21,7 +22,7 @@ def start_ticks(pid: int) -> int | None:
     except OSError:
         return None
     try:
-        return int(stat[stat.rindex(")") + 2:].split()[19])
+        return int(stat[stat.rindex(")") + 2 :].split()[19])
     except (ValueError, IndexError):
         return None
 
@@ -67,6 +68,6 @@ def alive(owner: dict) -> bool:
 
 
 def describe(owner: dict) -> str:
-    return (f"pid {owner.get('pid', '?')} on {owner.get('host', '?')}, "
-            f"started {owner.get('started', '?')}"
-            + (f" ({owner['command']})" if owner.get("command") else ""))
+    return f"pid {owner.get('pid', '?')} on {owner.get('host', '?')}, started {owner.get('started', '?')}" + (
+        f" ({owner['command']})" if owner.get("command") else ""
+    )

@@ -17,6 +17,7 @@ and named in the report:
 A crash part-way leaves a folder whose record names its old key: the store
 then calls it damaged and runs it again; nothing wrong is ever believed.
 """
+
 from __future__ import annotations
 
 import json
@@ -42,14 +43,16 @@ class RekeyReport:
     current: list[str] = field(default_factory=list)
     left: list[tuple[str, str]] = field(default_factory=list)
 
-    def merge(self, other: "RekeyReport") -> None:
+    def merge(self, other: RekeyReport) -> None:
         self.moved += other.moved
         self.current += other.current
         self.left += other.left
 
     def lines(self) -> list[str]:
-        out = [f"{len(self.moved)} moved to today's keys, {len(self.current)} already current, "
-               f"{len(self.left)} left as they were"]
+        out = [
+            f"{len(self.moved)} moved to today's keys, {len(self.current)} already current, "
+            f"{len(self.left)} left as they were"
+        ]
         out += [f"  left {where}: {why}" for where, why in self.left]
         return out
 
@@ -68,6 +71,7 @@ def rekey(folder: Path) -> RekeyReport:
 
 
 # ---- wheel runs ---------------------------------------------------------------
+
 
 def rekey_runs(root: Path) -> RekeyReport:
     """Move the verified wheel runs of the store at ``root`` to today's keys (under its lock)."""
@@ -112,8 +116,10 @@ def _run_verdict(store: CaseStore, key: str, scene: str):
         return "current"
     legacy = keys.LEGACY_WHEEL_SCENES.get(inputs["scene"])
     if legacy is None or legacy[0] != keys.SCENE_VERSION:
-        return (f"made by scene {inputs['scene']}, which gslrun.keys does not list as giving "
-                f"version {keys.SCENE_VERSION}'s results")
+        return (
+            f"made by scene {inputs['scene']}, which gslrun.keys does not list as giving "
+            f"version {keys.SCENE_VERSION}'s results"
+        )
     new_inputs = {**inputs, "scene": scene}
     new_key = keys.wheel_run_key(new_inputs)
     return new_key, {"key": new_key, "label": spec.get("label"), **new_inputs}
@@ -129,11 +135,12 @@ def _move_run(store: CaseStore, old: str, new: str, spec: dict) -> None:
 
 # ---- beds ---------------------------------------------------------------------
 
+
 def rekey_beds(cache: Path) -> RekeyReport:
     """Move the verified beds of the bed cache ``cache`` to today's keys."""
     report = RekeyReport()
     for folder in sorted(p for p in Path(cache).glob("bed-*") if p.is_dir()):
-        old = folder.name[len("bed-"):]
+        old = folder.name[len("bed-") :]
         where = str(folder)
         with bedcache.key_lock(Path(cache) / f".bed-{old}.lock"):
             verdict = _bed_verdict(folder, old)
@@ -167,8 +174,10 @@ def _bed_verdict(folder: Path, key: str):
         return "current" if inputs.get("decks") == keys.bed_templates() else "made with other bed templates"
     legacy = keys.LEGACY_BED_CODES.get(str(inputs.get("code")))
     if legacy is None or legacy[0] != keys.SCENE_VERSION:
-        return (f"made by bed code {inputs.get('code')}, which gslrun.keys does not list as giving "
-                f"version {keys.SCENE_VERSION}'s beds")
+        return (
+            f"made by bed code {inputs.get('code')}, which gslrun.keys does not list as giving "
+            f"version {keys.SCENE_VERSION}'s beds"
+        )
     if inputs.get("decks") != keys.bed_templates() or inputs.get("schema") != keys.BED_SCHEMA:
         return "made with other bed templates or another bed layout"
     new_inputs = {k: v for k, v in inputs.items() if k != "code"}

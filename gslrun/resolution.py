@@ -12,18 +12,19 @@ counted as squares of one diameter: N = B l / d^2.  The sinkage used is
 one figure for every preset (:data:`PATCH_SINKAGE`), so that the column
 compares grain sizes, not the presets' own sinkages.
 """
+
 from __future__ import annotations
 
 import math
-from typing import Iterable
+from collections.abc import Iterable
 
 import pandas as pd
 
 from .errors import ConfigError
 from .fidelity import Fidelity
-from .presets import PRESETS
 from .geometry import WheelGeometry
 from .paper_scene import PAPER_GRAIN_DIAMETER
+from .presets import PRESETS
 
 __all__ = ["PATCH_SINKAGE", "contact_length", "preset_row", "preset_table", "markdown_lines", "patch_note"]
 
@@ -75,8 +76,9 @@ def preset_row(fid: Fidelity, wheel: WheelGeometry = WheelGeometry(), sinkage: f
     }
 
 
-def preset_table(presets: Iterable[Fidelity] | None = None, wheel: WheelGeometry = WheelGeometry(),
-                 sinkage: float = PATCH_SINKAGE) -> pd.DataFrame:
+def preset_table(
+    presets: Iterable[Fidelity] | None = None, wheel: WheelGeometry = WheelGeometry(), sinkage: float = PATCH_SINKAGE
+) -> pd.DataFrame:
     """One row per preset (default: every registered preset, coarsest first)."""
     chosen = list(presets) if presets is not None else sorted(PRESETS.values(), key=lambda f: -f.particle_radius)
     return pd.DataFrame([preset_row(f, wheel, sinkage) for f in chosen])
@@ -84,8 +86,10 @@ def preset_table(presets: Iterable[Fidelity] | None = None, wheel: WheelGeometry
 
 def markdown_lines(table: pd.DataFrame) -> list[str]:
     """The preset table as Markdown, as docs/resolution.md and docs/wheel-scene.md show it."""
-    head = ("| preset | grain diameter d | d / paper's | E | dt / t_R | bed width × B, depth × D | frozen beyond "
-            "| grouser h / d | B / d | grains under the patch | use |")
+    head = (
+        "| preset | grain diameter d | d / paper's | E | dt / t_R | bed width × B, depth × D | frozen beyond "
+        "| grouser h / d | B / d | grains under the patch | use |"
+    )
     lines = [head, "|" + "---|" * head.count(" | ") + "---|"]
     for r in table.itertuples():
         frozen = "–" if pd.isna(r.freeze_beyond) else f"{r.freeze_beyond:g} D"
@@ -93,7 +97,8 @@ def markdown_lines(table: pd.DataFrame) -> list[str]:
             f"| {r.preset} | {1e3 * r.grain_diameter:.1f} mm ± {100 * r.polydispersity:.0f} % "
             f"| {r.over_paper_grain:.2f} | {_e(r.youngs_modulus)} Pa | {r.rayleigh_fraction:.2f} "
             f"| {r.bed_width_factor:g}, {r.bed_depth_factor:.2f} | {frozen} | {r.grouser_over_d:.2f} "
-            f"| {r.width_over_d:.1f} | {r.grains_under_patch:.0f} | {r.use} |")
+            f"| {r.width_over_d:.1f} | {r.grains_under_patch:.0f} | {r.use} |"
+        )
     return lines
 
 
@@ -106,7 +111,9 @@ def _e(value: float) -> str:
 def patch_note(wheel: WheelGeometry = WheelGeometry(), sinkage: float = PATCH_SINKAGE) -> str:
     """One sentence saying what the patch is, with its numbers."""
     length = contact_length(wheel, sinkage)
-    return (f"Grains under the patch: B l / d^2, the patch being the wheel width B = {1e3 * wheel.width:g} mm "
-            f"times the rim arc in contact l = R arccos(1 - h/R) = {1e3 * length:.1f} mm "
-            f"(R = {1e3 * wheel.radius:g} mm, h = {1e3 * sinkage:g} mm); grouser height "
-            f"{1e3 * wheel.grouser_height:g} mm. The paper's grain: {1e3 * PAPER_GRAIN_DIAMETER:g} mm in diameter.")
+    return (
+        f"Grains under the patch: B l / d^2, the patch being the wheel width B = {1e3 * wheel.width:g} mm "
+        f"times the rim arc in contact l = R arccos(1 - h/R) = {1e3 * length:.1f} mm "
+        f"(R = {1e3 * wheel.radius:g} mm, h = {1e3 * sinkage:g} mm); grouser height "
+        f"{1e3 * wheel.grouser_height:g} mm. The paper's grain: {1e3 * PAPER_GRAIN_DIAMETER:g} mm in diameter."
+    )

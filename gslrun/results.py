@@ -6,14 +6,16 @@ verifies, its ``spec.json`` belongs to its key, and each file read is the one
 ``done.json`` vouches for (:meth:`gslrun.store.CaseStore.read`). A run that
 does not verify is left out and named in the log.
 """
+
 from __future__ import annotations
 
 import io
 import json
 import logging
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterator
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
@@ -81,7 +83,7 @@ def parse_series(data: bytes, path: Path) -> pd.DataFrame:
     return df
 
 
-def read_series(study: "Study") -> tuple[dict["RunSpec", pd.DataFrame], list[str]]:
+def read_series(study: Study) -> tuple[dict[RunSpec, pd.DataFrame], list[str]]:
     """The verified series of every finished run, and a line for every run without one.
 
     The store answers: a run counts only when its ``done.json`` verifies

@@ -7,10 +7,11 @@ round or, with ``seeds: {precision: ...}``, in rounds of seeds
 (:mod:`gslrun.seeding`). How progress is shown is the caller's: ``watch``
 wraps each round (a live table, or a log line per change).
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import yaml
 
@@ -57,19 +58,38 @@ def has_pending(study: Study) -> bool:
     return any(s.status == sweep.Status.PENDING for s in sweep.plan(seeding.realised(study)))
 
 
-def run_study(study: Study, *, jobs: int | None = None, ranks: int = 1, timeout_s: float | None = None,
-              write_vtk: bool = False, executor: sweep.Executor | None = None, wait: bool = False,
-              on_wait: Callable | None = None, watch: RoundWatcher | None = None,
-              on_adopted: Callable[[list, object], None] | None = None,
-              on_round: seeding.RoundReport | None = None) -> StudyRun:
+def run_study(
+    study: Study,
+    *,
+    jobs: int | None = None,
+    ranks: int = 1,
+    timeout_s: float | None = None,
+    write_vtk: bool = False,
+    executor: sweep.Executor | None = None,
+    wait: bool = False,
+    on_wait: Callable | None = None,
+    watch: RoundWatcher | None = None,
+    on_adopted: Callable[[list, object], None] | None = None,
+    on_round: seeding.RoundReport | None = None,
+) -> StudyRun:
     """Run every run of ``study`` not done yet (see the module's notes); failures are in the summary."""
     store = sweep.store_of(study)
     watch = watch or (lambda states, run: run(None))
 
     def one_round(round_study: Study, states: list) -> sweep.SweepSummary:
-        return watch(states, lambda on_change: sweep.sweep(
-            round_study, jobs=jobs, ranks=ranks, timeout_s=timeout_s, write_vtk=write_vtk, states=states,
-            executor=executor, on_change=on_change))
+        return watch(
+            states,
+            lambda on_change: sweep.sweep(
+                round_study,
+                jobs=jobs,
+                ranks=ranks,
+                timeout_s=timeout_s,
+                write_vtk=write_vtk,
+                states=states,
+                executor=executor,
+                on_change=on_change,
+            ),
+        )
 
     def planned(round_study: Study) -> list:
         """The runs, planned under the lock (what another sweep finished counts), siblings' adopted."""

@@ -1,4 +1,5 @@
 """Turn pydantic validation errors into one readable ConfigError."""
+
 from __future__ import annotations
 
 from pathlib import Path

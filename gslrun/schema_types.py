@@ -5,6 +5,7 @@ quoted "3" is not a number, NaN and infinities are refused, and each field
 has a range. Integers must be written as integers (``seed: 1e30`` is a
 float, and refused).
 """
+
 from __future__ import annotations
 
 from typing import Annotated
@@ -12,11 +13,9 @@ from typing import Annotated
 import pydantic
 
 
-def real(*, gt: float | None = None, ge: float | None = None,
-         lt: float | None = None, le: float | None = None):
+def real(*, gt: float | None = None, ge: float | None = None, lt: float | None = None, le: float | None = None):
     """A finite float (ints accepted, booleans and strings not) within the bounds."""
-    return Annotated[float, pydantic.Strict(),
-                     pydantic.Field(allow_inf_nan=False, gt=gt, ge=ge, lt=lt, le=le)]
+    return Annotated[float, pydantic.Strict(), pydantic.Field(allow_inf_nan=False, gt=gt, ge=ge, lt=lt, le=le)]
 
 
 def count(*, ge: int = 0, le: int | None = None):

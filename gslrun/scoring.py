@@ -10,10 +10,12 @@ Metrics of a point against its reference:
   reference's time grid, relative to the reference's steady value (s absolute);
 - cost: wall time of the wheel deck, grains, particle-steps per second.
 """
+
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Iterable
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -57,8 +59,11 @@ def combined_error(row: dict) -> float:
     A slip error of 0.03 weighs like a 30 % error in h or P, which matches
     the preset targets (slip within 0.03, h and P within 10 %).
     """
-    parts = [10 * row.get("err_s_steady", math.nan) / 3, row.get("err_h_steady_rel", math.nan),
-             row.get("err_P_steady_rel", math.nan)]
+    parts = [
+        10 * row.get("err_s_steady", math.nan) / 3,
+        row.get("err_h_steady_rel", math.nan),
+        row.get("err_P_steady_rel", math.nan),
+    ]
     parts = [p for p in parts if np.isfinite(p)]
     return max(parts) if parts else math.nan
 
@@ -100,9 +105,12 @@ def point_row(point: Point) -> dict:
         "s": steady.get("s_mean"),
         "h": steady.get("h_mean"),
         "P": steady.get("P_mean"),
-        "Fz_over_weight": (steady.get("Fz_mean", math.nan) /
-                           (m["inputs"]["wheel"]["mass"] * point.gravity *
-                            math.cos(math.radians(point.condition.theta_deg)))) if m else math.nan,
+        "Fz_over_weight": (
+            steady.get("Fz_mean", math.nan)
+            / (m["inputs"]["wheel"]["mass"] * point.gravity * math.cos(math.radians(point.condition.theta_deg)))
+        )
+        if m
+        else math.nan,
         "stopped_at_end": drive.get("stopped_at_end_of_bed"),
         "message": point.error,
     }
@@ -127,13 +135,17 @@ def gsl_row(key, target: Point, test: Point, ref: Point | None, n: int) -> dict:
     vs_ref = errors_against(test, ref, n) if ref else {}
     target_vs_ref = errors_against(target, ref, n) if ref else {}
     return {
-        "preset": key[0], "condition": key[1],
+        "preset": key[0],
+        "condition": key[1],
         "status": "ok" if test.status == target.status == "ok" else f"{target.status}/{test.status}",
-        "gsl_rmse_s": same.get("rmse_s"), "gsl_err_s_steady": same.get("err_s_steady"),
-        "gsl_rmse_h_rel": same.get("rmse_h_rel"), "gsl_rmse_P_rel": same.get("rmse_P_rel"),
+        "gsl_rmse_s": same.get("rmse_s"),
+        "gsl_err_s_steady": same.get("err_s_steady"),
+        "gsl_rmse_h_rel": same.get("rmse_h_rel"),
+        "gsl_rmse_P_rel": same.get("rmse_P_rel"),
         "prediction_vs_reference_err_s": vs_ref.get("err_s_steady"),
         "target_vs_reference_err_s": target_vs_ref.get("err_s_steady"),
-        "test_wall_s": point_row(test)["wall_s"], "target_wall_s": point_row(target)["wall_s"],
+        "test_wall_s": point_row(test)["wall_s"],
+        "target_wall_s": point_row(target)["wall_s"],
     }
 
 
@@ -143,8 +155,9 @@ def group_stats(points: list[Point], n_grousers: int) -> dict:
     # mean pairwise RMSE between the runs' pitch-averaged slip: the floor under
     # any RMSE between two single runs (a GSL prediction against its target)
     pitch = metrics.grouser_pitch_time(n_grousers, ok[0].omega) if ok else 0.0
-    out["rmse_s_between_runs"] = (metrics.seed_spread([p.series for p in ok], pitch)["s"]["seed_rmse_pitch_avg"]
-                                  if len(ok) > 1 else math.nan)
+    out["rmse_s_between_runs"] = (
+        metrics.seed_spread([p.series for p in ok], pitch)["s"]["seed_rmse_pitch_avg"] if len(ok) > 1 else math.nan
+    )
     steady = {}
     for m in ("s", "h", "P"):
         steady[m] = vals = np.array([p.meta["steady"][f"{m}_mean"] for p in ok], float)
@@ -162,8 +175,9 @@ def group_stats(points: list[Point], n_grousers: int) -> dict:
     return out
 
 
-def spread_rows(replicas: dict[str, list[Point]], reference: str, seeded: list[Point], base: str,
-                n_grousers: int) -> list[dict]:
+def spread_rows(
+    replicas: dict[str, list[Point]], reference: str, seeded: list[Point], base: str, n_grousers: int
+) -> list[dict]:
     """Mean and spread of each scene's replicas; errors of means against the reference's mean."""
     groups = {**replicas, f"{base} (bed seeds)": seeded}
     stats = {name: group_stats(ps, n_grousers) for name, ps in groups.items()}
@@ -174,7 +188,9 @@ def spread_rows(replicas: dict[str, list[Point]], reference: str, seeded: list[P
         if name != reference and st["ok"] and ref["ok"]:
             for m, rel in (("s", False), ("h", True), ("P", True)):
                 diff = abs(st[f"{m}_mean"] - ref[f"{m}_mean"])
-                se = math.sqrt(np.nan_to_num(st[f"{m}_sd"]) ** 2 / st["ok"] + np.nan_to_num(ref[f"{m}_sd"]) ** 2 / ref["ok"])
+                se = math.sqrt(
+                    np.nan_to_num(st[f"{m}_sd"]) ** 2 / st["ok"] + np.nan_to_num(ref[f"{m}_sd"]) ** 2 / ref["ok"]
+                )
                 scale = abs(ref[f"{m}_mean"]) if rel else 1.0
                 row[f"err_{m}"] = diff / scale
                 row[f"noise_{m}"] = 2 * se / scale
@@ -184,8 +200,11 @@ def spread_rows(replicas: dict[str, list[Point]], reference: str, seeded: list[P
 
 
 def stability_rows(points: list[Point], n: int) -> list[dict]:
-    finest = min((p for p in points if p.variant.knob == "rayleigh_fraction" and p.status == "ok"),
-                 key=lambda p: p.variant.fidelity.rayleigh_fraction, default=None)
+    finest = min(
+        (p for p in points if p.variant.knob == "rayleigh_fraction" and p.status == "ok"),
+        key=lambda p: p.variant.fidelity.rayleigh_fraction,
+        default=None,
+    )
     rows = []
     for p in points:
         row = point_row(p)

@@ -28,19 +28,20 @@ planned (:func:`realised`), so a second sweep starts where the first
 stopped, reuses every finished run and goes on adding seeds by the same
 rule; ``compare`` reads the same seeds.
 """
+
 from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
 from . import gsl_stats
 from .metrics import PRECISION_SE, difference_over_seeds, grouser_pitch_time, map_to_target, steady_difference
 from .study import Condition, RunSpec, SeedPrecision, Study
-
 
 if TYPE_CHECKING:  # sweep imports this module
     from .sweep import SweepSummary
@@ -99,9 +100,17 @@ class ConditionSeeds:
     def to_dict(self) -> dict:
         row = asdict(self)
         row.pop("condition")
-        return {"omega": self.condition.omega, "theta_deg": self.condition.theta_deg,
-                **row, "seeds": " ".join(str(s) for s in self.seeds), "dof": self.dof, "t95": self.t,
-                "ci95_half_width": self.ci_half_width, "reached": self.reached, "capped": self.capped}
+        return {
+            "omega": self.condition.omega,
+            "theta_deg": self.condition.theta_deg,
+            **row,
+            "seeds": " ".join(str(s) for s in self.seeds),
+            "dof": self.dof,
+            "t95": self.t,
+            "ci95_half_width": self.ci_half_width,
+            "reached": self.reached,
+            "capped": self.capped,
+        }
 
 
 def evaluate(study: Study, series: dict[RunSpec, pd.DataFrame]) -> list[ConditionSeeds]:
@@ -121,16 +130,27 @@ def evaluate(study: Study, series: dict[RunSpec, pd.DataFrame]) -> list[Conditio
     return found
 
 
-def judge(condition: Condition, seeds: tuple[int, ...], diffs, within_se, policy: SeedPrecision,
-          method: str = METHOD_KIND) -> ConditionSeeds:
+def judge(
+    condition: Condition, seeds: tuple[int, ...], diffs, within_se, policy: SeedPrecision, method: str = METHOD_KIND
+) -> ConditionSeeds:
     """Where a condition stands from its finished pairs' steady differences and their batch-means SEs.
 
     Pure: the rule of :func:`evaluate` on numbers, which the synthetic
     studies of scripts/precision_coverage.py run too.
     """
     stats = difference_over_seeds(diffs, within_se)
-    return ConditionSeeds(condition, tuple(seeds), stats["n"], stats["mean"], stats["se"], stats["se_within"],
-                          stats["half_width"], policy.precision, policy.max, method)
+    return ConditionSeeds(
+        condition,
+        tuple(seeds),
+        stats["n"],
+        stats["mean"],
+        stats["se"],
+        stats["se_within"],
+        stats["half_width"],
+        policy.precision,
+        policy.max,
+        method,
+    )
 
 
 def _over_seeds(cases, method, series: dict[RunSpec, pd.DataFrame]) -> tuple[list[float], list[float]]:
@@ -176,8 +196,7 @@ def seeds_to_add(status: ConditionSeeds) -> int:
     else:
         sd = width / status.t * math.sqrt(status.n)
         need = status.n + 1
-        while (need < status.max_seeds
-               and gsl_stats.t_two_sided(need - 1) * sd / math.sqrt(need) > status.precision):
+        while need < status.max_seeds and gsl_stats.t_two_sided(need - 1) * sd / math.sqrt(need) > status.precision:
             need += 1
         want = need - status.n
     return max(1, min(want, len(status.seeds), room))
@@ -239,8 +258,9 @@ RoundRunner = Callable[[Study], "SweepSummary"]  # runs a study's pending runs
 RoundReport = Callable[[int, list[ConditionSeeds], dict[Condition, list[int]]], None]
 
 
-def sweep_to_precision(study: Study, run_round: RoundRunner | None = None,
-                       on_round: RoundReport | None = None) -> PrecisionSweep:
+def sweep_to_precision(
+    study: Study, run_round: RoundRunner | None = None, on_round: RoundReport | None = None
+) -> PrecisionSweep:
     """Run rounds of the sweep until every condition reached the precision or its cap.
 
     ``run_round(study)`` runs what is pending of a study (the CLI passes the
@@ -282,12 +302,10 @@ def sweep_to_precision(study: Study, run_round: RoundRunner | None = None,
             on_round(rounds, statuses, extra)
         if not extra:
             break
-        log.info("round %d: %s", rounds, "; ".join(
-            f"{c.label}: +{len(s)} seed(s)" for c, s in extra.items()))
+        log.info("round %d: %s", rounds, "; ".join(f"{c.label}: +{len(s)} seed(s)" for c, s in extra.items()))
         current = current.with_seeds({c: list(current.seeds_of(c)) + s for c, s in extra.items()})
         # later rounds run only their new seeds: a run that failed in this sweep is not tried again
-        this_round = replace(current, cases=tuple(c for c in current.cases
-                                                  if c.seed in extra.get(c.condition, ())))
+        this_round = replace(current, cases=tuple(c for c in current.cases if c.seed in extra.get(c.condition, ())))
     merged = sweep.SweepSummary(list(by_key.values()), wall, solver, overhead, stopped)
     return PrecisionSweep(current, rounds, merged, statuses)
 
@@ -303,9 +321,22 @@ def status_lines(statuses: list[ConditionSeeds]) -> list[str]:
     frame["reached"] = ["yes" if s.reached else "no" for s in statuses]
     frame["capped"] = ["yes" if s.capped else "" for s in statuses]
     frame = frame.rename(columns={"mean": "steady_s_diff", "half_width": f"{PRECISION_SE:g}_se"})
-    columns = ["omega", "theta_deg", "n_seeds", "n", "steady_s_diff", "se", "se_within",
-               f"{PRECISION_SE:g}_se", "dof", "t95", "ci95_half_width", "precision", "reached", "capped"]
+    columns = [
+        "omega",
+        "theta_deg",
+        "n_seeds",
+        "n",
+        "steady_s_diff",
+        "se",
+        "se_within",
+        f"{PRECISION_SE:g}_se",
+        "dof",
+        "t95",
+        "ci95_half_width",
+        "precision",
+        "reached",
+        "capped",
+    ]
     if several_tests(statuses):
         columns.insert(2, "method")
-    return tables.markdown(frame, columns,
-                           tables.OMEGA)
+    return tables.markdown(frame, columns, tables.OMEGA)

@@ -65,9 +65,16 @@ def parse_raw_series(text: str) -> pd.DataFrame:
     return df
 
 
-def tidy_series(raw: pd.DataFrame, *, dt: float, omega: float, diameter: float,
-                surface_x: np.ndarray, surface_z: np.ndarray,
-                drive_start_step: int | None = None) -> pd.DataFrame:
+def tidy_series(
+    raw: pd.DataFrame,
+    *,
+    dt: float,
+    omega: float,
+    diameter: float,
+    surface_x: np.ndarray,
+    surface_z: np.ndarray,
+    drive_start_step: int | None = None,
+) -> pd.DataFrame:
     """The drive phase as ``t, x, z, V, s, h, T, P, Fx, Fz``.
 
     - t = 0 at the start of driving (``drive_start_step``, else the last
@@ -126,8 +133,7 @@ def steady_window(t, fraction: float = STEADY_FRACTION) -> np.ndarray:
     return t >= float(t[-1]) * (1.0 - fraction)
 
 
-def steady_summary(series: pd.DataFrame, t_from: float | None = None,
-                   fraction: float = STEADY_FRACTION) -> dict:
+def steady_summary(series: pd.DataFrame, t_from: float | None = None, fraction: float = STEADY_FRACTION) -> dict:
     """Means and standard deviations over the steady window.
 
     The window is ``t >= t_from`` or, by default, :func:`steady_window`.
@@ -200,8 +206,7 @@ def parse_log(text: str) -> LogFacts:
     phase = "setup"
     # walk markers and loop lines in order
     events = sorted(
-        [(m.start(), "mark", m) for m in _MARK.finditer(text)]
-        + [(m.start(), "loop", m) for m in _LOOP.finditer(text)],
+        [(m.start(), "mark", m) for m in _MARK.finditer(text)] + [(m.start(), "loop", m) for m in _LOOP.finditer(text)],
         key=lambda e: e[0],
     )
     for _, kind, m in events:
@@ -280,8 +285,7 @@ _WHEEL_ABORTS = (
 )
 
 
-def abort_kind(log_text: str, raw: pd.DataFrame | None, *, n_grains: int, max_lost: int,
-               ke_limit: float) -> str | None:
+def abort_kind(log_text: str, raw: pd.DataFrame | None, *, n_grains: int, max_lost: int, ke_limit: float) -> str | None:
     """The blow-up kind of a wheel deck that LIGGGHTS aborted, or None.
 
     None when the log holds none of the aborts in ``_WHEEL_ABORTS`` (a real

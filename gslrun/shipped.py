@@ -7,6 +7,7 @@ a built wheel carries them inside the package (``gslrun/templates``,
 pyproject.toml). :func:`shipped_dir` is the one place that knows both, so a
 checkout, an editable install and a wheel install find the same files.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -32,8 +33,10 @@ def shipped_dir(kind: str) -> Path:
     for folder in (_PACKAGE / kind, _PACKAGE.parent / kind):
         if folder.is_dir():
             return folder
-    raise ConfigError(f"the shipped {kind}/ folder is missing: neither {_PACKAGE / kind} nor "
-                      f"{_PACKAGE.parent / kind} exists; reinstall gslrun")
+    raise ConfigError(
+        f"the shipped {kind}/ folder is missing: neither {_PACKAGE / kind} nor "
+        f"{_PACKAGE.parent / kind} exists; reinstall gslrun"
+    )
 
 
 def material_path(name: str = DEFAULT_MATERIAL) -> Path:

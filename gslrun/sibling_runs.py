@@ -7,6 +7,7 @@ tests, a scaled-wheel study its lunar targets. A sibling's case is adopted
 by the store's verified copy (:meth:`gslrun.store.CaseStore.copy_from`: never
 a link, as a sibling may later be deleted or rerun).
 """
+
 from __future__ import annotations
 
 import logging
@@ -23,8 +24,9 @@ def sibling_stores(output_dir: Path) -> list[CaseStore]:
     parent = own.parent
     if not parent.is_dir():
         return []
-    return [CaseStore(d) for d in sorted(parent.iterdir())
-            if d.is_dir() and d.resolve() != own and (d / "runs").is_dir()]
+    return [
+        CaseStore(d) for d in sorted(parent.iterdir()) if d.is_dir() and d.resolve() != own and (d / "runs").is_dir()
+    ]
 
 
 def adopt(store: CaseStore, states: list, siblings: list[CaseStore]) -> list:

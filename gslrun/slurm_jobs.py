@@ -19,6 +19,7 @@ and one per run, and a run's job starts only after its bed's job succeeded
 than settle it itself. (A bed job still takes the bed cache's flock where
 the filesystem has one, for a local sweep that shares the cache.)
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -80,24 +81,39 @@ def run_case(study, state, profile: engine.LaunchProfile, write_vtk: bool = Fals
         cache = sweep.bed_cache_dir(study)
         problem = bedcache.check(cache / f"bed-{bspec.key()}", bspec.key())
         if problem is not None:
-            raise SolverError(f"the bed this run needs is not in the bed cache {cache} ({problem}); "
-                              "the sweep's bed job should have settled it: run the sweep again")
+            raise SolverError(
+                f"the bed this run needs is not in the bed cache {cache} ({problem}); "
+                "the sweep's bed job should have settled it: run the sweep again"
+            )
         meta = sweep.execute_run(study, state, profile, write_vtk)
         wall = time.perf_counter() - start
         if not (state.folder / "series.csv").is_file():
             raise StoreError(f"{state.folder}: the run left no series.csv")
-        return store.finish(state.key, sweep.RESULT_FILES,
-                            {"label": state.label, "wall_s": wall,
-                             "solver_wall_s": float(meta.get("solver_wall_s", wall)),
-                             "executor": "slurm", "slurm_job": job})
+        return store.finish(
+            state.key,
+            sweep.RESULT_FILES,
+            {
+                "label": state.label,
+                "wall_s": wall,
+                "solver_wall_s": float(meta.get("solver_wall_s", wall)),
+                "executor": "slurm",
+                "slurm_job": job,
+            },
+        )
     except (KeyboardInterrupt, Interrupted) as exc:
-        _record(store.interrupt, state.key, f"Slurm job {job} was signalled before the run finished "
-                                            f"(scancel, its time limit or preemption): {exc}")
+        _record(
+            store.interrupt,
+            state.key,
+            f"Slurm job {job} was signalled before the run finished (scancel, its time limit or preemption): {exc}",
+        )
         _write_error(exc)
         raise
     except BaseException as exc:
-        _record(store.fail, state.key, f"{exc}" if isinstance(exc, GslrunError)
-                else f"{type(exc).__name__}: {exc} (in Slurm job {job})")
+        _record(
+            store.fail,
+            state.key,
+            f"{exc}" if isinstance(exc, GslrunError) else f"{type(exc).__name__}: {exc} (in Slurm job {job})",
+        )
         _write_error(exc)
         raise
 
@@ -156,6 +172,7 @@ def _signals_as_errors() -> None:
     signal, SIGUSR2); Slurm's SIGTERM must stop LIGGGHTS and leave an
     ``interrupted.json`` before the SIGKILL that follows.
     """
+
     def handler(signum, frame):
         raise JobSignalled(f"got {signal.Signals(signum).name}")
 

@@ -7,6 +7,7 @@ lists a job while it is queued or running and, for ``MinJobAge`` seconds
 (300 by default) after it ended, with its final state. A job it no longer
 knows has ended; the case store then says how.
 """
+
 from __future__ import annotations
 
 import logging
@@ -19,8 +20,21 @@ from .errors import LaunchError
 log = logging.getLogger(__name__)
 
 #: States of a job that has not ended yet (``COMPLETING``: its processes are exiting).
-ALIVE = {"PENDING", "CONFIGURING", "RUNNING", "COMPLETING", "REQUEUED", "REQUEUE_FED", "REQUEUE_HOLD",
-         "RESIZING", "SUSPENDED", "STOPPED", "SIGNALING", "STAGE_OUT", "RESV_DEL_HOLD"}
+ALIVE = {
+    "PENDING",
+    "CONFIGURING",
+    "RUNNING",
+    "COMPLETING",
+    "REQUEUED",
+    "REQUEUE_FED",
+    "REQUEUE_HOLD",
+    "RESIZING",
+    "SUSPENDED",
+    "STOPPED",
+    "SIGNALING",
+    "STAGE_OUT",
+    "RESV_DEL_HOLD",
+}
 #: Our name for a job squeue no longer lists.
 GONE = "ENDED"
 TIMEOUT_S = 60
@@ -28,8 +42,8 @@ TIMEOUT_S = 60
 
 @dataclass(frozen=True)
 class JobInfo:
-    state: str          # squeue's state (PENDING, RUNNING, COMPLETED, FAILED, CANCELLED, TIMEOUT...) or GONE
-    reason: str = ""    # why it waits or why it ended (Resources, Dependency, NonZeroExitCode...)
+    state: str  # squeue's state (PENDING, RUNNING, COMPLETED, FAILED, CANCELLED, TIMEOUT...) or GONE
+    reason: str = ""  # why it waits or why it ended (Resources, Dependency, NonZeroExitCode...)
 
     @property
     def alive(self) -> bool:
@@ -47,8 +61,10 @@ class JobInfo:
 def command(name: str) -> str:
     path = shutil.which(name)
     if path is None:
-        raise LaunchError(f"{name} not found on PATH: the Slurm executor needs Slurm's client commands "
-                          "(Debian: apt-get install --no-install-recommends slurm-client)")
+        raise LaunchError(
+            f"{name} not found on PATH: the Slurm executor needs Slurm's client commands "
+            "(Debian: apt-get install --no-install-recommends slurm-client)"
+        )
     return path
 
 
@@ -65,9 +81,11 @@ def states(job_ids: list[str]) -> dict[str, JobInfo]:
     found: dict[str, JobInfo] = {}
     # in slices: a command line of thousands of ids is refused by some shells and by Slurm
     for start in range(0, len(ids), 500):
-        part = ids[start:start + 500]
-        out = _run([command("squeue"), "--noheader", "--states=all", "--jobs", ",".join(part),
-                    "--format=%i|%T|%r"], allow_invalid=True)
+        part = ids[start : start + 500]
+        out = _run(
+            [command("squeue"), "--noheader", "--states=all", "--jobs", ",".join(part), "--format=%i|%T|%r"],
+            allow_invalid=True,
+        )
         for line in out.splitlines():
             fields = line.strip().split("|")
             if len(fields) >= 3 and fields[0] in part:
@@ -79,7 +97,7 @@ def cancel(job_ids: list[str]) -> None:
     """scancel these jobs (those that ended already are ignored by Slurm)."""
     ids = sorted(set(job_ids))
     for start in range(0, len(ids), 500):
-        _run([command("scancel"), *ids[start:start + 500]], allow_invalid=True)
+        _run([command("scancel"), *ids[start : start + 500]], allow_invalid=True)
 
 
 def _run(cmd: list[str], allow_invalid: bool = False) -> str:

@@ -26,6 +26,7 @@ Each job runs gslrun's Python (this one, unless the settings name another)
 on its node, so the installation and the output folder must be on a
 filesystem every node sees.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -63,16 +64,16 @@ QUEUE_PATIENCE_S = 600.0
 class PlannedJob:
     """One job a sweep submits (or follows): a bed to settle or a run."""
 
-    kind: str                      # "bed" or "run"
-    name: str                      # the Slurm job name
-    key: str                       # the bed's key, or the run's
-    runs: list[RunState]           # the run (kind "run"), or the runs that need the bed
-    bed: "PlannedJob | None" = None  # the bed job a run waits for
+    kind: str  # "bed" or "run"
+    name: str  # the Slurm job name
+    key: str  # the bed's key, or the run's
+    runs: list[RunState]  # the run (kind "run"), or the runs that need the bed
+    bed: PlannedJob | None = None  # the bed job a run waits for
     bed_spec: object = None
-    time_min: int | None = None    # its time limit: the one given, or from its estimate
+    time_min: int | None = None  # its time limit: the one given, or from its estimate
     estimate_h: float | None = None  # its estimated wall time [h] (the bed's: the most chunks)
     job_id: str | None = None
-    adopted: bool = False          # submitted by an earlier sweep, still alive
+    adopted: bool = False  # submitted by an earlier sweep, still alive
     ended: bool = False
     ended_seen: float | None = None  # when squeue first called it ended
 
@@ -89,16 +90,17 @@ def _bed_job(study, cache: Path, beds: dict[str, PlannedJob], bspec) -> PlannedJ
     if bedcache.check(cache / f"bed-{key}", key) is None:
         return None
     if key not in beds:
-        beds[key] = PlannedJob("bed", _job_name(study, "bed", f"g={bspec.gravity:.4g} s{bspec.seed} {key[:6]}"),
-                               key, [], bed_spec=bspec)
+        beds[key] = PlannedJob(
+            "bed", _job_name(study, "bed", f"g={bspec.gravity:.4g} s{bspec.seed} {key[:6]}"), key, [], bed_spec=bspec
+        )
     return beds[key]
 
 
 @dataclass
 class SlurmExecutor:
     settings: SlurmSettings
-    timeout_s: float | None = None     # per solver call, as for local runs
-    folder: Path | None = None         # submitit's job folder; default <output>/slurm
+    timeout_s: float | None = None  # per solver call, as for local runs
+    folder: Path | None = None  # submitit's job folder; default <output>/slurm
     cancelled: list[str] = field(default_factory=list)  # the jobs a stop cancelled
 
     # ---- the plan -------------------------------------------------------
@@ -112,8 +114,7 @@ class SlurmExecutor:
         args = tuple(s.launcher_args)
         if s.launcher == "srun":  # srun in a batch job does not take sbatch's --cpus-per-task
             args = (f"--cpus-per-task={s.cpus_per_rank}", *args)
-        return engine.LaunchProfile(ranks=s.ranks, timeout_s=self.timeout_s, launcher=s.launcher,
-                                    launcher_args=args)
+        return engine.LaunchProfile(ranks=s.ranks, timeout_s=self.timeout_s, launcher=s.launcher, launcher_args=args)
 
     def plan_jobs(self, study, states: list[RunState]) -> list[PlannedJob]:
         """The jobs that run the pending ``states``: beds first, then runs."""
@@ -241,8 +242,9 @@ class _Tracker:
             job_id = known.get((job.kind, job.key))
             if job_id in alive:
                 job.job_id, job.adopted = job_id, True
-                log.warning("following Slurm job %s (%s), submitted by an earlier sweep and still alive",
-                            job_id, job.name)
+                log.warning(
+                    "following Slurm job %s (%s), submitted by an earlier sweep and still alive", job_id, job.name
+                )
 
     def submit(self, jobs: list[PlannedJob], write_vtk: bool) -> None:
         import submitit
@@ -260,11 +262,18 @@ class _Tracker:
             executor.update_parameters(**self._parameters(job))
             try:
                 if job.kind == "bed":
-                    handle = executor.submit(_with_env, self.env, slurm_jobs.settle_bed, job.bed_spec,
-                                             Path(self.env["GSLRUN_BED_CACHE"]), profile)
+                    handle = executor.submit(
+                        _with_env,
+                        self.env,
+                        slurm_jobs.settle_bed,
+                        job.bed_spec,
+                        Path(self.env["GSLRUN_BED_CACHE"]),
+                        profile,
+                    )
                 else:
-                    handle = executor.submit(_with_env, self.env, slurm_jobs.run_case, self.study,
-                                             job.runs[0], profile, write_vtk)
+                    handle = executor.submit(
+                        _with_env, self.env, slurm_jobs.run_case, self.study, job.runs[0], profile, write_vtk
+                    )
             except Exception as err:  # sbatch refused it: a wrong partition, account or option
                 self.jobs.remove(job)
                 raise LaunchError(f"sbatch refused the job {job.name}: {_first_lines(err)}") from None
@@ -282,8 +291,15 @@ class _Tracker:
         if job.dependency:
             extra["dependency"] = job.dependency
             extra["kill-on-invalid-dep"] = "yes"
-        params = {"job_name": job.name, "time": job.time_min, "nodes": s.nodes, "cpus_per_task": s.cpus_per_rank,
-                  "use_srun": False, "stderr_to_stdout": True, "additional_parameters": extra}
+        params = {
+            "job_name": job.name,
+            "time": job.time_min,
+            "nodes": s.nodes,
+            "cpus_per_task": s.cpus_per_rank,
+            "use_srun": False,
+            "stderr_to_stdout": True,
+            "additional_parameters": extra,
+        }
         for name in ("partition", "account", "mem"):
             if getattr(s, name):
                 params[name] = getattr(s, name)
@@ -312,8 +328,10 @@ class _Tracker:
             except LaunchError as err:
                 failing_since = failing_since or time.monotonic()
                 if time.monotonic() - failing_since > QUEUE_PATIENCE_S:
-                    raise LaunchError(f"{err}; squeue has not answered for {QUEUE_PATIENCE_S:.0f} s. "
-                                      "The jobs are left queued: run the sweep again to follow them") from None
+                    raise LaunchError(
+                        f"{err}; squeue has not answered for {QUEUE_PATIENCE_S:.0f} s. "
+                        "The jobs are left queued: run the sweep again to follow them"
+                    ) from None
                 log.warning("squeue failed (%s); trying again", err)
                 time.sleep(self.settings.poll_s)
                 continue
@@ -367,16 +385,22 @@ class _Tracker:
         limit = time_text(job.time_min) if job.time_min else "?"
         if self.settings.time_min is None and job.estimate_h is not None:
             limit += f", from its estimate of {60 * job.estimate_h:.3g} min"
-        return {"CANCELLED": "was cancelled (scancel, or by the administrator)",
-                "TIMEOUT": f"reached its time limit ({limit}; ask for more with --time)",
-                "OUT_OF_MEMORY": "ran out of memory (ask for more with the profile's mem)",
-                "NODE_FAIL": "lost its node", "PREEMPTED": "was preempted",
-                "BOOT_FAIL": "could not boot its node", "DEADLINE": "reached its deadline",
-                slurm_queue.GONE: "ended (Slurm no longer lists it)"}.get(info.state, f"ended {info.describe()}")
+        return {
+            "CANCELLED": "was cancelled (scancel, or by the administrator)",
+            "TIMEOUT": f"reached its time limit ({limit}; ask for more with --time)",
+            "OUT_OF_MEMORY": "ran out of memory (ask for more with the profile's mem)",
+            "NODE_FAIL": "lost its node",
+            "PREEMPTED": "was preempted",
+            "BOOT_FAIL": "could not boot its node",
+            "DEADLINE": "reached its deadline",
+            slurm_queue.GONE: "ended (Slurm no longer lists it)",
+        }.get(info.state, f"ended {info.describe()}")
 
     def _no_verdict(self, job: PlannedJob, info: slurm_queue.JobInfo, check) -> str:
-        lines = [f"Slurm job {job.job_id} {self._ended(info, job)} before the run finished"
-                 + (f" [{info.describe()}]" if info.state != slurm_queue.GONE else "")]
+        lines = [
+            f"Slurm job {job.job_id} {self._ended(info, job)} before the run finished"
+            + (f" [{info.describe()}]" if info.state != slurm_queue.GONE else "")
+        ]
         if check.state is not CaseState.MISSING:
             lines.append(f"the case folder says: {check.describe()}")
         lines += _log_tails(self.folder, job.job_id, job.runs[0].folder)
@@ -393,10 +417,14 @@ class _Tracker:
         if info.state == "FAILED" and error:  # the settle failed, and said why
             message = f"its bed could not be settled (Slurm job {job.job_id}): {error}"
         else:
-            message = "\n".join([f"its bed could not be settled: Slurm job {job.job_id} {self._ended(info, job)} "
-                                  f"[{info.describe()}] and left no bed ({problem})"
-                                  + (f"; the job said: {error.splitlines()[0]}" if error else ""),
-                                  *_log_tails(self.folder, job.job_id, None)])
+            message = "\n".join(
+                [
+                    f"its bed could not be settled: Slurm job {job.job_id} {self._ended(info, job)} "
+                    f"[{info.describe()}] and left no bed ({problem})"
+                    + (f"; the job said: {error.splitlines()[0]}" if error else ""),
+                    *_log_tails(self.folder, job.job_id, None),
+                ]
+            )
         dropped = []
         for other in self.jobs:
             if other.bed is job and not other.ended:
@@ -426,8 +454,9 @@ class _Tracker:
             log.error("could not cancel Slurm jobs %s: %s", " ".join(ids), err)
             return
         self.executor.cancelled.extend(ids)
-        log.warning("stopping: cancelled the %d Slurm job(s) of this sweep that had not ended: %s",
-                    len(ids), " ".join(ids))
+        log.warning(
+            "stopping: cancelled the %d Slurm job(s) of this sweep that had not ended: %s", len(ids), " ".join(ids)
+        )
         deadline = time.monotonic() + CANCEL_WAIT_S
         while time.monotonic() < deadline:
             try:
@@ -470,8 +499,12 @@ class _Tracker:
 
     def _record(self, job: PlannedJob) -> None:
         journal = self._journal()
-        journal[job.key] = {"kind": job.kind, "job": job.job_id, "name": job.name,
-                            "submitted": time.strftime("%Y-%m-%dT%H:%M:%S")}
+        journal[job.key] = {
+            "kind": job.kind,
+            "job": job.job_id,
+            "name": job.name,
+            "submitted": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        }
         try:
             atomic_write_json(self.folder / JOURNAL, journal)
         except OSError as err:
@@ -486,9 +519,12 @@ def _with_env(env: dict, function, *args):
 
 def _absolute(study):
     """``study`` with its paths absolute: the job runs elsewhere, maybe in another folder."""
-    return dataclasses.replace(study, path=Path(study.path).resolve(),
-                               material_path=Path(study.material_path).resolve(),
-                               output_dir=Path(study.output_dir).resolve())
+    return dataclasses.replace(
+        study,
+        path=Path(study.path).resolve(),
+        material_path=Path(study.material_path).resolve(),
+        output_dir=Path(study.output_dir).resolve(),
+    )
 
 
 def _job_name(study, kind: str, label: str) -> str:

@@ -4,6 +4,7 @@ The example's text is copied with its comments; only its ``name:`` and
 ``material:`` lines change, and the material file it names is copied next
 to it. Nothing existing is overwritten.
 """
+
 from __future__ import annotations
 
 import re
@@ -16,8 +17,7 @@ from .yamlio import load_yaml
 STUDY_FILE = "study.yaml"
 
 
-def init_study(folder: Path, example: str = shipped.DEFAULT_EXAMPLE,
-               name: str | None = None) -> tuple[Path, Path]:
+def init_study(folder: Path, example: str = shipped.DEFAULT_EXAMPLE, name: str | None = None) -> tuple[Path, Path]:
     """Write ``folder/study.yaml`` and its material from the shipped ``example``.
 
     The study is named ``name`` (default: the folder's name), which names
@@ -38,12 +38,15 @@ def init_study(folder: Path, example: str = shipped.DEFAULT_EXAMPLE,
     study_dst, material_dst = folder / STUDY_FILE, folder / material_src.name
     existing = [str(p) for p in (study_dst, material_dst) if p.exists() or p.is_symlink()]
     if existing:
-        raise ConfigError(f"{' and '.join(existing)} already exist{'s' if len(existing) == 1 else ''}; "
-                          "nothing written (choose another folder, or move them away)")
-    text = _with_value(_with_value(source.read_text(), "name", name, source), "material",
-                       material_dst.name, source)
-    header = (f"# Started by `gslrun init` (gslrun {__version__}) from the shipped example "
-              f"{example!r}; the material is {material_dst.name}, next to this file.\n")
+        raise ConfigError(
+            f"{' and '.join(existing)} already exist{'s' if len(existing) == 1 else ''}; "
+            "nothing written (choose another folder, or move them away)"
+        )
+    text = _with_value(_with_value(source.read_text(), "name", name, source), "material", material_dst.name, source)
+    header = (
+        f"# Started by `gslrun init` (gslrun {__version__}) from the shipped example "
+        f"{example!r}; the material is {material_dst.name}, next to this file.\n"
+    )
     try:
         folder.mkdir(parents=True, exist_ok=True)
         _write_new(material_dst, material_src.read_text())

@@ -33,6 +33,7 @@ measured".
   runs, plus the floor. A slow wander of either sign passes; a transient
   common to all runs does not.
 """
+
 from __future__ import annotations
 
 import math
@@ -40,9 +41,20 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-__all__ = ["CRITERION", "ENSEMBLE_CRITERION", "FLOORS", "METRICS", "SteadyState", "EnsembleSteady", "steady_state",
-           "ensemble_steady", "batch_means_se", "t_quantile",
-           "record", "units_of"]
+__all__ = [
+    "CRITERION",
+    "ENSEMBLE_CRITERION",
+    "FLOORS",
+    "METRICS",
+    "SteadyState",
+    "EnsembleSteady",
+    "steady_state",
+    "ensemble_steady",
+    "batch_means_se",
+    "t_quantile",
+    "record",
+    "units_of",
+]
 
 #: Bumped when the rule changes; recorded with every result.
 CRITERION = "last two quarters agree within t95 * SE(batch means) + floor; MSER time (v1)"
@@ -61,8 +73,24 @@ FLOORS = {"s": ("abs", 0.005), "h": ("rel", 0.01), "P": ("rel", 0.01), "V": ("re
 # Two-sided 95 % quantiles of Student's t by degrees of freedom (any
 # statistics table, e.g. the NIST/SEMATECH e-Handbook of Statistical
 # Methods, section 1.3.6.7.2); in between, interpolated in 1/dof.
-_T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262,
-        10: 2.228, 12: 2.179, 15: 2.131, 20: 2.086, 30: 2.042, 60: 2.000, 120: 1.980}
+_T95 = {
+    1: 12.706,
+    2: 4.303,
+    3: 3.182,
+    4: 2.776,
+    5: 2.571,
+    6: 2.447,
+    7: 2.365,
+    8: 2.306,
+    9: 2.262,
+    10: 2.228,
+    12: 2.179,
+    15: 2.131,
+    20: 2.086,
+    30: 2.042,
+    60: 2.000,
+    120: 1.980,
+}
 _Z95 = 1.960
 
 
@@ -119,7 +147,7 @@ def batch_means_se(units: np.ndarray, per_batch: int) -> tuple[float, int]:
     n = len(units) // per_batch if per_batch > 0 else 0
     if n < 2:
         return math.nan, n
-    batches = units[len(units) - n * per_batch:].reshape(n, per_batch).mean(axis=1)
+    batches = units[len(units) - n * per_batch :].reshape(n, per_batch).mean(axis=1)
     return float(batches.std(ddof=1) / math.sqrt(n)), n
 
 
@@ -159,8 +187,7 @@ def steady_state(t, values, pitch_s: float, metric: str | None = None, floor: fl
     ok = np.isfinite(t) & np.isfinite(values)
     nan = math.nan
     if ok.sum() < 8:
-        return SteadyState(False, None, nan, nan, (nan, nan), nan, nan, nan, nan, 0, 0,
-                           "fewer than 8 finite samples")
+        return SteadyState(False, None, nan, nan, (nan, nan), nan, nan, nan, nan, 0, 0, "fewer than 8 finite samples")
     t_end = float(t[ok][-1])
     unit = pitch_s if pitch_s and pitch_s > 0 else t_end / 16
     per_quarter = int(math.floor(0.25 * t_end / unit + 1e-9))
@@ -168,23 +195,35 @@ def steady_state(t, values, pitch_s: float, metric: str | None = None, floor: fl
         unit, per_quarter = t_end / 16, MIN_UNITS_PER_QUARTER
     units = units_of(t, values, unit)
     if len(units) < 2 * per_quarter:
-        return SteadyState(False, None, nan, nan, (nan, nan), nan, nan, nan, unit, per_quarter, 0,
-                           f"{len(units)} whole units of {unit:.4g} s, {2 * per_quarter} needed")
+        return SteadyState(
+            False,
+            None,
+            nan,
+            nan,
+            (nan, nan),
+            nan,
+            nan,
+            nan,
+            unit,
+            per_quarter,
+            0,
+            f"{len(units)} whole units of {unit:.4g} s, {2 * per_quarter} needed",
+        )
     per_batch = max(1, per_quarter // TARGET_BATCHES)
     batches = per_quarter // per_batch
-    q3 = units[len(units) - 2 * per_quarter:len(units) - per_quarter]
-    q4 = units[len(units) - per_quarter:]
-    b3 = q3[len(q3) - batches * per_batch:].reshape(batches, per_batch).mean(axis=1)
-    b4 = q4[len(q4) - batches * per_batch:].reshape(batches, per_batch).mean(axis=1)
+    q3 = units[len(units) - 2 * per_quarter : len(units) - per_quarter]
+    q4 = units[len(units) - per_quarter :]
+    b3 = q3[len(q3) - batches * per_batch :].reshape(batches, per_batch).mean(axis=1)
+    b4 = q4[len(q4) - batches * per_batch :].reshape(batches, per_batch).mean(axis=1)
     m3, m4 = float(q3.mean()), float(q4.mean())
     # the batches' scatter about a straight line through the last half: a drift
     # does not count as noise (it would hide itself), and 2 B - 2 dof remain
     both = np.concatenate([b3, b4])
     x = np.arange(len(both), dtype=float)
     residual = both - np.polyval(np.polyfit(x, both, 1), x)
-    pooled = float((residual ** 2).sum()) / (2 * batches - 2)
+    pooled = float((residual**2).sum()) / (2 * batches - 2)
     drift_se = float(math.sqrt(pooled * 2 / batches))
-    half = units[len(units) - 2 * per_quarter:]
+    half = units[len(units) - 2 * per_quarter :]
     mean = float(half.mean())
     se, _ = batch_means_se(half, per_batch)
     scale = float(np.nanmax(np.abs(values[ok]))) or 1.0
@@ -192,20 +231,27 @@ def steady_state(t, values, pitch_s: float, metric: str | None = None, floor: fl
     tolerance = t_quantile(2 * batches - 2) * drift_se + extra
     drift = m4 - m3
     steady = abs(drift) <= tolerance
-    reason = "" if steady else (f"the last quarter's mean differs from the one before by {drift:+.3g} "
-                                f"(at most {tolerance:.3g} is steady)")
+    reason = (
+        ""
+        if steady
+        else (
+            f"the last quarter's mean differs from the one before by {drift:+.3g} (at most {tolerance:.3g} is steady)"
+        )
+    )
     t_steady = _mser_time(units, unit, t_end, len(units) - 2 * per_quarter) if steady else None
-    return SteadyState(bool(steady), t_steady, mean, se, (m3, m4), drift, drift_se, tolerance, unit,
-                       per_quarter, batches, reason)
+    return SteadyState(
+        bool(steady), t_steady, mean, se, (m3, m4), drift, drift_se, tolerance, unit, per_quarter, batches, reason
+    )
 
 
 def _mser_time(units: np.ndarray, unit: float, t_end: float, last_d: int) -> float:
     """Start time of the MSER truncation unit, searched over boundaries 0 .. ``last_d``."""
     n = len(units)
-    stats = np.array([float(((units[d:] - units[d:].mean()) ** 2).sum()) / (n - d) ** 2
-                      for d in range(0, max(0, last_d) + 1)])
+    stats = np.array(
+        [float(((units[d:] - units[d:].mean()) ** 2).sum()) / (n - d) ** 2 for d in range(0, max(0, last_d) + 1)]
+    )
     # the earliest of the boundaries that tie within round-off (a constant series: all of them)
-    slack = 1e-9 * float(stats.min()) + 1e-24 * float(np.mean(units ** 2))
+    slack = 1e-9 * float(stats.min()) + 1e-24 * float(np.mean(units**2))
     best_d = int(np.flatnonzero(stats <= stats.min() + slack)[0])
     return max(0.0, t_end - (n - best_d) * unit)
 
@@ -234,8 +280,10 @@ def record(series, pitch_s: float, metrics=METRICS) -> dict:
 # the autocorrelation inside a run.
 
 #: Bumped when the condition-level rule changes; recorded with every result.
-ENSEMBLE_CRITERION = "mean over runs of the last-quarter drift within t95(n-1) * SE(over runs) + floor; " \
-                     "MSER time of the run-averaged units (v1)"
+ENSEMBLE_CRITERION = (
+    "mean over runs of the last-quarter drift within t95(n-1) * SE(over runs) + floor; "
+    "MSER time of the run-averaged units (v1)"
+)
 
 
 @dataclass(frozen=True)
@@ -268,8 +316,17 @@ def ensemble_steady(runs, pitch_s: float, metric: str | None = None, floor: floa
     n, nan = len(judged), math.nan
     passed = sum(s.steady for s in states)
     if n < 2:
-        return EnsembleSteady(None, len(runs), passed, None, nan, nan, nan, nan,
-                              f"{n} run(s) with a drift: two are needed to judge over runs")
+        return EnsembleSteady(
+            None,
+            len(runs),
+            passed,
+            None,
+            nan,
+            nan,
+            nan,
+            nan,
+            f"{n} run(s) with a drift: two are needed to judge over runs",
+        )
     drifts = np.array([s.drift for s, _ in judged])
     mean = float(np.mean([s.mean for s, _ in judged]))
     drift, drift_se = float(drifts.mean()), float(drifts.std(ddof=1) / math.sqrt(n))
@@ -277,14 +334,20 @@ def ensemble_steady(runs, pitch_s: float, metric: str | None = None, floor: floa
     extra = (floor if floor is not None else _floor(metric, mean)) + 1e-12 * scale
     tolerance = t_quantile(n - 1) * drift_se + extra
     steady = bool(abs(drift) <= tolerance)
-    reason = "" if steady else (f"over {n} runs the last quarter's mean differs from the one before by "
-                                f"{drift:+.3g} on average (at most {tolerance:.3g} is steady)")
+    reason = (
+        ""
+        if steady
+        else (
+            f"over {n} runs the last quarter's mean differs from the one before by "
+            f"{drift:+.3g} on average (at most {tolerance:.3g} is steady)"
+        )
+    )
     t_steady = None
     if steady:
         unit = judged[0][0].unit_s
         per_run = [units_of(t, v, unit) for _, (t, v) in judged]
         length = min(len(u) for u in per_run)
-        averaged = np.mean([u[len(u) - length:] for u in per_run], axis=0)
+        averaged = np.mean([u[len(u) - length :] for u in per_run], axis=0)
         t_end = min(float(t[np.isfinite(t)][-1]) for _, (t, _) in judged)
         t_steady = _mser_time(averaged, unit, t_end, length - 2 * judged[0][0].units_per_quarter)
     return EnsembleSteady(steady, len(runs), passed, t_steady, mean, drift, drift_se, tolerance, reason)

@@ -1,7 +1,8 @@
 """ASCII STL text, the mesh format LIGGGHTS reads. One writer for every mesh."""
+
 from __future__ import annotations
 
-from typing import Iterable, Sequence
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 

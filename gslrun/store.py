@@ -23,6 +23,7 @@ is not used because it keeps its state points in its own workspace layout
 and has no notion of a verified result, a failed or an interrupted job,
 which are what this store is for.
 """
+
 from __future__ import annotations
 
 import enum
@@ -30,9 +31,9 @@ import errno
 import json
 import os
 import shutil
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
 
 from . import folderlock, integrity
 from .errors import GslrunError
@@ -56,11 +57,11 @@ class StoreError(GslrunError):
 
 
 class CaseState(str, enum.Enum):
-    MISSING = "missing"          # never started here
-    STARTED = "started"          # a folder without a marker: the process died mid-way
+    MISSING = "missing"  # never started here
+    STARTED = "started"  # a folder without a marker: the process died mid-way
     FAILED = "failed"
     INTERRUPTED = "interrupted"
-    DAMAGED = "damaged"          # done.json exists but its files do not match it
+    DAMAGED = "damaged"  # done.json exists but its files do not match it
     DONE = "done"
 
 
@@ -88,6 +89,7 @@ class Check:
 
 def writes(what: str | Path):
     """Turn an OSError while writing ``what`` into a :class:`StoreError` naming it."""
+
     class _Guard:
         def __enter__(self):
             return self
@@ -96,10 +98,11 @@ def writes(what: str | Path):
             if isinstance(exc, OSError) and not isinstance(exc, (BlockingIOError, InterruptedError)):
                 full = exc.errno in (errno.ENOSPC, errno.EDQUOT)
                 reason = "the disk is full" if full else (exc.strerror or str(exc))
-                raise StoreError(f"cannot write {what}: {reason}"
-                                 + (f" ({exc.filename})" if exc.filename else ""),
-                                 disk_full=full) from exc
+                raise StoreError(
+                    f"cannot write {what}: {reason}" + (f" ({exc.filename})" if exc.filename else ""), disk_full=full
+                ) from exc
             return False
+
     return _Guard()
 
 
@@ -137,9 +140,11 @@ class CaseStore:
                 return Check(CaseState.DAMAGED, f"{marker} records no checksums (written by an older gslrun)")
             found = integrity.problems(folder, files)
             if found:
-                return Check(CaseState.DAMAGED,
-                             "; ".join(f"{folder / name}: {issue}" for name, issue in sorted(found.items())),
-                             record)
+                return Check(
+                    CaseState.DAMAGED,
+                    "; ".join(f"{folder / name}: {issue}" for name, issue in sorted(found.items())),
+                    record,
+                )
             return Check(CaseState.DONE, "", record)
         for name, state in ((INTERRUPTED, CaseState.INTERRUPTED), (FAILED, CaseState.FAILED)):
             path = folder / name
@@ -200,7 +205,7 @@ class CaseStore:
                 (folder / stale).unlink(missing_ok=True)
         return done
 
-    def copy_from(self, other: "CaseStore", key: str) -> Check:
+    def copy_from(self, other: CaseStore, key: str) -> Check:
         """Copy the verified case ``key`` of ``other`` into this store; what this store then holds.
 
         The copy goes to a hidden sibling first and is moved into place whole;

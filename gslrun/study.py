@@ -6,13 +6,14 @@ per prediction method; a :class:`RunSpec` holds everything that determines a
 run's result, so equal runs (say, two methods that ask for the same test)
 are run once.
 """
+
 from __future__ import annotations
 
 import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import pydantic
 
@@ -23,6 +24,9 @@ from .materials import Material, load_material
 from .schema_errors import config_error
 from .schema_types import Flag, Seed, Text, count, real
 from .yamlio import load_yaml
+
+if TYPE_CHECKING:  # fidelity is imported where a study is loaded (presets)
+    from .fidelity import Fidelity
 
 METHODS = ("gsl", "reduced_weight", "equal_mass")
 #: a number written out in ASCII: float() alone would also take "1_000", "infinity" and other scripts' digits
@@ -59,16 +63,20 @@ def _gravity(value: Any) -> Any:
 
 def _slope(theta_deg: float) -> float:
     if not -MAX_SLOPE_DEG < theta_deg < MAX_SLOPE_DEG:
-        raise ValueError(f"a slope must lie within (-{MAX_SLOPE_DEG:g}, {MAX_SLOPE_DEG:g}) deg "
-                         f"(the wheel scene's limit), got {theta_deg:g}")
+        raise ValueError(
+            f"a slope must lie within (-{MAX_SLOPE_DEG:g}, {MAX_SLOPE_DEG:g}) deg "
+            f"(the wheel scene's limit), got {theta_deg:g}"
+        )
     return theta_deg
 
 
 def _study_name(name: str) -> str:
     if not _NAME.match(name):
-        raise ValueError(f"{name[:40]!r}{'...' if len(name) > 40 else ''} is not a study name: use at most "
-                         "64 letters, digits, '_', '.' or '-', not starting with '.' or '-' (it names "
-                         "the output folder runs/<name>)")
+        raise ValueError(
+            f"{name[:40]!r}{'...' if len(name) > 40 else ''} is not a study name: use at most "
+            "64 letters, digits, '_', '.' or '-', not starting with '.' or '-' (it names "
+            "the output folder runs/<name>)"
+        )
     return name
 
 
@@ -76,7 +84,8 @@ def _study_name(name: str) -> str:
 REMOVED_FIELDS = {
     ("beds", "shared_packing"): (
         "common random numbers did not narrow the spread of the GSL difference at equal cost "
-        "(measured in docs/wheel-scene.md, \"Common random numbers\"); delete the beds section"),
+        '(measured in docs/wheel-scene.md, "Common random numbers"); delete the beds section'
+    ),
 }
 
 #: The wheel scene's slope limit (wheel_run.WheelRunSpec); steeper beds slide.
@@ -130,7 +139,7 @@ class ConditionsSection(_Strict):
     cases: list[CaseItem] | None = None
 
     @pydantic.model_validator(mode="after")
-    def _one_of(self) -> "ConditionsSection":
+    def _one_of(self) -> ConditionsSection:
         if self.grid is None and not self.cases:
             raise ValueError("give a 'grid' (lists of omega and theta_deg) or a non-empty list of 'cases'")
         return self
@@ -162,8 +171,9 @@ def _drive(value: Any) -> float | dict[float, float]:
         # two spellings of one omega ("pi" and 3.14159265359): which would win is a guess
         twin = next((w for w in drives if same_omega(w, omega)), None)
         if twin is not None:
-            raise ValueError(f"omega {written[twin]!r} and {key!r} are the same omega ({omega:.10g} rad/s); "
-                             "give its drive time once")
+            raise ValueError(
+                f"omega {written[twin]!r} and {key!r} are the same omega ({omega:.10g} rad/s); give its drive time once"
+            )
         drives[omega] = _seconds(seconds, f"omega {key}: ")
         written[omega] = key
     return drives
@@ -283,7 +293,6 @@ class SeedsPrecisionSection(_Strict):
     min: count(ge=1, le=MAX_SEEDS_PER_CONDITION) | None = None  # None: 3, or max if smaller
 
 
-
 class StudyFile(_Strict):
     name: Annotated[Text, pydantic.AfterValidator(_study_name)]
     material: Text
@@ -300,6 +309,7 @@ class StudyFile(_Strict):
 
 
 # ---- what the rest of the code uses -----------------------------------------
+
 
 @dataclass(frozen=True)
 class Condition:
@@ -340,8 +350,9 @@ class RunSpec:
 
     @property
     def condition(self) -> gsl.WheelCondition:
-        return gsl.WheelCondition(self.gravity, self.mass, self.diameter, self.width,
-                                  self.omega, math.radians(self.theta_deg))
+        return gsl.WheelCondition(
+            self.gravity, self.mass, self.diameter, self.width, self.omega, math.radians(self.theta_deg)
+        )
 
 
 @dataclass(frozen=True)
@@ -383,7 +394,7 @@ class Study:
     path: Path
     material_path: Path
     material: Material
-    fidelity: "Fidelity"  # the preset with the study's changes
+    fidelity: Fidelity  # the preset with the study's changes
     target_gravity: float
     methods: tuple[Method, ...]
     cases: tuple[Case, ...]
@@ -402,7 +413,7 @@ class Study:
     def seeds_of(self, condition: Condition) -> list[int]:
         return [case.seed for case in self.cases if case.condition == condition]
 
-    def with_seeds(self, seeds: dict[Condition, list[int]]) -> "Study":
+    def with_seeds(self, seeds: dict[Condition, list[int]]) -> Study:
         """The same study with these seeds per condition (a condition left out keeps its own).
 
         A seed changes only the bed's packing, so the runs of a new seed are
@@ -414,8 +425,14 @@ class Study:
         cases = []
         for condition, case in first.items():
             for seed in seeds.get(condition, self.seeds_of(condition)):
-                cases.append(Case(condition, seed, replace(case.target, seed=seed),
-                                  {name: replace(spec, seed=seed) for name, spec in case.tests.items()}))
+                cases.append(
+                    Case(
+                        condition,
+                        seed,
+                        replace(case.target, seed=seed),
+                        {name: replace(spec, seed=seed) for name, spec in case.tests.items()},
+                    )
+                )
         return replace(self, cases=tuple(cases))
 
     def runs(self) -> list[tuple[str, RunSpec]]:
@@ -454,16 +471,20 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
 
     methods = _methods(parsed, path)
     if precision is not None and not any(m.kind == "gsl" for m in methods):
-        raise ConfigError(f"{path}: seeds.precision: is the precision of the steady GSL slip difference, "
-                          "but methods has no gsl test (gsl or scaled_wheels)")
+        raise ConfigError(
+            f"{path}: seeds.precision: is the precision of the steady GSL slip difference, "
+            "but methods has no gsl test (gsl or scaled_wheels)"
+        )
     conditions = _conditions(parsed.conditions)
     # the same omega may be written two ways ("2 pi", 6.283185307): equal within same_omega.
     # Sorted, two such are neighbours: a 300 x 300 grid is checked in n log n, not n^2
     ordered = sorted((c.theta_deg, c.omega) for c in conditions)
     for (theta_a, omega_a), (theta_b, omega_b) in zip(ordered, ordered[1:]):
         if theta_a == theta_b and same_omega(omega_a, omega_b):
-            raise ConfigError(f"{path}: conditions: the same (omega, theta) is listed twice: "
-                              f"omega = {_pi_label(omega_b)} rad/s, theta = {theta_b:g} deg")
+            raise ConfigError(
+                f"{path}: conditions: the same (omega, theta) is listed twice: "
+                f"omega = {_pi_label(omega_b)} rad/s, theta = {theta_b:g} deg"
+            )
     if len(set(parsed.seeds)) != len(parsed.seeds):
         raise ConfigError(f"{path}: seeds: a seed is listed twice")
 
@@ -487,8 +508,20 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
     else:
         out, field = Path("runs") / parsed.name, f"{path}: name"
     study_checks.check_output_dir(out, field)
-    return Study(parsed.name, path, material_path, material, fidelity, target_g,
-                 tuple(methods), tuple(cases), out, raw, tuple(warnings), precision)
+    return Study(
+        parsed.name,
+        path,
+        material_path,
+        material,
+        fidelity,
+        target_g,
+        tuple(methods),
+        tuple(cases),
+        out,
+        raw,
+        tuple(warnings),
+        precision,
+    )
 
 
 def _refuse_removed(raw: Any, path: Path) -> None:
@@ -517,17 +550,20 @@ def _seed_form(raw: Any, path: Path) -> tuple[Any, SeedPrecision | None]:
             raise config_error(err, path, prefix="seeds") from None
         least = section.min if section.min is not None else min(DEFAULT_MIN_SEEDS, section.max)
         if least > section.max:
-            raise ConfigError(f"{path}: invalid content\n  seeds.min: {least} is more than seeds.max "
-                              f"({section.max})")
+            raise ConfigError(f"{path}: invalid content\n  seeds.min: {least} is more than seeds.max ({section.max})")
         return {**raw, "seeds": list(range(1, least + 1))}, SeedPrecision(section.precision, least, section.max)
     if isinstance(value, int) and not isinstance(value, bool):
         if not 1 <= value <= MAX_SEEDS_PER_CONDITION:
-            raise ConfigError(f"{path}: invalid content\n  seeds: a count of seeds (seeds 1 .. N) must lie in "
-                              f"1 .. {MAX_SEEDS_PER_CONDITION}, got {value}")
+            raise ConfigError(
+                f"{path}: invalid content\n  seeds: a count of seeds (seeds 1 .. N) must lie in "
+                f"1 .. {MAX_SEEDS_PER_CONDITION}, got {value}"
+            )
         return {**raw, "seeds": list(range(1, value + 1))}, None
     if not isinstance(value, list):
-        raise ConfigError(f"{path}: invalid content\n  seeds: give a list of seeds ([1, 2, 3]), a count "
-                          f"(3: seeds 1 .. 3) or a precision ({{precision: 0.01, max: 12}}), got {_shown(value)}")
+        raise ConfigError(
+            f"{path}: invalid content\n  seeds: give a list of seeds ([1, 2, 3]), a count "
+            f"(3: seeds 1 .. 3) or a precision ({{precision: 0.01, max: 12}}), got {_shown(value)}"
+        )
     return raw, None
 
 
@@ -544,12 +580,14 @@ def _roles(cases: list[Case]):
 
 def _with_cohesion_scaling(material: Material, scales: bool, path: Path) -> Material:
     if not scales and material.cohesion_gravity_exponent is not None:
-        raise ConfigError(f"{path}: cohesion.scales_with_gravity: false, but the material prescribes "
-                          "k_c ~ g^n (cohesion.gravity_exponent); drop one of them")
+        raise ConfigError(
+            f"{path}: cohesion.scales_with_gravity: false, but the material prescribes "
+            "k_c ~ g^n (cohesion.gravity_exponent); drop one of them"
+        )
     return replace(material, cohesion_scales_with_gravity=scales)
 
 
-def _fidelity(section: "str | FidelitySection", path: Path):
+def _fidelity(section: str | FidelitySection, path: Path):
     """The study's fidelity: a preset, with the fields it changes checked by name and type."""
     from .presets import PRESETS
 
@@ -570,15 +608,18 @@ def _methods(parsed: StudyFile, path: Path) -> list[Method]:
     section = parsed.methods
     if section.gsl is not None:
         m = section.gsl
-        factors = (gsl.ScalingFactors(m.alpha, m.beta, m.gamma) if m.alpha is not None
-                   else gsl.ScalingFactors.earth_test(g, m.beta, m.gamma))
+        factors = (
+            gsl.ScalingFactors(m.alpha, m.beta, m.gamma)
+            if m.alpha is not None
+            else gsl.ScalingFactors.earth_test(g, m.beta, m.gamma)
+        )
         methods.append(Method("gsl", factors, "gsl"))
     if section.reduced_weight is not None:
         methods.append(Method("reduced_weight", gsl.ScalingFactors(), "reduced_weight"))
     if section.equal_mass is not None:
         methods.append(Method("equal_mass", gsl.ScalingFactors(), "equal_mass"))
     for i, scaled in enumerate(section.scaled_wheels):
-        beta = scaled.beta if scaled.beta is not None else scaled.gamma ** 2
+        beta = scaled.beta if scaled.beta is not None else scaled.gamma**2
         name = scaled_wheel_name(scaled.gamma)
         if any(m.name == name for m in methods):
             raise ConfigError(f"{path}: methods.scaled_wheels.{i}.gamma: gamma = {scaled.gamma:g} is listed twice")
@@ -608,14 +649,18 @@ def _check_drives(path: Path, durations: DurationsSection, conditions: list[Cond
     omegas = sorted({c.omega for c in conditions})
     missing = [w for w in omegas if durations.drive_for(w) is None]
     if missing:
-        raise ConfigError(f"{path}: durations.drive: no drive time for omega = "
-                          f"{', '.join(_pi_label(w) for w in missing)} rad/s; give one for each omega of the "
-                          f"conditions ({', '.join(_pi_label(w) for w in omegas)})")
+        raise ConfigError(
+            f"{path}: durations.drive: no drive time for omega = "
+            f"{', '.join(_pi_label(w) for w in missing)} rad/s; give one for each omega of the "
+            f"conditions ({', '.join(_pi_label(w) for w in omegas)})"
+        )
     unused = [w for w in durations.drive if not any(same_omega(w, c) for c in omegas)]
     if unused:
-        raise ConfigError(f"{path}: durations.drive: omega = {', '.join(_pi_label(w) for w in unused)} rad/s "
-                          f"is in no condition (a typing error?); the conditions' omegas are "
-                          f"{', '.join(_pi_label(w) for w in omegas)}")
+        raise ConfigError(
+            f"{path}: durations.drive: omega = {', '.join(_pi_label(w) for w in unused)} rad/s "
+            f"is in no condition (a typing error?); the conditions' omegas are "
+            f"{', '.join(_pi_label(w) for w in omegas)}"
+        )
 
 
 def _pi_label(omega: float) -> str:
@@ -626,19 +671,37 @@ def _target_spec(parsed: StudyFile, condition: Condition, seed: int, fidelity) -
     w, d = parsed.wheel, parsed.durations
     interval = d.output_interval or fidelity.output_interval
     return RunSpec(
-        gravity=parsed.target.gravity, mass=w.mass, diameter=w.diameter, width=w.width,
-        n_grousers=w.n_grousers, grouser_height=w.grouser_height,
-        grouser_thickness=w.grouser_thickness, omega=condition.omega,
-        theta_deg=condition.theta_deg, sink_time=d.sink, drive_time=d.drive_for(condition.omega),
-        output_interval=interval, seed=seed, launch_slip=parsed.launch.slip,
+        gravity=parsed.target.gravity,
+        mass=w.mass,
+        diameter=w.diameter,
+        width=w.width,
+        n_grousers=w.n_grousers,
+        grouser_height=w.grouser_height,
+        grouser_thickness=w.grouser_thickness,
+        omega=condition.omega,
+        theta_deg=condition.theta_deg,
+        sink_time=d.sink,
+        drive_time=d.drive_for(condition.omega),
+        output_interval=interval,
+        seed=seed,
+        launch_slip=parsed.launch.slip,
     )
 
 
 #: What any run may be, the tests a method scales included: the study's own bounds
 #: on a target (WheelSection, Omega, Seconds), so a scaled value beyond them is refused.
-RUN_BOUNDS = {"gravity": (0, 1000), "mass": (0, 1e5), "diameter": (0, 10), "width": (0, 10),
-              "grouser_height": (0, 1), "grouser_thickness": (0, 1), "omega": (0, MAX_OMEGA),
-              "sink_time": (0, math.inf), "drive_time": (0, math.inf), "output_interval": (0, math.inf)}
+RUN_BOUNDS = {
+    "gravity": (0, 1000),
+    "mass": (0, 1e5),
+    "diameter": (0, 10),
+    "width": (0, 10),
+    "grouser_height": (0, 1),
+    "grouser_thickness": (0, 1),
+    "omega": (0, MAX_OMEGA),
+    "sink_time": (0, math.inf),
+    "drive_time": (0, math.inf),
+    "output_interval": (0, math.inf),
+}
 
 
 def _scaled_test(path: Path, method: Method, target: RunSpec) -> RunSpec:
@@ -647,13 +710,18 @@ def _scaled_test(path: Path, method: Method, target: RunSpec) -> RunSpec:
     try:
         test = _test_spec(method, target)
     except (OverflowError, ZeroDivisionError):
-        raise ConfigError(f"{where}: the test's condition overflows: its scale factors are too far "
-                          "from 1 for this target") from None
+        raise ConfigError(
+            f"{where}: the test's condition overflows: its scale factors are too far from 1 for this target"
+        ) from None
     except gsl.ScalingError as err:
         raise ConfigError(f"{where}: {err}") from None
-    study_checks.check_run_numbers(where, test, RUN_BOUNDS,
-                                   about=f"the condition omega = {_pi_label(target.omega)} rad/s, theta = "
-                                         f"{target.theta_deg:g} deg, at g = {target.gravity:.4g} m/s2")
+    study_checks.check_run_numbers(
+        where,
+        test,
+        RUN_BOUNDS,
+        about=f"the condition omega = {_pi_label(target.omega)} rad/s, theta = "
+        f"{target.theta_deg:g} deg, at g = {target.gravity:.4g} m/s2",
+    )
     return test
 
 
@@ -661,13 +729,26 @@ def _test_spec(method: Method, target: RunSpec) -> RunSpec:
     """The Earth test a method runs for ``target``."""
     if method.kind == "gsl":
         test = gsl.predicting_test(
-            target.condition, method.factors,
+            target.condition,
+            method.factors,
             lengths={"grouser_height": target.grouser_height, "grouser_thickness": target.grouser_thickness},
-            times={"sink_time": target.sink_time, "drive_time": target.drive_time,
-                   "output_interval": target.output_interval})
+            times={
+                "sink_time": target.sink_time,
+                "drive_time": target.drive_time,
+                "output_interval": target.output_interval,
+            },
+        )
         cond = test.condition
-        return replace(target, gravity=cond.gravity, mass=cond.mass, diameter=cond.diameter,
-                       width=cond.width, omega=cond.omega, **test.lengths, **test.times)
+        return replace(
+            target,
+            gravity=cond.gravity,
+            mass=cond.mass,
+            diameter=cond.diameter,
+            width=cond.width,
+            omega=cond.omega,
+            **test.lengths,
+            **test.times,
+        )
     alpha = gsl.EARTH_GRAVITY / target.gravity
     if method.kind == "reduced_weight":  # M/alpha under Earth gravity: the same weight
         return replace(target, gravity=gsl.EARTH_GRAVITY, mass=target.mass / alpha)

@@ -5,12 +5,13 @@ interval compared with the drive, while the study loads, so a run that
 could only fail inside the solver's worker is refused before any starts.
 A slope at or beyond the soil's angle of repose is a warning.
 """
+
 from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 from .errors import ConfigError
 
@@ -26,9 +27,11 @@ def check_run_numbers(where: str, spec, bounds: dict[str, tuple[float, float]], 
     for name, (low, high) in bounds.items():
         value = abs(getattr(spec, name)) if name == "omega" else getattr(spec, name)
         if not (math.isfinite(value) and low < value <= high) and not (name == "grouser_height" and value == 0):
-            raise ConfigError(f"{where}: the test's {name} would be {getattr(spec, name):.6g}, outside "
-                              f"({low:g}, {high:g}]: its scale factors take it beyond what a run can be"
-                              + (f" ({about})" if about else ""))
+            raise ConfigError(
+                f"{where}: the test's {name} would be {getattr(spec, name):.6g}, outside "
+                f"({low:g}, {high:g}]: its scale factors take it beyond what a run can be"
+                + (f" ({about})" if about else "")
+            )
 
 
 def check_runs(path: Path, runs: Iterable[tuple[str, str, object]], fidelity) -> None:
@@ -42,15 +45,16 @@ def check_runs(path: Path, runs: Iterable[tuple[str, str, object]], fidelity) ->
     beds: set[tuple] = set()
     for role, label, spec in runs:
         where = "wheel" if role == "target" else f"methods.{role}: the test's wheel"
-        shape = (spec.diameter, spec.width, spec.n_grousers, spec.grouser_height,
-                 spec.grouser_thickness, spec.mass)
+        shape = (spec.diameter, spec.width, spec.n_grousers, spec.grouser_height, spec.grouser_thickness, spec.mass)
         if shape not in wheels:
             wheels[shape] = _wheel(path, "wheel." if role == "target" else f"{where}: ", shape)
             report = mesh_report(wheel_triangles(wheels[shape]))
             if report["degenerate"] or report["max_neighbours"] > 5:
-                raise ConfigError(f"{path}: {where}: the wheel's mesh fails LIGGGHTS' checks "
-                                  f"({report['degenerate']} degenerate triangles, up to "
-                                  f"{report['max_neighbours']} neighbours of a triangle, 5 allowed)")
+                raise ConfigError(
+                    f"{path}: {where}: the wheel's mesh fails LIGGGHTS' checks "
+                    f"({report['degenerate']} degenerate triangles, up to "
+                    f"{report['max_neighbours']} neighbours of a triangle, 5 allowed)"
+                )
         wheel = wheels[shape]
         bed = (shape, spec.omega, spec.drive_time)
         if bed not in beds:
@@ -65,10 +69,14 @@ def check_output_interval(path: Path, durations, fidelity) -> None:
     if interval <= drive:
         return
     if durations.output_interval:
-        raise ConfigError(f"{path}: durations.output_interval: {interval:g} s is longer than the drive "
-                          f"(durations.drive: {drive:g} s); the run would have no output")
-    raise ConfigError(f"{path}: durations.drive: {drive:g} s is shorter than the output interval "
-                      f"of fidelity {fidelity.name} ({interval:g} s); set durations.output_interval")
+        raise ConfigError(
+            f"{path}: durations.output_interval: {interval:g} s is longer than the drive "
+            f"(durations.drive: {drive:g} s); the run would have no output"
+        )
+    raise ConfigError(
+        f"{path}: durations.drive: {drive:g} s is shorter than the output interval "
+        f"of fidelity {fidelity.name} ({interval:g} s); set durations.output_interval"
+    )
 
 
 def _wheel(path: Path, prefix: str, shape: tuple):
@@ -85,13 +93,17 @@ def _check_bed(path: Path, where: str, label: str, wheel, spec, fidelity) -> Non
     try:
         dims = fidelity.bed_dims(wheel, spec.omega, spec.drive_time)
     except ConfigError as err:
-        raise ConfigError(f"{path}: {where}: {label}: {err}; fidelity {fidelity.name} caps the bed at "
-                          f"max_bed_length = {fidelity.max_bed_length:g} m") from None
-    grain = 4.0 / 3.0 * math.pi * fidelity.particle_radius ** 3
+        raise ConfigError(
+            f"{path}: {where}: {label}: {err}; fidelity {fidelity.name} caps the bed at "
+            f"max_bed_length = {fidelity.max_bed_length:g} m"
+        ) from None
+    grain = 4.0 / 3.0 * math.pi * fidelity.particle_radius**3
     grains = _SOLID_FRACTION * dims.length * dims.width * dims.depth / grain
     if grains > MAX_GRAINS:
-        raise ConfigError(f"{path}: {where}: the bed of {label} would hold about {grains:.2g} grains "
-                          f"(at most {MAX_GRAINS:.0e}); use larger grains (particle_radius) or a smaller wheel")
+        raise ConfigError(
+            f"{path}: {where}: the bed of {label} would hold about {grains:.2g} grains "
+            f"(at most {MAX_GRAINS:.0e}); use larger grains (particle_radius) or a smaller wheel"
+        )
 
 
 def slope_warnings(path: Path, thetas: Iterable[float], material, material_path: Path) -> list[str]:
@@ -103,9 +115,11 @@ def slope_warnings(path: Path, thetas: Iterable[float], material, material_path:
     if not steep:
         return []
     shown = ", ".join(f"{t:+g}" for t in steep)
-    return [f"{path}: conditions: slope {shown} deg is at or beyond the soil's angle of repose "
-            f"(taken as its friction angle, {target.value:g} deg in {material_path.name}): "
-            "the bed may slide under its own weight"]
+    return [
+        f"{path}: conditions: slope {shown} deg is at or beyond the soil's angle of repose "
+        f"(taken as its friction angle, {target.value:g} deg in {material_path.name}): "
+        "the bed may slide under its own weight"
+    ]
 
 
 def check_output_dir(out: Path, field: str) -> None:

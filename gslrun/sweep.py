@@ -13,6 +13,7 @@ full disk, the store's markers); a :class:`CaseKind` says what one case is.
 The sweep's wheel runs are one kind (:func:`wheel_cases`), the benchmark's
 points another (:mod:`gslrun.bench`).
 """
+
 from __future__ import annotations
 
 import enum
@@ -22,10 +23,11 @@ import os
 import signal
 import threading
 import time
+from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Protocol
+from typing import Protocol
 
 from . import bedcache, engine, keys
 from .errors import GslrunError, Interrupted
@@ -36,6 +38,8 @@ log = logging.getLogger(__name__)
 
 #: The files of a finished run whose checksums done.json records.
 RESULT_FILES = ("series.csv", "meta.json", "surface.csv", SPEC)
+
+
 class Status(str, enum.Enum):
     PENDING = "pending"
     QUEUED = "queued"  # submitted to a batch system, waiting there
@@ -120,7 +124,7 @@ def store_of(study: Study) -> CaseStore:
     return CaseStore(study.output_dir)
 
 
-def locate(study: Study) -> dict[RunSpec, "RunState"]:
+def locate(study: Study) -> dict[RunSpec, RunState]:
     """Every run of ``study`` by spec, with its key, folder and what the store holds.
 
     Runs are told apart by their key (the hash of everything that fixes
@@ -182,17 +186,30 @@ def wheel_spec_of(study: Study, s: RunSpec, write_vtk: bool = False):
     from . import geometry, wheel_run
 
     wheel = geometry.WheelGeometry(
-        diameter=s.diameter, width=s.width, n_grousers=s.n_grousers,
-        grouser_height=s.grouser_height, grouser_thickness=s.grouser_thickness, mass=s.mass)
+        diameter=s.diameter,
+        width=s.width,
+        n_grousers=s.n_grousers,
+        grouser_height=s.grouser_height,
+        grouser_thickness=s.grouser_thickness,
+        mass=s.mass,
+    )
     return wheel_run.WheelRunSpec(
-        gravity=s.gravity, theta_deg=s.theta_deg, omega=s.omega, wheel=wheel,
-        material=study.material, fidelity=study.fidelity,
-        sink_time=s.sink_time, drive_time=s.drive_time, output_interval=s.output_interval,
-        seed=s.seed, launch_slip=s.launch_slip, write_vtk=write_vtk)
+        gravity=s.gravity,
+        theta_deg=s.theta_deg,
+        omega=s.omega,
+        wheel=wheel,
+        material=study.material,
+        fidelity=study.fidelity,
+        sink_time=s.sink_time,
+        drive_time=s.drive_time,
+        output_interval=s.output_interval,
+        seed=s.seed,
+        launch_slip=s.launch_slip,
+        write_vtk=write_vtk,
+    )
 
 
-def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile,
-                write_vtk: bool = False) -> dict:
+def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile, write_vtk: bool = False) -> dict:
     """Run one wheel case into its folder (made by the store); return its metadata."""
     from . import wheel_run
 
@@ -230,6 +247,7 @@ class CaseKind:
 
 def wheel_cases(study: Study, write_vtk: bool = False) -> CaseKind:
     """A study's wheel runs as a kind of case."""
+
     def run(state: RunState, profile: engine.LaunchProfile) -> dict:
         meta = execute_run(study, state, profile, write_vtk)  # looked up here: tests stand in for it
         if not (state.folder / "series.csv").is_file():
@@ -241,9 +259,13 @@ def wheel_cases(study: Study, write_vtk: bool = False) -> CaseKind:
 
         return bed_spec_for(wheel_spec(study, state)).key()
 
-    return CaseKind(inputs=lambda state: {"label": state.label,
-                                          **run_inputs(study, state.spec, state.fingerprint)},
-                    run=run, results=RESULT_FILES, bed_cache=bed_cache_dir(study), shares=bed_of)
+    return CaseKind(
+        inputs=lambda state: {"label": state.label, **run_inputs(study, state.spec, state.fingerprint)},
+        run=run,
+        results=RESULT_FILES,
+        bed_cache=bed_cache_dir(study),
+        shares=bed_of,
+    )
 
 
 class Executor(Protocol):
@@ -255,8 +277,15 @@ class Executor(Protocol):
     whoever runs them, so a later sweep resumes whatever executor made them.
     """
 
-    def run(self, study: Study, store: CaseStore, states: list[RunState], on_change: Listener | None,
-            write_vtk: bool, start: float) -> SweepSummary: ...
+    def run(
+        self,
+        study: Study,
+        store: CaseStore,
+        states: list[RunState],
+        on_change: Listener | None,
+        write_vtk: bool,
+        start: float,
+    ) -> SweepSummary: ...
 
 
 @dataclass(frozen=True)
@@ -268,14 +297,22 @@ class LocalExecutor:
     timeout_s: float | None = None
 
     def run(self, study, store, states, on_change, write_vtk, start) -> SweepSummary:
-        return execute(store, states, wheel_cases(study, write_vtk), self.jobs, self.ranks, self.timeout_s,
-                       on_change, start=start)
+        return execute(
+            store, states, wheel_cases(study, write_vtk), self.jobs, self.ranks, self.timeout_s, on_change, start=start
+        )
 
 
-def sweep(study: Study, jobs: int | None = None, ranks: int = 1, timeout_s: float | None = None,
-          on_change: Listener | None = None, write_vtk: bool = False,
-          states: list[RunState] | None = None, wait_for_lock: bool = False,
-          executor: Executor | None = None) -> SweepSummary:
+def sweep(
+    study: Study,
+    jobs: int | None = None,
+    ranks: int = 1,
+    timeout_s: float | None = None,
+    on_change: Listener | None = None,
+    write_vtk: bool = False,
+    states: list[RunState] | None = None,
+    wait_for_lock: bool = False,
+    executor: Executor | None = None,
+) -> SweepSummary:
     """Run every run of ``study`` not done yet; failures are recorded, others go on.
 
     Holds the output folder's lock throughout (:class:`gslrun.folderlock.FolderBusy`
@@ -293,9 +330,17 @@ def sweep(study: Study, jobs: int | None = None, ranks: int = 1, timeout_s: floa
         return executor.run(study, store, states, on_change, write_vtk, start)
 
 
-def execute(store: CaseStore, states: list[RunState], kind: CaseKind, jobs: int | None = None,
-            ranks: int = 1, timeout_s: float | None = None, on_change: Listener | None = None,
-            wait_for_lock: bool = False, start: float | None = None) -> SweepSummary:
+def execute(
+    store: CaseStore,
+    states: list[RunState],
+    kind: CaseKind,
+    jobs: int | None = None,
+    ranks: int = 1,
+    timeout_s: float | None = None,
+    on_change: Listener | None = None,
+    wait_for_lock: bool = False,
+    start: float | None = None,
+) -> SweepSummary:
     """Run the pending ``states`` of ``store``, ``jobs`` at a time, under the store's lock.
 
     What each case is comes from ``kind``; the rest (the store's markers, the
@@ -402,8 +447,10 @@ def _run_all(store, states, kind: CaseKind, jobs, ranks, timeout_s, on_change, s
     ran = sum(s.wall_s or 0.0 for s in states if s.status == Status.DONE)
     summary.overhead_s = max(0.0, ran - solver_s)
     if disk_full:
-        summary.stopped = (f"{disk_full[0]}. The sweep stopped; the runs finished before are kept. "
-                           "Free some space and run the sweep again to resume.")
+        summary.stopped = (
+            f"{disk_full[0]}. The sweep stopped; the runs finished before are kept. "
+            "Free some space and run the sweep again to resume."
+        )
     return summary
 
 
@@ -422,14 +469,15 @@ def _as_store_error(state: RunState, exc: OSError) -> StoreError:
     full = exc.errno in (errno.ENOSPC, errno.EDQUOT)
     reason = "the disk is full" if full else (exc.strerror or str(exc))
     where = f" ({exc.filename})" if exc.filename else ""
-    return StoreError(f"cannot write the results of {state.label} in {state.folder}: {reason}{where}",
-                      disk_full=full)
+    return StoreError(f"cannot write the results of {state.label} in {state.folder}: {reason}{where}", disk_full=full)
 
 
 def _sigterm_as_interrupt():
     """A `kill` stops the sweep like Ctrl-C does: solvers killed, done runs kept."""
+
     def handler(signum, frame):
         raise KeyboardInterrupt
+
     if threading.current_thread() is threading.main_thread():
         return signal.signal(signal.SIGTERM, handler)
     return signal.getsignal(signal.SIGTERM)

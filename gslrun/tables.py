@@ -1,8 +1,9 @@
 """DataFrames as Markdown tables, numbers to four significant digits."""
+
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import pandas as pd
 
@@ -22,8 +23,9 @@ def omega_in_pi(value: float) -> str:
 OMEGA = {"omega": omega_in_pi}
 
 
-def markdown(df: pd.DataFrame, columns: Sequence[str],
-             formatters: dict[str, Callable[[object], str]] | None = None) -> list[str]:
+def markdown(
+    df: pd.DataFrame, columns: Sequence[str], formatters: dict[str, Callable[[object], str]] | None = None
+) -> list[str]:
     """Lines of a Markdown table of ``columns`` of ``df``."""
     formatters = formatters or {}
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]

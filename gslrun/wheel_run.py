@@ -36,8 +36,8 @@ from .fidelity import Fidelity
 from .geometry import WheelGeometry, mesh_report, wheel_triangles, write_wheel_stl
 from .materials import Material
 from .metrics import grouser_pitch_time
-from .steady import record as steady_record
 from .series import RAW_COLUMNS, SERIES_COLUMNS, abort_kind, parse_log, parse_raw_series, steady_summary, tidy_series
+from .steady import record as steady_record
 from .workspace import atomic_write_json, atomic_write_text, plain
 
 log = logging.getLogger(__name__)
@@ -202,8 +202,16 @@ def drive_context(spec: WheelRunSpec, bed: Bed, surface: pd.DataFrame, ranks: in
         "rayleigh_check": fid.rayleigh_fraction * 1.01,
         "skin": fid.skin,
         "walls": {"x1": length, "y0": -dims["width"] / 2, "y1": dims["width"] / 2},
-        "hub": {"x": x0, "y": 0.0, "z": z0, "diameter": hub_d, "density": hub_density,
-                "dx": x0 - park["x"], "dy": 0.0 - park["y"], "dz": z0 - park["z"]},
+        "hub": {
+            "x": x0,
+            "y": 0.0,
+            "z": z0,
+            "diameter": hub_d,
+            "density": hub_density,
+            "dx": x0 - park["x"],
+            "dy": 0.0 - park["y"],
+            "dz": z0 - park["z"],
+        },
         "stl": STL,
         "sink_steps": sink_steps,
         "chunk_steps": chunk_steps,
@@ -254,8 +262,9 @@ def sink_settle(fid, wheel: WheelGeometry, gravity: float, dt: float) -> dict | 
     }
 
 
-def freeze_window(fid, wheel: WheelGeometry, v_rim: float, chunk_time: float,
-                  x_start: float, length: float) -> dict | None:
+def freeze_window(
+    fid, wheel: WheelGeometry, v_rim: float, chunk_time: float, x_start: float, length: float
+) -> dict | None:
     """The frozen far field: the window kept active around the axle, and where
     the soil beyond it is parked (None: the whole bed is active).
 
@@ -284,13 +293,15 @@ def freeze_window(fid, wheel: WheelGeometry, v_rim: float, chunk_time: float,
         lo += width
     if len(edges) > 1 and length - edges[-1] < 0.5 * width:
         edges.pop()  # no thin last slab (it may hold no grain)
-    slabs = [{"index": i + 1, "lo": e, "hi": (edges[i + 1] if i + 1 < len(edges) else None)}
-             for i, e in enumerate(edges)]
+    slabs = [
+        {"index": i + 1, "lo": e, "hi": (edges[i + 1] if i + 1 < len(edges) else None)} for i, e in enumerate(edges)
+    ]
     return {**window, "park": {"shell": shell, "slab_width": width, "slabs": slabs}}
 
 
-def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
-              profile: LaunchProfile = LaunchProfile()) -> WheelResult:
+def run_wheel(
+    spec: WheelRunSpec, case_dir: Path, bed_cache: Path, profile: LaunchProfile = LaunchProfile()
+) -> WheelResult:
     """Run one wheel case in ``case_dir``; write ``series.csv`` and ``meta.json``.
 
     Raises :class:`SolverBlowUp` (with the log tail) when grains are lost, the
@@ -340,19 +351,25 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
     facts = parse_log(log_text)
     log_tail = tail(run.stdout_path)
     if facts.blowup:
-        raise SolverBlowUp(facts.blowup, _blowup_message(facts.blowup, facts, ctx),
-                           folder=case_dir, log_tail=log_tail)
+        raise SolverBlowUp(facts.blowup, _blowup_message(facts.blowup, facts, ctx), folder=case_dir, log_tail=log_tail)
     if not facts.complete:
         raise SolverError("wheel run ended without its GSLRUN_DONE line", folder=case_dir, log_tail=log_tail)
     try:
         raw = parse_raw_series((case_dir / "series.txt").read_text())
     except FileNotFoundError as err:
         raise ParseError(f"{case_dir}: the run wrote no series.txt") from err
-    if raw[["x", "z", "fx", "fz", "ty"]].isna().any().any() or not np.isfinite(raw[["x", "z", "fx", "fz"]].to_numpy()).all():
+    if (
+        raw[["x", "z", "fx", "fz", "ty"]].isna().any().any()
+        or not np.isfinite(raw[["x", "z", "fx", "fz"]].to_numpy()).all()
+    ):
         raise SolverBlowUp("nan", "NaN or infinite values in the wheel series", folder=case_dir, log_tail=log_tail)
     series = tidy_series(
-        raw, dt=ctx["dt"], omega=spec.omega, diameter=spec.wheel.diameter,
-        surface_x=surface["x"].to_numpy(), surface_z=surface["z"].to_numpy(),
+        raw,
+        dt=ctx["dt"],
+        omega=spec.omega,
+        diameter=spec.wheel.diameter,
+        surface_x=surface["x"].to_numpy(),
+        surface_z=surface["z"].to_numpy(),
         drive_start_step=facts.drive_start_step,
     )
     series = series[SERIES_COLUMNS]
@@ -383,10 +400,16 @@ def run_wheel(spec: WheelRunSpec, case_dir: Path, bed_cache: Path,
         "hub_mass": facts.hub_mass,
         "placement": {"x0": hub["x"], "z0": hub["z"], "z_surface": ctx["z_surface_start"]},
         "sink": _sink_record(spec, ctx, sink, facts.sunk),
-        "drive": {**drive, "stopped_at_end_of_bed": facts.stop == "end_of_bed",
-                  "driven_time": float(series["t"].iloc[-1]) if len(series) else 0.0},
-        "wall_time_s": {"bed": bed_wall if not bed.reused else 0.0,
-                        "settle": bed.meta["settle_wall_time_s"], "wheel_deck": run.wall_time_s},
+        "drive": {
+            **drive,
+            "stopped_at_end_of_bed": facts.stop == "end_of_bed",
+            "driven_time": float(series["t"].iloc[-1]) if len(series) else 0.0,
+        },
+        "wall_time_s": {
+            "bed": bed_wall if not bed.reused else 0.0,
+            "settle": bed.meta["settle_wall_time_s"],
+            "wheel_deck": run.wall_time_s,
+        },
         "particle_steps_per_s_per_core": drive["particle_steps_per_s_per_core"],
         # per CPU-second of the solver processes: independent of other load on the machine
         "solver_cpu_time_s": cpu.cpu_s,
@@ -422,8 +445,14 @@ def _sink_record(spec: WheelRunSpec, ctx: dict, totals: dict, sunk: dict) -> dic
     """How the sink-in went: its steps and end time, and whether the wheel settled before the cap."""
     settle = ctx["settle"]
     end = totals["steps"] * ctx["dt"]
-    record = {"steps": totals["steps"], "wall_time_s": totals["wall_time_s"], "z_end": sunk.get("z"),
-              "end_time": end, "cap": spec.sink_time, "criterion": settle}
+    record = {
+        "steps": totals["steps"],
+        "wall_time_s": totals["wall_time_s"],
+        "z_end": sunk.get("z"),
+        "end_time": end,
+        "cap": spec.sink_time,
+        "criterion": settle,
+    }
     if settle is None:
         return {**record, "settled": None, "end_time_scaled": None}
     # sqrt(D/g) units: a GSL pair that settled alike has equal end_time_scaled
@@ -435,16 +464,26 @@ def _window_record(freeze: dict | None, facts, n_grains: int) -> dict | None:
         return None
     active = facts.active_counts
     mean_active = float(np.mean(active)) if active else math.nan
-    record = {"behind": freeze["behind"], "ahead": freeze["ahead"], "updates": len(active),
-              "mean_active_grains": mean_active,
-              "mean_active_fraction": mean_active / n_grains if n_grains else math.nan,
-              "parked": freeze["park"] is not None}
+    record = {
+        "behind": freeze["behind"],
+        "ahead": freeze["ahead"],
+        "updates": len(active),
+        "mean_active_grains": mean_active,
+        "mean_active_fraction": mean_active / n_grains if n_grains else math.nan,
+        "parked": freeze["park"] is not None,
+    }
     if freeze["park"] is not None:
         resident = facts.resident_counts
         mean_resident = float(np.mean(resident)) if resident else math.nan
-        record.update({"shell": freeze["park"]["shell"], "slab_width": freeze["park"]["slab_width"],
-                       "slabs": len(freeze["park"]["slabs"]), "mean_resident_grains": mean_resident,
-                       "mean_resident_fraction": mean_resident / n_grains if n_grains else math.nan})
+        record.update(
+            {
+                "shell": freeze["park"]["shell"],
+                "slab_width": freeze["park"]["slab_width"],
+                "slabs": len(freeze["park"]["slabs"]),
+                "mean_resident_grains": mean_resident,
+                "mean_resident_fraction": mean_resident / n_grains if n_grains else math.nan,
+            }
+        )
     return record
 
 
@@ -462,17 +501,23 @@ def _raise_if_blowup(err: SolverError, case_dir: Path, bed: Bed, ctx: dict) -> N
         raw = parse_raw_series((case_dir / "series.txt").read_text())
     except (FileNotFoundError, ParseError):
         raw = None
-    kind = abort_kind(log_text, raw, n_grains=bed.n_grains, max_lost=ctx["max_lost"],
-                      ke_limit=ctx["ke_limit"])
+    kind = abort_kind(log_text, raw, n_grains=bed.n_grains, max_lost=ctx["max_lost"], ke_limit=ctx["ke_limit"])
     if kind is None:
         return
     where = ""
     if raw is not None and not raw.empty:
         last = raw.iloc[-1]
-        where = (f"; last output at step {int(last['step'])}: axle x={last['x']:.4g}, z={last['z']:.4g}, "
-                 f"soil KE {last['ke']:.3g} J, {bed.n_grains - last['n_soil']:.0f} grains gone")
-    raise SolverBlowUp(kind, f"LIGGGHTS aborted: {err.message}{where}", folder=case_dir,
-                       returncode=err.returncode, log_tail=err.log_tail) from err
+        where = (
+            f"; last output at step {int(last['step'])}: axle x={last['x']:.4g}, z={last['z']:.4g}, "
+            f"soil KE {last['ke']:.3g} J, {bed.n_grains - last['n_soil']:.0f} grains gone"
+        )
+    raise SolverBlowUp(
+        kind,
+        f"LIGGGHTS aborted: {err.message}{where}",
+        folder=case_dir,
+        returncode=err.returncode,
+        log_tail=err.log_tail,
+    ) from err
 
 
 def _blowup_message(kind: str, facts, ctx: dict) -> str:
@@ -492,8 +537,10 @@ def _blowup_cause(kind: str, facts, ctx: dict) -> str:
     if kind == "energy":
         return f"soil kinetic energy above {ctx['ke_limit']:.3g} J"
     if kind == "wheel_left_bed":
-        return (f"the wheel left the bed: axle at x={done.get('x')}, z={done.get('z')} "
-                f"(allowed x >= {ctx['x_min']:.3g}, z <= {ctx['z_max']:.3g})")
+        return (
+            f"the wheel left the bed: axle at x={done.get('x')}, z={done.get('z')} "
+            f"(allowed x >= {ctx['x_min']:.3g}, z <= {ctx['z_max']:.3g})"
+        )
     return kind
 
 

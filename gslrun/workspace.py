@@ -5,6 +5,7 @@ determines its content, so equal inputs find equal folders. Every file a
 later step trusts is written through a temporary file and ``os.replace``:
 a crash leaves either the old file or the new one, never half of one.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -19,8 +20,9 @@ import os
 import shutil
 import tempfile
 import threading
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 HASH_LENGTH = 16
 
@@ -101,7 +103,7 @@ def code_fingerprint(*module_names: str) -> dict[str, str]:
         return {name: _code_only(name) for name in module_names}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _code_only(name: str) -> str:
     return code_only((Path(__file__).resolve().parent / name).read_text())
 

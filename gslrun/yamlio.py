@@ -1,11 +1,13 @@
 """Read YAML files with errors that name the file."""
+
 from __future__ import annotations
 
 import os
 import re
 import stat
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import yaml
 
@@ -22,11 +24,14 @@ class _Loader(yaml.SafeLoader):
 
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
                     |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
                     |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
                     |[-+]?\.(?:inf|Inf|INF)
-                    |\.(?:nan|NaN|NAN))$""", re.X),
+                    |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
     list("-+0123456789."),
 )
 
@@ -42,10 +47,12 @@ def _mapping_without_duplicates(loader: _Loader, node: yaml.MappingNode, deep: b
             first = seen.get(key)
         except TypeError:  # a list or a mapping as a key
             raise yaml.constructor.ConstructorError(
-                None, None, "a key must be a plain value, not a list or a mapping", key_node.start_mark) from None
+                None, None, "a key must be a plain value, not a list or a mapping", key_node.start_mark
+            ) from None
         if first is not None:
             raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key {key!r} (first given on line {first})", key_node.start_mark)
+                None, None, f"duplicate key {key!r} (first given on line {first})", key_node.start_mark
+            )
         seen[key] = key_node.start_mark.line + 1
     return loader.construct_mapping(node, deep=deep)
 
@@ -78,8 +85,7 @@ def read_input_bytes(path: Path, what: str = "file", limit: int = MAX_BYTES) -> 
     if stat.S_ISDIR(info.st_mode):
         raise ConfigError(f"{path}: cannot read the {what}: it is a folder, not a file")
     if not stat.S_ISREG(info.st_mode):
-        raise ConfigError(f"{path}: cannot read the {what}: it is not a regular file (a pipe, socket or "
-                          "device)")
+        raise ConfigError(f"{path}: cannot read the {what}: it is not a regular file (a pipe, socket or device)")
     if info.st_size > limit:
         raise ConfigError(f"{path}: {info.st_size:,} bytes is too large for a {what} (at most {limit:,})")
     try:
@@ -98,9 +104,10 @@ def read_input_text(path: Path, what: str = "file", limit: int = MAX_BYTES, enco
     try:
         return data.decode(encoding)
     except UnicodeDecodeError as err:
-        line = data[:err.start].count(b"\n") + 1
-        raise ConfigError(f"{path}: not UTF-8 text (byte 0x{data[err.start]:02x} on line {line}); "
-                          "save the file as UTF-8") from None
+        line = data[: err.start].count(b"\n") + 1
+        raise ConfigError(
+            f"{path}: not UTF-8 text (byte 0x{data[err.start]:02x} on line {line}); save the file as UTF-8"
+        ) from None
 
 
 def _check_shape(root: yaml.Node, path: Path) -> None:
@@ -120,16 +127,18 @@ def _check_shape(root: yaml.Node, path: Path) -> None:
             on_path.discard(key)
             kids = _children(node)
             size[key] = 1 + sum(size[id(k)] for k in kids)
-            chars[key] = (len(node.value) if isinstance(node, yaml.ScalarNode)
-                          else sum(chars[id(k)] for k in kids))
+            chars[key] = len(node.value) if isinstance(node, yaml.ScalarNode) else sum(chars[id(k)] for k in kids)
             depth[key] = 1 + max((depth[id(k)] for k in kids), default=0)
             if size[key] > MAX_NODES or chars[key] > MAX_CHARS:
-                raise ConfigError(f"{path}: more than {MAX_NODES:,} values or {MAX_CHARS:,} characters with "
-                                  f"its aliases (*name) expanded{at} (near line {node.start_mark.line + 1}); "
-                                  "an input file is not that large")
+                raise ConfigError(
+                    f"{path}: more than {MAX_NODES:,} values or {MAX_CHARS:,} characters with "
+                    f"its aliases (*name) expanded{at} (near line {node.start_mark.line + 1}); "
+                    "an input file is not that large"
+                )
             if depth[key] > MAX_DEPTH:
-                raise ConfigError(f"{path}: nested more than {MAX_DEPTH} levels deep{at} "
-                                  f"(near line {node.start_mark.line + 1})")
+                raise ConfigError(
+                    f"{path}: nested more than {MAX_DEPTH} levels deep{at} (near line {node.start_mark.line + 1})"
+                )
             continue
         if key in size:
             continue  # an alias met again: its size is known
@@ -138,8 +147,9 @@ def _check_shape(root: yaml.Node, path: Path) -> None:
         on_path.add(key)
         stack.append((node, True, field))
         if len(on_path) > MAX_DEPTH + 1:
-            raise ConfigError(f"{path}: nested more than {MAX_DEPTH} levels deep{at} "
-                              f"(near line {node.start_mark.line + 1})")
+            raise ConfigError(
+                f"{path}: nested more than {MAX_DEPTH} levels deep{at} (near line {node.start_mark.line + 1})"
+            )
         stack.extend((k, False, name) for k, name in _named_children(node, field) if id(k) not in size)
 
 

@@ -10,6 +10,7 @@ group's beds; then, per group, the slices around the middle of the bed
 on 2 ranks showed a loose band there (docs/resolution.md, "Beds settled on
 2 ranks").
 """
+
 import json
 import sys
 from pathlib import Path
@@ -41,9 +42,11 @@ def main(args: list[str]) -> None:
         mid = profiles[:, middle].mean(axis=1)
         rest = profiles[:, inner].mean(axis=1)
         print(f"{label} ({len(profiles)} beds): " + " ".join(f"{v:.3f}" for v in mean))
-        print(f"  middle slices {mean[middle].mean():.4f} against the others {mean[inner].mean():.4f}: "
-              f"{100 * (mean[middle].mean() / mean[inner].mean() - 1):+.1f} %; per bed "
-              + ", ".join(f"{100 * (m / r - 1):+.1f} %" for m, r in zip(mid, rest)))
+        print(
+            f"  middle slices {mean[middle].mean():.4f} against the others {mean[inner].mean():.4f}: "
+            f"{100 * (mean[middle].mean() / mean[inner].mean() - 1):+.1f} %; per bed "
+            + ", ".join(f"{100 * (m / r - 1):+.1f} %" for m, r in zip(mid, rest))
+        )
 
 
 if __name__ == "__main__":

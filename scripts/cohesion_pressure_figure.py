@@ -10,6 +10,7 @@ fixed cohesion minus that with the similar one = similar target minus fixed
 target) against the lunar c / p of the fixed soil, with 2 SE. Prints the table
 it plots (docs/study-omura2025.md quotes it).
 """
+
 import math
 import sys
 from pathlib import Path
@@ -19,7 +20,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
-
 from paired_targets import mean_2se, paired_differences  # noqa: E402
 
 MASSES = (1.5, 3.0, 6.0)  # kg, the studies' wheels
@@ -38,8 +38,13 @@ def added_error(runs: Path) -> pd.DataFrame:
         if pairs.empty:
             raise SystemExit(f"{runs}: no paired target runs for the {label} studies")
         for (omega, theta), group in pairs.groupby(["omega", "theta"]):
-            row = {"mass": mass, "c_over_p": COHESION / (mass * MOON_G / (WIDTH * DIAMETER)),
-                   "omega": omega, "theta": theta, "seeds": len(group)}
+            row = {
+                "mass": mass,
+                "c_over_p": COHESION / (mass * MOON_G / (WIDTH * DIAMETER)),
+                "omega": omega,
+                "theta": theta,
+                "seeds": len(group),
+            }
             for m, (_, scale) in PANELS.items():
                 row[m], row[f"{m}_2se"] = mean_2se(scale * group[m])
             rows.append(row)
@@ -50,8 +55,14 @@ def plot(table: pd.DataFrame, path: Path) -> None:
     fig, axes = plt.subplots(1, len(PANELS), figsize=(12, 3.8))
     for ax, (m, (name, _)) in zip(axes, PANELS.items()):
         for (omega, theta), group in table.groupby(["omega", "theta"]):
-            ax.errorbar(group["c_over_p"], group[m], yerr=group[f"{m}_2se"], marker="o", capsize=3,
-                        label=f"omega {omega / math.pi:g} pi, {theta:+g} deg")
+            ax.errorbar(
+                group["c_over_p"],
+                group[m],
+                yerr=group[f"{m}_2se"],
+                marker="o",
+                capsize=3,
+                label=f"omega {omega / math.pi:g} pi, {theta:+g} deg",
+            )
         ax.axhline(0.0, color="grey", lw=0.8)
         ax.set_xscale("log")
         ticks = sorted(table["c_over_p"].unique())
@@ -68,12 +79,17 @@ def plot(table: pd.DataFrame, path: Path) -> None:
 
 def main(runs: Path, figure: Path) -> None:
     table = added_error(runs)
-    print("| mass | c / p lunar | omega | theta | " + " | ".join(f"{n} added +- 2 SE" for n, _ in PANELS.values()) + " |")
+    print(
+        "| mass | c / p lunar | omega | theta | " + " | ".join(f"{n} added +- 2 SE" for n, _ in PANELS.values()) + " |"
+    )
     print("|---|---|---|---|" + "---|" * len(PANELS))
     for _, r in table.iterrows():
         cells = [f"{r[m]:+.3f} +- {r[f'{m}_2se']:.2g}" for m in PANELS]
-        print(f"| {r['mass']:g} kg | {r['c_over_p']:.1f} | {r['omega'] / math.pi:g} pi | {r['theta']:+g} | "
-              + " | ".join(cells) + " |")
+        print(
+            f"| {r['mass']:g} kg | {r['c_over_p']:.1f} | {r['omega'] / math.pi:g} pi | {r['theta']:+g} | "
+            + " | ".join(cells)
+            + " |"
+        )
     plot(table, figure)
     print(f"figure: {figure}")
 

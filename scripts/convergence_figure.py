@@ -9,6 +9,7 @@ of gslrun.convergence (dashed) and the converged value with its 2 SE (the
 band), i.e. the fit of scripts/convergence_fit.py and the points it rests on.
 The last panel is the cost: the median solver CPU seconds of a lunar run.
 """
+
 import sys
 from pathlib import Path
 
@@ -18,8 +19,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-
 from convergence_fit import gsl_points, quantity_points
+
 from gslrun.convergence import converged_value
 
 GROUSER_MM = 8.5  # the paper's wheel (Sec. 3.3), the wheel of studies/convergence/*.yaml
@@ -40,14 +41,31 @@ def main(csv: Path, figure: Path) -> None:
     for ax, (points_of, label) in zip(axes.flat, PANELS):
         pts = points_of(points)
         fit = converged_value(pts)
-        ax.errorbar(ratio, [p.mean for p in pts], yerr=[2 * p.se for p in pts], fmt="o", capsize=3, color="C0",
-                    label="mean over seeds +- 2 SE")
+        ax.errorbar(
+            ratio,
+            [p.mean for p in pts],
+            yerr=[2 * p.se for p in pts],
+            fmt="o",
+            capsize=3,
+            color="C0",
+            label="mean over seeds +- 2 SE",
+        )
         line_x = GROUSER_MM / d_line[1:]
-        ax.plot(line_x, fit.intercept + fit.slope * d_line[1:] / 1e3, "--", color="C1",
-                label=f"weighted line: slope {fit.slope / 1e3:+.2g} per mm (2 SE {2 * fit.slope_se / 1e3:.1g})")
-        ax.axhspan(fit.value - 2 * fit.se, fit.value + 2 * fit.se, color="C2", alpha=0.2,
-                   label=f"converged {fit.value:+.3g} +- {2 * fit.se:.2g}" + (" (line at d=0)" if fit.trend else
-                                                                              " (weighted mean)"))
+        ax.plot(
+            line_x,
+            fit.intercept + fit.slope * d_line[1:] / 1e3,
+            "--",
+            color="C1",
+            label=f"weighted line: slope {fit.slope / 1e3:+.2g} per mm (2 SE {2 * fit.slope_se / 1e3:.1g})",
+        )
+        ax.axhspan(
+            fit.value - 2 * fit.se,
+            fit.value + 2 * fit.se,
+            color="C2",
+            alpha=0.2,
+            label=f"converged {fit.value:+.3g} +- {2 * fit.se:.2g}"
+            + (" (line at d=0)" if fit.trend else " (weighted mean)"),
+        )
         for x, p in zip(ratio, pts):
             ax.annotate(f"{1e3 * p.diameter:g} mm", (x, p.mean), textcoords="offset points", xytext=(6, 4), fontsize=7)
         ax.set_xlim(0.5, ratio.max() + 0.4)

@@ -10,6 +10,7 @@ points, the fit, the converged value and each size's offset from it with
 depends on d (issue 14 item 4: a resolved slope says it does). ``--without``
 leaves sizes out (to see what one point does).
 """
+
 import math
 import sys
 
@@ -26,8 +27,10 @@ QUANTITIES = {  # column stem, label, unit, relative offsets
 
 def quantity_points(points: pd.DataFrame, stem: str) -> list[Point]:
     """One size a row: the lunar target's mean of STEM over its seeds, SE = sd / sqrt(seeds)."""
-    return [Point(r.grain_diameter_mm / 1e3, r[f"{stem}_mean"], r[f"{stem}_sd"] / math.sqrt(r.seeds))
-            for _, r in points.iterrows()]
+    return [
+        Point(r.grain_diameter_mm / 1e3, r[f"{stem}_mean"], r[f"{stem}_sd"] / math.sqrt(r.seeds))
+        for _, r in points.iterrows()
+    ]
 
 
 def gsl_points(points: pd.DataFrame) -> list[Point]:
@@ -40,19 +43,28 @@ def report(points: pd.DataFrame) -> list[str]:
     for stem, (label, unit, relative) in QUANTITIES.items():
         pts = quantity_points(points, stem)
         fit = converged_value(pts)
-        verdict = (f"trend resolved (slope {fit.slope / 1e3:+.4g} {unit} per mm of d, 2 SE {2 * fit.slope_se / 1e3:.2g}): "
-                   f"the extrapolation to d -> 0" if fit.trend else
-                   f"no trend resolved (slope {fit.slope / 1e3:+.4g} {unit} per mm of d, 2 SE {2 * fit.slope_se / 1e3:.2g}): "
-                   f"the weighted mean (the line's intercept would be {fit.intercept:+.4g} +- {2 * fit.intercept_se:.2g})")
-        lines += [f"### {label}", "",
-                  f"Converged {label}: **{fit.value:+.4g} +- {2 * fit.se:.2g}{' ' + unit if unit else ''}** "
-                  f"(2 SE), {verdict}; reduced chi^2 of the line {fit.reduced_chi2:.2f}.", "",
-                  f"| d [mm] | {label} mean (2 SE) | offset from converged (2 SE) |" + (" relative |" if relative else ""),
-                  "|---|---|---|" + ("---|" if relative else "")]
+        verdict = (
+            f"trend resolved (slope {fit.slope / 1e3:+.4g} {unit} per mm of d, 2 SE {2 * fit.slope_se / 1e3:.2g}): "
+            f"the extrapolation to d -> 0"
+            if fit.trend
+            else f"no trend resolved (slope {fit.slope / 1e3:+.4g} {unit} per mm of d, 2 SE {2 * fit.slope_se / 1e3:.2g}): "
+            f"the weighted mean (the line's intercept would be {fit.intercept:+.4g} +- {2 * fit.intercept_se:.2g})"
+        )
+        lines += [
+            f"### {label}",
+            "",
+            f"Converged {label}: **{fit.value:+.4g} +- {2 * fit.se:.2g}{' ' + unit if unit else ''}** "
+            f"(2 SE), {verdict}; reduced chi^2 of the line {fit.reduced_chi2:.2f}.",
+            "",
+            f"| d [mm] | {label} mean (2 SE) | offset from converged (2 SE) |" + (" relative |" if relative else ""),
+            "|---|---|---|" + ("---|" if relative else ""),
+        ]
         for p in pts:
             off, off_se = fit.offset(p)
             rel = f" {100 * off / abs(fit.value):+.0f} % |" if relative and fit.value else (" |" if relative else "")
-            lines.append(f"| {1e3 * p.diameter:.1f} | {p.mean:+.4g} ({2 * p.se:.2g}) | {off:+.3g} ({2 * off_se:.2g}) |{rel}")
+            lines.append(
+                f"| {1e3 * p.diameter:.1f} | {p.mean:+.4g} ({2 * p.se:.2g}) | {off:+.3g} ({2 * off_se:.2g}) |{rel}"
+            )
         lines.append("")
     return lines
 
@@ -62,11 +74,19 @@ def gsl_report(points: pd.DataFrame) -> list[str]:
     pts = gsl_points(points)
     fit = converged_value(pts)
     verdict = "resolved: the law's agreement depends on d" if fit.trend else "not resolved"
-    return ["### GSL slip difference against d", "",
+    return (
+        [
+            "### GSL slip difference against d",
+            "",
             f"Slope {fit.slope / 1e3:+.4g} per mm of d (2 SE {2 * fit.slope_se / 1e3:.2g}), {verdict}; "
             f"weighted mean {fit.value:+.4g} +- {2 * fit.se:.2g} (2 SE); reduced chi^2 of the line {fit.reduced_chi2:.2f}.",
-            "", "| d [mm] | GSL slip difference (2 SE) |", "|---|---|"] + \
-           [f"| {1e3 * p.diameter:.1f} | {p.mean:+.4g} ({2 * p.se:.2g}) |" for p in pts] + [""]
+            "",
+            "| d [mm] | GSL slip difference (2 SE) |",
+            "|---|---|",
+        ]
+        + [f"| {1e3 * p.diameter:.1f} | {p.mean:+.4g} ({2 * p.se:.2g}) |" for p in pts]
+        + [""]
+    )
 
 
 def main(args: list[str]) -> None:

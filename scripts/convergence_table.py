@@ -14,6 +14,7 @@ a lunar run (from the runs' meta.json).
 prints the same as rows of docs/resolution/convergence-points.csv instead
 (the points scripts/convergence_fit.py extrapolates).
 """
+
 import statistics
 import sys
 from pathlib import Path
@@ -48,26 +49,37 @@ def figures(out: Path) -> dict:
         if spec["gravity"] < 5:  # the lunar targets
             cpu.append(meta["solver_cpu_time_s"])
             grains.append(meta["particle_count"])
-    return {"d": d, "seeds": len(by_metric["s"]), "s": by_metric["s"]["steady_target"],
-            "h": by_metric["h"]["steady_target"], "P": by_metric["P"]["steady_target"],
-            "gsl": s_row["steady_diff"], "gsl_2se": s_row["steady_diff_2se"],
-            "cpu": statistics.median(cpu), "grains": statistics.median(grains)}
+    return {
+        "d": d,
+        "seeds": len(by_metric["s"]),
+        "s": by_metric["s"]["steady_target"],
+        "h": by_metric["h"]["steady_target"],
+        "P": by_metric["P"]["steady_target"],
+        "gsl": s_row["steady_diff"],
+        "gsl_2se": s_row["steady_diff_2se"],
+        "cpu": statistics.median(cpu),
+        "grains": statistics.median(grains),
+    }
 
 
 def row(out: Path) -> str:
     f = figures(out)
-    return (f"| {1e3 * f['d']:.1f} mm | {GROUSER_HEIGHT / f['d']:.2f} | {f['seeds']} "
-            f"| {_mean_sd(f['s'])} | {_mean_sd(f['h'], 1e3, 2)} | {_mean_sd(f['P'])} "
-            f"| {f['gsl']:+.3f} +- {f['gsl_2se']:.3f} "
-            f"| {f['cpu']:.0f} | {f['grains']:,.0f} |")
+    return (
+        f"| {1e3 * f['d']:.1f} mm | {GROUSER_HEIGHT / f['d']:.2f} | {f['seeds']} "
+        f"| {_mean_sd(f['s'])} | {_mean_sd(f['h'], 1e3, 2)} | {_mean_sd(f['P'])} "
+        f"| {f['gsl']:+.3f} +- {f['gsl_2se']:.3f} "
+        f"| {f['cpu']:.0f} | {f['grains']:,.0f} |"
+    )
 
 
 def csv_row(out: Path) -> str:
     f = figures(out)
     stat = {k: (f[k].mean(), f[k].std(ddof=1)) for k in ("s", "h", "P")}
-    return (f"{1e3 * f['d']:.1f},SOIL,{f['seeds']},{stat['s'][0]:.4f},{stat['s'][1]:.4f},"
-            f"{1e3 * stat['h'][0]:.3f},{1e3 * stat['h'][1]:.3f},{stat['P'][0]:.4f},{stat['P'][1]:.4f},"
-            f"{f['gsl']:.4f},{f['gsl_2se']:.4f},{f['cpu']:.0f},{f['grains']:.0f},\"{out}; scripts/convergence_table.py\"")
+    return (
+        f"{1e3 * f['d']:.1f},SOIL,{f['seeds']},{stat['s'][0]:.4f},{stat['s'][1]:.4f},"
+        f"{1e3 * stat['h'][0]:.3f},{1e3 * stat['h'][1]:.3f},{stat['P'][0]:.4f},{stat['P'][1]:.4f},"
+        f'{f["gsl"]:.4f},{f["gsl_2se"]:.4f},{f["cpu"]:.0f},{f["grains"]:.0f},"{out}; scripts/convergence_table.py"'
+    )
 
 
 def main(args: list[str]) -> None:
@@ -75,8 +87,10 @@ def main(args: list[str]) -> None:
         for folder in args[1:]:
             print(csv_row(Path(folder)))  # SOIL: name the soil by hand (the material's entry for the grain)
         return
-    print("| grain d | grouser h / d | seeds | slip (sd) | sinkage mm (sd) | power W (sd) "
-          "| GSL slip diff +- 2 SE | solver CPU s per lunar run (median) | grains per lunar run |")
+    print(
+        "| grain d | grouser h / d | seeds | slip (sd) | sinkage mm (sd) | power W (sd) "
+        "| GSL slip diff +- 2 SE | solver CPU s per lunar run (median) | grains per lunar run |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     for folder in args:
         print(row(Path(folder)))

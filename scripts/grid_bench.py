@@ -12,6 +12,7 @@ and solver CPU seconds, the share of the busiest rank's grains over the
 mean (LIGGGHTS' Nlocal, over the chunks), the steady slip, and the medians
 and ratio of the wall times.
 """
+
 import json
 import re
 import shutil
@@ -30,8 +31,11 @@ PROFILE = LaunchProfile(ranks=2, timeout_s=3600)
 
 def imbalance(log: str) -> float:
     """Mean over the chunks of the busiest rank's grains over the mean rank's."""
-    shares = [float(m.group(2)) / float(m.group(1))
-              for m in re.finditer(r"^Nlocal:\s+([\d.]+) ave (\d+) max", log, re.M) if float(m.group(1)) > 0]
+    shares = [
+        float(m.group(2)) / float(m.group(1))
+        for m in re.finditer(r"^Nlocal:\s+([\d.]+) ave (\d+) max", log, re.M)
+        if float(m.group(1)) > 0
+    ]
     return statistics.mean(shares)
 
 
@@ -56,28 +60,50 @@ def main(out: Path, seeds: int, preset: str) -> None:
     rows = []
     for seed in range(1, seeds + 1):
         case = out / f"seed{seed}" / "rendered"
-        cmd = [str(ROOT / ".venv/bin/gslrun"), "wheel-run", "--case", str(case), "--beds", str(out / "beds"),
-               "--fidelity", preset, "--seed", str(seed), "--ranks", "2"]
+        cmd = [
+            str(ROOT / ".venv/bin/gslrun"),
+            "wheel-run",
+            "--case",
+            str(case),
+            "--beds",
+            str(out / "beds"),
+            "--fidelity",
+            preset,
+            "--seed",
+            str(seed),
+            "--ranks",
+            "2",
+        ]
         summary = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
         meta = json.loads((case / "meta.json").read_text())
-        first = {"wall": meta["wall_time_s"]["wheel_deck"], "cpu": meta["solver_cpu_time_s"],
-                 "grid": re.search(r"(\d+ by \d+ by \d+) MPI", (case / "log.liggghts").read_text()).group(1),
-                 "busiest": imbalance((case / "log.liggghts").read_text())}
+        first = {
+            "wall": meta["wall_time_s"]["wheel_deck"],
+            "cpu": meta["solver_cpu_time_s"],
+            "grid": re.search(r"(\d+ by \d+ by \d+) MPI", (case / "log.liggghts").read_text()).group(1),
+            "busiest": imbalance((case / "log.liggghts").read_text()),
+        }
         along_x = rerun(case, out / f"seed{seed}" / "along-x", OLD_GRID)
         again = rerun(case, out / f"seed{seed}" / "rendered-again", None)
         slip = summary.get("steady", {}).get("s_mean")
         for label, r in (("rendered", first), ("along x", along_x), ("rendered again", again)):
             rows.append({"seed": seed, "deck": label, **r})
-            print(f"seed {seed} {label:15s} grid {r['grid']:12s} wall {r['wall']:7.1f} s  CPU {r['cpu']:7.1f} s  "
-                  f"busiest rank {r['busiest']:.2f} x the mean" + (f"  steady slip {slip:+.3f}" if label == "rendered" and slip is not None else ""),
-                  flush=True)
+            print(
+                f"seed {seed} {label:15s} grid {r['grid']:12s} wall {r['wall']:7.1f} s  CPU {r['cpu']:7.1f} s  "
+                f"busiest rank {r['busiest']:.2f} x the mean"
+                + (f"  steady slip {slip:+.3f}" if label == "rendered" and slip is not None else ""),
+                flush=True,
+            )
     across = [r["wall"] for r in rows if r["deck"] != "along x"]
     along = [r["wall"] for r in rows if r["deck"] == "along x"]
     cpu_across = [r["cpu"] for r in rows if r["deck"] != "along x"]
     cpu_along = [r["cpu"] for r in rows if r["deck"] == "along x"]
-    print(f"median wall: across the width {statistics.median(across):.1f} s ({len(across)} runs), "
-          f"along x {statistics.median(along):.1f} s ({len(along)}); ratio {statistics.median(along) / statistics.median(across):.2f}")
-    print(f"median solver CPU: across {statistics.median(cpu_across):.1f} s, along x {statistics.median(cpu_along):.1f} s")
+    print(
+        f"median wall: across the width {statistics.median(across):.1f} s ({len(across)} runs), "
+        f"along x {statistics.median(along):.1f} s ({len(along)}); ratio {statistics.median(along) / statistics.median(across):.2f}"
+    )
+    print(
+        f"median solver CPU: across {statistics.median(cpu_across):.1f} s, along x {statistics.median(cpu_along):.1f} s"
+    )
 
 
 if __name__ == "__main__":

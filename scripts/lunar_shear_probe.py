@@ -17,6 +17,7 @@ usage: python scripts/lunar_shear_probe.py MATERIAL OUT GRAVITY [fidelity] [seed
 
 PROBE_SLOTS (default 2) is how many of its LIGGGHTS cases run at once.
 """
+
 import json
 import os
 import sys
@@ -25,8 +26,8 @@ from pathlib import Path
 from gslrun.calibration.runner import Slots, evaluate
 from gslrun.calibration.settings import DEFAULT_NORMAL_STRESSES, EARTH_G, settings_for
 from gslrun.engine import LaunchProfile
-from gslrun.presets import get_fidelity
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 from gslrun.yamlio import parse_assignments
 
 material_file, out, gravity = sys.argv[1], sys.argv[2], float(sys.argv[3])
@@ -37,14 +38,38 @@ rate = sys.argv[6] if len(sys.argv) > 6 else "scaled"
 stresses = tuple(s * gravity / EARTH_G for s in DEFAULT_NORMAL_STRESSES)
 lab = settings_for(fidelity)
 clock = (EARTH_G / gravity) ** 0.5 if rate == "scaled" else 1.0  # test time per lab time
-settings = settings_for(fidelity, normal_stresses=stresses, gravity=gravity, seed_offset=seed,
-                        shear_velocity=lab.shear_velocity / clock, servo_vel_cap=lab.servo_vel_cap / clock,
-                        consolidate_time=lab.consolidate_time * clock, output_every=lab.output_every * clock)
+settings = settings_for(
+    fidelity,
+    normal_stresses=stresses,
+    gravity=gravity,
+    seed_offset=seed,
+    shear_velocity=lab.shear_velocity / clock,
+    servo_vel_cap=lab.servo_vel_cap / clock,
+    consolidate_time=lab.consolidate_time * clock,
+    output_every=lab.output_every * clock,
+)
 # for_fidelity: the preset's grain entry and its measured lunar k_c (cohesion.measured_at), if any
-ev = evaluate(load_material(Path(material_file)).for_fidelity(fidelity), settings, Path(out), Slots(int(os.environ.get("PROBE_SLOTS", "2"))), LaunchProfile(ranks=1, timeout_s=7200))
+ev = evaluate(
+    load_material(Path(material_file)).for_fidelity(fidelity),
+    settings,
+    Path(out),
+    Slots(int(os.environ.get("PROBE_SLOTS", "2"))),
+    LaunchProfile(ranks=1, timeout_s=7200),
+)
 fit = ev.peak_fit
-print(json.dumps({"gravity": gravity, "rate": rate, "overrides": sys.argv[7:],
-                  "youngs_modulus": settings.youngs_modulus, "shear_velocity": settings.shear_velocity,
-                  "normal_stresses": stresses, "cohesion_pa": fit.cohesion,
-                  "friction_angle_deg": fit.friction_angle, "r_squared": fit.r_squared,
-                  "cohesion_scaled_to_earth_pa": fit.cohesion * EARTH_G / gravity}))
+print(
+    json.dumps(
+        {
+            "gravity": gravity,
+            "rate": rate,
+            "overrides": sys.argv[7:],
+            "youngs_modulus": settings.youngs_modulus,
+            "shear_velocity": settings.shear_velocity,
+            "normal_stresses": stresses,
+            "cohesion_pa": fit.cohesion,
+            "friction_angle_deg": fit.friction_angle,
+            "r_squared": fit.r_squared,
+            "cohesion_scaled_to_earth_pa": fit.cohesion * EARTH_G / gravity,
+        }
+    )
+)

@@ -18,6 +18,7 @@ inflated (an MPI rank spins while it waits for a descheduled peer) and wall
 seconds say little: the script prints the load so that the figures can be
 read for what they are.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,9 +46,17 @@ _GRID = re.compile(r"(\d+ by \d+ by \d+) MPI processor grid")
 
 
 def one_run(fid, out: Path, ranks: int, label: str, sink: float, drive: float) -> dict:
-    spec = WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=math.pi, wheel=WheelGeometry(),
-                        material=load_material(FJS1), fidelity=fid, sink_time=sink, drive_time=drive,
-                        output_interval=0.001)
+    spec = WheelRunSpec(
+        gravity=9.81,
+        theta_deg=0.0,
+        omega=math.pi,
+        wheel=WheelGeometry(),
+        material=load_material(FJS1),
+        fidelity=fid,
+        sink_time=sink,
+        drive_time=drive,
+        output_interval=0.001,
+    )
     case = out / label
     load0 = os.getloadavg()[0]
     with PeakRssSampler(case, interval=0.5) as rss:
@@ -59,16 +68,22 @@ def one_run(fid, out: Path, ranks: int, label: str, sink: float, drive: float) -
     memory = [float(v) for v in _MEMORY.findall(log_text)]
     grid = _GRID.search(log_text)
     return {
-        "label": label, "ranks": ranks, "grains": meta["particle_count"],
+        "label": label,
+        "ranks": ranks,
+        "grains": meta["particle_count"],
         "steps": meta["sink"]["steps"] + meta["drive"]["steps"],
-        "particle_steps": psteps, "cpu_s": cpu, "wall_s": meta["wall_time_s"]["wheel_deck"],
+        "particle_steps": psteps,
+        "cpu_s": cpu,
+        "wall_s": meta["wall_time_s"]["wheel_deck"],
         "psteps_per_cpu_s": meta["particle_steps_per_cpu_s"],
         "psteps_per_wall_s": psteps / meta["wall_time_s"]["wheel_deck"],
         "peak_rss_mb_per_rank": max(rss.seen.values()) if rss.seen else math.nan,
         "liggghts_memory_mb_per_rank": max(memory) if memory else math.nan,
         "grid": grid.group(1) if grid else None,
-        "load_before": load0, "load_after": os.getloadavg()[0],
-        "bed_settle_wall_s": meta["bed"]["settle_wall_time_s"], "bed_dims": meta["bed"]["dims"],
+        "load_before": load0,
+        "load_after": os.getloadavg()[0],
+        "bed_settle_wall_s": meta["bed"]["settle_wall_time_s"],
+        "bed_dims": meta["bed"]["dims"],
     }
 
 
@@ -85,9 +100,11 @@ def main(argv: list[str] | None = None) -> int:
     # settled quickly (a shallow bed): the figures are about the solver's speed, not the soil
     fid = segment(args.length, 0.03, settle_time=0.1).with_changes(settle_ke_per_grain=1e-3)
     args.out.mkdir(parents=True, exist_ok=True)
-    print(f"# {time.strftime('%Y-%m-%d %H:%M %Z')}, {os.cpu_count()} cores, load {os.getloadavg()}; "
-          f"command: nice -n 19 .venv/bin/python scripts/mpi_scaling.py {' '.join(argv or sys.argv[1:])}",
-          flush=True)
+    print(
+        f"# {time.strftime('%Y-%m-%d %H:%M %Z')}, {os.cpu_count()} cores, load {os.getloadavg()}; "
+        f"command: nice -n 19 .venv/bin/python scripts/mpi_scaling.py {' '.join(argv or sys.argv[1:])}",
+        flush=True,
+    )
     # the bed first, on the most ranks (its settling is not part of the figures)
     rows = [one_run(fid, args.out, max(args.ranks), "warmup", args.sink, args.drive)]
     for repeat in range(args.repeats):
@@ -95,8 +112,21 @@ def main(argv: list[str] | None = None) -> int:
             rows.append(one_run(fid, args.out, ranks, f"r{ranks}-{repeat}", args.sink, args.drive))
             print(json.dumps(rows[-1]), flush=True)
     (args.out / "scaling.json").write_text(json.dumps(rows, indent=1))
-    cols = ("label", "ranks", "grains", "steps", "cpu_s", "wall_s", "psteps_per_cpu_s", "psteps_per_wall_s",
-            "peak_rss_mb_per_rank", "liggghts_memory_mb_per_rank", "grid", "load_before", "load_after")
+    cols = (
+        "label",
+        "ranks",
+        "grains",
+        "steps",
+        "cpu_s",
+        "wall_s",
+        "psteps_per_cpu_s",
+        "psteps_per_wall_s",
+        "peak_rss_mb_per_rank",
+        "liggghts_memory_mb_per_rank",
+        "grid",
+        "load_before",
+        "load_after",
+    )
     print("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols))
     for r in rows:
         print("| " + " | ".join(f"{r[c]:.4g}" if isinstance(r[c], float) else str(r[c]) for c in cols) + " |")

@@ -10,30 +10,36 @@ in their GSL error by exactly minus this, and a pair of target runs of one
 seed starts from the same bed, so pairing removes the packing's share of
 the noise. Quoted in docs/study-omura2025.md.
 """
+
 import math
 import sys
 from pathlib import Path
 
 import pandas as pd
+from steady_counts import finished_runs
 
 from gslrun.metrics import steady_mean
-from steady_counts import finished_runs
 
 METRICS = {"s": ("slip", 1.0, "{:+.3f}"), "h": ("sinkage mm", 1e3, "{:+.2f}"), "P": ("power W", 1.0, "{:+.3f}")}
 
 
 def targets(out: Path) -> dict[tuple[float, float, int], dict[str, float]]:
     """(omega, theta, seed) -> steady means of each finished target run under OUT/runs."""
-    return {(meta["inputs"]["omega"], meta["inputs"]["theta_deg"], meta["inputs"]["seed"]):
-            {m: steady_mean(series, m) for m in METRICS}
-            for kind, _, _, meta, series, _ in finished_runs(out) if kind == "target"}
+    return {
+        (meta["inputs"]["omega"], meta["inputs"]["theta_deg"], meta["inputs"]["seed"]): {
+            m: steady_mean(series, m) for m in METRICS
+        }
+        for kind, _, _, meta, series, _ in finished_runs(out)
+        if kind == "target"
+    }
 
 
 def paired_differences(a: Path, b: Path) -> pd.DataFrame:
     """One row per seed pair: omega, theta and A's target minus B's, per metric."""
     ta, tb = targets(a), targets(b)
-    return pd.DataFrame([{"omega": k[0], "theta": k[1], **{m: ta[k][m] - tb[k][m] for m in METRICS}}
-                         for k in sorted(set(ta) & set(tb))])
+    return pd.DataFrame(
+        [{"omega": k[0], "theta": k[1], **{m: ta[k][m] - tb[k][m] for m in METRICS}} for k in sorted(set(ta) & set(tb))]
+    )
 
 
 def mean_2se(values: pd.Series) -> tuple[float, float]:

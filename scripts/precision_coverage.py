@@ -16,6 +16,7 @@ interval of :func:`gslrun.gsl_stats.common_bias` holds the mean delta. The
 rule before issue 39 (2 SE <= precision, 2 SE intervals) is run on the same
 draws for comparison. Quoted in gslrun/seeding.py and docs/study-omura2025.md.
 """
+
 from __future__ import annotations
 
 import math
@@ -41,8 +42,12 @@ class Scenario:
 #: A single condition, normal noise whose SD asks for about seven seeds at the precision.
 NORMAL = Scenario("normal, one condition, sd 0.02", (-0.015,), (0.02,))
 #: Five conditions of one omega sharing their beds per seed; from quiet to capped at 12 seeds.
-SHARED = Scenario("five conditions, shared bed effect sd 0.01", (-0.02, -0.015, -0.01, -0.03, -0.04),
-                  (0.005, 0.01, 0.015, 0.02, 0.03), seed_sd=0.01)
+SHARED = Scenario(
+    "five conditions, shared bed effect sd 0.01",
+    (-0.02, -0.015, -0.01, -0.03, -0.04),
+    (0.005, 0.01, 0.015, 0.02, 0.03),
+    seed_sd=0.01,
+)
 
 
 def _old_rule_stop(y: np.ndarray, within: float, policy: SeedPrecision) -> int:
@@ -63,7 +68,7 @@ def run(scenario: Scenario, studies: int, rng: np.random.Generator) -> dict:
     C = len(scenario.deltas)
     conditions = [Condition(math.pi, float(5 * i)) for i in range(C)]
     deltas, sds = np.array(scenario.deltas), np.array(scenario.sds)
-    per_seed_sd = np.sqrt(sds ** 2 + scenario.seed_sd ** 2)
+    per_seed_sd = np.sqrt(sds**2 + scenario.seed_sd**2)
     within = scenario.within_frac * per_seed_sd
     covered, reached, capped, seeds_used = [], [], [], []
     covered_reached, covered_capped = [], []
@@ -74,8 +79,10 @@ def run(scenario: Scenario, studies: int, rng: np.random.Generator) -> dict:
         y = deltas[:, None] + b[None, :] + sds[:, None] * rng.standard_normal((C, policy.max))
         seeds = {c: list(range(1, policy.min + 1)) for c in conditions}
         while True:
-            statuses = [seeding.judge(c, tuple(seeds[c]), y[i, [s - 1 for s in seeds[c]]],
-                                      [within[i]] * len(seeds[c]), policy) for i, c in enumerate(conditions)]
+            statuses = [
+                seeding.judge(c, tuple(seeds[c]), y[i, [s - 1 for s in seeds[c]]], [within[i]] * len(seeds[c]), policy)
+                for i, c in enumerate(conditions)
+            ]
             extra = seeding.next_seeds(statuses)
             if not extra:
                 break
@@ -98,26 +105,42 @@ def run(scenario: Scenario, studies: int, rng: np.random.Generator) -> dict:
             found = gsl_stats.common_bias(cells)
             bias_covered.append(abs(found.bias - deltas.mean()) <= found.half_width)
             bias_naive.append(abs(found.bias - deltas.mean()) <= 2 * found.se_independent)
-    mean = (lambda xs: float(np.mean(xs)) if xs else math.nan)
-    return {"scenario": scenario.name, "studies": studies, "intervals": len(covered),
-            "coverage": mean(covered), "coverage_reached": mean(covered_reached),
-            "coverage_capped": mean(covered_capped), "reached": mean(reached), "capped": mean(capped),
-            "mean_seeds": mean(seeds_used), "old_rule_coverage": mean(old_covered),
-            "old_rule_mean_seeds": mean(old_seeds),
-            "bias_coverage": mean(bias_covered), "bias_naive_coverage": mean(bias_naive)}
+
+    def mean(xs):
+        return float(np.mean(xs)) if xs else math.nan
+
+    return {
+        "scenario": scenario.name,
+        "studies": studies,
+        "intervals": len(covered),
+        "coverage": mean(covered),
+        "coverage_reached": mean(covered_reached),
+        "coverage_capped": mean(covered_capped),
+        "reached": mean(reached),
+        "capped": mean(capped),
+        "mean_seeds": mean(seeds_used),
+        "old_rule_coverage": mean(old_covered),
+        "old_rule_mean_seeds": mean(old_seeds),
+        "bias_coverage": mean(bias_covered),
+        "bias_naive_coverage": mean(bias_naive),
+    }
 
 
 def main(studies: int = 4000) -> None:
     rng = np.random.default_rng(39)
     print(f"95 % intervals after seeds: {{precision: 0.02, min: 3, max: 12}}; {studies} synthetic studies each\n")
-    print("| scenario | intervals | coverage | of reached | of capped at max | reached | mean seeds "
-          "| old rule (2 SE): coverage, mean seeds | common bias coverage | naive 2 SE (independent) |")
+    print(
+        "| scenario | intervals | coverage | of reached | of capped at max | reached | mean seeds "
+        "| old rule (2 SE): coverage, mean seeds | common bias coverage | naive 2 SE (independent) |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for scenario in (NORMAL, SHARED):
         r = run(scenario, studies, rng)
-        print(f"| {r['scenario']} | {r['intervals']} | {r['coverage']:.3f} | {r['coverage_reached']:.3f} "
-              f"| {r['coverage_capped']:.3f} | {r['reached']:.2f} | {r['mean_seeds']:.1f} "
-              f"| {r['old_rule_coverage']:.3f}, {r['old_rule_mean_seeds']:.1f} | {r['bias_coverage']:.3f} | {r['bias_naive_coverage']:.3f} |")
+        print(
+            f"| {r['scenario']} | {r['intervals']} | {r['coverage']:.3f} | {r['coverage_reached']:.3f} "
+            f"| {r['coverage_capped']:.3f} | {r['reached']:.2f} | {r['mean_seeds']:.1f} "
+            f"| {r['old_rule_coverage']:.3f}, {r['old_rule_mean_seeds']:.1f} | {r['bias_coverage']:.3f} | {r['bias_naive_coverage']:.3f} |"
+        )
 
 
 if __name__ == "__main__":

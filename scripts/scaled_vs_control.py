@@ -15,12 +15,12 @@ cost of one run of each kind (medians over its runs under STUDY_OUT/runs:
 grains, particle-steps, solver CPU s of the deck, wall s its bed took to
 settle). Quoted in docs/scaled-wheels.md.
 """
+
 import math
 import sys
 from pathlib import Path
 
 import pandas as pd
-
 from paired_targets import mean_2se
 from steady_counts import finished_runs
 
@@ -39,10 +39,18 @@ def added_error(errors: pd.DataFrame, control: str) -> pd.DataFrame:
 
 def run_costs(out: Path) -> pd.DataFrame:
     """One row per finished run: its kind (target or a method's name) and what it cost."""
-    return pd.DataFrame([{"kind": kind, "grains": meta["particle_count"],
-                          "particle_steps": meta["drive"]["particle_steps"],
-                          "solver_cpu_s": meta["solver_cpu_time_s"], "bed_settle_s": meta["bed"]["settle_wall_time_s"]}
-                         for kind, _, _, meta, _, _ in finished_runs(out)])
+    return pd.DataFrame(
+        [
+            {
+                "kind": kind,
+                "grains": meta["particle_count"],
+                "particle_steps": meta["drive"]["particle_steps"],
+                "solver_cpu_s": meta["solver_cpu_time_s"],
+                "bed_settle_s": meta["bed"]["settle_wall_time_s"],
+            }
+            for kind, _, _, meta, _, _ in finished_runs(out)
+        ]
+    )
 
 
 def main(out: Path, control: str = "gsl") -> None:
@@ -78,9 +86,11 @@ def main(out: Path, control: str = "gsl") -> None:
     print("|---|---|---|---|---|---|---|")
     for kind in sorted(median.index, key=lambda k: (k == "target", k != control, k)):
         row = median.loc[kind]
-        print(f"| {kind} | {count[kind]} | {row['grains']:.0f} | {row['particle_steps']:.2g} "
-              f"| {row['particle_steps'] / median.loc[control, 'particle_steps']:.2f} | {row['solver_cpu_s']:.1f} "
-              f"| {row['bed_settle_s']:.1f} |")
+        print(
+            f"| {kind} | {count[kind]} | {row['grains']:.0f} | {row['particle_steps']:.2g} "
+            f"| {row['particle_steps'] / median.loc[control, 'particle_steps']:.2f} | {row['solver_cpu_s']:.1f} "
+            f"| {row['bed_settle_s']:.1f} |"
+        )
 
 
 if __name__ == "__main__":

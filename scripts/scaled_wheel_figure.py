@@ -9,6 +9,7 @@ and in sinkage, paired by seed (scripts/scaled_vs_control.py). The x axis is
 each test wheel's grouser height over the grain diameter, read from its
 runs' meta.json (the wheel and the fidelity).
 """
+
 import math
 import sys
 from pathlib import Path
@@ -18,7 +19,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
-
 from paired_targets import mean_2se
 from scaled_vs_control import added_error
 from steady_counts import finished_runs
@@ -26,8 +26,11 @@ from steady_counts import finished_runs
 
 def grouser_over_grain(out: Path) -> dict[str, float]:
     """Each test's wheel's grouser height over the grain diameter, from its finished runs' inputs."""
-    return {kind: meta["inputs"]["wheel"]["grouser_height"] / (2 * meta["inputs"]["fidelity"]["particle_radius"])
-            for kind, _, _, meta, _, _ in finished_runs(out) if kind != "target"}
+    return {
+        kind: meta["inputs"]["wheel"]["grouser_height"] / (2 * meta["inputs"]["fidelity"]["particle_radius"])
+        for kind, _, _, meta, _, _ in finished_runs(out)
+        if kind != "target"
+    }
 
 
 def main(out: Path, figure: Path) -> None:
@@ -46,10 +49,19 @@ def main(out: Path, figure: Path) -> None:
         for ax, metric, scale in ((axes[1], "s", 1.0), (axes[2], "h", 1e3)):
             cond = added[(added["omega"] == omega) & (added["theta_deg"] == theta) & (added["metric"] == metric)]
             points = [(ratio[m] + shift, *mean_2se(scale * g["added"])) for m, g in cond.groupby("method")]
-            ax.errorbar([p[0] for p in points], [p[1] for p in points], yerr=[p[2] for p in points],
-                        fmt="o", capsize=3, label=label)
-    titles = ("GSL steady slip error (prediction - target)", "slip error added by the scaled wheel",
-              "sinkage added by the scaled wheel [mm] (< 0: rim higher)")
+            ax.errorbar(
+                [p[0] for p in points],
+                [p[1] for p in points],
+                yerr=[p[2] for p in points],
+                fmt="o",
+                capsize=3,
+                label=label,
+            )
+    titles = (
+        "GSL steady slip error (prediction - target)",
+        "slip error added by the scaled wheel",
+        "sinkage added by the scaled wheel [mm] (< 0: rim higher)",
+    )
     for ax, title in zip(axes, titles):
         ax.axhline(0, color="0.5", lw=0.8)
         ax.set_xlabel("test wheel's grouser height / grain diameter")

@@ -12,6 +12,7 @@ condition, the verdicts at each DRIVE ("-" steady in all three, else the
 failing quantities) and the shortest drive from which every longer one
 listed is steady. Quoted in docs/wheel-scene.md, "Steady over seeds".
 """
+
 import sys
 from pathlib import Path
 
@@ -31,7 +32,7 @@ def failing(runs: list, fraction: float) -> list[str]:
     bad = []
     for metric in steady.METRICS:
         cut = []
-        for series, pitch in runs:
+        for series, _pitch in runs:
             t = series["t"].to_numpy(float)
             keep = t <= fraction * t[-1] + 1e-12
             cut.append((t[keep], series[metric].to_numpy(float)[keep]))
@@ -49,15 +50,20 @@ def main(out: Path, drives: list[float]) -> None:
     for (omega, theta), kinds in sorted(groups.items()):
         cells, ok = [], []
         for d in drives:
-            bad = [f"{kind[0].upper()}:{m}" for kind, runs in sorted(kinds.items(), reverse=True)
-                   for m in failing(runs, d / full)]
+            bad = [
+                f"{kind[0].upper()}:{m}"
+                for kind, runs in sorted(kinds.items(), reverse=True)
+                for m in failing(runs, d / full)
+            ]
             cells.append(" ".join(bad) or "-")
             ok.append(not bad)
         first = next((d for i, d in enumerate(drives) if all(ok[i:])), None)
         seeds = min(len(r) for r in kinds.values())
         print(f"| {omega} | {theta} | {seeds} | " + " | ".join(cells) + f" | {first if first else 'none'} |")
-    print("(T: lunar target, G: Earth test mapped by the GSL; s slip, h sinkage, P power; "
-          f"cuts of runs whose drive is {full:g} s)")
+    print(
+        "(T: lunar target, G: Earth test mapped by the GSL; s slip, h sinkage, P power; "
+        f"cuts of runs whose drive is {full:g} s)"
+    )
 
 
 if __name__ == "__main__":

@@ -7,14 +7,14 @@ sinkage and power from its series.csv, per condition and kind (target or
 test), the number of runs steady in all three, and the median solver CPU
 seconds of each kind (meta.json). Quoted in docs/wheel-scene.md.
 """
+
 import statistics
 import sys
 from pathlib import Path
 
 import pandas as pd
 
-from gslrun import steady
-from gslrun import results
+from gslrun import results, steady
 from gslrun.metrics import grouser_pitch_time
 
 
@@ -32,14 +32,15 @@ def main(out: Path) -> None:
     for kind, omega_label, theta_label, meta, series, pitch in finished_runs(out):
         row = {"kind": kind, "omega": omega_label, "theta": theta_label, "cpu_s": meta["solver_cpu_time_s"]}
         for metric in steady.METRICS:
-            row[metric] = steady.steady_state(series["t"].to_numpy(), series[metric].to_numpy(), pitch,
-                                              metric).steady
+            row[metric] = steady.steady_state(series["t"].to_numpy(), series[metric].to_numpy(), pitch, metric).steady
         rows.append(row)
     table = pd.DataFrame(rows)
     print(table.groupby(["omega", "theta", "kind"])[list(steady.METRICS)].sum().to_string())
     every = table[list(steady.METRICS)].all(axis=1)
-    print(f"steady in {', '.join(steady.METRICS)}: {int(every.sum())} of {len(table)} runs; "
-          f"slip alone: {int(table['s'].sum())}")
+    print(
+        f"steady in {', '.join(steady.METRICS)}: {int(every.sum())} of {len(table)} runs; "
+        f"slip alone: {int(table['s'].sum())}"
+    )
     for kind, group in table.groupby("kind"):
         print(f"{kind}: median solver CPU {statistics.median(group['cpu_s']):.1f} s over {len(group)} runs")
 

@@ -10,6 +10,7 @@ it was held to, for the lunar targets and the mapped Earth tests, with
 "no" where it fails, and the time the seed-averaged target slip reached
 steady state. Quoted in docs/wheel-scene.md, "Steady over seeds".
 """
+
 import math
 import sys
 from pathlib import Path
@@ -31,15 +32,20 @@ def cell(row, side: str, metric: str) -> str:
 def main(out: Path) -> None:
     table = pd.read_csv(out / "report" / "steady_differences.csv")
     table = table[table["method"] == "gsl"]
-    print("| omega | theta | seeds | slip lunar / Earth | sinkage mm lunar / Earth | power W lunar / Earth "
-          "| lunar slip t_steady over seeds [s] |")
+    print(
+        "| omega | theta | seeds | slip lunar / Earth | sinkage mm lunar / Earth | power W lunar / Earth "
+        "| lunar slip t_steady over seeds [s] |"
+    )
     print("|---|---|---|---|---|---|---|")
     for (omega, theta), group in table.groupby(["omega", "theta_deg"], sort=True):
         rows = {r["metric"]: r for _, r in group.iterrows()}
         cells = [f"{cell(rows[m], 'target', m)} ; {cell(rows[m], 'prediction', m)}" for m in ("s", "h", "P")]
         t = rows["s"]["target_t_steady_over_seeds"]
-        print(f"| {omega / math.pi:g} pi | {theta:+g} | {int(rows['s']['seeds'])} | " + " | ".join(cells)
-              + f" | {'-' if pd.isna(t) else f'{t:.2f}'} |")
+        print(
+            f"| {omega / math.pi:g} pi | {theta:+g} | {int(rows['s']['seeds'])} | "
+            + " | ".join(cells)
+            + f" | {'-' if pd.isna(t) else f'{t:.2f}'} |"
+        )
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ For the beds in BEDS (the sweep's bed cache) built for this study's runs:
 settling wall seconds per gravity and bed length (each bed settles on one core).
 Quoted in docs/study-omura2025.md, "The moonshot".
 """
+
 import json
 import statistics
 import sys
@@ -32,8 +33,10 @@ def main(out: Path, beds: Path) -> None:
     total = sum(sum(v) for v in cpu.values())
     print(f"wheel decks: {sum(len(v) for v in cpu.values())} runs, {total:.0f} CPU s")
     for (kind, omega_label), values in sorted(cpu.items()):
-        print(f"  {kind:<7} {omega_label:<8} n={len(values):3d}  median {statistics.median(values):6.1f} s"
-              f"  sum {sum(values):7.0f} s")
+        print(
+            f"  {kind:<7} {omega_label:<8} n={len(values):3d}  median {statistics.median(values):6.1f} s"
+            f"  sum {sum(values):7.0f} s"
+        )
     if throughput:
         print(f"  median throughput {statistics.median(throughput):.3g} particle-steps per CPU s")
     settle = defaultdict(list)
@@ -43,10 +46,14 @@ def main(out: Path, beds: Path) -> None:
             continue
         settle[(bed["inputs"]["gravity"], bed["inputs"]["dims"]["length"])].append(bed["settle_wall_time_s"])
     bed_total = sum(sum(v) for v in settle.values())
-    print(f"beds: {sum(len(v) for v in settle.values())} settled, {bed_total:.0f} s of wall (one core each; more when the cores were shared)")
+    print(
+        f"beds: {sum(len(v) for v in settle.values())} settled, {bed_total:.0f} s of wall (one core each; more when the cores were shared)"
+    )
     for (gravity, length), values in sorted(settle.items()):
-        print(f"  g={gravity:<6g} L={length:<5g} m  n={len(values):3d}  median {statistics.median(values):6.1f} s"
-              f"  sum {sum(values):7.0f} s")
+        print(
+            f"  g={gravity:<6g} L={length:<5g} m  n={len(values):3d}  median {statistics.median(values):6.1f} s"
+            f"  sum {sum(values):7.0f} s"
+        )
     print(f"total: {total + bed_total:.0f} core-s = {(total + bed_total) / 120:.1f} min on 2 cores")
 
 

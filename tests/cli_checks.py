@@ -4,6 +4,7 @@ Shared by the refusal tests and the fuzz suite. CliRunner catches every
 exception; ``outcome`` looks at ``result.exception`` so that a crash
 (anything but SystemExit) counts as a traceback even when the runner hid it.
 """
+
 from __future__ import annotations
 
 import traceback

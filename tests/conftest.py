@@ -22,8 +22,9 @@ def earth_test_of_moon(omega: float = math.pi, wheel: WheelGeometry = WheelGeome
 EARTH_OMEGA = earth_test_of_moon().condition.omega
 
 
-def tiny_drive_context(fidelity, omega: float, sink_time: float, drive_time: float = 0.2,
-                       material=None, gravity: float = 9.81) -> dict:
+def tiny_drive_context(
+    fidelity, omega: float, sink_time: float, drive_time: float = 0.2, material=None, gravity: float = 9.81
+) -> dict:
     """The wheel deck's context on a stand-in tiny bed (no solver): for tests of what the deck says."""
     import numpy as np
     import pandas as pd
@@ -32,12 +33,23 @@ def tiny_drive_context(fidelity, omega: float, sink_time: float, drive_time: flo
     from gslrun.bed import Bed
     from gslrun.materials import load_material
 
-    spec = wheel_run.WheelRunSpec(gravity=gravity, theta_deg=0.0, omega=omega, wheel=WheelGeometry(),
-                                  material=material or load_material(FJS1), fidelity=fidelity, sink_time=sink_time,
-                                  drive_time=drive_time, output_interval=fidelity.output_interval)
-    meta = {"inputs": {"dims": {"depth": 0.045, "length": 0.45, "width": 0.132}},
-            "box": {"xlo": -0.0075, "xhi": 0.4575, "ylo": -0.0735, "yhi": 0.0735, "zlo": -0.0075, "zhi": 0.33},
-            "hub_park": {"diameter": 0.00585, "x": 0.225, "y": 0.0, "z": 0.3157}, "n_grains": 1093}
+    spec = wheel_run.WheelRunSpec(
+        gravity=gravity,
+        theta_deg=0.0,
+        omega=omega,
+        wheel=WheelGeometry(),
+        material=material or load_material(FJS1),
+        fidelity=fidelity,
+        sink_time=sink_time,
+        drive_time=drive_time,
+        output_interval=fidelity.output_interval,
+    )
+    meta = {
+        "inputs": {"dims": {"depth": 0.045, "length": 0.45, "width": 0.132}},
+        "box": {"xlo": -0.0075, "xhi": 0.4575, "ylo": -0.0735, "yhi": 0.0735, "zlo": -0.0075, "zhi": 0.33},
+        "hub_park": {"diameter": 0.00585, "x": 0.225, "y": 0.0, "z": 0.3157},
+        "n_grains": 1093,
+    }
     bed = Bed(Path("bed"), "key", Path("bed/bed.restart"), pd.DataFrame(), meta, True)
     surface = pd.DataFrame({"x": np.linspace(0, 0.45, 10), "z": np.full(10, 0.045)})
     return wheel_run.drive_context(spec, bed, surface)
@@ -75,8 +87,9 @@ def _pid_file_alive(path: Path) -> bool:
 def _munge_answers() -> bool:
     import subprocess
 
-    return bool(shutil.which("munge")) and subprocess.run(
-        ["munge", "-n"], capture_output=True, timeout=30).returncode == 0
+    return (
+        bool(shutil.which("munge")) and subprocess.run(["munge", "-n"], capture_output=True, timeout=30).returncode == 0
+    )
 
 
 @pytest.fixture(scope="session")
@@ -111,10 +124,16 @@ def slurm():
         if was_up:
             _SESSION_NOTES.append(f"Slurm test cluster ({state}) left running: it was up before this session")
         else:
-            stop = subprocess.run(["bash", str(SLURM_STOP), *([] if munge_was_up else ["--munge"])],
-                                  capture_output=True, text=True, timeout=120)
-            _SESSION_NOTES.append(f"Slurm test cluster stopped (this session started it): "
-                                  f"{' '.join(stop.stderr.split()) or 'nothing was running'}")
+            stop = subprocess.run(
+                ["bash", str(SLURM_STOP), *([] if munge_was_up else ["--munge"])],
+                capture_output=True,
+                text=True,
+                timeout=120,
+            )
+            _SESSION_NOTES.append(
+                f"Slurm test cluster stopped (this session started it): "
+                f"{' '.join(stop.stderr.split()) or 'nothing was running'}"
+            )
 
 
 def pytest_terminal_summary(terminalreporter):

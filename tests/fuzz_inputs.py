@@ -12,13 +12,15 @@ expectation is written down here, independently of the code under test:
 :func:`judge` says which of those held; ``tests/test_fuzz_inputs.py`` asserts
 it for each case and ``tests/fuzz_report.py`` prints the counts.
 """
+
 from __future__ import annotations
 
 import copy
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import yaml
 
@@ -30,8 +32,14 @@ MATERIAL = "materials/fjs1.yaml"
 BASE_STUDY: dict[str, Any] = {
     "name": "fuzz",
     "material": MATERIAL,
-    "wheel": {"diameter": 0.15, "width": 0.08, "n_grousers": 24, "grouser_height": 0.0085,
-              "grouser_thickness": 0.002, "mass": 3.0},
+    "wheel": {
+        "diameter": 0.15,
+        "width": 0.08,
+        "n_grousers": 24,
+        "grouser_height": 0.0085,
+        "grouser_thickness": 0.002,
+        "mass": 3.0,
+    },
     "target": {"gravity": "moon"},
     "conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0, 10]}},
     "durations": {"sink": 0.2, "drive": 0.5, "output_interval": 0.01},
@@ -55,6 +63,7 @@ class Case:
 
 
 # ---- writing files -----------------------------------------------------------------
+
 
 def _set(data: dict, dotted: str, value: Any) -> dict:
     data = copy.deepcopy(data)
@@ -84,44 +93,68 @@ def _sweep(folder: Path, *extra: str) -> list[str]:
     return ["sweep", str(folder / STUDY), "--dry-run", *extra]
 
 
-def study_case(id: str, expect: str, words: tuple[str, ...], data: dict | None = None,
-               text: Callable[[bytes], bytes] | None = None) -> Case:
+def study_case(
+    id: str, expect: str, words: tuple[str, ...], data: dict | None = None, text: Callable[[bytes], bytes] | None = None
+) -> Case:
     def write(folder: Path) -> list[str]:
         _write_material(folder)
         body = _dump(data if data is not None else BASE_STUDY)
         (folder / STUDY).write_bytes(text(body) if text else body)
         return _sweep(folder)
+
     return Case(id, "study", expect, words, write, STUDY)
 
 
-def material_case(id: str, expect: str, words: tuple[str, ...], data: dict | None = None,
-                  text: Callable[[bytes], bytes] | None = None) -> Case:
+def material_case(
+    id: str, expect: str, words: tuple[str, ...], data: dict | None = None, text: Callable[[bytes], bytes] | None = None
+) -> Case:
     def write(folder: Path) -> list[str]:
         body = _dump(data) if data is not None else FJS1.read_bytes()
         _write_material(folder, text(body) if text else body)
         (folder / STUDY).write_bytes(_dump(BASE_STUDY))
         return _sweep(folder)
+
     return Case(id, "material", expect, words, write, MATERIAL)
 
 
-def cli_case(id: str, expect: str, words: tuple[str, ...], argv: Callable[[Path], list[str]],
-             no_solver: bool = False) -> Case:
+def cli_case(
+    id: str, expect: str, words: tuple[str, ...], argv: Callable[[Path], list[str]], no_solver: bool = False
+) -> Case:
     def write(folder: Path) -> list[str]:
         _write_material(folder)
         (folder / STUDY).write_bytes(_dump(BASE_STUDY))
         (folder / "taken.txt").write_text("a file, not a folder\n")
         return argv(folder)
+
     return Case(id, "cli", expect, words, write, no_solver=no_solver)
 
 
 # ---- study files ---------------------------------------------------------------------
 
 #: Values no positive, finite number field may take.
-NOT_POSITIVE = {"nan": NAN, "inf": INF, "neg": -1.0, "zero": 0, "true": True, "text": "abc",
-                "list": [1.0], "null": None}
-POSITIVE_FIELDS = ("wheel.diameter", "wheel.width", "wheel.mass", "wheel.grouser_thickness",
-                   "durations.sink", "durations.drive", "durations.output_interval",
-                   "methods.gsl.alpha", "methods.gsl.beta", "methods.gsl.gamma", "target.gravity")
+NOT_POSITIVE = {
+    "nan": NAN,
+    "inf": INF,
+    "neg": -1.0,
+    "zero": 0,
+    "true": True,
+    "text": "abc",
+    "list": [1.0],
+    "null": None,
+}
+POSITIVE_FIELDS = (
+    "wheel.diameter",
+    "wheel.width",
+    "wheel.mass",
+    "wheel.grouser_thickness",
+    "durations.sink",
+    "durations.drive",
+    "durations.output_interval",
+    "methods.gsl.alpha",
+    "methods.gsl.beta",
+    "methods.gsl.gamma",
+    "target.gravity",
+)
 #: Fields where null is allowed: an Earth test, the fidelity's output interval.
 NULL_ALLOWED = {"methods.gsl.alpha", "durations.output_interval"}
 
@@ -150,7 +183,7 @@ def study_cases() -> list[Case]:
         ("seed=-1", "seeds", [-1], ("seeds.0",)),
         ("seed=true", "seeds", [True], ("seeds.0",)),
         ("seed=1e30", "seeds", [1e30], ("seeds.0",)),
-        ("seed=10**30", "seeds", [10 ** 30], ("seeds.0",)),
+        ("seed=10**30", "seeds", [10**30], ("seeds.0",)),
         ("seed=2.5", "seeds", [2.5], ("seeds.0",)),
         ("seed='1'", "seeds", ["1"], ("seeds.0",)),
         ("seeds=[]", "seeds", [], ("seeds",)),
@@ -203,19 +236,43 @@ def study_cases() -> list[Case]:
         ("methods.gsl=5", "methods", {"gsl": 5}, ("methods.gsl",)),
         ("fidelity=ultra", "fidelity", "ultra", ("fidelity",)),
         ("fidelity=5", "fidelity", 5, ("fidelity",)),
-        ("fidelity youngs_modulus=nan", "fidelity", {"preset": "tiny", "youngs_modulus": NAN},
-         ("fidelity.youngs_modulus",)),
-        ("fidelity length_quantum=0", "fidelity", {"preset": "tiny", "length_quantum": 0},
-         ("fidelity.length_quantum",)),
-        ("fidelity particle_radius=-1", "fidelity", {"preset": "tiny", "particle_radius": -1},
-         ("fidelity.particle_radius",)),
-        ("fidelity particle_radius=1e-5", "fidelity", {"preset": "tiny", "particle_radius": 1e-5},
-         ("particle_radius",)),
-        ("fidelity rayleigh_fraction=6", "fidelity", {"preset": "tiny", "rayleigh_fraction": 6},
-         ("fidelity.rayleigh_fraction",)),
+        (
+            "fidelity youngs_modulus=nan",
+            "fidelity",
+            {"preset": "tiny", "youngs_modulus": NAN},
+            ("fidelity.youngs_modulus",),
+        ),
+        (
+            "fidelity length_quantum=0",
+            "fidelity",
+            {"preset": "tiny", "length_quantum": 0},
+            ("fidelity.length_quantum",),
+        ),
+        (
+            "fidelity particle_radius=-1",
+            "fidelity",
+            {"preset": "tiny", "particle_radius": -1},
+            ("fidelity.particle_radius",),
+        ),
+        (
+            "fidelity particle_radius=1e-5",
+            "fidelity",
+            {"preset": "tiny", "particle_radius": 1e-5},
+            ("particle_radius",),
+        ),
+        (
+            "fidelity rayleigh_fraction=6",
+            "fidelity",
+            {"preset": "tiny", "rayleigh_fraction": 6},
+            ("fidelity.rayleigh_fraction",),
+        ),
         ("fidelity radius (unknown)", "fidelity", {"preset": "tiny", "radius": 0.01}, ("fidelity.radius",)),
-        ("fidelity stiffness flag=1", "fidelity", {"preset": "tiny", "stiffness_scales_with_gravity": 1},
-         ("fidelity.stiffness_scales_with_gravity",)),
+        (
+            "fidelity stiffness flag=1",
+            "fidelity",
+            {"preset": "tiny", "stiffness_scales_with_gravity": 1},
+            ("fidelity.stiffness_scales_with_gravity",),
+        ),
         ("fidelity max_bed_length=0.1", "fidelity", {"preset": "tiny", "max_bed_length": 0.1}, ("fidelity",)),
         ("material missing file", "material", "materials/none.yaml", ("material",)),
         ("material is a folder", "material", "materials", ("material",)),
@@ -233,8 +290,11 @@ def study_cases() -> list[Case]:
         cases.append(case)
     text = [  # (id, transform of the valid file's bytes, words)
         ("duplicate top key", lambda b: b + b"name: other\n", ("duplicate key 'name'",)),
-        ("duplicate nested key", lambda b: b.replace(b"  mass: 3.0\n", b"  mass: 3.0\n  mass: 30.0\n"),
-         ("duplicate key 'mass'",)),
+        (
+            "duplicate nested key",
+            lambda b: b.replace(b"  mass: 3.0\n", b"  mass: 3.0\n  mass: 30.0\n"),
+            ("duplicate key 'mass'",),
+        ),
         ("duplicate flow key", lambda b: b + b"extra: {a: 1, a: 2}\n", ("duplicate key 'a'",)),
         ("latin-1", lambda b: b + "# vitesse de la roue: \u00e9lev\u00e9e\n".encode("latin-1"), ("UTF-8",)),
         ("utf-16", lambda b: b.decode().encode("utf-16"), ("UTF-8",)),
@@ -266,8 +326,10 @@ def study_cases() -> list[Case]:
         ("methods.gsl={}", "methods", {"gsl": {}}),
     ]
     cases += [study_case(id, "valid", (), _set(BASE_STUDY, field, value)) for id, field, value in valid]
-    cases += [study_case("CRLF line ends", "valid", (), text=lambda b: b.replace(b"\n", b"\r\n")),
-              study_case("UTF-8 BOM", "valid", (), text=lambda b: b"\xef\xbb\xbf" + b)]
+    cases += [
+        study_case("CRLF line ends", "valid", (), text=lambda b: b.replace(b"\n", b"\r\n")),
+        study_case("UTF-8 BOM", "valid", (), text=lambda b: b"\xef\xbb\xbf" + b),
+    ]
     return cases
 
 
@@ -275,10 +337,12 @@ def _with_file(case: Case, name: str) -> Case:
     def write(folder: Path) -> list[str]:
         (folder / name).write_text("a file, not a folder\n")
         return case.write(folder)
+
     return Case(case.id, case.family, case.expect, case.words, write, case.names_file)
 
 
 # ---- material files ---------------------------------------------------------------
+
 
 def material_cases() -> list[Case]:
     base = yaml.safe_load(FJS1.read_text())
@@ -321,11 +385,15 @@ def material_cases() -> list[Case]:
         ("search_bounds unknown", "search_bounds.youngs_modulus", [1e6, 1e7]),
     ]
     named = {"grain_density 2890 g/cm3": "grain_density.value"}  # converted, then out of range
-    cases = [material_case(id, "refuse", (named.get(id, field),), _set(base, field, value))
-             for id, field, value in refuse]
+    cases = [
+        material_case(id, "refuse", (named.get(id, field),), _set(base, field, value)) for id, field, value in refuse
+    ]
     text = [
-        ("material latin-1", lambda b: b.replace(b"FJS-1", "FJS-1 (simulant \u00e9tudi\u00e9)".encode("latin-1"), 1),
-         ("UTF-8",)),
+        (
+            "material latin-1",
+            lambda b: b.replace(b"FJS-1", "FJS-1 (simulant \u00e9tudi\u00e9)".encode("latin-1"), 1),
+            ("UTF-8",),
+        ),
         ("material duplicate key", lambda b: b + b"name: other\n", ("duplicate key 'name'",)),
         ("material empty", lambda b: b"", ("mapping",)),
     ]
@@ -341,6 +409,7 @@ def material_cases() -> list[Case]:
 
 
 # ---- command-line arguments --------------------------------------------------------
+
 
 def cli_cases() -> list[Case]:
     def sweep(*extra: str):
@@ -372,8 +441,11 @@ def cli_cases() -> list[Case]:
         ("scale --alpha 0", lambda f: ["scale", "--alpha", "0"], ("alpha",)),
         ("scale --gamma inf", lambda f: ["scale", "--gamma", "inf"], ("gamma",)),
         ("scale --diameter 0", lambda f: ["scale", "--diameter", "0"], ("diameter",)),
-        ("compare --output existing file", lambda f: ["compare", str(f / STUDY), "--output", str(f / "taken.txt")],
-         ("--output",)),
+        (
+            "compare --output existing file",
+            lambda f: ["compare", str(f / STUDY), "--output", str(f / "taken.txt")],
+            ("--output",),
+        ),
         ("compare missing study", lambda f: ["compare", str(f / "none.yaml")], ("none.yaml",)),
         ("bench --jobs 0", lambda f: ["bench", "--jobs", "0"], ("--jobs",)),
         ("unknown command", lambda f: ["frobnicate"], ("frobnicate",)),
@@ -381,19 +453,33 @@ def cli_cases() -> list[Case]:
     cases = [cli_case(id, "refuse", words, argv) for id, argv, words in refuse]
 
     def calibrate(*extra: str):  # run without a solver on PATH: these must stop before one starts
-        return lambda f: ["calibrate", "--material", str(f / MATERIAL), "--fidelity", "tiny",
-                          "--out", str(f / "cal"), *extra]
+        return lambda f: [
+            "calibrate",
+            "--material",
+            str(f / MATERIAL),
+            "--fidelity",
+            "tiny",
+            "--out",
+            str(f / "cal"),
+            *extra,
+        ]
 
-    cases += [cli_case(id, "refuse", words, argv, no_solver=True) for id, argv, words in [
-        ("calibrate --timeout 0", calibrate("--timeout", "0"), ("--timeout",)),
-        ("calibrate --timeout nan", calibrate("--timeout", "nan"), ("--timeout",)),
-        ("calibrate --stresses nan,5,10", calibrate("--stresses", "nan,5,10"), ("--stresses",)),
-        ("calibrate --stresses 2,5", calibrate("--stresses", "2,5"), ("normal stresses",)),
-        ("calibrate --jobs 0", calibrate("--jobs", "0"), ("--jobs",)),
-        ("calibrate --budget 2", calibrate("--budget", "2"), ("--budget",)),
-        ("calibrate --out existing file", lambda f: calibrate()(f)[:-2] + ["--out", str(f / "taken.txt")],
-         ("--out",)),
-    ]]
+    cases += [
+        cli_case(id, "refuse", words, argv, no_solver=True)
+        for id, argv, words in [
+            ("calibrate --timeout 0", calibrate("--timeout", "0"), ("--timeout",)),
+            ("calibrate --timeout nan", calibrate("--timeout", "nan"), ("--timeout",)),
+            ("calibrate --stresses nan,5,10", calibrate("--stresses", "nan,5,10"), ("--stresses",)),
+            ("calibrate --stresses 2,5", calibrate("--stresses", "2,5"), ("normal stresses",)),
+            ("calibrate --jobs 0", calibrate("--jobs", "0"), ("--jobs",)),
+            ("calibrate --budget 2", calibrate("--budget", "2"), ("--budget",)),
+            (
+                "calibrate --out existing file",
+                lambda f: calibrate()(f)[:-2] + ["--out", str(f / "taken.txt")],
+                ("--out",),
+            ),
+        ]
+    ]
     valid = [
         ("--jobs 0 (one per core)", sweep("--jobs", "0")),
         ("--jobs 2 --ranks 2", sweep("--jobs", "2", "--ranks", "2")),
@@ -453,7 +539,7 @@ def _files(folder: Path) -> set[str]:
 
 
 def counts(results) -> dict[str, int]:
-    found = {v: 0 for v in VERDICTS}
+    found = dict.fromkeys(VERDICTS, 0)
     for verdict in results:
         found[verdict] += 1
     return found

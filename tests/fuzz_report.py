@@ -6,6 +6,7 @@
 No solver runs; every case is a `gslrun sweep --dry-run` (or another command
 that stops before any solver) in a fresh temporary folder.
 """
+
 from __future__ import annotations
 
 import logging
@@ -32,8 +33,11 @@ def main(argv: list[str]) -> int:
     width = max(len(v) for v in VERDICTS)
     families = list(results)
     print(f"{'':<{width}}  " + "  ".join(f"{f:>8}" for f in families) + f"  {'all':>8}")
-    print(f"{'cases':<{width}}  " + "  ".join(f"{len(results[f]):>8}" for f in families)
-          + f"  {sum(len(r) for r in results.values()):>8}")
+    print(
+        f"{'cases':<{width}}  "
+        + "  ".join(f"{len(results[f]):>8}" for f in families)
+        + f"  {sum(len(r) for r in results.values()):>8}"
+    )
     table = {f: counts(results[f]) for f in families}
     for verdict in VERDICTS:
         row = [table[f][verdict] for f in families]

@@ -11,6 +11,7 @@
 
 Exit 0 only when every count is 0.
 """
+
 from __future__ import annotations
 
 import logging
@@ -22,7 +23,6 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 import pytest  # noqa: E402
-
 from fuzz_inputs import all_cases, run  # noqa: E402
 
 # count -> the test files whose every test is one check of it
@@ -72,8 +72,10 @@ def fault_counts(files: list[str]) -> _Outcomes:
 
 def main() -> int:
     n, tracebacks, wrong = fuzz_counts()
-    rows = [("tracebacks", n, tracebacks, "input fuzz cases"),
-            ("wrong acceptances or refusals", n, wrong, "input fuzz cases")]
+    rows = [
+        ("tracebacks", n, tracebacks, "input fuzz cases"),
+        ("wrong acceptances or refusals", n, wrong, "input fuzz cases"),
+    ]
     failures: list[str] = []
     for name, files in FAULT_TESTS.items():
         out = fault_counts(files)

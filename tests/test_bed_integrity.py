@@ -6,22 +6,22 @@ blamed on the run and stayed cached; a torn bed.data gave a traceback; a
 failed settle named a temp folder already deleted, with an empty log tail.
 The real-solver tests settle tiny beds at Earth gravity (about 6 s each).
 """
+
 import json
 import shutil
 from pathlib import Path
 
 import pytest
+from conftest import EARTH_OMEGA
 
 from gslrun import bedcache
 from gslrun.bed import DATA, META, RESTART, SURFACE, read_data_atoms
 from gslrun.engine import LaunchProfile
 from gslrun.errors import ParseError, SolverError
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 from gslrun.wheel_run import WheelRunSpec, bed_spec_for
-
-from conftest import EARTH_OMEGA
 
 ROOT = Path(__file__).resolve().parent.parent
 PROFILE = LaunchProfile(ranks=1, timeout_s=300)
@@ -29,10 +29,18 @@ PROFILE = LaunchProfile(ranks=1, timeout_s=300)
 
 def _bed_spec(seed=1):
     fid = get_fidelity("tiny")
-    spec = WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=EARTH_OMEGA, wheel=WheelGeometry(),
-                        material=load_material(ROOT / "studies" / "materials" / "fjs1.yaml"),
-                        fidelity=fid, sink_time=0.25, drive_time=0.6, output_interval=fid.output_interval,
-                        seed=seed)
+    spec = WheelRunSpec(
+        gravity=9.81,
+        theta_deg=0.0,
+        omega=EARTH_OMEGA,
+        wheel=WheelGeometry(),
+        material=load_material(ROOT / "studies" / "materials" / "fjs1.yaml"),
+        fidelity=fid,
+        sink_time=0.25,
+        drive_time=0.6,
+        output_interval=fid.output_interval,
+        seed=seed,
+    )
     return bed_spec_for(spec)
 
 
@@ -44,7 +52,7 @@ def cut_at_line(path: Path, keep: float = 0.55):
 def tear(path: Path):
     data = path.read_bytes()
     mid = len(data) // 2
-    path.write_bytes(data[:mid] + b"#@!" + data[mid + 3:])
+    path.write_bytes(data[:mid] + b"#@!" + data[mid + 3 :])
 
 
 def truncate(path: Path, keep: float = 0.5):
@@ -97,6 +105,7 @@ def test_data_reader_refuses_a_torn_line_without_a_traceback():
 
 
 # ---- the cache, with a stand-in for the settle -----------------------------------
+
 
 @pytest.fixture
 def fake_settle(monkeypatch):
@@ -180,15 +189,18 @@ def test_stale_temp_folders_are_removed_and_live_ones_kept(tmp_path):
         fcntl.flock(held.fileno(), fcntl.LOCK_EX)
         import subprocess
         import sys
+
         # another process looks: the lock is held by us, so live stays
-        code = ("import sys; from gslrun import bedcache; "
-                "print([p.name for p in bedcache.remove_stale_temps(sys.argv[1])])")
+        code = (
+            "import sys; from gslrun import bedcache; print([p.name for p in bedcache.remove_stale_temps(sys.argv[1])])"
+        )
         out = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "['.bed-aaaa.1234.xyz.tmp']"
     assert not stale.exists() and live.is_dir()
 
 
 # ---- real beds -----------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def settled(tmp_path_factory):

@@ -7,16 +7,15 @@ docs/resolution.md, "Beds settled on 2 ranks"), under the wheel's steady
 window. So a bed's grains are placed on one rank whatever the profile
 (templates/bed_insert.j2), and only the pour and the settling use its ranks.
 """
+
 import re
-from pathlib import Path
 
 import pytest
+from test_bed_integrity import _bed_spec
 
 from gslrun import bedcache
 from gslrun.bed import DATA, read_data_atoms
 from gslrun.engine import LaunchProfile
-
-from test_bed_integrity import _bed_spec
 
 pytestmark = pytest.mark.solver
 

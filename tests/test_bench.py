@@ -1,4 +1,5 @@
 """Benchmark: the Pareto front and the scores (pure, gslrun.scoring) and the quick benchmark on the real binary."""
+
 import dataclasses
 import math
 
@@ -22,16 +23,19 @@ def test_pareto_front_ignores_points_without_numbers():
 
 def test_combined_error_weighs_slip_against_the_targets():
     # slip 0.03 is as bad as 10 % in h or P
-    assert scoring.combined_error({"err_s_steady": 0.03, "err_h_steady_rel": 0.05,
-                                 "err_P_steady_rel": 0.02}) == pytest.approx(0.1)
-    assert scoring.combined_error({"err_s_steady": 0.0, "err_h_steady_rel": 0.2,
-                                 "err_P_steady_rel": 0.1}) == pytest.approx(0.2)
+    assert scoring.combined_error(
+        {"err_s_steady": 0.03, "err_h_steady_rel": 0.05, "err_P_steady_rel": 0.02}
+    ) == pytest.approx(0.1)
+    assert scoring.combined_error(
+        {"err_s_steady": 0.0, "err_h_steady_rel": 0.2, "err_P_steady_rel": 0.1}
+    ) == pytest.approx(0.2)
 
 
 def test_knob_variants_move_one_knob_at_a_time():
-    from gslrun.presets import get_fidelity
-    from gslrun.materials import load_material
     from conftest import FJS1
+
+    from gslrun.materials import load_material
+    from gslrun.presets import get_fidelity
 
     base = get_fidelity("standard")
     material = load_material(FJS1)
@@ -46,11 +50,13 @@ def test_knob_variants_move_one_knob_at_a_time():
 
 @pytest.mark.solver
 def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
-    from gslrun.materials import load_material
     from conftest import FJS1
 
-    written = bench.run_bench(load_material(FJS1), tmp_path, bench.quick_plan(),
-                              sections=("knobs", "gsl", "stability", "spread", "frozen"))
+    from gslrun.materials import load_material
+
+    written = bench.run_bench(
+        load_material(FJS1), tmp_path, bench.quick_plan(), sections=("knobs", "gsl", "stability", "spread", "frozen")
+    )
     for name in ("knobs", "pareto", "gsl", "stability", "spread", "frozen"):
         assert written[name].is_file(), name
     import pandas as pd
@@ -82,11 +88,13 @@ def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
 
 def test_report_only_runs_nothing_and_marks_missing_points(tmp_path):
     import pandas as pd
-    from gslrun.materials import load_material
     from conftest import FJS1
 
-    written = bench.run_bench(load_material(FJS1), tmp_path, bench.quick_plan(),
-                              sections=("knobs", "stability"), run=False)
+    from gslrun.materials import load_material
+
+    written = bench.run_bench(
+        load_material(FJS1), tmp_path, bench.quick_plan(), sections=("knobs", "stability"), run=False
+    )
     assert not (tmp_path / "runs").exists()
     knobs = pd.read_csv(written["knobs"].with_suffix(".csv"))
     assert (knobs["status"] == "not run").all()
@@ -98,10 +106,26 @@ def _fake_point(s, h, P, cpu=10.0, omega=math.pi, h_start=None):
 
     t = np.linspace(0.01, 1.0, 100)
     h_series = np.where(t <= scoring.DRIVE_START_WINDOW, h if h_start is None else h_start, h)
-    series = pd.DataFrame({"t": t, "s": s + 0 * t, "h": h_series, "P": P + 0 * t, "V": 0.2 + 0 * t,
-                           "x": t, "z": 0.1 + 0 * t, "T": 0.1 + 0 * t, "Fx": 0 * t, "Fz": 5 + 0 * t})
-    meta = {"steady": {"s_mean": s, "h_mean": h, "P_mean": P, "Fz_mean": 5.0}, "solver_cpu_time_s": cpu,
-            "particle_count": 1000, "inputs": {"wheel": {"mass": 3.0}}}
+    series = pd.DataFrame(
+        {
+            "t": t,
+            "s": s + 0 * t,
+            "h": h_series,
+            "P": P + 0 * t,
+            "V": 0.2 + 0 * t,
+            "x": t,
+            "z": 0.1 + 0 * t,
+            "T": 0.1 + 0 * t,
+            "Fx": 0 * t,
+            "Fz": 5 + 0 * t,
+        }
+    )
+    meta = {
+        "steady": {"s_mean": s, "h_mean": h, "P_mean": P, "Fz_mean": 5.0},
+        "solver_cpu_time_s": cpu,
+        "particle_count": 1000,
+        "inputs": {"wheel": {"mass": 3.0}},
+    }
     cond = bench.Condition("c", 1.635, omega, 0.0)
     variant = bench.Variant("v", "preset", None, None)
     p = bench.Point(variant=variant, condition=cond, gravity=1.635, omega=omega)
@@ -118,7 +142,7 @@ def test_spread_rows_give_errors_of_means_with_their_noise():
     assert c["err_h"] == pytest.approx(1 / 11)
     assert c["err_P"] == pytest.approx(0.0)
     # two standard errors of the difference: slip sd 0.0141 (ref) and 0 (cand), 2 runs each
-    assert c["noise_s"] == pytest.approx(2 * math.sqrt(0.02 ** 2 / 2 / 2))
+    assert c["noise_s"] == pytest.approx(2 * math.sqrt(0.02**2 / 2 / 2))
     assert c["cost_vs_reference"] == pytest.approx(0.1)
     # constant series 0.02 apart in slip: the RMSE between the two reference runs
     assert rows["ref"]["rmse_s_between_runs"] == pytest.approx(0.02)
@@ -139,10 +163,12 @@ def test_a_candidate_from_the_command_line_is_checked_and_joins_the_spread_secti
     assert bench.parse_candidate("whole bed: freeze_beyond=null", base)[1] == {"freeze_beyond": None}
     plan = bench.with_candidates(bench.full_plan(), [(name, changes)])
     assert plan.spread[-1] == (name, changes)
-    for bad, says in (("no colon here", "expected 'NAME"),
-                      ("x: particle_radiu=0.004", "particle_radiu"),
-                      ("x: youngs_modulus=soft", "youngs_modulus"),
-                      ("x: particle_radius", "not field=value")):
+    for bad, says in (
+        ("no colon here", "expected 'NAME"),
+        ("x: particle_radiu=0.004", "particle_radiu"),
+        ("x: youngs_modulus=soft", "youngs_modulus"),
+        ("x: particle_radius", "not field=value"),
+    ):
         with pytest.raises(ConfigError, match=says):
             bench.parse_candidate(bad, base)
     with pytest.raises(ConfigError, match="already a scene"):
@@ -155,8 +181,12 @@ def test_the_shipped_plans_are_data_and_load():
     full, quick = bench.full_plan(), bench.quick_plan()
     assert full.base == "standard" and full.reference.name == "reference-7mm"
     # the scene docs/benchmarks.md measured against: the reference preset until 2026-12-23
-    assert (full.reference.particle_radius, full.reference.youngs_modulus, full.reference.rayleigh_fraction,
-            full.reference.freeze_beyond) == (0.0035, 2e7, 0.15, None)
+    assert (
+        full.reference.particle_radius,
+        full.reference.youngs_modulus,
+        full.reference.rayleigh_fraction,
+        full.reference.freeze_beyond,
+    ) == (0.0035, 2e7, 0.15, None)
     assert [c.name for c in full.conditions] == ["reference", "climbing", "fast"]
     assert full.conditions[2].omega == pytest.approx(2 * math.pi)
     # the stability condition is the scaling law's Earth test of the reference condition
@@ -171,24 +201,43 @@ def test_the_shipped_plans_are_data_and_load():
     assert benchplan.plan_path("full").parent.name == "plans"
 
 
-@pytest.mark.parametrize("change, says", [
-    ({"base": "huge"}, "base: unknown fidelity preset 'huge'"),
-    ({"knobs": {"particle_radiu": [0.006]}}, "knobs.particle_radiu: not a fidelity field"),
-    ({"knobs": {"youngs_modulus": [-5.0]}}, "knobs.youngs_modulus: must lie in"),
-    ({"knobs": {"rolling_model": ["sticky"]}}, "knobs.rolling_model: must be one of"),
-    ({"presets": ["tiny", "fast"]}, "presets[1]: unknown fidelity preset 'fast'"),
-    ({"reference": {"preset": "tiny", "rayleigh_fraction": "small"}}, "reference.rayleigh_fraction"),
-    ({"conditions": [{"name": "a", "gravity": "moon", "omega": "pi"},
-                     {"name": "a", "gravity": "moon", "omega": "2 pi"}]}, "'a' is given twice"),
-    ({"conditions": [{"name": "a", "gravity": "moon", "omega": ".nan"}]}, "conditions.0.omega"),
-    ({"stability": {"condition": {"name": "e", "earth_test_of": "nowhere"},
-                    "durations": {"sink": 0.1, "drive": 0.2}}}, "stability.condition.earth_test_of: 'nowhere'"),
-    ({"spread": {"scenes": [{"name": "x", "changes": {"freeze_beyond": "far"}}]}},
-     "spread.scenes[0].changes.freeze_beyond"),
-    ({"spread": {"replicas": True}}, "spread.replicas"),
-    ({"durations": {"sink": 0.2}}, "durations.drive: required field is missing"),
-    ({"sections": ["knobs"]}, "sections: unknown key"),
-])
+@pytest.mark.parametrize(
+    "change, says",
+    [
+        ({"base": "huge"}, "base: unknown fidelity preset 'huge'"),
+        ({"knobs": {"particle_radiu": [0.006]}}, "knobs.particle_radiu: not a fidelity field"),
+        ({"knobs": {"youngs_modulus": [-5.0]}}, "knobs.youngs_modulus: must lie in"),
+        ({"knobs": {"rolling_model": ["sticky"]}}, "knobs.rolling_model: must be one of"),
+        ({"presets": ["tiny", "fast"]}, "presets[1]: unknown fidelity preset 'fast'"),
+        ({"reference": {"preset": "tiny", "rayleigh_fraction": "small"}}, "reference.rayleigh_fraction"),
+        (
+            {
+                "conditions": [
+                    {"name": "a", "gravity": "moon", "omega": "pi"},
+                    {"name": "a", "gravity": "moon", "omega": "2 pi"},
+                ]
+            },
+            "'a' is given twice",
+        ),
+        ({"conditions": [{"name": "a", "gravity": "moon", "omega": ".nan"}]}, "conditions.0.omega"),
+        (
+            {
+                "stability": {
+                    "condition": {"name": "e", "earth_test_of": "nowhere"},
+                    "durations": {"sink": 0.1, "drive": 0.2},
+                }
+            },
+            "stability.condition.earth_test_of: 'nowhere'",
+        ),
+        (
+            {"spread": {"scenes": [{"name": "x", "changes": {"freeze_beyond": "far"}}]}},
+            "spread.scenes[0].changes.freeze_beyond",
+        ),
+        ({"spread": {"replicas": True}}, "spread.replicas"),
+        ({"durations": {"sink": 0.2}}, "durations.drive: required field is missing"),
+        ({"sections": ["knobs"]}, "sections: unknown key"),
+    ],
+)
 def test_a_bad_plan_is_refused_naming_the_file_and_the_field(tmp_path, change, says):
     import yaml
 

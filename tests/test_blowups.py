@@ -11,22 +11,22 @@ is settled per session in a tmp cache and shared by every wheel case here;
 the runs stop within a few tenths of a second of driving.  Measured with
 three other LIGGGHTS processes on the 2 cores: settling 5 s, each case 1-5 s.
 """
+
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import EARTH_OMEGA
 
 from gslrun.bed import _settle_figures
 from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverBlowUp
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 from gslrun.series import RAW_COLUMNS, abort_kind
 from gslrun.wheel_run import WheelRunSpec, run_wheel
-
-from conftest import EARTH_OMEGA
 
 ROOT = Path(__file__).resolve().parent.parent
 G = 9.81
@@ -38,10 +38,19 @@ MESH_LOST = "Mesh (id wheel): Mesh elements have been lost / left the domain"
 
 def _spec(omega=OMEGA, mass=3.0, fidelity=None, drive=0.6, **kw):
     fid = fidelity or get_fidelity("tiny")
-    return WheelRunSpec(gravity=G, theta_deg=0.0, omega=omega, wheel=WheelGeometry(mass=mass),
-                        material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
-                        fidelity=fid, sink_time=0.25, drive_time=drive,
-                        output_interval=fid.output_interval, bed_length=BED_LENGTH, **kw)
+    return WheelRunSpec(
+        gravity=G,
+        theta_deg=0.0,
+        omega=omega,
+        wheel=WheelGeometry(mass=mass),
+        material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
+        fidelity=fid,
+        sink_time=0.25,
+        drive_time=drive,
+        output_interval=fid.output_interval,
+        bed_length=BED_LENGTH,
+        **kw,
+    )
 
 
 @pytest.fixture(scope="session")
@@ -177,11 +186,15 @@ def test_abort_kind_maps_liggghts_errors_and_names_the_cause():
 
 
 def test_settle_figures_count_grains_lost_before_the_deck_counts_them():
-    text = (" - a total of 1093 particle templates (mass 3.535029e+00) inserted so far.\n"
-            "GSLRUN_INSERTED n=1\n"
-            "GSLRUN_SETTLED chunks=2 ke_per_grain=0 atoms=0 quiet=1\n")
+    text = (
+        " - a total of 1093 particle templates (mass 3.535029e+00) inserted so far.\n"
+        "GSLRUN_INSERTED n=1\n"
+        "GSLRUN_SETTLED chunks=2 ke_per_grain=0 atoms=0 quiet=1\n"
+    )
     figs = _settle_figures(text)
     assert figs["n_inserted"] == 1093 and figs["n_grains"] == 0
     # a deck count alone still works
-    assert _settle_figures("GSLRUN_INSERTED n=40\nGSLRUN_SETTLED chunks=2 ke_per_grain=0 atoms=40 quiet=1\n")[
-        "n_inserted"] == 40
+    assert (
+        _settle_figures("GSLRUN_INSERTED n=40\nGSLRUN_SETTLED chunks=2 ke_per_grain=0 atoms=40 quiet=1\n")["n_inserted"]
+        == 40
+    )

@@ -17,8 +17,10 @@ def test_the_earth_test_presses_alpha_times_harder_at_equal_sinkage():
     earth = bond.ground_pressure(3.0, 9.81, 0.08, 0.18, 0.005)
     assert earth / moon == pytest.approx(6.0)
     # so a cohesion that does not scale with gravity is 6x less important in the test
-    assert (bond.cohesion_ratio(2400, 3.0, 9.81 / 6, 0.08, 0.18, 0.005)
-            / bond.cohesion_ratio(2400, 3.0, 9.81, 0.08, 0.18, 0.005)) == pytest.approx(6.0)
+    assert (
+        bond.cohesion_ratio(2400, 3.0, 9.81 / 6, 0.08, 0.18, 0.005)
+        / bond.cohesion_ratio(2400, 3.0, 9.81, 0.08, 0.18, 0.005)
+    ) == pytest.approx(6.0)
 
 
 def test_a_cohesionless_soil_has_ratio_zero():

@@ -1,10 +1,11 @@
 """`gslrun calibrate --grain-diameter`: a preset's scene with another grain, as the
 convergence studies run it (studies/convergence/), pure logic and refusals."""
+
 from pathlib import Path
 
 import pytest
-
 from cli_checks import assert_refused, invoke
+
 from gslrun.calibration.command import default_folder, preset_grain
 from gslrun.calibration.settings import settings_for
 from gslrun.errors import ConfigError
@@ -44,8 +45,7 @@ def test_a_diameter_outside_its_range_is_refused(value):
 
 def test_the_command_refuses_a_diameter_in_millimetres(tmp_path):
     out = tmp_path / "cal"
-    assert_refused(invoke(["calibrate", "--grain-diameter", "7", "--out", out], out),
-                   "--grain-diameter", "metres")
+    assert_refused(invoke(["calibrate", "--grain-diameter", "7", "--out", out], out), "--grain-diameter", "metres")
 
 
 def test_set_reproduces_a_scene_of_another_day():

@@ -23,6 +23,7 @@ MATERIAL = ROOT / "studies" / "materials" / "fjs1.yaml"
 
 # ---- meshes -----------------------------------------------------------------
 
+
 def _check_triangles(tris):
     for t in tris:
         meshes._normal(t)  # raises on a degenerate triangle
@@ -60,13 +61,13 @@ def test_degenerate_triangle_is_refused():
 
 # ---- shear series -----------------------------------------------------------
 
+
 def _series_text(disp, tau, sigma, area, g=9.81, m_upper=0.5, truncate=False):
     lines = ["step " + " ".join(direct_shear.SERIES_COLUMNS[1:])]
     for i, (u, t, s) in enumerate(zip(disp, tau, sigma)):
         fz_plate = s * area - m_upper * g
         fx = t * area
-        lines.append(f"{i} {u} {0.8 * fx} {0.2 * fx} {-fx} {fz_plate} 0.0 0.05 {m_upper} 500 "
-                     f"{-s * 2e-4} {-t * 2e-4}")
+        lines.append(f"{i} {u} {0.8 * fx} {0.2 * fx} {-fx} {fz_plate} 0.0 0.05 {m_upper} 500 {-s * 2e-4} {-t * 2e-4}")
     if truncate:
         lines.append("999 0.1 2.0")
     return "\n".join(lines) + "\n"
@@ -75,13 +76,12 @@ def _series_text(disp, tau, sigma, area, g=9.81, m_upper=0.5, truncate=False):
 def test_analyse_finds_peak_and_residual():
     area, length = 0.01, 0.1
     disp = np.linspace(0, 0.015, 301)
-    tau = 3000 * (1 - np.exp(-disp / 0.001)) + 800 * np.exp(-((disp - 0.004) / 0.0015) ** 2)
+    tau = 3000 * (1 - np.exp(-disp / 0.001)) + 800 * np.exp(-(((disp - 0.004) / 0.0015) ** 2))
     sigma = np.full_like(disp, 5000.0)
     text = _series_text(disp, tau, sigma, area, truncate=True)
     series = direct_shear.read_series(text)
     assert len(series) == 301  # the truncated row is dropped
-    r = direct_shear.analyse(series, area, 9.81, 5000.0, length, residual_window=0.25,
-                             core_volume=2e-4)
+    r = direct_shear.analyse(series, area, 9.81, 5000.0, length, residual_window=0.25, core_volume=2e-4)
     assert r.disp_peak == pytest.approx(0.004, abs=0.0008)
     assert r.tau_peak == pytest.approx(tau.max(), rel=0.03)
     assert r.tau_residual == pytest.approx(3000, rel=0.01)
@@ -97,9 +97,11 @@ def test_short_series_is_a_parse_error():
 
 
 def test_bulk_density_result_from_stdout():
-    text = ("calib: settled pour at step 100 ke/grain 1e-12\n"
-            "calib: poured grains 900 top 0.12\n"
-            "calib: result grains 800 mass 2.89 top 0.10\n")
+    text = (
+        "calib: settled pour at step 100 ke/grain 1e-12\n"
+        "calib: poured grains 900 top 0.12\n"
+        "calib: result grains 800 mass 2.89 top 0.10\n"
+    )
     r = bulk_density.read_result(text, 0.002, 2890.0, 0.05)
     assert r.bulk_density == pytest.approx(1445.0)
     assert r.solid_fraction == pytest.approx(0.5)
@@ -109,10 +111,12 @@ def test_bulk_density_result_from_stdout():
 
 
 def _not_full(tops):
-    return ("calib: mould not full after 42 layers\n"
-            "calib: poured grains 900 top 0.10\n"
-            f"calib: wall cells top {' '.join(str(t) for t in tops)} rim 0.1\n"
-            "calib: result grains 800 mass 2.89 top 0.10\n")
+    return (
+        "calib: mould not full after 42 layers\n"
+        "calib: poured grains 900 top 0.10\n"
+        f"calib: wall cells top {' '.join(str(t) for t in tops)} rim 0.1\n"
+        "calib: result grains 800 mass 2.89 top 0.10\n"
+    )
 
 
 def test_a_mould_a_little_low_at_one_wall_cell_is_read_with_its_bound():
@@ -132,6 +136,7 @@ def test_a_mould_left_low_is_refused_with_its_bound():
 
 
 # ---- settings -----------------------------------------------------------------
+
 
 def test_stresses_parse_and_need_three():
     assert parse_stresses("2, 5,10") == (2000.0, 5000.0, 10000.0)
@@ -153,24 +158,60 @@ def test_calibration_timestep_is_capped_below_the_preset():
 
 # ---- report -------------------------------------------------------------------
 
+
 def _fake_evaluation(tmp_path):
     m = load_material(MATERIAL)
     st = settings_for("tiny")
     shears = []
     for s, t in [(2e3, 1.9e3), (5e3, 3.9e3), (1e4, 7.1e3)]:
-        shears.append({"folder": str(tmp_path / f"missing-{s:.0f}"), "shear": {
-            "normal_stress_nominal": s, "plate_stress_mean": s, "sigma_peak": s * 1.1, "tau_peak": t,
-            "disp_peak": 0.005, "sigma_residual": s * 1.1, "tau_residual": 0.9 * t,
-            "final_displacement": 0.02, "grains": 600, "lost_grains": 0, "rows": 400,
-            "core_sigma_peak": s * 1.2, "core_tau_peak": t, "core_disp_peak": 0.005,
-            "core_sigma_residual": s * 1.2, "core_tau_residual": 0.9 * t}})
-    bulk = {"bulk_density": {"bulk_density": 1500.0, "solid_fraction": 1500 / 2890, "mass": 3.0,
-                             "grains": 800, "mould_volume": 0.002, "poured_grains": 900,
-                             "layer_height": 0.05}, "timestep": 1e-4}
+        shears.append(
+            {
+                "folder": str(tmp_path / f"missing-{s:.0f}"),
+                "shear": {
+                    "normal_stress_nominal": s,
+                    "plate_stress_mean": s,
+                    "sigma_peak": s * 1.1,
+                    "tau_peak": t,
+                    "disp_peak": 0.005,
+                    "sigma_residual": s * 1.1,
+                    "tau_residual": 0.9 * t,
+                    "final_displacement": 0.02,
+                    "grains": 600,
+                    "lost_grains": 0,
+                    "rows": 400,
+                    "core_sigma_peak": s * 1.2,
+                    "core_tau_peak": t,
+                    "core_disp_peak": 0.005,
+                    "core_sigma_residual": s * 1.2,
+                    "core_tau_residual": 0.9 * t,
+                },
+            }
+        )
+    bulk = {
+        "bulk_density": {
+            "bulk_density": 1500.0,
+            "solid_fraction": 1500 / 2890,
+            "mass": 3.0,
+            "grains": 800,
+            "mould_volume": 0.002,
+            "poured_grains": 900,
+            "layer_height": 0.05,
+        },
+        "timestep": 1e-4,
+    }
     pf = fit([s["shear"]["sigma_peak"] for s in shears], [s["shear"]["tau_peak"] for s in shears])
     rf = fit([s["shear"]["sigma_residual"] for s in shears], [s["shear"]["tau_residual"] for s in shears])
-    return Evaluation(material=m, settings=st, bulk=bulk, shears=shears, peak_fit=pf, residual_fit=rf,
-                      core_fit=pf, wall_time_s=10.0, cpu_time_s=20.0)
+    return Evaluation(
+        material=m,
+        settings=st,
+        bulk=bulk,
+        shears=shears,
+        peak_fit=pf,
+        residual_fit=rf,
+        core_fit=pf,
+        wall_time_s=10.0,
+        cpu_time_s=20.0,
+    )
 
 
 def test_report_table_flags_assumed_targets(tmp_path):
@@ -200,6 +241,7 @@ def test_report_writes_files_and_figures(tmp_path):
 
 # ---- command ------------------------------------------------------------------
 
+
 def _app():
     typer = pytest.importorskip("typer")
     from gslrun.calibration.command import calibrate_command
@@ -221,8 +263,9 @@ def test_command_help_names_every_option():
 def test_command_refuses_too_few_stresses_before_running_anything(tmp_path):
     from typer.testing import CliRunner
 
-    result = CliRunner().invoke(_app(), ["--material", str(MATERIAL), "--fidelity", "tiny",
-                                         "--stresses", "2,5", "--out", str(tmp_path / "o")])
+    result = CliRunner().invoke(
+        _app(), ["--material", str(MATERIAL), "--fidelity", "tiny", "--stresses", "2,5", "--out", str(tmp_path / "o")]
+    )
     assert isinstance(result.exception, ConfigError)  # the CLI layer turns it into an exit code
     assert not (tmp_path / "o" / "cases").exists()
 
@@ -234,16 +277,20 @@ def test_tuned_material_is_a_new_file_with_its_record(tmp_path):
 
     ev = _fake_evaluation(tmp_path)
     m = load_material(MATERIAL)
-    best = dataclasses_replace_eval(ev, m.with_contact(sliding_friction=0.55, rolling_friction=0.2,
-                                                       cohesion_energy_density=12345.0))
-    record = search.SearchRecord(method=search.METHOD, budget=9, evaluations=[{"index": 0}],
-                                 best_index=0, stopped_because="budget spent")
+    best = dataclasses_replace_eval(
+        ev, m.with_contact(sliding_friction=0.55, rolling_friction=0.2, cohesion_energy_density=12345.0)
+    )
+    record = search.SearchRecord(
+        method=search.METHOD, budget=9, evaluations=[{"index": 0}], best_index=0, stopped_because="budget spent"
+    )
     tuned = search.tuned_material(m, best)
     assert tuned.soil_soil.sliding_friction == 0.55
     assert tuned.cohesion_energy_density == 12345.0
     assert tuned.soil_wall == m.soil_wall and tuned.grain_density == m.grain_density
     path = tmp_path / "fjs1-tuned.yaml"
-    dump_material(tuned, path, search.tuned_provenance(record, best, MATERIAL, ev.settings, "gslrun calibrate --search"))
+    dump_material(
+        tuned, path, search.tuned_provenance(record, best, MATERIAL, ev.settings, "gslrun calibrate --search")
+    )
     back = load_material(path)
     assert back.soil_soil.rolling_friction == 0.2
     assert "tuned" in back.sources["soil_soil.sliding_friction"]
@@ -288,14 +335,24 @@ def test_report_gives_the_mean_of_packings_with_their_spread(tmp_path):
 
 def test_report_of_a_search_draws_the_reachable_set(tmp_path):
     ev = _fake_evaluation(tmp_path)
-    evals = [{"index": i, "parameters": {"sliding_friction": 0.5, "rolling_friction": 0.1 * i,
-                                         "cohesion_energy_density": 1e5 * i},
-              "measured": {"min_bulk_density": 1500.0 + 10 * i, "cohesion": 500.0 * i,
-                           "friction_angle": 30.0 + i}, "misfit": 1.0} for i in range(4)]
-    search = {"method": "test", "budget": 4, "evaluations": evals, "best_index": 3,
-              "stopped_because": "budget spent",
-              "targets": {"min_bulk_density": 1623.0, "cohesion": 2400.0, "friction_angle": 39.4},
-              "tolerances": {"min_bulk_density": 48.7, "cohesion": 500.0, "friction_angle": 1.5}}
+    evals = [
+        {
+            "index": i,
+            "parameters": {"sliding_friction": 0.5, "rolling_friction": 0.1 * i, "cohesion_energy_density": 1e5 * i},
+            "measured": {"min_bulk_density": 1500.0 + 10 * i, "cohesion": 500.0 * i, "friction_angle": 30.0 + i},
+            "misfit": 1.0,
+        }
+        for i in range(4)
+    ]
+    search = {
+        "method": "test",
+        "budget": 4,
+        "evaluations": evals,
+        "best_index": 3,
+        "stopped_because": "budget spent",
+        "targets": {"min_bulk_density": 1623.0, "cohesion": 2400.0, "friction_angle": 39.4},
+        "tolerances": {"min_bulk_density": 48.7, "cohesion": 500.0, "friction_angle": 1.5},
+    }
     rep = report.write(ev, tmp_path / "out", "gslrun calibrate --search", {"search": search})
     assert rep["figures"]["reachable"] == "reachable.png"
     assert (tmp_path / "out" / "reachable.png").stat().st_size > 1000
@@ -304,34 +361,52 @@ def test_report_of_a_search_draws_the_reachable_set(tmp_path):
 def _fake_evaluate_factory(tmp_path):
     """evaluate() stand-in for the command's plumbing (no solver): c and phi follow
     mu and k_c, bulk density the packing seed, so packings differ."""
+
     def fake(material, settings, root, slots, profile=None):
         ev = _fake_evaluation(tmp_path)
-        bulk = {**ev.bulk, "bulk_density": {**ev.bulk["bulk_density"],
-                                            "bulk_density": 1500.0 + 20.0 * settings.seed_offset}}
+        bulk = {
+            **ev.bulk,
+            "bulk_density": {**ev.bulk["bulk_density"], "bulk_density": 1500.0 + 20.0 * settings.seed_offset},
+        }
         return dataclasses.replace(ev, material=material, settings=settings, bulk=bulk)
+
     return fake
 
 
 def test_calibrate_command_plain_and_search_write_reports(monkeypatch, tmp_path):
+    import typer
     from typer.testing import CliRunner
 
-    import typer
+    from gslrun.calibration import command
+    from gslrun.calibration import search as search_mod
 
-    from gslrun.calibration import command, search as search_mod
     fake = _fake_evaluate_factory(tmp_path)
     monkeypatch.setattr(command, "evaluate", fake)
     monkeypatch.setattr(search_mod, "evaluate", fake)
     app = typer.Typer()
     app.command()(command.calibrate_command)
-    plain = CliRunner().invoke(app, ["--material", str(MATERIAL), "--fidelity", "tiny",
-                                     "--out", str(tmp_path / "plain")])
+    plain = CliRunner().invoke(
+        app, ["--material", str(MATERIAL), "--fidelity", "tiny", "--out", str(tmp_path / "plain")]
+    )
     assert plain.exit_code == 0, plain.output
     rep = json.loads((tmp_path / "plain" / "report.json").read_text())
     assert rep["packings"] == 2
     bulk = {r["quantity"]: r for r in rep["comparison"]}["min_bulk_density"]
     assert bulk["packings"] == [1500.0, 1520.0] and "spread 20" in plain.output
-    found = CliRunner().invoke(app, ["--material", str(MATERIAL), "--fidelity", "tiny", "--search",
-                                     "--budget", "5", "--out", str(tmp_path / "search")])
+    found = CliRunner().invoke(
+        app,
+        [
+            "--material",
+            str(MATERIAL),
+            "--fidelity",
+            "tiny",
+            "--search",
+            "--budget",
+            "5",
+            "--out",
+            str(tmp_path / "search"),
+        ],
+    )
     assert found.exit_code == 0, found.output
     assert list((tmp_path / "search").glob("fjs1-tuned-tiny-*.yaml"))
     assert (tmp_path / "search" / "reachable.png").exists()
@@ -380,12 +455,14 @@ def test_a_packing_that_stalls_far_above_its_threshold_is_agitated(tmp_path):
         d.mkdir()
     (calm / "stdout.txt").write_text("calib: stalled fill at step 100 ke/grain 5e-9\n")
     (wild / "stdout.txt").write_text("x\ncalib: stalled fill at step 19121 ke/grain 8.65e-06\n")
-    got = runner.agitated_cases([{"folder": str(calm)}, {"folder": str(wild)},
-                                 {"folder": str(tmp_path / "gone")}], threshold=7.4e-9)
+    got = runner.agitated_cases(
+        [{"folder": str(calm)}, {"folder": str(wild)}, {"folder": str(tmp_path / "gone")}], threshold=7.4e-9
+    )
     assert list(got) == ["fill-wild"] and got["fill-wild"] == pytest.approx(8.65e-6 / 7.4e-9)
 
 
 # ---- a finished deck whose output was refused is read again, not run again ------------
+
 
 def test_a_refused_but_finished_case_is_read_again_without_running(tmp_path):
     from gslrun.calibration import runner
@@ -396,14 +473,17 @@ def test_a_refused_but_finished_case_is_read_again_without_running(tmp_path):
     key = stable_hash({**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()})
     folder = tmp_path / f"bulk-{key}"
     folder.mkdir()
-    atomic_write_json(folder / runner.PARAMS,
-                      {**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()})
+    atomic_write_json(
+        folder / runner.PARAMS,
+        {**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()},
+    )
 
     def build(_f):
         raise AssertionError("the deck must not run again")
 
-    got = runner.run_case(tmp_path, "bulk", identity, build, lambda f: {}, runner.Slots(1), LaunchProfile(),
-                          reread=lambda f: {"value": 7})
+    got = runner.run_case(
+        tmp_path, "bulk", identity, build, lambda f: {}, runner.Slots(1), LaunchProfile(), reread=lambda f: {"value": 7}
+    )
     assert got["value"] == 7 and got["reused"] and got["reread"]
     assert (folder / runner.RESULT).is_file()
     # a reader that still refuses means the case runs again
@@ -413,8 +493,9 @@ def test_a_refused_but_finished_case_is_read_again_without_running(tmp_path):
         raise ParseError("still refused")
 
     with pytest.raises(AssertionError, match="must not run again"):
-        runner.run_case(tmp_path, "bulk", identity, build, lambda f: {}, runner.Slots(1), LaunchProfile(),
-                        reread=refuse)
+        runner.run_case(
+            tmp_path, "bulk", identity, build, lambda f: {}, runner.Slots(1), LaunchProfile(), reread=refuse
+        )
 
 
 def test_the_report_names_the_k_c_the_decks_ran_with(tmp_path):

@@ -23,6 +23,7 @@ TARGETS = {"min_bulk_density": 1500.0, "cohesion": 8130.0, "friction_angle": 39.
 
 # ---- design and the response-surface proposal ------------------------------------
 
+
 def test_design_is_inside_and_balanced():
     x = search.design_points()
     assert x.shape == (5, 3)
@@ -33,9 +34,8 @@ def test_design_is_inside_and_balanced():
 def test_propose_solves_a_linear_world():
     # responses linear in x: bulk falls with all three, c rises with k_c, phi with mu and mu_r
     def world(x):
-        return np.array([1700 - 200 * x[0] - 100 * x[1] - 80 * x[2],
-                         100 + 3000 * x[2],
-                         20 + 15 * x[0] + 8 * x[1]])
+        return np.array([1700 - 200 * x[0] - 100 * x[1] - 80 * x[2], 100 + 3000 * x[2], 20 + 15 * x[0] + 8 * x[1]])
+
     truth = np.array([0.6, 0.3, 0.4])
     t = dict(zip(search.TARGETS, world(truth)))
     scale = search.scales(t, 5000.0)
@@ -49,6 +49,7 @@ def test_propose_solves_a_linear_world():
 def test_propose_stays_in_bounds_for_unreachable_targets():
     def world(x):
         return np.array([1600 - 100 * x[0], 100 + 1000 * x[2], 25 + 10 * x[0]])
+
     t = {"min_bulk_density": 1000.0, "cohesion": 50000.0, "friction_angle": 80.0}
     xs = search.design_points()
     ys = np.array([world(x) for x in xs])
@@ -79,6 +80,7 @@ def test_search_needs_bounds_and_targets():
 
 # ---- the k_c coordinate -------------------------------------------------------------
 
+
 @pytest.mark.parametrize("transform", search.KC_TRANSFORMS)
 def test_transform_round_trips_and_keeps_the_bounds(transform):
     for kc in (0.0, 1.0e3, 6.0e4, 5.0e5, 1.3e6, 2.0e6):
@@ -88,8 +90,7 @@ def test_transform_round_trips_and_keeps_the_bounds(transform):
         back = search.to_params(u, BOUNDS, transform)
         assert back["cohesion_energy_density"] == pytest.approx(kc, rel=1e-5, abs=1e-6)
         assert back["sliding_friction"] == pytest.approx(0.5)
-    ends = [search.to_params(np.array([0.5, 0.5, u]), BOUNDS, transform)["cohesion_energy_density"]
-            for u in (0.0, 1.0)]
+    ends = [search.to_params(np.array([0.5, 0.5, u]), BOUNDS, transform)["cohesion_energy_density"] for u in (0.0, 1.0)]
     assert ends == [0.0, 2.0e6]
     us = np.linspace(0, 1, 11)
     kcs = [search.to_params(np.array([0.5, 0.5, u]), BOUNDS, transform)["cohesion_energy_density"] for u in us]
@@ -101,11 +102,13 @@ def test_sqrt_transform_puts_the_design_in_the_lower_k_c_range():
     assert sorted(set(kc)) == pytest.approx([1.25e5, 5.0e5, 1.125e6])
     assert search.KC_TRANSFORM == "sqrt"
     with pytest.raises(ConfigError):
-        search.to_unit({"sliding_friction": 0.5, "rolling_friction": 0.1, "cohesion_energy_density": 1.0},
-                       BOUNDS, "cube")
+        search.to_unit(
+            {"sliding_friction": 0.5, "rolling_friction": 0.1, "cohesion_energy_density": 1.0}, BOUNDS, "cube"
+        )
 
 
 # ---- tolerances and the stop rule ------------------------------------------------------
+
 
 def test_tolerances_are_the_acceptance_criteria():
     tol = search.tolerances(TARGETS)
@@ -128,21 +131,25 @@ def test_within_tolerance_needs_all_three():
 
 # ---- the loop on synthetic evaluators ---------------------------------------------------
 
+
 def _linear_world(calls=None):
     """Linear in (mu, mu_r, k_c); the noise-free answer is mu 0.6, mu_r 0.2, k_c 5e5."""
+
     def ev(p, packing):
         mu, mur, kc = (p[k] for k in search.PARAMETERS)
         if calls is not None:
             calls.append((mu, mur, kc, packing))
-        return {"min_bulk_density": 1750 - 200 * mu - 300 * mur - 2e-4 * kc,
-                "cohesion": 130 + 0.016 * kc,
-                "friction_angle": 15 + 30 * mu + 32 * mur}, {"packing": packing}
+        return {
+            "min_bulk_density": 1750 - 200 * mu - 300 * mur - 2e-4 * kc,
+            "cohesion": 130 + 0.016 * kc,
+            "friction_angle": 15 + 30 * mu + 32 * mur,
+        }, {"packing": packing}
+
     return ev
 
 
 def test_loop_stops_at_tolerance_and_the_best_is_within():
-    pts, rec = search.run_search(search_benchmark.SyntheticSoil.draw(1, TARGETS, noise=0.0), BOUNDS, TARGETS,
-                                 budget=12)
+    pts, rec = search.run_search(search_benchmark.SyntheticSoil.draw(1, TARGETS, noise=0.0), BOUNDS, TARGETS, budget=12)
     assert rec.stopped_because.startswith("evaluation #") and "within tolerance" in rec.stopped_because
     assert len(pts) < 12 and pts[-1].within_tolerance
     assert sum(p.within_tolerance for p in pts) == 1  # it stopped at the first one
@@ -173,14 +180,14 @@ def test_the_chosen_point_is_confirmed_on_more_packings():
     assert rec.evaluations[rec.best_index]["confirmed_on_packings"] == 2
     assert [c[3] for c in calls].count(1) == 1  # only the best point saw packing 1
     assert all(len(p.packings) == 1 for p in pts if p.index != rec.best_index)
-    _, rec1 = search.run_search(_linear_world(), BOUNDS, TARGETS, budget=6, stop_at_tolerance=False,
-                                confirm_packings=1)
+    _, rec1 = search.run_search(_linear_world(), BOUNDS, TARGETS, budget=6, stop_at_tolerance=False, confirm_packings=1)
     assert "confirmed_on_packings" not in rec1.evaluations[rec1.best_index]
 
 
 def test_a_failed_point_is_recorded_and_the_search_goes_on():
     """A test that does not finish (a mould that would not fill) costs its point only."""
     from gslrun.errors import ParseError
+
     world = _linear_world()
 
     def ev(p, packing):
@@ -200,6 +207,7 @@ def test_a_failed_point_is_recorded_and_the_search_goes_on():
 def test_a_proposal_that_failed_before_backs_off_towards_the_best_soil():
     """The models never see a failed point, so they would propose it forever."""
     from gslrun.errors import ParseError
+
     world = _linear_world()
     tried = []
 
@@ -229,8 +237,7 @@ def test_loop_stops_after_the_design_when_a_design_point_is_within():
 
     def ev(p, packing):
         good = p == centre
-        return ({"min_bulk_density": 1500.0 if good else 1000.0, "cohesion": 8130.0,
-                 "friction_angle": 39.4}, None)
+        return ({"min_bulk_density": 1500.0 if good else 1000.0, "cohesion": 8130.0, "friction_angle": 39.4}, None)
 
     pts, rec = search.run_search(ev, BOUNDS, TARGETS, budget=12)
     assert len(pts) == 5 and rec.best_index == 4
@@ -244,7 +251,8 @@ def test_loop_is_deterministic_so_a_rerun_resumes():
     assert [p.parameters for p in a] == [p.parameters for p in b]
     assert ra.evaluations == rb.evaluations or all(
         {k: v for k, v in x.items() if k != "wall_time_s"} == {k: v for k, v in y.items() if k != "wall_time_s"}
-        for x, y in zip(ra.evaluations, rb.evaluations))
+        for x, y in zip(ra.evaluations, rb.evaluations)
+    )
 
 
 def test_packings_are_averaged_and_kept():
@@ -254,8 +262,11 @@ def test_packings_are_averaged_and_kept():
     def ev(p, packing):  # packing k adds k to phi and 10 k to the bulk density
         calls.append(packing)
         m, e = base(p, packing)
-        return {**m, "friction_angle": m["friction_angle"] + packing,
-                "min_bulk_density": m["min_bulk_density"] + 10 * packing}, e
+        return {
+            **m,
+            "friction_angle": m["friction_angle"] + packing,
+            "min_bulk_density": m["min_bulk_density"] + 10 * packing,
+        }, e
 
     pts, rec = search.run_search(ev, BOUNDS, TARGETS, budget=6, packings=3, stop_at_tolerance=False)
     assert len(calls) == 3 * len(pts) and sorted(set(calls)) == [0, 1, 2]
@@ -291,6 +302,7 @@ def test_sqrt_coordinates_beat_linear_ones_on_the_synthetic_soil():
 
 # ---- the LIGGGHTS evaluator: material, settings and packings -------------------------
 
+
 class _FakeEval:
     def __init__(self, material, settings, values):
         self.material, self.settings = material, settings
@@ -304,11 +316,20 @@ class _FakeEval:
 
 def _material_with_targets():
     m = load_material(MATERIAL)
-    targets = {"min_bulk_density": Target(1500.0, "kg/m3", "test"), "cohesion": Target(1000.0, "Pa", "test"),
-               "friction_angle": Target(38.0, "deg", "test")}
-    return dataclasses.replace(m, targets=targets, search_bounds={
-        "sliding_friction": (0.2, 1.0), "rolling_friction": (0.0, 0.6),
-        "cohesion_energy_density": (0.0, 3.0e5)})
+    targets = {
+        "min_bulk_density": Target(1500.0, "kg/m3", "test"),
+        "cohesion": Target(1000.0, "Pa", "test"),
+        "friction_angle": Target(38.0, "deg", "test"),
+    }
+    return dataclasses.replace(
+        m,
+        targets=targets,
+        search_bounds={
+            "sliding_friction": (0.2, 1.0),
+            "rolling_friction": (0.0, 0.6),
+            "cohesion_energy_density": (0.0, 3.0e5),
+        },
+    )
 
 
 def test_search_runs_liggghts_evaluations_per_packing_and_resumes(monkeypatch, tmp_path):
@@ -320,9 +341,15 @@ def test_search_runs_liggghts_evaluations_per_packing_and_resumes(monkeypatch, t
         mu, mur = material.soil_soil.sliding_friction, material.soil_soil.rolling_friction
         kc = material.cohesion_energy_density
         calls.append((mu, mur, kc, settings.seed_offset))
-        return _FakeEval(material, settings, {"min_bulk_density": 1750 - 200 * mu - 300 * mur - 1e-3 * kc,
-                                              "cohesion": 300 + 0.01 * kc,
-                                              "friction_angle": 15 + 30 * mu + 25 * mur})
+        return _FakeEval(
+            material,
+            settings,
+            {
+                "min_bulk_density": 1750 - 200 * mu - 300 * mur - 1e-3 * kc,
+                "cohesion": 300 + 0.01 * kc,
+                "friction_angle": 15 + 30 * mu + 25 * mur,
+            },
+        )
 
     monkeypatch.setattr(search, "evaluate", fake_evaluate)
     st = settings_for("tiny")
@@ -356,12 +383,14 @@ def test_seed_offset_changes_the_packings_seeds(tmp_path):
         assert s.identity()["seed_offset"] == k  # and so another case folder
     assert len(set(fill_seeds)) == search.MAX_PACKINGS  # offset 6 would repeat offset 0's fill
     # the mould's layer seeds (primes found by trial division: two offsets keep the test fast)
-    layers = [set(bulk_density.context(m, dataclasses.replace(st, seed_offset=k), tmp_path)["layer_seeds"])
-              for k in (0, 1)]
+    layers = [
+        set(bulk_density.context(m, dataclasses.replace(st, seed_offset=k), tmp_path)["layer_seeds"]) for k in (0, 1)
+    ]
     assert not layers[0] & layers[1]
 
 
 # ---- the synthetic soil and the benchmark ------------------------------------------------
+
 
 def test_synthetic_soil_meets_the_targets_at_its_truth_and_is_deterministic():
     soil = search_benchmark.SyntheticSoil.draw(3, TARGETS)
@@ -375,8 +404,13 @@ def test_synthetic_soil_meets_the_targets_at_its_truth_and_is_deterministic():
     # c grows steeply with k_c, phi and bulk density move the documented ways
     lo = soil.true_response({**p, "cohesion_energy_density": 0.5 * soil.truth[2]})
     assert lo["cohesion"] < 0.5 * true["cohesion"]
-    assert soil.true_response({**p, "rolling_friction": soil.truth[1] + 0.1})["min_bulk_density"] < true["min_bulk_density"]
-    assert soil.true_response({**p, "sliding_friction": soil.truth[0] + 0.05})["friction_angle"] > true["friction_angle"]
+    assert (
+        soil.true_response({**p, "rolling_friction": soil.truth[1] + 0.1})["min_bulk_density"]
+        < true["min_bulk_density"]
+    )
+    assert (
+        soil.true_response({**p, "sliding_friction": soil.truth[0] + 0.05})["friction_angle"] > true["friction_angle"]
+    )
 
 
 def test_benchmark_runs_and_prints_a_table(capsys):
@@ -388,6 +422,7 @@ def test_benchmark_runs_and_prints_a_table(capsys):
 
 
 # ---- the command ----------------------------------------------------------------------
+
 
 def _app():
     typer = pytest.importorskip("typer")
@@ -410,8 +445,20 @@ def test_command_offers_packings_and_method():
 def test_command_refuses_an_unknown_method_before_running_anything(tmp_path):
     from typer.testing import CliRunner
 
-    result = CliRunner().invoke(_app(), ["--material", str(MATERIAL), "--fidelity", "tiny", "--search",
-                                         "--method", "simplex", "--out", str(tmp_path / "o")])
+    result = CliRunner().invoke(
+        _app(),
+        [
+            "--material",
+            str(MATERIAL),
+            "--fidelity",
+            "tiny",
+            "--search",
+            "--method",
+            "simplex",
+            "--out",
+            str(tmp_path / "o"),
+        ],
+    )
     assert isinstance(result.exception, ConfigError)
     assert not (tmp_path / "o").exists()
 
@@ -428,8 +475,15 @@ def test_an_agitated_point_is_never_a_match_nor_a_data_point():
         agitated = params["cohesion_energy_density"] > 4e5  # the design's upper k_c level
         seen.append(agitated)
         # an agitated soil would look like a perfect match: it must not count
-        m = dict(targets) if agitated else {"min_bulk_density": 1500.0, "cohesion": 500.0,
-                                            "friction_angle": 25.0 + 10 * params["sliding_friction"]}
+        m = (
+            dict(targets)
+            if agitated
+            else {
+                "min_bulk_density": 1500.0,
+                "cohesion": 500.0,
+                "friction_angle": 25.0 + 10 * params["sliding_friction"],
+            }
+        )
         return m, SimpleNamespace(settled=not agitated, wall_time_s=1.0, reused=False)
 
     points, record = search.run_search(evaluate_point, bounds, targets, budget=6)

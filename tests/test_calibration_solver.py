@@ -62,8 +62,9 @@ STRESSES = (4.0e3, 8.0e3, 16.0e3)
 def _shear_fit(material, settings, root, slots, profile):
     fill = run_fill(material, settings, root, slots, profile)
     with ThreadPoolExecutor(max_workers=len(settings.normal_stresses)) as pool:
-        shears = list(pool.map(lambda s: run_shear(material, settings, root, fill, s, slots, profile),
-                               settings.normal_stresses))
+        shears = list(
+            pool.map(lambda s: run_shear(material, settings, root, fill, s, slots, profile), settings.normal_stresses)
+        )
     res = [s["shear"] for s in shears]
     return fit([r["sigma_peak"] for r in res], [r["tau_peak"] for r in res]), res
 
@@ -78,9 +79,12 @@ def results(tmp_path_factory):
     out = {}
     with ThreadPoolExecutor(max_workers=len(VARIANTS) + 1) as pool:
         trend = load_material(TREND_BASE)
-        futures = {name: pool.submit(_shear_fit, base if name == "shipped" else trend.with_contact(**p),
-                                     settings, root, slots, profile)
-                   for name, p in VARIANTS.items()}
+        futures = {
+            name: pool.submit(
+                _shear_fit, base if name == "shipped" else trend.with_contact(**p), settings, root, slots, profile
+            )
+            for name, p in VARIANTS.items()
+        }
         bulk = pool.submit(run_bulk_density, trend.with_contact(**BASE), settings, root, slots, profile)
         for name, f in futures.items():
             out[name] = f.result()
@@ -153,11 +157,14 @@ def test_a_softened_soil_below_the_si_floor_is_poured_and_weighed(tmp_path):
     decks = {p.parent.parent.name: p.read_text() for p in tmp_path.glob("*/*/bulk_density.in")}
     assert "soft_particles yes" in decks["soft"]
 
-    from gslrun.calibration import bulk_density, runner
     from gslrun import decks as deckio
+    from gslrun.calibration import bulk_density, runner
 
     stiff = settings_for(tiny)
     ctx = bulk_density.context(material.as_poured(), stiff, tmp_path)
-    text = deckio.render(bulk_density.TEMPLATE, tmp_path / "stiff.in",
-                         {"s": ctx, "contact": runner._contact(material.as_poured(), stiff)}).read_text()
+    text = deckio.render(
+        bulk_density.TEMPLATE,
+        tmp_path / "stiff.in",
+        {"s": ctx, "contact": runner._contact(material.as_poured(), stiff)},
+    ).read_text()
     assert "soft_particles" not in text

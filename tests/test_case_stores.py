@@ -5,6 +5,7 @@ never believed; a failed or killed case runs again; one writer per folder.
 The solver is a stand-in here (these tests check the bookkeeping, not
 physics); tests/test_bench.py runs the quick benchmark on the real binary.
 """
+
 import json
 import logging
 import subprocess
@@ -16,6 +17,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import FJS1
+from test_integrity import damage
 from typer.testing import CliRunner
 
 from gslrun import bench, folderlock, wheel_run
@@ -24,16 +27,15 @@ from gslrun.errors import ParseError, SolverBlowUp, SolverError
 from gslrun.materials import load_material
 from gslrun.store import CaseState
 
-from conftest import FJS1
-from test_integrity import damage
-
 HOWS = ["deleted", "emptied", "halved", "torn"]
 
 
 # ---- the benchmark ------------------------------------------------------------------
 
+
 def fake_run_wheel(calls, fail=()):
     """Stands in for wheel_run.run_wheel: a time step of 3 t_R blows up, as the real one does."""
+
     def run(spec, folder, bed_cache, profile):
         label = f"dt={spec.fidelity.rayleigh_fraction:g} g={spec.gravity:.4g} shift={spec.start_shift:g}"
         calls.append(label)
@@ -43,15 +45,32 @@ def fake_run_wheel(calls, fail=()):
             raise SolverBlowUp("energy", "soil kinetic energy above 1 J while driving", folder=folder)
         t = np.linspace(0, 0.4, 41)
         s = 0.2 + 0.05 * spec.fidelity.rayleigh_fraction
-        series = pd.DataFrame({"t": t, "x": 0.1 * t, "z": 0.1 + 0 * t, "V": 0.1 + 0 * t, "s": s + 0 * t,
-                               "h": 0.01 + 0 * t, "T": 0.5 + 0 * t, "P": 1.0 + 0 * t, "Fx": 0 * t,
-                               "Fz": 5.0 + 0 * t})
+        series = pd.DataFrame(
+            {
+                "t": t,
+                "x": 0.1 * t,
+                "z": 0.1 + 0 * t,
+                "V": 0.1 + 0 * t,
+                "s": s + 0 * t,
+                "h": 0.01 + 0 * t,
+                "T": 0.5 + 0 * t,
+                "P": 1.0 + 0 * t,
+                "Fx": 0 * t,
+                "Fz": 5.0 + 0 * t,
+            }
+        )
         series.to_csv(folder / wheel_run.SERIES_CSV, index=False)
         (folder / "surface.csv").write_text("x,z\n0,0.05\n1,0.05\n")
-        meta = {"inputs": spec.inputs(), "particle_count": 1000, "wall_time_s": {"wheel_deck": 1.0},
-                "solver_cpu_time_s": 1.0, "steady": {"s_mean": s, "h_mean": 0.01, "P_mean": 1.0, "Fz_mean": 5.0}}
+        meta = {
+            "inputs": spec.inputs(),
+            "particle_count": 1000,
+            "wall_time_s": {"wheel_deck": 1.0},
+            "solver_cpu_time_s": 1.0,
+            "steady": {"s_mean": s, "h_mean": 0.01, "P_mean": 1.0, "Fz_mean": 5.0},
+        }
         (folder / wheel_run.META_JSON).write_text(json.dumps(meta))
         return types.SimpleNamespace(metadata=meta)
+
     return run
 
 
@@ -168,6 +187,7 @@ def test_a_second_benchmark_in_a_busy_folder_is_refused(tmp_path, monkeypatch, h
 
 # ---- the calibration cases --------------------------------------------------------------
 
+
 @pytest.fixture
 def fake_solver(monkeypatch):
     """run_deck stands in for LIGGGHTS: it writes the case's log and a specimen."""
@@ -191,8 +211,9 @@ def _build(folder):
 
 def _case(tmp_path, kind="fill", value=1.0, needs=("specimen.data",), read=None, reread=None):
     read = read or (lambda folder: {"measured": value})
-    return calib.run_case(tmp_path / "cases", kind, {"test": kind, "x": 1}, _build, read,
-                          calib.Slots(1), None, needs=needs, reread=reread)
+    return calib.run_case(
+        tmp_path / "cases", kind, {"test": kind, "x": 1}, _build, read, calib.Slots(1), None, needs=needs, reread=reread
+    )
 
 
 def test_a_calibration_case_records_checksums_and_is_reused(tmp_path, fake_solver):
@@ -266,8 +287,16 @@ def test_an_evaluation_asks_the_store_whether_its_fill_is_finished(tmp_path, fak
     material, settings = load_material(FJS1), settings_for("tiny", (4.0e3, 8.0e3, 16.0e3))
     root = tmp_path / "cases"
     assert calib._finished_fill(material, settings, root) is None
-    fill = calib.run_case(root, "fill", calib._fill_identity(material, settings), _build,
-                          lambda f: {"specimen": "specimen.data"}, calib.Slots(1), None, needs=("specimen.data",))
+    fill = calib.run_case(
+        root,
+        "fill",
+        calib._fill_identity(material, settings),
+        _build,
+        lambda f: {"specimen": "specimen.data"},
+        calib.Slots(1),
+        None,
+        needs=("specimen.data",),
+    )
     assert calib._finished_fill(material, settings, root) == {"folder": fill["folder"]}
     damage(Path(fill["folder"]) / "stdout.txt", "torn")  # its log tells whether it is agitated
     assert calib._finished_fill(material, settings, root) is None
@@ -297,6 +326,7 @@ def test_an_older_case_whose_params_do_not_hash_to_its_name_is_not_believed(tmp_
 def test_the_archived_search_cases_hash_to_their_names():
     """The cases a search resumes from (docs/calibration.md) would be adopted."""
     from conftest import ROOT
+
     from gslrun.workspace import stable_hash
 
     folders = sorted((ROOT / "docs" / "calibration" / "standard-search" / "cases").glob("*-*"))
@@ -314,8 +344,7 @@ def test_a_second_calibration_into_a_busy_folder_is_refused(tmp_path, monkeypatc
     monkeypatch.setattr(command, "evaluate", lambda *a, **k: pytest.fail("no case may start"))
     out = tmp_path / "calib"
     first = held(out / "cases", "calibration")
-    result = CliRunner().invoke(app, ["calibrate", "--material", str(FJS1), "--fidelity", "tiny",
-                                      "--out", str(out)])
+    result = CliRunner().invoke(app, ["calibrate", "--material", str(FJS1), "--fidelity", "tiny", "--out", str(out)])
     assert result.exit_code == folderlock.FolderBusy.exit_code, result.output
     text = " ".join(result.output.split())
     assert "in use by another calibration" in text and f"pid {first.pid}" in text

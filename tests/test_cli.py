@@ -1,4 +1,5 @@
 """The command line: exit codes, messages without tracebacks, --json."""
+
 import json
 import math
 
@@ -25,7 +26,7 @@ def test_scale_json_for_the_moon_gives_an_earth_test():
     assert data["test"]["gravity"] == pytest.approx(9.81)
     assert data["test"]["omega"] == pytest.approx(math.sqrt(6) * math.pi)
     assert data["test"]["theta"] == pytest.approx(5)
-    assert data["target_over_test"]["P"] == pytest.approx(6 ** -1.5)
+    assert data["target_over_test"]["P"] == pytest.approx(6**-1.5)
 
 
 def test_scale_table_is_readable():
@@ -82,10 +83,11 @@ def test_doctor_names_what_is_missing_and_how_to_install_it(monkeypatch):
 
 
 def test_wheel_run_refuses_a_bad_field_with_a_message_not_a_traceback(tmp_path):
-    for args, says in ((["--set", "radius=1"], "--set fidelity.radius: not a fidelity field"),
-                       (["--fidelity", "ultra"], "ultra")):
-        result = runner.invoke(app, ["wheel-run", "--case", str(tmp_path / "c"), "--beds", str(tmp_path / "b"),
-                                     *args])
+    for args, says in (
+        (["--set", "radius=1"], "--set fidelity.radius: not a fidelity field"),
+        (["--fidelity", "ultra"], "ultra"),
+    ):
+        result = runner.invoke(app, ["wheel-run", "--case", str(tmp_path / "c"), "--beds", str(tmp_path / "b"), *args])
         assert result.exit_code == 2, result.output
         assert says in result.output and "Traceback" not in result.output
     assert not (tmp_path / "c").exists()

@@ -2,6 +2,7 @@
 
 No Slurm is needed here (tests/test_slurm.py submits to a real one).
 """
+
 import shutil
 from pathlib import Path
 
@@ -17,9 +18,19 @@ from gslrun.errors import ConfigError
 runner = CliRunner()
 
 
-@pytest.mark.parametrize("text, minutes", [
-    (90, 90), ("90", 90), ("30:30", 31), ("1:00:00", 60), ("04:00:00", 240), ("1-00", 1440),
-    ("1-12:30", 2190), ("2-00:00:01", 2881)])
+@pytest.mark.parametrize(
+    "text, minutes",
+    [
+        (90, 90),
+        ("90", 90),
+        ("30:30", 31),
+        ("1:00:00", 60),
+        ("04:00:00", 240),
+        ("1-00", 1440),
+        ("1-12:30", 2190),
+        ("2-00:00:01", 2881),
+    ],
+)
 def test_time_limits_in_sbatch_forms(text, minutes):
     assert time_minutes(text) == minutes
 
@@ -32,27 +43,48 @@ def test_bad_time_limits_are_refused(text):
 
 def test_a_profile_with_command_line_options_over_it(tmp_path):
     profile = tmp_path / "site.yaml"
-    profile.write_text(yaml.safe_dump({"partition": "compute", "account": "rover", "time": "12:00:00",
-                                       "ranks": 8, "cpus_per_rank": 2, "sbatch": ["--qos=long", "--exclusive"],
-                                       "setup": ["module load openmpi"]}))
+    profile.write_text(
+        yaml.safe_dump(
+            {
+                "partition": "compute",
+                "account": "rover",
+                "time": "12:00:00",
+                "ranks": 8,
+                "cpus_per_rank": 2,
+                "sbatch": ["--qos=long", "--exclusive"],
+                "setup": ["module load openmpi"],
+            }
+        )
+    )
     settings = load_settings(profile, ranks=4, partition="debug")
     options = settings.sbatch_options()
-    assert options == {"partition": "debug", "account": "rover", "time": "12:00:00", "nodes": "1",
-                       "ntasks": "4", "cpus-per-task": "2", "qos": "long", "exclusive": True}
+    assert options == {
+        "partition": "debug",
+        "account": "rover",
+        "time": "12:00:00",
+        "nodes": "1",
+        "ntasks": "4",
+        "cpus-per-task": "2",
+        "qos": "long",
+        "exclusive": True,
+    }
     assert settings.setup == ("module load openmpi",)
 
 
-@pytest.mark.parametrize("content, named", [
-    ({"partion": "x"}, "partion: unknown key"),
-    ({"ranks": 0}, "ranks:"),
-    ({"ranks": "4"}, "ranks:"),
-    ({"time": "soon"}, "time: 'soon' is not a Slurm time limit"),
-    ({"sbatch": ["qos=long"]}, "sbatch.0: 'qos=long' is not an sbatch option"),
-    ({"sbatch": ["--ntasks=3"]}, "--ntasks is set by gslrun"),
-    ({"mem": "lots"}, "mem: 'lots' is not an sbatch memory size"),
-    ({"launcher": "aprun"}, "launcher:"),
-    ({"poll_s": 0}, "poll_s:"),
-])
+@pytest.mark.parametrize(
+    "content, named",
+    [
+        ({"partion": "x"}, "partion: unknown key"),
+        ({"ranks": 0}, "ranks:"),
+        ({"ranks": "4"}, "ranks:"),
+        ({"time": "soon"}, "time: 'soon' is not a Slurm time limit"),
+        ({"sbatch": ["qos=long"]}, "sbatch.0: 'qos=long' is not an sbatch option"),
+        ({"sbatch": ["--ntasks=3"]}, "--ntasks is set by gslrun"),
+        ({"mem": "lots"}, "mem: 'lots' is not an sbatch memory size"),
+        ({"launcher": "aprun"}, "launcher:"),
+        ({"poll_s": 0}, "poll_s:"),
+    ],
+)
 def test_a_bad_profile_names_the_file_and_the_field(tmp_path, content, named):
     profile = tmp_path / "site.yaml"
     profile.write_text(yaml.safe_dump(content))
@@ -83,14 +115,30 @@ def test_the_dry_run_lists_the_jobs_and_their_sbatch_options(write_study, tmp_pa
     study = write_study()  # 2 conditions x (target, GSL test): 4 runs on 2 beds (lunar, Earth gravity)
     profile = tmp_path / "site.yaml"
     profile.write_text(yaml.safe_dump({"partition": "compute", "ranks": 4, "time": "02:00:00"}))
-    result = runner.invoke(app, ["sweep", str(study), "--executor", "slurm", "--cluster", str(profile),
-                                 "--account", "rover", "--sbatch=--qos=short", "--dry-run",
-                                 "--output", str(tmp_path / "out")])
+    result = runner.invoke(
+        app,
+        [
+            "sweep",
+            str(study),
+            "--executor",
+            "slurm",
+            "--cluster",
+            str(profile),
+            "--account",
+            "rover",
+            "--sbatch=--qos=short",
+            "--dry-run",
+            "--output",
+            str(tmp_path / "out"),
+        ],
+    )
     assert result.exit_code == 0, result.output
     text = " ".join(result.output.split())
     assert "6 Slurm jobs" in text
-    assert ("sbatch options of every job: --partition=compute --account=rover --time=02:00:00 --nodes=1 "
-            "--ntasks=4 --cpus-per-task=1 --qos=short") in text
+    assert (
+        "sbatch options of every job: --partition=compute --account=rover --time=02:00:00 --nodes=1 "
+        "--ntasks=4 --cpus-per-task=1 --qos=short"
+    ) in text
     assert "in each job: mpirun -np 4 liggghts" in text
     assert text.count("settles the bed of 2 run(s)") == 2
     assert text.count("--dependency=afterok:<t.bed.") == 4 and text.count("--kill-on-invalid-dep=yes") == 4
@@ -131,8 +179,9 @@ def test_the_profile_in_docs_cluster_md_is_valid(tmp_path):
     assert settings.sbatch_options()["constraint"] == "skylake"
 
 
-@pytest.mark.parametrize("hours, minutes", [
-    (0.0, 30), (0.1, 30), (1 / 6, 30), (0.2, 45), (0.3, 60), (0.7313, 135), (2.0, 360), (46.8, 8430)])
+@pytest.mark.parametrize(
+    "hours, minutes", [(0.0, 30), (0.1, 30), (1 / 6, 30), (0.2, 45), (0.3, 60), (0.7313, 135), (2.0, 360), (46.8, 8430)]
+)
 def test_a_time_limit_from_an_estimate_is_three_times_it_rounded_up_with_a_floor(hours, minutes):
     from gslrun.cluster import time_for_estimate
 
@@ -155,15 +204,18 @@ def test_with_no_time_given_each_job_asks_for_its_estimate_with_a_margin(write_s
 
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
     # the paper scene (3.1 M grains): at 64 ranks a lunar run is estimated at about 0.7 h
-    study = load_study(write_study({"fidelity": "paper", "durations": {"sink": 0.4, "drive": 1.5}}),
-                       output_dir=tmp_path / "out")
+    study = load_study(
+        write_study({"fidelity": "paper", "durations": {"sink": 0.4, "drive": 1.5}}), output_dir=tmp_path / "out"
+    )
     states = sweep.plan(study)
     jobs = SlurmExecutor(load_settings(None, ranks=64)).plan_jobs(study, states)
-    costs = {s.key: c for s, c in zip(states, estimate.estimate_runs(study, [(s.label, s.spec) for s in states],
-                                                                      ranks=64))}
+    costs = {
+        s.key: c for s, c in zip(states, estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=64))
+    }
     for job in jobs:
-        wall_min = 60 * (costs[job.key].wall_hours if job.kind == "run"
-                         else costs[job.runs[0].key].bed.core_hours_max / 64)
+        wall_min = 60 * (
+            costs[job.key].wall_hours if job.kind == "run" else costs[job.runs[0].key].bed.core_hours_max / 64
+        )
         assert TIME_SAFETY * wall_min <= job.time_min < TIME_SAFETY * wall_min + TIME_STEP_MIN, job.name
     lunar = [j for j in jobs if j.kind == "run" and j.runs[0].spec.gravity < 2]
     assert lunar and all(j.time_min > 60 for j in lunar), "a lunar run of the paper scene outgrows the old fixed hour"
@@ -179,8 +231,11 @@ def test_with_no_time_given_each_job_asks_for_its_estimate_with_a_margin(write_s
 def test_the_dry_run_shows_the_time_limits_from_the_estimate(write_study, tmp_path, monkeypatch):
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
     study = write_study({"fidelity": "paper", "durations": {"sink": 0.4, "drive": 1.5}})
-    result = runner.invoke(app, ["sweep", str(study), "--executor", "slurm", "--ranks", "64", "--dry-run",
-                                 "--output", str(tmp_path / "out")], env={"COLUMNS": "250"})
+    result = runner.invoke(
+        app,
+        ["sweep", str(study), "--executor", "slurm", "--ranks", "64", "--dry-run", "--output", str(tmp_path / "out")],
+        env={"COLUMNS": "250"},
+    )
     assert result.exit_code == 0, result.output
     text = " ".join(result.output.split())
     assert "time limits (no --time given): 3 x each job's estimated wall time at 64 rank(s)" in text

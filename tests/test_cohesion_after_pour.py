@@ -1,17 +1,17 @@
 """Cohesion that acts once the soil lies (`cohesion.after_pour`): which decks get it, and the keys."""
+
 import dataclasses
 from pathlib import Path
 
 import pytest
+from conftest import tiny_drive_context
 
 from gslrun import decks, wheel_run
 from gslrun.calibration import runner
 from gslrun.calibration.settings import settings_for
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import dump_material, load_material
-
-from conftest import tiny_drive_context
+from gslrun.presets import get_fidelity
 
 ROOT = Path(__file__).resolve().parents[1]
 AFTER_POUR = ROOT / "studies" / "materials" / "fjs1-search-after-pour.yaml"
@@ -63,18 +63,29 @@ def test_pours_are_shared_across_cohesion_and_shears_are_not(soil):
 
 
 def test_the_wheel_bed_is_poured_without_it_and_the_drive_deck_switches_it_on(soil):
-    spec = wheel_run.WheelRunSpec(gravity=1.635, theta_deg=0.0, omega=3.14, wheel=WheelGeometry(),
-                                  material=soil, fidelity=get_fidelity("tiny"), sink_time=0.2,
-                                  drive_time=0.3, output_interval=0.05)
+    spec = wheel_run.WheelRunSpec(
+        gravity=1.635,
+        theta_deg=0.0,
+        omega=3.14,
+        wheel=WheelGeometry(),
+        material=soil,
+        fidelity=get_fidelity("tiny"),
+        sink_time=0.2,
+        drive_time=0.3,
+        output_interval=0.05,
+    )
     weaker = dataclasses.replace(spec, material=soil.with_contact(cohesion_energy_density=1.0))
     bed = wheel_run.bed_spec_for(spec)
     assert bed.material.cohesion_energy_density == 0
     assert bed.key() == wheel_run.bed_spec_for(weaker).key()  # one bed for any cohesion
     from gslrun import bed as bed_module
+
     bed_deck = decks.render_text("bed_settle.j2", bed_module.settle_context(bed))
     assert "cohesion sjkr" not in bed_deck and "cohesionEnergyDensity" not in bed_deck
-    drive_deck = decks.render_text("wheel_drive.j2", tiny_drive_context(
-        get_fidelity("tiny"), omega=3.14, sink_time=0.2, material=soil, gravity=1.635))
+    drive_deck = decks.render_text(
+        "wheel_drive.j2",
+        tiny_drive_context(get_fidelity("tiny"), omega=3.14, sink_time=0.2, material=soil, gravity=1.635),
+    )
     assert "cohesion sjkr" in drive_deck
     lunar = soil.cohesion_at(1.635)
     line = next(ln for ln in drive_deck.splitlines() if "cohesionEnergyDensity" in ln)
@@ -92,12 +103,15 @@ def test_fixed_and_scaled_cohesion_share_the_runs_at_the_reference_gravity(tmp_p
     keys = {}
     for name, material in (("scaled", AFTER_POUR), ("fixed", fixed_file)):
         study_file = tmp_path / f"{name}.study.yaml"
-        study_file.write_text((ROOT / "studies" / "quick.yaml").read_text()
-                              .replace("materials/fjs1.yaml", str(material)))
+        study_file.write_text(
+            (ROOT / "studies" / "quick.yaml").read_text().replace("materials/fjs1.yaml", str(material))
+        )
         study = load_study(study_file, tmp_path / name)
         case = study.cases[0]
-        keys[name] = {"target": sweep.run_key(study, case.target, "fp"),
-                      "test": sweep.run_key(study, case.tests["gsl"], "fp")}
+        keys[name] = {
+            "target": sweep.run_key(study, case.target, "fp"),
+            "test": sweep.run_key(study, case.tests["gsl"], "fp"),
+        }
         spec = sweep.wheel_spec(study, sweep.RunState("k", "l", case.target, tmp_path, "fp"))
         keys[name]["bed"] = wheel_run.bed_spec_for(spec).key()
     assert keys["scaled"]["test"] == keys["fixed"]["test"]  # Earth: the same k_c either way

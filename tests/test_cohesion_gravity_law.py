@@ -4,6 +4,7 @@ SJKR pulls a contact together with k_c times its area; a Hertz contact's area
 goes like (F / E)^(2/3) and the loads go like g. The law sets k_c so that the
 soil's macroscopic cohesion scales like g (similar soil) or stays fixed.
 """
+
 import dataclasses
 from pathlib import Path
 
@@ -11,8 +12,8 @@ import pytest
 
 from gslrun import decks, sweep
 from gslrun.errors import ConfigError
-from gslrun.presets import get_fidelity
 from gslrun.materials import dump_material, load_material
+from gslrun.presets import get_fidelity
 
 ROOT = Path(__file__).resolve().parents[1]
 FJS1 = ROOT / "studies" / "materials" / "fjs1.yaml"
@@ -92,8 +93,9 @@ def test_a_preset_of_another_stiffness_gets_the_k_c_that_keeps_c(soil):
     assert soil.macroscopic_cohesion_ratio(MOON, stiff.youngs_ratio(MOON, soil)) == pytest.approx(MOON / EARTH)
     # and with E ~ g the standard preset's lunar k_c goes like g, as before
     scaled_e = dataclasses.replace(standard, stiffness_scales_with_gravity=True)
-    assert soil.cohesion_at(MOON, scaled_e.youngs_ratio(MOON, soil)) / soil.cohesion_energy_density == \
-        pytest.approx(MOON / EARTH)
+    assert soil.cohesion_at(MOON, scaled_e.youngs_ratio(MOON, soil)) / soil.cohesion_energy_density == pytest.approx(
+        MOON / EARTH
+    )
 
 
 def test_the_reference_stiffness_is_read_written_keyed_and_checked(tmp_path, soil):
@@ -116,7 +118,8 @@ def test_a_prescribed_exponent_is_read_written_and_keyed(tmp_path, soil):
     text = shipped_without_measured_text().replace(
         "  scales_with_gravity: true\n",
         "  scales_with_gravity: true\n  gravity_exponent:\n    value: 1.0\n"
-        "    source: 'the linear law of gslrun before 2026-12-21 (to reproduce its runs)'\n")
+        "    source: 'the linear law of gslrun before 2026-12-21 (to reproduce its runs)'\n",
+    )
     path = tmp_path / "linear.yaml"
     path.write_text(text)
     linear = load_material(path)
@@ -145,8 +148,7 @@ def test_run_keys_carry_the_acting_k_c(tmp_path):
     case = study.cases[0]
     inputs = sweep.run_inputs(study, case.target, "fp")
     mat = study.material
-    expected = mat.cohesion_at(case.target.gravity,
-                               study.fidelity.youngs_ratio(case.target.gravity, mat))
+    expected = mat.cohesion_at(case.target.gravity, study.fidelity.youngs_ratio(case.target.gravity, mat))
     assert inputs["cohesion"]["cohesion_energy_density_at_g"] == pytest.approx(expected)
 
 
@@ -161,12 +163,16 @@ def test_a_study_may_fix_the_cohesion_and_shares_its_earth_tests(tmp_path):
         assert sweep.run_key(paper, a.target, "fp") != sweep.run_key(fixed, b.target, "fp")
     # a prescribed k_c ~ g^n cannot be fixed by a study
     linear = tmp_path / "linear.yaml"
-    linear.write_text(shipped_without_measured_text().replace(
-        "  scales_with_gravity: true\n",
-        "  scales_with_gravity: true\n  gravity_exponent: {value: 1.0, source: 'the old law'}\n"))
+    linear.write_text(
+        shipped_without_measured_text().replace(
+            "  scales_with_gravity: true\n",
+            "  scales_with_gravity: true\n  gravity_exponent: {value: 1.0, source: 'the old law'}\n",
+        )
+    )
     study = tmp_path / "s.yaml"
-    study.write_text((ROOT / "studies" / "omura2025-fixed-cohesion.yaml").read_text()
-                     .replace("materials/fjs1.yaml", str(linear)))
+    study.write_text(
+        (ROOT / "studies" / "omura2025-fixed-cohesion.yaml").read_text().replace("materials/fjs1.yaml", str(linear))
+    )
     with pytest.raises(ConfigError, match="cohesion.scales_with_gravity"):
         load_study(study, tmp_path / "c")
 
@@ -194,7 +200,8 @@ def test_a_measured_k_c_replaces_the_law_at_its_gravity_grain_stiffness_and_kind
     assert here.cohesion_at(MOON) == pytest.approx(soil.cohesion_at(MOON))
     assert fixed.cohesion_at(3.71) == pytest.approx(law.cohesion_at(3.71))
     assert fixed.cohesion_at(MOON, youngs_ratio=MOON / EARTH) == pytest.approx(
-        law.cohesion_at(MOON, youngs_ratio=MOON / EARTH))
+        law.cohesion_at(MOON, youngs_ratio=MOON / EARTH)
+    )
     unpicked = dataclasses.replace(soil, cohesion_scales_with_gravity=False)
     assert unpicked.cohesion_at(MOON) == pytest.approx(law.cohesion_at(MOON))
     # nor on another grain: the 7 mm grain's own entry, or a grain without one
@@ -235,14 +242,15 @@ def _shipped_with(tmp_path, old, new, name="changed.yaml"):
 
 def _entry_block():
     text = FJS1.read_text()
-    return text[text.index("    - gravity:\n        value: 1.635"):text.index("\n  after_pour:") + 1]
+    return text[text.index("    - gravity:\n        value: 1.635") : text.index("\n  after_pour:") + 1]
 
 
 def _softened(block: str, k_c: str) -> str:
     """The shipped entry, as if measured on the grain softened to E / 6 with k_c."""
-    return block.replace("      scales_with_gravity: false\n",
-                         "      scales_with_gravity: false\n      stiffness_scales_with_gravity: true\n").replace(
-        "value: 3.0e+5", f"value: {k_c}")
+    return block.replace(
+        "      scales_with_gravity: false\n",
+        "      scales_with_gravity: false\n      stiffness_scales_with_gravity: true\n",
+    ).replace("value: 3.0e+5", f"value: {k_c}")
 
 
 def test_a_k_c_measured_on_the_softened_grain_acts_only_on_the_e_g_scene(tmp_path, soil):
@@ -270,14 +278,21 @@ def test_a_k_c_measured_on_the_softened_grain_acts_only_on_the_e_g_scene(tmp_pat
         load_material(_shipped_with(tmp_path, block, block + _softened(block, "4.5e+5") * 2, "twice.yaml"))
 
 
-@pytest.mark.parametrize("change, field", [
-    (("        value: 1.635\n        unit: m/s2", "        value: 9.81\n        unit: m/s2"),
-     r"measured_at\[0\]\.gravity: the reference gravity"),
-    (("        value: 1.635\n        unit: m/s2", "        value: 1.635\n        unit: kg"),
-     r"measured_at\[0\]\.gravity\.unit"),
-    ((ENTRY, ENTRY.replace("3.0e+5", "-1")), r"measured_at\[0\]\.energy_density\.value"),
-    ((ENTRY, ENTRY.replace("      scales_with_gravity: false\n", "")), r"measured_at\.0\.scales_with_gravity"),
-])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        (
+            ("        value: 1.635\n        unit: m/s2", "        value: 9.81\n        unit: m/s2"),
+            r"measured_at\[0\]\.gravity: the reference gravity",
+        ),
+        (
+            ("        value: 1.635\n        unit: m/s2", "        value: 1.635\n        unit: kg"),
+            r"measured_at\[0\]\.gravity\.unit",
+        ),
+        ((ENTRY, ENTRY.replace("3.0e+5", "-1")), r"measured_at\[0\]\.energy_density\.value"),
+        ((ENTRY, ENTRY.replace("      scales_with_gravity: false\n", "")), r"measured_at\.0\.scales_with_gravity"),
+    ],
+)
 def test_a_bad_measured_k_c_is_refused_naming_its_field(tmp_path, change, field):
     with pytest.raises(ConfigError, match=field):
         load_material(_shipped_with(tmp_path, *change))
@@ -288,7 +303,9 @@ def test_a_measured_k_c_given_twice_or_beside_a_prescribed_law_is_refused(tmp_pa
     twice = _shipped_with(tmp_path, block, block + block, "twice.yaml")
     with pytest.raises(ConfigError, match=r"measured_at\[1\]: a second entry"):
         load_material(twice)
-    law = ("  scales_with_gravity: true\n",
-           "  scales_with_gravity: true\n  gravity_exponent: {value: 1.0, source: 'the old law'}\n")
+    law = (
+        "  scales_with_gravity: true\n",
+        "  scales_with_gravity: true\n  gravity_exponent: {value: 1.0, source: 'the old law'}\n",
+    )
     with pytest.raises(ConfigError, match=r"cohesion\.measured_at: a prescribed cohesion\.gravity_exponent"):
         load_material(_shipped_with(tmp_path, *law, "both.yaml"))

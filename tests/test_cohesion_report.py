@@ -1,4 +1,5 @@
 """compare's cohesion table on synthetic series (pure: no solver)."""
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -45,9 +46,17 @@ def test_the_report_names_a_measured_lunar_k_c_where_it_replaces_the_law(write_s
     text = cohesion_report.markdown(fixed, pd.DataFrame())
     assert "k_c is the one measured" in text and "3e+05 J/m3 at 1.635 m/s2" in text
     # the shipped entry was measured at fixed E: a study softening its grains with g has the law's k_c
-    softened = load_study(write_study({"fidelity": {"preset": "standard", "stiffness_scales_with_gravity": True},
-                                       "cohesion": {"scales_with_gravity": False}}, name="softened.yaml"))
+    softened = load_study(
+        write_study(
+            {
+                "fidelity": {"preset": "standard", "stiffness_scales_with_gravity": True},
+                "cohesion": {"scales_with_gravity": False},
+            },
+            name="softened.yaml",
+        )
+    )
     assert "k_c is the one measured" not in cohesion_report.markdown(softened, pd.DataFrame())
     similar = load_study(write_study({"fidelity": "standard"}, name="similar.yaml"))
-    assert "measured" not in cohesion_report.markdown(similar, pd.DataFrame()).split("Ground pressure")[0] \
-        .replace("measured by the calibration", "")
+    assert "measured" not in cohesion_report.markdown(similar, pd.DataFrame()).split("Ground pressure")[0].replace(
+        "measured by the calibration", ""
+    )

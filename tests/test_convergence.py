@@ -1,4 +1,5 @@
 """The converged value of a grain-size study (gslrun/convergence.py)."""
+
 import math
 
 import numpy as np
@@ -22,11 +23,15 @@ def test_a_straight_trend_extrapolates_to_zero_grain():
 
 def test_no_resolved_trend_gives_the_weighted_mean():
     # flat within the noise: the converged value is the weighted mean, not the noisier intercept
-    points = [Point(0.010, -0.090, 0.002), Point(0.007, -0.091, 0.009), Point(0.005, -0.086, 0.005),
-              Point(0.0035, -0.089, 0.004)]
+    points = [
+        Point(0.010, -0.090, 0.002),
+        Point(0.007, -0.091, 0.009),
+        Point(0.005, -0.086, 0.005),
+        Point(0.0035, -0.089, 0.004),
+    ]
     fit = converged_value(points)
     assert not fit.trend
-    w = np.array([1 / p.se ** 2 for p in points])
+    w = np.array([1 / p.se**2 for p in points])
     assert fit.value == pytest.approx(np.sum(w * [p.mean for p in points]) / np.sum(w))
     assert fit.se < fit.intercept_se
 

@@ -4,20 +4,20 @@ The column lists live in Python (series.RAW_COLUMNS, direct_shear.SERIES_COLUMNS
 and are handed to the templates, so the title line and the values come from
 one list; a column the template cannot print fails at render time.
 """
+
 import re
 import shlex
 
 import jinja2
 import pytest
+from conftest import EARTH_OMEGA, FJS1, tiny_drive_context
 
 from gslrun import decks
 from gslrun.calibration import direct_shear, runner
 from gslrun.calibration.settings import settings_for
-from gslrun.presets import get_fidelity
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 from gslrun.series import RAW_COLUMNS
-
-from conftest import EARTH_OMEGA, FJS1, tiny_drive_context
 
 
 def _series_line(deck: str) -> tuple[list[str], list[str]]:

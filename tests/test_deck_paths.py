@@ -3,6 +3,7 @@
 Decks run in their own folder and name only files in it, by plain relative
 names; every string Python hands a template is checked by decks.deck_word.
 """
+
 import shutil
 from pathlib import Path
 
@@ -56,10 +57,13 @@ def _deck_run_wheel(tmp_path: Path, name: str, monkeypatch) -> tuple[str, Path]:
     bed_folder = root / "beds" / "key"
     bed_folder.mkdir(parents=True)
     (bed_folder / "bed.restart").write_bytes(b"restart bytes")
-    meta = {"inputs": {"dims": {"depth": 0.045, "length": 0.45, "width": 0.132}},
-            "box": {"xlo": -0.0075, "xhi": 0.4575, "ylo": -0.0735, "yhi": 0.0735, "zlo": -0.0075, "zhi": 0.33},
-            "hub_park": {"diameter": 0.00585, "x": 0.225, "y": 0.0, "z": 0.3157}, "n_grains": 1093,
-            "settle_wall_time_s": 0.0}
+    meta = {
+        "inputs": {"dims": {"depth": 0.045, "length": 0.45, "width": 0.132}},
+        "box": {"xlo": -0.0075, "xhi": 0.4575, "ylo": -0.0735, "yhi": 0.0735, "zlo": -0.0075, "zhi": 0.33},
+        "hub_park": {"diameter": 0.00585, "x": 0.225, "y": 0.0, "z": 0.3157},
+        "n_grains": 1093,
+        "settle_wall_time_s": 0.0,
+    }
     bed = _StandInBed(bed_folder, "key", bed_folder / "bed.restart", pd.DataFrame(), meta, True)
     monkeypatch.setattr(wheel_run, "get_bed", lambda *a, **k: bed)
     seen = {}
@@ -71,9 +75,17 @@ def _deck_run_wheel(tmp_path: Path, name: str, monkeypatch) -> tuple[str, Path]:
 
     monkeypatch.setattr(wheel_run, "run_deck", fake_run_deck)
     fid = get_fidelity("tiny")
-    spec = wheel_run.WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=3.0, wheel=WheelGeometry(),
-                                  material=load_material(FJS1), fidelity=fid, sink_time=0.1,
-                                  drive_time=0.1, output_interval=fid.output_interval)
+    spec = wheel_run.WheelRunSpec(
+        gravity=9.81,
+        theta_deg=0.0,
+        omega=3.0,
+        wheel=WheelGeometry(),
+        material=load_material(FJS1),
+        fidelity=fid,
+        sink_time=0.1,
+        drive_time=0.1,
+        output_interval=fid.output_interval,
+    )
     case = root / "runs" / "case"
     with pytest.raises(_Stop):
         wheel_run.run_wheel(spec, case, root / "beds")
@@ -100,27 +112,32 @@ def test_the_wheel_deck_names_no_absolute_path():
         assert not any(w.startswith("/") for w in words), line
 
 
-@pytest.mark.parametrize("value", [*HOSTILE, "/abs/bed.restart", "../bed.restart", "a/../../b", "",
-                                   "caf\u00e9.restart", "x\x00y"])
+@pytest.mark.parametrize(
+    "value", [*HOSTILE, "/abs/bed.restart", "../bed.restart", "a/../../b", "", "caf\u00e9.restart", "x\x00y"]
+)
 def test_deck_word_refuses_what_could_change_a_command_and_names_the_field(value):
     with pytest.raises(ConfigError, match=r"^restart: .*cannot go into a LIGGGHTS deck"):
         decks.deck_word("restart", value)
 
 
-@pytest.mark.parametrize("value", ["bed.restart", "wheel.stl", "post/soil_1.vtk", "epsd2", "calib_lower.stl",
-                                   "park1.dump", "x", "F+x"])
+@pytest.mark.parametrize(
+    "value", ["bed.restart", "wheel.stl", "post/soil_1.vtk", "epsd2", "calib_lower.stl", "park1.dump", "x", "F+x"]
+)
 def test_deck_word_takes_plain_relative_names(value):
     assert decks.deck_word("f", value) == value
 
 
-@pytest.mark.parametrize("context, field", [
-    ({"restart": "/tmp/x y/bed.restart"}, "deck.restart"),
-    ({"s": {"mesh_lower": "a\nshell rm -rf x"}}, "deck.s.mesh_lower"),
-    ({"s": {"columns": ["t", "x$y"]}}, "deck.s.columns.1"),
-    ({"dt": float("nan")}, "deck.dt"),
-    ({"dt": float("inf")}, "deck.dt"),
-    ({"thing": object()}, "deck.thing"),
-])
+@pytest.mark.parametrize(
+    "context, field",
+    [
+        ({"restart": "/tmp/x y/bed.restart"}, "deck.restart"),
+        ({"s": {"mesh_lower": "a\nshell rm -rf x"}}, "deck.s.mesh_lower"),
+        ({"s": {"columns": ["t", "x$y"]}}, "deck.s.columns.1"),
+        ({"dt": float("nan")}, "deck.dt"),
+        ({"dt": float("inf")}, "deck.dt"),
+        ({"thing": object()}, "deck.thing"),
+    ],
+)
 def test_every_template_refuses_a_context_string_that_is_not_a_plain_word(context, field):
     # render_text checks the context before it looks for the template: every deck is covered
     with pytest.raises(ConfigError, match="^" + field.replace(".", r"\.") + ": "):
@@ -135,8 +152,13 @@ def test_a_real_sweep_from_a_folder_with_a_space_and_non_ascii_runs(write_study,
     hostile.mkdir()
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(hostile / "beds"))
     shutil.copytree(tmp_path / "materials", hostile / "materials", dirs_exist_ok=True)
-    study = write_study({"conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
-                         "durations": {"sink": 0.1, "drive": 0.1}, "methods": {"reduced_weight": {}}})
+    study = write_study(
+        {
+            "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
+            "durations": {"sink": 0.1, "drive": 0.1},
+            "methods": {"reduced_weight": {}},
+        }
+    )
     study = Path(shutil.copy(study, hostile / "study.yaml"))
     out = hostile / "out"
     result = CliRunner().invoke(app, ["sweep", str(study), "--output", str(out), "--jobs", "2"])

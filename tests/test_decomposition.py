@@ -1,4 +1,5 @@
 """The processor grid of a wheel deck (gslrun/decomposition.py): pure logic."""
+
 import pytest
 
 from gslrun.decomposition import MIN_SLAB_CUTOFFS, wheel_grid

@@ -1,4 +1,5 @@
 """A real sweep of two runs at the tiny preset, then compare: files, finite errors."""
+
 import math
 import shutil
 from pathlib import Path
@@ -16,8 +17,9 @@ runner = CliRunner()
 def test_sweep_then_compare_on_the_real_binary(write_study, tmp_path, monkeypatch):
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
     out = tmp_path / "out"
-    study = write_study({"conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
-                         "durations": {"sink": 0.2, "drive": 0.5}})
+    study = write_study(
+        {"conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]}, "durations": {"sink": 0.2, "drive": 0.5}}
+    )
     # The error bounds below were set on the untuned soil; the calibrated one
     # sinks the tiny preset's wheel ~6 mm, half a grain, where h is mostly noise.
     shutil.copy(Path(__file__).parent / "data" / "fjs1-untuned.yaml", study.parent / "materials" / "fjs1.yaml")

@@ -1,4 +1,5 @@
 """Launching the real binary: success, a solver error with its log tail, a timeout."""
+
 import pytest
 
 from gslrun import decks, engine
@@ -35,8 +36,7 @@ def test_a_failing_deck_raises_with_the_error_line_and_log_tail(tmp_path):
 @pytest.mark.solver
 def test_a_run_over_its_time_limit_is_killed(tmp_path):
     with pytest.raises(SolverTimeout, match="time limit"):
-        engine.run_deck(probe(tmp_path, steps=50_000_000), tmp_path,
-                        engine.LaunchProfile(timeout_s=1.0))
+        engine.run_deck(probe(tmp_path, steps=50_000_000), tmp_path, engine.LaunchProfile(timeout_s=1.0))
     assert engine.terminate_all() == 0  # nothing left behind
 
 

@@ -1,4 +1,5 @@
 """The estimate's solver figures are data (studies/machines/), and learn from finished runs."""
+
 import pytest
 
 from gslrun import estimate
@@ -12,10 +13,15 @@ def test_the_shipped_machine_file_is_what_the_estimate_uses():
     assert shipped.psteps_per_cpu_s == 2.29e6 and shipped.efficiency_2 == 0.98
 
 
-@pytest.mark.parametrize("change, field", [({"psteps_per_cpu_s": -1}, "psteps_per_cpu_s"),
-                                           ({"memory_base_mb": "big"}, "memory_base_mb"),
-                                           ({"efficiency_2": 3.0}, "efficiency_2"),
-                                           ({"extra": 1}, "exactly the fields")])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        ({"psteps_per_cpu_s": -1}, "psteps_per_cpu_s"),
+        ({"memory_base_mb": "big"}, "memory_base_mb"),
+        ({"efficiency_2": 3.0}, "efficiency_2"),
+        ({"extra": 1}, "exactly the fields"),
+    ],
+)
 def test_a_bad_machine_file_is_refused_naming_the_field(tmp_path, change, field):
     import yaml
 

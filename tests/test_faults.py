@@ -3,8 +3,8 @@
 Each ends in a clear message and an exit code, never a traceback, and loses
 nothing already computed (issue 12).
 """
+
 import errno
-import json
 import os
 import stat
 import time
@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 from gslrun import bedcache, decks, engine, sweep, workspace
 from gslrun.cli import app
 from gslrun.errors import SolverError
-from gslrun.store import CaseState, CaseStore
+from gslrun.store import CaseState
 from gslrun.study import load_study
 
 runner = CliRunner()
@@ -47,8 +47,7 @@ def segfaulting_liggghts(tmp_path, monkeypatch):
 
 
 def test_a_segfault_is_named_as_one(segfaulting_liggghts, tmp_path):
-    deck = decks.render("doctor_probe.j2", tmp_path / "wheel_drive.in",
-                        {"steps": 10, "timestep": 1e-5, "atom_type": 1})
+    deck = decks.render("doctor_probe.j2", tmp_path / "wheel_drive.in", {"steps": 10, "timestep": 1e-5, "atom_type": 1})
     with pytest.raises(SolverError) as info:
         engine.run_deck(deck, tmp_path)
     assert info.value.returncode == -11
@@ -58,7 +57,8 @@ def test_a_segfault_is_named_as_one(segfaulting_liggghts, tmp_path):
 
 @pytest.mark.solver
 def test_a_sweep_whose_solver_segfaults_fails_cleanly_and_keeps_its_beds(
-        segfaulting_liggghts, write_study, tmp_path, monkeypatch):
+    segfaulting_liggghts, write_study, tmp_path, monkeypatch
+):
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
     study = write_study({"conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]}})
     out = tmp_path / "out"
@@ -73,7 +73,7 @@ def test_a_sweep_whose_solver_segfaults_fails_cleanly_and_keeps_its_beds(
     # what was computed is kept: both beds settled, verified, reused next time
     beds = sorted((tmp_path / "beds").glob("bed-*"))
     assert len(beds) == 2
-    assert all(bedcache.check(b, b.name[len("bed-"):]) is None for b in beds)
+    assert all(bedcache.check(b, b.name[len("bed-") :]) is None for b in beds)
 
 
 def fake_execute(sleep_s=0.0, fail=()):
@@ -81,9 +81,11 @@ def fake_execute(sleep_s=0.0, fail=()):
         time.sleep(sleep_s)
         if any(state.label.startswith(f) for f in fail):
             raise SolverError("ERROR: deliberately broken", folder=state.folder, returncode=1)
-        pd.DataFrame({"t": [0.0, 1.0], "s": [0.1, 0.1], "h": [0.0, 0.0], "P": [1.0, 1.0],
-                      "V": [0.1, 0.1]}).to_csv(state.folder / "series.csv", index=False)
+        pd.DataFrame({"t": [0.0, 1.0], "s": [0.1, 0.1], "h": [0.0, 0.0], "P": [1.0, 1.0], "V": [0.1, 0.1]}).to_csv(
+            state.folder / "series.csv", index=False
+        )
         return {"solver_wall_s": sleep_s}
+
     return execute
 
 
@@ -97,8 +99,7 @@ def test_the_overhead_counts_finished_runs_only(write_study, tmp_path, monkeypat
     assert summary.overhead_fraction is not None and summary.overhead_fraction < 0.25
 
 
-def test_a_full_disk_stops_the_sweep_with_a_message_and_keeps_what_is_done(
-        write_study, tmp_path, monkeypatch):
+def test_a_full_disk_stops_the_sweep_with_a_message_and_keeps_what_is_done(write_study, tmp_path, monkeypatch):
     monkeypatch.setattr(sweep, "execute_run", fake_execute())
     real_write = workspace.atomic_write_bytes
     written = []

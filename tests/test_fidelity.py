@@ -1,14 +1,14 @@
 """Fidelity presets: Rayleigh time step and bed sizing."""
+
 import math
 
 import pytest
+from conftest import earth_test_of_moon
 
 from gslrun.errors import ConfigError
 from gslrun.fidelity import rayleigh_time
-from gslrun.presets import PRESETS, get_fidelity
 from gslrun.geometry import WheelGeometry
-
-from conftest import earth_test_of_moon
+from gslrun.presets import PRESETS, get_fidelity
 
 
 def test_rayleigh_time_formula():

@@ -6,8 +6,8 @@ file and the field, no traceback, nothing written) or, where the mutated
 input is still valid, a clean dry run. No solver runs. The counts:
 ``python tests/fuzz_report.py``.
 """
-import pytest
 
+import pytest
 from fuzz_inputs import all_cases, cli_cases, material_cases, run, study_cases
 
 CASES = all_cases()

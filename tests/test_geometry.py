@@ -1,4 +1,5 @@
 """The wheel mesh: closed bodies, LIGGGHTS' quality rules, the right size."""
+
 import math
 import re
 
@@ -82,10 +83,16 @@ def test_stl_text_is_ascii_stl_with_unit_normals():
     assert np.allclose(np.linalg.norm(norms, axis=1), 1.0)
 
 
-@pytest.mark.parametrize("kwargs", [
-    {"diameter": -0.1}, {"mass": 0.0}, {"n_grousers": 10, "grouser_thickness": 0.0},
-    {"n_grousers": 200, "grouser_thickness": 0.003}, {"n_grousers": 8, "grouser_height": 0.0},
-])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"diameter": -0.1},
+        {"mass": 0.0},
+        {"n_grousers": 10, "grouser_thickness": 0.0},
+        {"n_grousers": 200, "grouser_thickness": 0.003},
+        {"n_grousers": 8, "grouser_height": 0.0},
+    ],
+)
 def test_bad_wheels_are_refused(kwargs):
     with pytest.raises(ConfigError, match=next(iter(kwargs)) if "n_grousers" not in kwargs else "grouser"):
         WheelGeometry(**kwargs)

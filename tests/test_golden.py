@@ -1,4 +1,5 @@
 """The result regression guard (gslrun/golden.py): the golden study reruns to its record."""
+
 import json
 
 import pytest
@@ -20,8 +21,10 @@ def test_a_figure_moved_beyond_its_tolerance_is_named():
 
 
 def test_missing_runs_nan_and_another_version_are_named():
-    lines = golden.differences({"a": {**FIG, "h_mean": float("nan")}, "new": FIG},
-                               {"scene_version": keys.SCENE_VERSION + 1, "runs": {"a": FIG, "old": FIG}})
+    lines = golden.differences(
+        {"a": {**FIG, "h_mean": float("nan")}, "new": FIG},
+        {"scene_version": keys.SCENE_VERSION + 1, "runs": {"a": FIG, "old": FIG}},
+    )
     text = "\n".join(lines)
     assert "SCENE_VERSION" in text and "a h_mean" in text
     assert "new: not in the record" in text and "old: not run" in text

@@ -2,6 +2,7 @@
 the entry of the scene's grain replaces the soil-soil friction, rolling friction
 and cohesion; any other grain keeps the top-level values; bad entries are refused
 naming the field."""
+
 import copy
 
 import pytest
@@ -11,11 +12,13 @@ from gslrun.errors import ConfigError
 from gslrun.materials import load_material, material_to_dict
 from gslrun.shipped import material_path
 
-FINE = {"particle_radius": {"value": 3.5, "unit": "mm", "source": "test grain"},
-        "youngs_modulus": {"value": 2.0e7, "unit": "Pa", "source": "test preset"},
-        "sliding_friction": {"value": 0.31, "source": "tuned (test)"},
-        "rolling_friction": {"value": 0.37, "source": "tuned (test)"},
-        "cohesion_energy_density": {"value": 3.6e5, "unit": "J/m3", "source": "tuned (test)"}}
+FINE = {
+    "particle_radius": {"value": 3.5, "unit": "mm", "source": "test grain"},
+    "youngs_modulus": {"value": 2.0e7, "unit": "Pa", "source": "test preset"},
+    "sliding_friction": {"value": 0.31, "source": "tuned (test)"},
+    "rolling_friction": {"value": 0.37, "source": "tuned (test)"},
+    "cohesion_energy_density": {"value": 3.6e5, "unit": "J/m3", "source": "tuned (test)"},
+}
 
 
 def write(tmp_path, grains, name="m.yaml"):
@@ -62,11 +65,14 @@ def test_entries_round_trip_through_the_file_form(tmp_path):
     assert load_material(again).grains == mat.grains
 
 
-@pytest.mark.parametrize("change, field", [
-    (("particle_radius", "unit", "kg"), "grains[0].particle_radius.unit"),
-    (("rolling_friction", "value", 1.5), "grains[0].rolling_friction.value"),
-    (("youngs_modulus", "value", -1.0), "grains[0].youngs_modulus.value"),
-])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        (("particle_radius", "unit", "kg"), "grains[0].particle_radius.unit"),
+        (("rolling_friction", "value", 1.5), "grains[0].rolling_friction.value"),
+        (("youngs_modulus", "value", -1.0), "grains[0].youngs_modulus.value"),
+    ],
+)
 def test_bad_entries_are_refused_naming_the_field(tmp_path, change, field):
     entry = copy.deepcopy(FINE)
     name, key, value = change
@@ -117,6 +123,7 @@ def test_a_study_runs_on_the_entry_of_its_grain_only(write_study, tmp_path):
 def test_the_fine_preset_runs_on_the_shipped_7mm_entry():
     # the `fine` preset is chosen for its absolute figures, which rest on its own calibrated soil
     from gslrun.presets import get_fidelity
+
     shipped = load_material(material_path())
     fine = shipped.for_fidelity(get_fidelity("fine"))
     assert fine is not shipped

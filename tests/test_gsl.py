@@ -1,4 +1,5 @@
 """The scaling law (gslrun.gsl): Table 3 of the paper, invariance, round trips."""
+
 import math
 import random
 
@@ -9,8 +10,9 @@ from gslrun.gsl import ScalingError, ScalingFactors, WheelCondition
 
 
 def moon_target(omega=math.pi, theta_deg=5.0):
-    return WheelCondition(gravity=9.81 / 6, mass=1.5, diameter=0.15, width=0.08,
-                          omega=omega, theta=math.radians(theta_deg))
+    return WheelCondition(
+        gravity=9.81 / 6, mass=1.5, diameter=0.15, width=0.08, omega=omega, theta=math.radians(theta_deg)
+    )
 
 
 def test_paper_table3_case_gives_earth_gravity_and_sqrt6_omega():
@@ -19,7 +21,8 @@ def test_paper_table3_case_gives_earth_gravity_and_sqrt6_omega():
     assert test.gravity == pytest.approx(9.81)
     assert test.omega == pytest.approx(math.sqrt(6) * math.pi)
     assert (test.mass, test.diameter, test.width, test.theta) == pytest.approx(
-        (target.mass, target.diameter, target.width, target.theta))
+        (target.mass, target.diameter, target.width, target.theta)
+    )
 
 
 def test_earth_test_factors_for_the_moon_are_alpha_6():
@@ -30,8 +33,8 @@ def dimensionless_groups(cond: WheelCondition) -> dict[str, float]:
     """The input groups of Eq. 4 that must match between target and test (same soil:
     rho cancels), written here independently of gsl.py."""
     return {
-        "g/(D omega^2)": cond.gravity / (cond.diameter * cond.omega ** 2),
-        "B D^2/M": cond.width * cond.diameter ** 2 / cond.mass,
+        "g/(D omega^2)": cond.gravity / (cond.diameter * cond.omega**2),
+        "B D^2/M": cond.width * cond.diameter**2 / cond.mass,
         "theta": cond.theta,
     }
 
@@ -61,7 +64,7 @@ def test_round_trip_target_to_test_to_prediction_recovers_target_outputs(seed):
         "V": (a * c) ** 0.5 * target_out["V"],
         "s": target_out["s"],
         "h": c * target_out["h"],
-        "P": a ** 1.5 * b * c ** 0.5 * target_out["P"],
+        "P": a**1.5 * b * c**0.5 * target_out["P"],
         "t": target_out["t"] / (a / c) ** 0.5,
         "Fx": a * b * target_out["Fx"],
         "T": a * b * c * target_out["T"],
@@ -99,22 +102,30 @@ def test_slip_is_consistent_with_scaled_velocity_and_omega():
 def test_predicting_test_scales_the_condition_every_length_and_every_time():
     factors = ScalingFactors(alpha=6, beta=0.5, gamma=2)
     target = moon_target()
-    test = gsl.predicting_test(target, factors, lengths={"grouser_height": 0.0085},
-                               times={"sink": 0.5, "drive": 2.0, "output_interval": 0.01})
+    test = gsl.predicting_test(
+        target, factors, lengths={"grouser_height": 0.0085}, times={"sink": 0.5, "drive": 2.0, "output_interval": 0.01}
+    )
     assert test.condition == gsl.predicting_condition(target, factors)
     assert test.lengths == {"grouser_height": pytest.approx(0.017)}
-    assert test.times == pytest.approx({"sink": 0.5 / math.sqrt(3), "drive": 2.0 / math.sqrt(3),
-                                        "output_interval": 0.01 / math.sqrt(3)})
+    assert test.times == pytest.approx(
+        {"sink": 0.5 / math.sqrt(3), "drive": 2.0 / math.sqrt(3), "output_interval": 0.01 / math.sqrt(3)}
+    )
 
 
 def test_time_in_test_divides_by_sqrt_alpha_over_gamma():
     assert gsl.time_in_test(6.0, ScalingFactors(alpha=6)) == pytest.approx(6 / math.sqrt(6))
 
 
-@pytest.mark.parametrize("field, value", [
-    ("gravity", 0.0), ("mass", -1.0), ("diameter", float("nan")),
-    ("width", float("inf")), ("omega", -3.0),
-])
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("gravity", 0.0),
+        ("mass", -1.0),
+        ("diameter", float("nan")),
+        ("width", float("inf")),
+        ("omega", -3.0),
+    ],
+)
 def test_non_positive_or_non_finite_condition_is_refused(field, value):
     kwargs = dict(gravity=9.81, mass=1.0, diameter=0.15, width=0.08, omega=1.0)
     kwargs[field] = value

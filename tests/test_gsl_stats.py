@@ -1,4 +1,5 @@
 """The statistics of a GSL verdict (gslrun.gsl_stats): t quantiles, per-condition intervals, the common bias."""
+
 import math
 
 import numpy as np
@@ -9,10 +10,18 @@ from gslrun import gsl_stats as gs
 # Student t quantiles t_p(dof) to 10+ digits (scipy.stats.t.ppf; the 3-decimal values agree
 # with the NIST/SEMATECH e-Handbook table 1.3.6.7.2)
 KNOWN_T = [
-    (0.975, 1, 12.706204736174698), (0.975, 2, 4.302652729749464), (0.975, 3, 3.182446305284263),
-    (0.975, 4, 2.7764451051977987), (0.975, 5, 2.570581835636314), (0.975, 6, 2.4469118511449692),
-    (0.975, 10, 2.2281388519649385), (0.975, 11, 2.200985160082949), (0.975, 30, 2.0422724563012373),
-    (0.975, 100, 1.9839715184496334), (0.995, 5, 4.032142983557536), (0.95, 7, 1.894578605061305),
+    (0.975, 1, 12.706204736174698),
+    (0.975, 2, 4.302652729749464),
+    (0.975, 3, 3.182446305284263),
+    (0.975, 4, 2.7764451051977987),
+    (0.975, 5, 2.570581835636314),
+    (0.975, 6, 2.4469118511449692),
+    (0.975, 10, 2.2281388519649385),
+    (0.975, 11, 2.200985160082949),
+    (0.975, 30, 2.0422724563012373),
+    (0.975, 100, 1.9839715184496334),
+    (0.995, 5, 4.032142983557536),
+    (0.95, 7, 1.894578605061305),
     (0.975, math.inf, 1.959963984540054),
 ]
 
@@ -41,7 +50,7 @@ def test_t_quantiles_match_closed_forms_and_invert_the_cdf():
 def test_incomplete_beta_known_values():
     for x in (0.01, 0.3, 0.5, 0.77, 0.999):
         assert gs.betainc(1, 1, x) == pytest.approx(x, rel=1e-13)
-        assert gs.betainc(3.5, 1, x) == pytest.approx(x ** 3.5, rel=1e-12)
+        assert gs.betainc(3.5, 1, x) == pytest.approx(x**3.5, rel=1e-12)
         assert gs.betainc(1, 2.5, x) == pytest.approx(1 - (1 - x) ** 2.5, rel=1e-12)
         assert gs.betainc(2.2, 4.1, x) == pytest.approx(1 - gs.betainc(4.1, 2.2, 1 - x), abs=1e-14)
     assert gs.betainc(7.3, 7.3, 0.5) == pytest.approx(0.5, abs=1e-14)
@@ -87,8 +96,8 @@ def test_common_bias_balanced_is_the_seed_means_interval():
     # the scatter: sample variance of the condition means minus what noise gives, by moments
     cond_means = y.mean(axis=1)
     resid = y - cond_means[:, None] - seed_means[None, :] + y.mean()  # the two-way residuals
-    noise2 = np.sum(resid ** 2) / ((5 - 1) * (4 - 1)) / 4  # balanced: the interaction mean square / J
-    assert cb.noise_sd ** 2 == pytest.approx(noise2)
+    noise2 = np.sum(resid**2) / ((5 - 1) * (4 - 1)) / 4  # balanced: the interaction mean square / J
+    assert cb.noise_sd**2 == pytest.approx(noise2)
     assert cb.spread_sd == pytest.approx(cond_means.std(ddof=1))
     assert cb.scatter_sd == pytest.approx(math.sqrt(max(0.0, cond_means.var(ddof=1) - noise2)))
 
@@ -155,7 +164,7 @@ def test_common_bias_never_below_the_batch_means_floor():
     assert gs.common_bias(cells).se == 0
     floored = gs.common_bias([(c, j, v, 0.006) for c, j, v in cells])
     # each condition's mean: sqrt(3 x 0.006^2) / 3; the bias, two of them averaged
-    assert floored.se == pytest.approx(math.sqrt(2 * (0.006 ** 2 / 3)) / 2)
+    assert floored.se == pytest.approx(math.sqrt(2 * (0.006**2 / 3)) / 2)
     assert floored.half_width == pytest.approx(4.302652729749464 * floored.se)
     # a spread above the floor is not touched
     spread = [(c, j, 0.01 * j + (0.005 if c == "a" else 0.0), 1e-6) for c in ("a", "b") for j in (1, 2, 3)]

@@ -4,15 +4,15 @@ Every bad input is refused before any solver starts, naming the file, the
 field and what is wrong, with no traceback and nothing written; inputs that
 are valid (a study without ``target:``) run clean.
 """
-import math
-import shutil
+
 import time
+from pathlib import Path
 
 import pytest
 import yaml
-
 from cli_checks import assert_clean_dry_run, assert_refused, invoke
 from conftest import FJS1
+
 from gslrun.errors import ConfigError
 from gslrun.materials import load_material
 from gslrun.study import load_study
@@ -29,12 +29,16 @@ def dry(path, out, *extra):
 
 # ---- tracebacks at dry-run ----------------------------------------------------
 
-@pytest.mark.parametrize("conditions, field", [
-    ({"grid": {"omega": ["pi/0"]}}, "conditions.grid.omega.0"),
-    ({"cases": [{"omega": "pi/0"}]}, "conditions.cases.0.omega"),
-    ({"grid": {"omega": ["1e999 pi"]}}, "conditions.grid.omega.0"),
-    ({"cases": [{"omega": "1e999 pi"}]}, "conditions.cases.0.omega"),
-])
+
+@pytest.mark.parametrize(
+    "conditions, field",
+    [
+        ({"grid": {"omega": ["pi/0"]}}, "conditions.grid.omega.0"),
+        ({"cases": [{"omega": "pi/0"}]}, "conditions.cases.0.omega"),
+        ({"grid": {"omega": ["1e999 pi"]}}, "conditions.grid.omega.0"),
+        ({"cases": [{"omega": "1e999 pi"}]}, "conditions.cases.0.omega"),
+    ],
+)
 def test_omega_that_divides_by_zero_or_overflows_is_named(write_study, out, conditions, field):
     path = write_study({"conditions": conditions})
     assert_refused(dry(path, out), str(path), field)
@@ -62,13 +66,17 @@ def test_study_without_target_is_lunar(write_study, out):
 
 # ---- failures that came at run time are refused while the study loads ---------
 
-@pytest.mark.parametrize("seeds, words", [
-    ([-1], "greater than or equal to 0"),
-    ([True], "valid integer"),
-    ([1e30], "valid integer"),
-    ([10**30], "less than or equal to"),
-    ([1.5], "valid integer"),
-])
+
+@pytest.mark.parametrize(
+    "seeds, words",
+    [
+        ([-1], "greater than or equal to 0"),
+        ([True], "valid integer"),
+        ([1e30], "valid integer"),
+        ([10**30], "less than or equal to"),
+        ([1.5], "valid integer"),
+    ],
+)
 def test_seeds_are_bounded_integers(write_study, out, seeds, words):
     path = write_study({"seeds": seeds})
     start = time.perf_counter()
@@ -101,11 +109,14 @@ def test_output_that_is_a_file_is_refused(write_study, tmp_path):
     assert taken.read_text() == "mine\n"
 
 
-@pytest.mark.parametrize("wheel, field", [
-    ({"n_grousers": 300}, "wheel.n_grousers"),
-    ({"grouser_height": 0.5}, "wheel.grouser_height"),
-    ({"n_grousers": 24.0}, "wheel.n_grousers"),
-])
+@pytest.mark.parametrize(
+    "wheel, field",
+    [
+        ({"n_grousers": 300}, "wheel.n_grousers"),
+        ({"grouser_height": 0.5}, "wheel.grouser_height"),
+        ({"n_grousers": 24.0}, "wheel.n_grousers"),
+    ],
+)
 def test_geometry_is_checked_while_the_study_loads(write_study, out, wheel, field):
     path = write_study({"wheel": wheel})
     assert_refused(dry(path, out), str(path), field)
@@ -120,6 +131,7 @@ def test_geometry_raises_config_error():
 
 # ---- accepted when it should be refused ----------------------------------------
 
+
 def test_duplicate_keys_are_refused(write_study, out):
     path = write_study()
     path.write_text(path.read_text() + "name: other\n")
@@ -132,10 +144,16 @@ def test_duplicate_keys_in_a_flow_mapping_are_refused(write_study, out):
     assert_refused(dry(path, out), str(path), "duplicate key 'mass'")
 
 
-@pytest.mark.parametrize("where, value", [
-    ("wheel.mass", True), ("durations.drive", True), ("target.gravity", True),
-    ("methods.gsl.alpha", True), ("wheel.mass", "3.0"),
-])
+@pytest.mark.parametrize(
+    "where, value",
+    [
+        ("wheel.mass", True),
+        ("durations.drive", True),
+        ("target.gravity", True),
+        ("methods.gsl.alpha", True),
+        ("wheel.mass", "3.0"),
+    ],
+)
 def test_booleans_and_quoted_numbers_are_not_numbers(write_study, out, where, value):
     data = {"wheel": {}, "durations": {"sink": 0.2, "drive": 0.5}, "target": {}, "methods": {"gsl": {}}}
     section, key, *rest = where.split(".")
@@ -162,19 +180,31 @@ def test_slope_beyond_repose_is_a_warning(write_study, out):
     assert load_study(path).warnings
 
 
-@pytest.mark.parametrize("durations, field", [
-    ({"sink": 0.2, "drive": 0.5, "output_interval": 1.0}, "durations.output_interval"),
-    ({"sink": 0.2, "drive": 0.005}, "durations.drive"),  # tiny's interval is 0.01 s
-])
+@pytest.mark.parametrize(
+    "durations, field",
+    [
+        ({"sink": 0.2, "drive": 0.5, "output_interval": 1.0}, "durations.output_interval"),
+        ({"sink": 0.2, "drive": 0.005}, "durations.drive"),  # tiny's interval is 0.01 s
+    ],
+)
 def test_output_interval_longer_than_the_drive_is_refused(write_study, out, durations, field):
     path = write_study({"durations": durations})
     assert_refused(dry(path, out), str(path), field)
 
 
-@pytest.mark.parametrize("option", [
-    ["--jobs", "-1"], ["--ranks", "0"], ["--ranks", "-3"], ["--timeout", "0"], ["--timeout", "-5"],
-    ["--timeout", "nan"], ["--timeout", "inf"], ["--jobs", "1e9"],
-])
+@pytest.mark.parametrize(
+    "option",
+    [
+        ["--jobs", "-1"],
+        ["--ranks", "0"],
+        ["--ranks", "-3"],
+        ["--timeout", "0"],
+        ["--timeout", "-5"],
+        ["--timeout", "nan"],
+        ["--timeout", "inf"],
+        ["--jobs", "1e9"],
+    ],
+)
 def test_bad_numeric_options_are_refused(write_study, out, option):
     assert_refused(dry(write_study(), out, *option), option[0])
 
@@ -211,21 +241,25 @@ def test_material_units_are_converted_or_refused(tmp_path):
     assert load_material(_material(tmp_path, kilopascal)).targets["cohesion"].value == pytest.approx(1000)
 
 
-@pytest.mark.parametrize("change, field", [
-    (lambda d: d["cohesion"]["wall_energy_density"].update(value=-5), "cohesion.wall_energy_density.value"),
-    (lambda d: d["soil_wall"]["sliding_friction"].update(value=1e9), "soil_wall.sliding_friction.value"),
-    (lambda d: d["grain_density"].update(value=2.89), "grain_density.value"),  # g/cm3 written as kg/m3
-    (lambda d: d["targets"]["friction_angle"].update(value=95), "targets.friction_angle.value"),
-    (lambda d: d["cohesion"].update(scales_with_gravity="yes"), "cohesion.scales_with_gravity"),
-    (lambda d: d["grain_density"].update(value=True), "grain_density.value"),
-    (lambda d: d["search_bounds"].update(sliding_friction=[0.2, float("nan")]), "search_bounds.sliding_friction"),
-])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        (lambda d: d["cohesion"]["wall_energy_density"].update(value=-5), "cohesion.wall_energy_density.value"),
+        (lambda d: d["soil_wall"]["sliding_friction"].update(value=1e9), "soil_wall.sliding_friction.value"),
+        (lambda d: d["grain_density"].update(value=2.89), "grain_density.value"),  # g/cm3 written as kg/m3
+        (lambda d: d["targets"]["friction_angle"].update(value=95), "targets.friction_angle.value"),
+        (lambda d: d["cohesion"].update(scales_with_gravity="yes"), "cohesion.scales_with_gravity"),
+        (lambda d: d["grain_density"].update(value=True), "grain_density.value"),
+        (lambda d: d["search_bounds"].update(sliding_friction=[0.2, float("nan")]), "search_bounds.sliding_friction"),
+    ],
+)
 def test_every_material_number_is_range_checked(tmp_path, change, field):
     with pytest.raises(ConfigError, match=field.replace(".", r"\.")):
         load_material(_material(tmp_path, change))
 
 
 # ---- the solver, the compare command ---------------------------------------------
+
 
 def test_missing_solver_is_reported_once_before_any_run(write_study, out, monkeypatch, tmp_path):
     empty = tmp_path / "bin"
@@ -244,10 +278,14 @@ def test_compare_takes_the_sweeps_output_folder(write_study, tmp_path):
     assert f"no finished runs under {elsewhere}" in outcome.output, outcome.describe()
 
 
-@pytest.mark.parametrize("command", [
-    lambda out: ["calibrate", "--material", FJS1, "--fidelity", "tiny", "--out", out],
-    lambda out: ["bench", "--quick", "--out", out],
-], ids=["calibrate", "bench"])
+@pytest.mark.parametrize(
+    "command",
+    [
+        lambda out: ["calibrate", "--material", FJS1, "--fidelity", "tiny", "--out", out],
+        lambda out: ["bench", "--quick", "--out", out],
+    ],
+    ids=["calibrate", "bench"],
+)
 def test_missing_solver_stops_calibrate_and_bench_before_anything(command, out, monkeypatch, tmp_path):
     empty = tmp_path / "bin"
     empty.mkdir()

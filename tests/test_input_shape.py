@@ -3,6 +3,7 @@
 Alias bombs, deep nesting, huge files and special files (FIFOs, devices,
 folders given as files) are refused within seconds, naming the file.
 """
+
 import os
 import threading
 import time
@@ -56,8 +57,11 @@ def test_an_alias_bomb_in_a_checked_study_field_is_refused_by_the_command(tmp_pa
 def test_aliases_a_file_really_uses_are_fine(tmp_path):
     path = tmp_path / "ok.yaml"
     path.write_text("base: &b {mu: 0.3, e: 0.5}\nsoil: *b\nwall: {<<: *b, mu: 0.2}\n")
-    assert load_yaml(path) == {"base": {"mu": 0.3, "e": 0.5}, "soil": {"mu": 0.3, "e": 0.5},
-                               "wall": {"mu": 0.2, "e": 0.5}}
+    assert load_yaml(path) == {
+        "base": {"mu": 0.3, "e": 0.5},
+        "soil": {"mu": 0.3, "e": 0.5},
+        "wall": {"mu": 0.2, "e": 0.5},
+    }
 
 
 def test_an_alias_that_holds_itself_is_refused(tmp_path):
@@ -116,12 +120,16 @@ def test_a_device_or_a_folder_is_refused(tmp_path, reader):
     assert "is a folder" in _quickly(lambda: reader(tmp_path))
 
 
-@pytest.mark.parametrize("args", [
-    lambda d: ["sweep", d / "fifo", "--dry-run", "--output", d / "out"],
-    lambda d: ["sweep", d, "--dry-run", "--output", d / "out"],
-    lambda d: ["predict", d / "fifo", "--target", "moon", "--omega", "pi"],
-    lambda d: ["sweep", "/dev/zero", "--dry-run", "--output", d / "out"],
-], ids=["sweep-fifo", "sweep-folder", "predict-fifo", "sweep-device"])
+@pytest.mark.parametrize(
+    "args",
+    [
+        lambda d: ["sweep", d / "fifo", "--dry-run", "--output", d / "out"],
+        lambda d: ["sweep", d, "--dry-run", "--output", d / "out"],
+        lambda d: ["predict", d / "fifo", "--target", "moon", "--omega", "pi"],
+        lambda d: ["sweep", "/dev/zero", "--dry-run", "--output", d / "out"],
+    ],
+    ids=["sweep-fifo", "sweep-folder", "predict-fifo", "sweep-device"],
+)
 def test_commands_refuse_special_files_by_name(tmp_path, args):
     _fifo(tmp_path, "fifo")
     outcome = invoke(args(tmp_path), tmp_path / "out")

@@ -5,6 +5,7 @@ be reused because sweep trusted done.json alone, and compare then used the
 half series (reduced-weight slip RMSE 0.52 became 0.73). The solver is a
 stand-in here: these tests check the store's bookkeeping, not physics.
 """
+
 import json
 
 import numpy as np
@@ -25,9 +26,11 @@ def fake_execute(calls):
         calls.append(state.label)
         t = np.linspace(0, 1, 200)
         pd.DataFrame({"t": t, "s": 0.2 + 0.1 * t, "h": 0.01 + 0 * t, "P": 1 + t, "V": 0.1 + 0 * t}).to_csv(
-            state.folder / "series.csv", index=False)
+            state.folder / "series.csv", index=False
+        )
         (state.folder / "meta.json").write_text(json.dumps({"label": state.label}))
         return {"solver_wall_s": 0.0}
+
     return execute
 
 
@@ -44,7 +47,7 @@ def damage(path, how):
         path.write_bytes(b"".join(lines[: len(lines) // 2]))
     elif how == "torn":  # same size, some bytes overwritten in the middle
         mid = len(data) // 2
-        path.write_bytes(data[:mid] + b"\0" * 64 + data[mid + 64:])
+        path.write_bytes(data[:mid] + b"\0" * 64 + data[mid + 64 :])
     else:
         raise AssertionError(how)
 

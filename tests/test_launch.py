@@ -1,25 +1,27 @@
 """The drive may start at a slip instead of from rest (`launch: {slip: ...}`):
 the same dimensionless state for a GSL test and its target, in the deck only when asked."""
+
 import math
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import FJS1, tiny_drive_context
 
 from gslrun import decks, wheel_run
 from gslrun.errors import ConfigError
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 from gslrun.study import load_study
-
-from conftest import FJS1, tiny_drive_context
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _study(tmp_path, launch: str) -> Path:
-    text = (ROOT / "studies" / "quick.yaml").read_text().replace("materials/", str(ROOT / "studies" / "materials") + "/")
+    text = (
+        (ROOT / "studies" / "quick.yaml").read_text().replace("materials/", str(ROOT / "studies" / "materials") + "/")
+    )
     path = tmp_path / "s.yaml"
     path.write_text(text + launch)
     return path
@@ -43,12 +45,22 @@ def test_a_study_without_it_starts_from_rest(tmp_path):
 
 def test_a_slip_outside_0_1_is_refused_by_name(tmp_path):
     from gslrun.errors import ConfigError as Err
+
     with pytest.raises(Err, match="launch.slip"):
         load_study(_study(tmp_path, "launch: {slip: 1.5}\n"), tmp_path / "out")
     with pytest.raises(ConfigError, match="launch_slip"):
-        wheel_run.WheelRunSpec(gravity=1.6, theta_deg=0, omega=3.0, wheel=WheelGeometry(), material=load_material(FJS1),
-                               fidelity=get_fidelity("tiny"), sink_time=0.1, drive_time=0.1, output_interval=0.01,
-                               launch_slip=-0.1)
+        wheel_run.WheelRunSpec(
+            gravity=1.6,
+            theta_deg=0,
+            omega=3.0,
+            wheel=WheelGeometry(),
+            material=load_material(FJS1),
+            fidelity=get_fidelity("tiny"),
+            sink_time=0.1,
+            drive_time=0.1,
+            output_interval=0.01,
+            launch_slip=-0.1,
+        )
 
 
 def test_the_deck_sets_the_axle_speed_only_when_launched():
@@ -63,9 +75,17 @@ def test_the_deck_sets_the_axle_speed_only_when_launched():
 
 
 def test_a_run_from_rest_keeps_the_key_it_had():
-    spec = wheel_run.WheelRunSpec(gravity=1.6, theta_deg=0, omega=3.0, wheel=WheelGeometry(),
-                                  material=load_material(FJS1), fidelity=get_fidelity("tiny"), sink_time=0.1,
-                                  drive_time=0.1, output_interval=0.01)
+    spec = wheel_run.WheelRunSpec(
+        gravity=1.6,
+        theta_deg=0,
+        omega=3.0,
+        wheel=WheelGeometry(),
+        material=load_material(FJS1),
+        fidelity=get_fidelity("tiny"),
+        sink_time=0.1,
+        drive_time=0.1,
+        output_interval=0.01,
+    )
     assert "launch_slip" not in spec.inputs()
 
 
@@ -76,9 +96,18 @@ def test_a_launched_wheel_starts_the_drive_at_that_speed(tmp_path):
     omega, wheel = math.pi, WheelGeometry()
     first = {}
     for slip in (1.0, 0.2):
-        spec = wheel_run.WheelRunSpec(gravity=1.635, theta_deg=0, omega=omega, wheel=wheel,
-                                      material=load_material(FJS1), fidelity=get_fidelity("tiny"),
-                                      sink_time=0.1, drive_time=0.05, output_interval=0.01, launch_slip=slip)
+        spec = wheel_run.WheelRunSpec(
+            gravity=1.635,
+            theta_deg=0,
+            omega=omega,
+            wheel=wheel,
+            material=load_material(FJS1),
+            fidelity=get_fidelity("tiny"),
+            sink_time=0.1,
+            drive_time=0.05,
+            output_interval=0.01,
+            launch_slip=slip,
+        )
         res = wheel_run.run_wheel(spec, tmp_path / f"s{slip}", tmp_path / "beds")
         first[slip] = float(pd.DataFrame(res.series)["s"].iloc[0])
     assert first[0.2] == pytest.approx(0.2, abs=0.1), first

@@ -1,6 +1,7 @@
 """One sweep per output folder (issue 12: two sweeps of one study into one
 folder both ran everything, deleted each other's run folders and one ended
 in a FileNotFoundError traceback)."""
+
 import json
 import os
 import socket
@@ -40,8 +41,9 @@ FIRST = textwrap.dedent("""
 def start_first(tmp_path, study, out, seconds_per_run):
     script = tmp_path / "first.py"
     script.write_text(FIRST)
-    proc = subprocess.Popen([sys.executable, str(script), str(study), str(out), str(seconds_per_run)],
-                            stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, str(script), str(study), str(out), str(seconds_per_run)], stdout=subprocess.PIPE, text=True
+    )
     deadline = time.time() + 30
     while time.time() < deadline:
         holder = folderlock.holder(out)
@@ -55,9 +57,11 @@ def start_first(tmp_path, study, out, seconds_per_run):
 def recording_execute(calls):
     def execute(study, state, profile, write_vtk=False):
         calls.append(state.label)
-        pd.DataFrame({"t": [0.0, 1.0], "s": [0.1, 0.1], "h": [0.0, 0.0], "P": [1.0, 1.0],
-                      "V": [0.1, 0.1]}).to_csv(state.folder / "series.csv", index=False)
+        pd.DataFrame({"t": [0.0, 1.0], "s": [0.1, 0.1], "h": [0.0, 0.0], "P": [1.0, 1.0], "V": [0.1, 0.1]}).to_csv(
+            state.folder / "series.csv", index=False
+        )
         return {"solver_wall_s": 0.0}
+
     return execute
 
 
@@ -109,9 +113,11 @@ def test_wait_starts_when_the_first_sweep_ends_and_reuses_its_runs(write_study, 
 def test_a_lock_left_by_a_dead_process_is_taken_over(tmp_path, caplog):
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
-    (tmp_path / folderlock.LOCK_NAME).write_text(json.dumps(
-        {"pid": dead.pid, "host": socket.gethostname(), "started": "yesterday"}))
+    (tmp_path / folderlock.LOCK_NAME).write_text(
+        json.dumps({"pid": dead.pid, "host": socket.gethostname(), "started": "yesterday"})
+    )
     import logging
+
     with caplog.at_level(logging.INFO, logger="gslrun"):
         with folderlock.hold(tmp_path):
             assert folderlock.holder(tmp_path)["pid"] == os.getpid()
@@ -145,8 +151,10 @@ def test_the_lock_is_reentrant_within_a_process_and_released_after(tmp_path):
         with folderlock.hold(tmp_path):
             pass
         # still ours: another process cannot take it
-        code = ("import sys; from gslrun import folderlock\n"
-                "try:\n    folderlock.hold(sys.argv[1]).__enter__()\nexcept folderlock.FolderBusy:\n"
-                "    sys.exit(6)\n")
+        code = (
+            "import sys; from gslrun import folderlock\n"
+            "try:\n    folderlock.hold(sys.argv[1]).__enter__()\nexcept folderlock.FolderBusy:\n"
+            "    sys.exit(6)\n"
+        )
         assert subprocess.run([sys.executable, "-c", code, str(tmp_path)]).returncode == 6
     assert subprocess.run([sys.executable, "-c", code, str(tmp_path)]).returncode == 0

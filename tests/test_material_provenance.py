@@ -1,4 +1,5 @@
 """The shipped FJS-1 is the soil its provenance record says the search found."""
+
 import math
 from pathlib import Path
 

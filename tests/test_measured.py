@@ -1,4 +1,5 @@
 """The measured-test CSV format (gslrun.measured): what it reads, what it refuses, where."""
+
 import random
 
 import pandas as pd
@@ -17,23 +18,41 @@ REFUSALS = [
     ("empty file", "", ["empty: no header line"]),
     ("comments only", "# a note\n\n# another\n", ["empty: no header line"]),
     ("no time column", "V [m/s],s\n0.1,0.2\n0.2,0.2\n", ["line 1", "no time column"]),
-    ("no output column", "t [s],current [A]\n0,1\n0.1,1\n",
-     ["line 1", "no output column", "left out as unknown: column 2 (current [A])"]),
-    ("a second column of one name", "t,s,slip\n0,0.1,0.1\n0.1,0.1,0.1\n",
-     ["line 1, column 3 (slip)", "a second s column (the first is column 2)"]),
-    ("unit of another quantity", "t [s],h [W]\n0,0.01\n0.1,0.01\n",
-     ["line 1, column 2 (h [W])", "unit 'W' is not a unit of length", "mm"]),
-    ("slip in seconds", "# from the rig\nt [s],s [s]\n0,0.1\n0.1,0.1\n",
-     ["line 2, column 2 (s [s])", "not a unit of a ratio"]),
+    (
+        "no output column",
+        "t [s],current [A]\n0,1\n0.1,1\n",
+        ["line 1", "no output column", "left out as unknown: column 2 (current [A])"],
+    ),
+    (
+        "a second column of one name",
+        "t,s,slip\n0,0.1,0.1\n0.1,0.1,0.1\n",
+        ["line 1, column 3 (slip)", "a second s column (the first is column 2)"],
+    ),
+    (
+        "unit of another quantity",
+        "t [s],h [W]\n0,0.01\n0.1,0.01\n",
+        ["line 1, column 2 (h [W])", "unit 'W' is not a unit of length", "mm"],
+    ),
+    (
+        "slip in seconds",
+        "# from the rig\nt [s],s [s]\n0,0.1\n0.1,0.1\n",
+        ["line 2, column 2 (s [s])", "not a unit of a ratio"],
+    ),
     ("time in an unknown unit", "t [h],s\n0,0.1\n1,0.1\n", ["line 1, column 1 (t [h])", "not a unit of time"]),
     ("non-numeric cell", "t,s\n0,0.1\n# a gap\n0.1,abc\n", ["line 4, column 2 (s)", "'abc' is not a number"]),
     ("empty cell", "t,s,h\n0,0.1,0.01\n0.1,,0.01\n", ["line 3, column 2 (s)", "empty cell"]),
     ("non-finite cell", "t,s\n0,0.1\n0.1,nan\n", ["line 3, column 2 (s)", "'nan' is not a finite number"]),
     ("short row", "t,s,h\n0,0.1,0.01\n0.1,0.1\n", ["line 3: 2 cell(s)", "header on line 1 has 3"]),
-    ("time going back", "t [s],s\n0,0.1\n0.2,0.1\n0.1,0.1\n",
-     ["line 4, column 1 (t [s])", "time 0.1 does not come after 0.2 on line 3", "increasing time"]),
-    ("time repeated", "time,slip\n0,0.1\n0.1,0.1\n0.1,0.2\n",
-     ["line 4, column 1 (time)", "time 0.1 does not come after 0.1 on line 3"]),
+    (
+        "time going back",
+        "t [s],s\n0,0.1\n0.2,0.1\n0.1,0.1\n",
+        ["line 4, column 1 (t [s])", "time 0.1 does not come after 0.2 on line 3", "increasing time"],
+    ),
+    (
+        "time repeated",
+        "time,slip\n0,0.1\n0.1,0.1\n0.1,0.2\n",
+        ["line 4, column 1 (time)", "time 0.1 does not come after 0.1 on line 3"],
+    ),
     ("negative time", "t,s\n-0.1,0.1\n0,0.1\n", ["line 2, column 1 (t)", "negative time -0.1"]),
     ("one data row", "t,s\n0,0.1\n", ["1 data row(s) after the header on line 1", "at least 2"]),
 ]
@@ -75,10 +94,12 @@ def test_bytes_that_are_not_utf8_and_a_missing_file_are_refused(tmp_path):
 
 
 def test_units_are_converted_to_si_and_names_have_long_forms():
-    text = ("# rig 2, run 14\n"
-            "Time [ms], speed [mm/s], Slip [%], sinkage [mm], power [kW], T [N m], current [A]\n"
-            "0, 100, 20, 12, 0.002, 1.5, x\n"
-            "50, 110, 25, 13, 0.003, 1.6, y\n")
+    text = (
+        "# rig 2, run 14\n"
+        "Time [ms], speed [mm/s], Slip [%], sinkage [mm], power [kW], T [N m], current [A]\n"
+        "0, 100, 20, 12, 0.002, 1.5, x\n"
+        "50, 110, 25, 13, 0.003, 1.6, y\n"
+    )
     test = measured.parse_measured(text)
     df = test.series
     assert list(df.columns) == ["t", "V", "s", "h", "P", "T"]
@@ -112,8 +133,12 @@ def test_the_writer_and_the_reader_round_trip_every_number_exactly():
     rng = random.Random(3)
     n = 50
     t = sorted(rng.uniform(0, 2) for _ in range(n))
-    df = pd.DataFrame({"t": t, **{c: [rng.uniform(-1, 1) * 10 ** rng.randint(-6, 3) for _ in range(n)]
-                                  for c in ("V", "s", "h", "P", "T")}})
+    df = pd.DataFrame(
+        {
+            "t": t,
+            **{c: [rng.uniform(-1, 1) * 10 ** rng.randint(-6, 3) for _ in range(n)] for c in ("V", "s", "h", "P", "T")},
+        }
+    )
     text = measured.format_measured(df, ["made by a test", ""])
     assert text.splitlines()[:3] == ["# made by a test", "#", "t [s],V [m/s],s [-],h [m],P [W],T [N m]"]
     back = measured.parse_measured(text).series
@@ -138,7 +163,7 @@ def test_mangled_files_parse_or_are_refused_never_crash():
 
     text = (Path(__file__).resolve().parent.parent / "studies" / "examples" / "predict-example-earth.csv").read_text()
     rng = random.Random(11)
-    alphabet = "0123456789.,-+eE [];#\"\n\tnaNinf%/xyz\x00"
+    alphabet = '0123456789.,-+eE [];#"\n\tnaNinf%/xyz\x00'
     outcomes = {"parsed": 0, "refused": 0}
     for _ in range(300):
         chars = list("".join(text.splitlines(keepends=True)[:15]))

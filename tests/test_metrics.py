@@ -1,25 +1,37 @@
 """Comparison arithmetic (gslrun.metrics) on synthetic series whose answers are known."""
+
 import math
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from gslrun import gsl, metrics, series as series_mod
+from gslrun import gsl, metrics
+from gslrun import series as series_mod
 
 
 def series(t, s=None, h=None, P=None, V=None):
     n = len(t)
-    return pd.DataFrame({"t": t, "s": s if s is not None else np.zeros(n),
-                         "h": h if h is not None else np.zeros(n),
-                         "P": P if P is not None else np.zeros(n),
-                         "V": V if V is not None else np.zeros(n)})
+    return pd.DataFrame(
+        {
+            "t": t,
+            "s": s if s is not None else np.zeros(n),
+            "h": h if h is not None else np.zeros(n),
+            "P": P if P is not None else np.zeros(n),
+            "V": V if V is not None else np.zeros(n),
+        }
+    )
 
 
 def test_map_to_target_scales_values_and_time():
     f = gsl.ScalingFactors(alpha=6)
-    test = series(np.array([0.0, 1.0]), s=np.array([0.2, 0.3]), h=np.array([0.01, 0.02]),
-                  P=np.array([6 ** 1.5, 2 * 6 ** 1.5]), V=np.array([math.sqrt(6), 0.0]))
+    test = series(
+        np.array([0.0, 1.0]),
+        s=np.array([0.2, 0.3]),
+        h=np.array([0.01, 0.02]),
+        P=np.array([6**1.5, 2 * 6**1.5]),
+        V=np.array([math.sqrt(6), 0.0]),
+    )
     mapped = metrics.map_to_target(test, f)
     assert mapped["t"].tolist() == pytest.approx([0.0, math.sqrt(6)])
     assert mapped["s"].tolist() == pytest.approx([0.2, 0.3])
@@ -100,13 +112,15 @@ def test_gsl_round_trip_on_synthetic_physics_gives_zero_error():
     f = gsl.ScalingFactors(alpha=6, beta=0.5, gamma=2)
     t = np.linspace(0, 2, 401)
     target = series(t, s=0.2 + 0.1 * np.exp(-t), h=0.01 + 0.005 * t, P=3 + np.sin(t), V=0.2 * (1 - np.exp(-3 * t)))
-    test = pd.DataFrame({
-        "t": t / f.time,
-        "s": target["s"],
-        "h": target["h"] / f.length,
-        "P": target["P"] / f.power,
-        "V": target["V"] / f.velocity,
-    })
+    test = pd.DataFrame(
+        {
+            "t": t / f.time,
+            "s": target["s"],
+            "h": target["h"] / f.length,
+            "P": target["P"] / f.power,
+            "V": target["V"] / f.velocity,
+        }
+    )
     rows = metrics.compare_series(target, metrics.map_to_target(test, f), pitch_s=0.05)
     for row in rows:
         assert row["rmse_raw"] == pytest.approx(0.0, abs=1e-9), row["metric"]
@@ -117,8 +131,9 @@ def test_a_runs_summary_and_the_comparison_share_one_steady_window():
     average over the same samples, also when the series starts after t = 0."""
     t = np.arange(2, 41) * 0.01  # a drive series: its first line dropped, so it starts at 2 dt
     s = np.linspace(0.5, 0.1, len(t))
-    df = pd.DataFrame({"t": t, "x": 0.1 * t, "z": 0.1, "V": 0.1, "s": s, "h": 0.01, "T": 1.0, "P": 2.0,
-                       "Fx": 0.0, "Fz": 30.0})
+    df = pd.DataFrame(
+        {"t": t, "x": 0.1 * t, "z": 0.1, "V": 0.1, "s": s, "h": 0.01, "T": 1.0, "P": 2.0, "Fx": 0.0, "Fz": 30.0}
+    )
     assert metrics.steady_mean(df, "s") == pytest.approx(series_mod.steady_summary(df)["s_mean"], rel=1e-12)
     assert metrics.STEADY_FRACTION == series_mod.STEADY_FRACTION
 

@@ -6,6 +6,7 @@ behind; an interrupted run was recorded as failed ("settle log has no
 GSLRUN_SETTLED line"). These tests start a real sweep of a tiny study as a
 process, kill it while LIGGGHTS settles its beds, and look in /proc.
 """
+
 import json
 import os
 import signal
@@ -42,11 +43,26 @@ def solvers_under(root: Path) -> list[int]:
 def start_sweep(tmp_path, study, jobs=2, ranks=1):
     env = {**os.environ, "GSLRUN_BED_CACHE": str(tmp_path / "beds")}
     return subprocess.Popen(
-        [sys.executable, "-m", "gslrun.cli", "sweep", str(study), "--output", str(tmp_path / "out"),
-         "--jobs", str(jobs), "--ranks", str(ranks)],
-        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        [
+            sys.executable,
+            "-m",
+            "gslrun.cli",
+            "sweep",
+            str(study),
+            "--output",
+            str(tmp_path / "out"),
+            "--jobs",
+            str(jobs),
+            "--ranks",
+            str(ranks),
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
         # a sweep started from a background job would inherit SIGINT ignored
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
 
 
 def wait_for_solvers(tmp_path, proc, at_least=1, timeout=60.0) -> list[int]:

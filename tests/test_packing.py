@@ -13,8 +13,7 @@ def _simple_cubic(n: int, d: float, rho: float) -> pd.DataFrame:
     """n^3 touching spheres on a cubic lattice: solid fraction pi/6 exactly."""
     c = (np.arange(n) + 0.5) * d
     x, y, z = (a.ravel() for a in np.meshgrid(c, c, c, indexing="ij"))
-    return pd.DataFrame({"id": np.arange(x.size) + 1, "type": 1, "diameter": d, "density": rho,
-                         "x": x, "y": y, "z": z})
+    return pd.DataFrame({"id": np.arange(x.size) + 1, "type": 1, "diameter": d, "density": rho, "x": x, "y": y, "z": z})
 
 
 def test_a_cubic_lattice_has_solid_fraction_pi_over_six():

@@ -1,4 +1,5 @@
 """The paper-size scene (issue #15.5): its preset, its box, and a 2-rank slice of it on the real binary."""
+
 import math
 import re
 import shutil
@@ -6,14 +7,13 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import FJS1, earth_test_of_moon
 
 from gslrun.engine import LaunchProfile
-from gslrun.presets import PRESETS, get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
 from gslrun.paper_scene import PAPER_BOX, PAPER_GRAIN_DIAMETER, segment
-
-from conftest import FJS1, earth_test_of_moon
+from gslrun.presets import PRESETS, get_fidelity
 
 
 def test_paper_preset_has_the_papers_grain_diameter_and_box():
@@ -22,8 +22,9 @@ def test_paper_preset_has_the_papers_grain_diameter_and_box():
     wheel = WheelGeometry()  # the paper's wheel
     for omega, drive in ((math.pi, 1.5), (2 * math.pi, 1.5)):
         dims = paper.bed_dims(wheel, omega, drive)
-        assert (dims.length, dims.width, dims.depth) == pytest.approx((PAPER_BOX.length, PAPER_BOX.width,
-                                                                       PAPER_BOX.depth))
+        assert (dims.length, dims.width, dims.depth) == pytest.approx(
+            (PAPER_BOX.length, PAPER_BOX.width, PAPER_BOX.depth)
+        )
     test = earth_test_of_moon(2 * math.pi, wheel, drive=1.5)
     assert paper.bed_dims(wheel, test.condition.omega, test.times["drive"]) == paper.bed_dims(wheel, 2 * math.pi, 1.5)
     assert "paper" in PRESETS
@@ -41,7 +42,10 @@ def test_a_segment_keeps_the_grain_and_time_step_on_a_small_bed():
     paper = get_fidelity("paper")
     assert part.name == "paper-segment"
     assert (part.particle_radius, part.youngs_modulus, part.rayleigh_fraction) == (
-        paper.particle_radius, paper.youngs_modulus, paper.rayleigh_fraction)
+        paper.particle_radius,
+        paper.youngs_modulus,
+        paper.rayleigh_fraction,
+    )
     dims = part.bed_dims(WheelGeometry(), math.pi, 0.01)
     assert dims.length == pytest.approx(0.26) and dims.depth == pytest.approx(0.0105)
     assert dims.width == pytest.approx(0.08 + 8 * paper.particle_radius)
@@ -65,9 +69,17 @@ def test_a_slice_of_the_paper_scene_runs_on_two_ranks_split_along_x(tmp_path):
 
     # a shallow bed needs no quiet settling to show that the ranks work together
     fid = segment(0.26, 0.0105, width=0.08, settle_time=0.05).with_changes(settle_ke_per_grain=1e-3)
-    spec = WheelRunSpec(gravity=9.81, theta_deg=0.0, omega=math.pi, wheel=WheelGeometry(),
-                        material=load_material(FJS1), fidelity=fid, sink_time=0.02, drive_time=0.005,
-                        output_interval=0.001)
+    spec = WheelRunSpec(
+        gravity=9.81,
+        theta_deg=0.0,
+        omega=math.pi,
+        wheel=WheelGeometry(),
+        material=load_material(FJS1),
+        fidelity=fid,
+        sink_time=0.02,
+        drive_time=0.005,
+        output_interval=0.001,
+    )
     beds = tmp_path / "beds"
     two = run_wheel(spec, tmp_path / "two", beds, LaunchProfile(ranks=2, timeout_s=240))
     one = run_wheel(spec, tmp_path / "one", beds, LaunchProfile(ranks=1, timeout_s=240))

@@ -4,6 +4,7 @@ The shipped example (studies/examples/predict-example-*.csv) is a real DEM
 Earth test at the tiny preset and the direct lunar run it predicts,
 exported from studies/examples/predict-example.yaml.
 """
+
 import math
 from pathlib import Path
 
@@ -37,13 +38,21 @@ def test_the_mapping_is_eq4_on_values_and_time():
     assert out["V"].tolist() == pytest.approx([0.2 / math.sqrt(a * c), 0.3 / math.sqrt(a * c)])
     assert out["s"].tolist() == [0.3, 0.2]
     assert out["h"].tolist() == pytest.approx([0.02, 0.04])
-    assert out["P"].tolist() == pytest.approx([4.0 * a ** -1.5 / b * c ** -0.5, 5.0 * a ** -1.5 / b * c ** -0.5])
+    assert out["P"].tolist() == pytest.approx([4.0 * a**-1.5 / b * c**-0.5, 5.0 * a**-1.5 / b * c**-0.5])
     assert out["T"].tolist() == pytest.approx([1 / (a * b * c), 2 / (a * b * c)])
 
 
 def test_the_setup_reads_eq4_backwards_from_the_test():
-    setup = predict.setup_from_options(target="moon", omega=math.sqrt(6) * math.pi, mass=6.0, diameter=0.075,
-                                       width=0.64, beta=2, gamma=0.5, theta_deg=5)
+    setup = predict.setup_from_options(
+        target="moon",
+        omega=math.sqrt(6) * math.pi,
+        mass=6.0,
+        diameter=0.075,
+        width=0.64,
+        beta=2,
+        gamma=0.5,
+        theta_deg=5,
+    )
     assert setup.factors.alpha == pytest.approx(6)  # Earth's gravity over the paper's lunar 9.81/6
     tgt = setup.target
     assert (tgt.gravity, tgt.mass, tgt.diameter, tgt.width) == pytest.approx((9.81 / 6, 3.0, 0.15, 0.08))
@@ -52,17 +61,21 @@ def test_the_setup_reads_eq4_backwards_from_the_test():
     # alpha alone puts the test at alpha x the target's gravity; a test gravity alone gives alpha
     assert predict.setup_from_options(alpha=2, omega=1).test.gravity == pytest.approx(2 * 9.81 / 6)
     assert predict.setup_from_options(gravity="3.71", target="moon", omega=1).factors.alpha == pytest.approx(
-        3.71 / (9.81 / 6))
+        3.71 / (9.81 / 6)
+    )
     assert predict.setup_from_options(omega=1).test.gravity == EARTH_GRAVITY
 
 
-@pytest.mark.parametrize("options,says", [
-    ({"alpha": 2, "gravity": "earth", "omega": 1}, "--alpha 2 and --gravity 9.81 m/s2 disagree"),
-    ({}, "--omega: give the test's angular velocity"),
-    ({"omega": "fast"}, "--omega: expected rad/s"),
-    ({"omega": 1, "mass": -1}, "the test's wheel: mass must be a positive"),
-    ({"omega": 1, "target": "pluto"}, "neither a number nor one of"),
-])
+@pytest.mark.parametrize(
+    "options,says",
+    [
+        ({"alpha": 2, "gravity": "earth", "omega": 1}, "--alpha 2 and --gravity 9.81 m/s2 disagree"),
+        ({}, "--omega: give the test's angular velocity"),
+        ({"omega": "fast"}, "--omega: expected rad/s"),
+        ({"omega": 1, "mass": -1}, "the test's wheel: mass must be a positive"),
+        ({"omega": 1, "target": "pluto"}, "neither a number nor one of"),
+    ],
+)
 def test_bad_options_are_refused(options, says):
     with pytest.raises(ConfigError, match=says):
         predict.setup_from_options(**options)
@@ -80,6 +93,7 @@ def test_without_a_direct_run_the_table_holds_the_steady_prediction():
 
 
 # ---- the round trip: a DEM Earth test exported and predicted is compare's prediction -----------
+
 
 @pytest.fixture
 def swept(tmp_path, monkeypatch):
@@ -126,8 +140,19 @@ def test_the_cli_round_trip_export_then_predict_equals_compare(swept, tmp_path):
         result = runner.invoke(app, ["export", *where, "--run", label, "-o", str(tmp_path / name)])
         assert result.exit_code == 0, result.output
     assert runner.invoke(app, ["compare", *where, "--no-plots"]).exit_code == 0
-    result = runner.invoke(app, ["predict", str(tmp_path / "earth.csv"), "--study", str(STUDY),
-                                 "--against", str(tmp_path / "moon.csv"), "--out", str(tmp_path / "p")])
+    result = runner.invoke(
+        app,
+        [
+            "predict",
+            str(tmp_path / "earth.csv"),
+            "--study",
+            str(STUDY),
+            "--against",
+            str(tmp_path / "moon.csv"),
+            "--out",
+            str(tmp_path / "p"),
+        ],
+    )
     assert result.exit_code == 0, result.output
     ours = pd.read_csv(tmp_path / "p" / "errors.csv")
     theirs = pd.read_csv(swept.output_dir / "report" / "errors.csv")
@@ -139,8 +164,9 @@ def test_the_cli_round_trip_export_then_predict_equals_compare(swept, tmp_path):
 
 
 def test_export_names_the_runs_and_refuses_an_unfinished_one(write_study, swept, tmp_path):
-    result = runner.invoke(app, ["export", str(STUDY), "--output", str(swept.output_dir),
-                                 "--run", "gsl w=2pi th=+0 s1"])
+    result = runner.invoke(
+        app, ["export", str(STUDY), "--output", str(swept.output_dir), "--run", "gsl w=2pi th=+0 s1"]
+    )
     assert result.exit_code == 2 and "no such run" in result.output and GSL_RUN in result.output
     study = write_study({"output": str(tmp_path / "nothing")})
     result = runner.invoke(app, ["export", str(study), "--run", "gsl w=1pi th=+0 s1"])
@@ -148,6 +174,7 @@ def test_export_names_the_runs_and_refuses_an_unfinished_one(write_study, swept,
 
 
 # ---- the shipped example ---------------------------------------------------------
+
 
 def test_predict_runs_on_the_shipped_example(tmp_path):
     assert EARTH.stat().st_size < 50_000 and MOON.stat().st_size < 50_000
@@ -159,7 +186,7 @@ def test_predict_runs_on_the_shipped_example(tmp_path):
     predicted = measured.read_measured(out / "prediction.csv").series
     alpha = 6.0
     assert predicted["t"].to_numpy() == pytest.approx(earth["t"].to_numpy() * math.sqrt(alpha), rel=1e-14)
-    assert predicted["P"].to_numpy() == pytest.approx(earth["P"].to_numpy() * alpha ** -1.5, rel=1e-14)
+    assert predicted["P"].to_numpy() == pytest.approx(earth["P"].to_numpy() * alpha**-1.5, rel=1e-14)
     assert (predicted["s"] == earth["s"]).all()
     assert (out / "timeseries_gsl_omega1pi.png").stat().st_size > 10_000
     assert not (out / "rmse_gsl.png").exists()  # nothing to compare with
@@ -179,13 +206,16 @@ def test_predict_with_some_outputs_and_the_study_options_refused_together(tmp_pa
 
     bad = tmp_path / "direct.csv"
     bad.write_text("t,s\n0,0.1\n0.1,oops\n")
-    result = runner.invoke(app, ["predict", str(rig), "--omega", "7.7", "--against", str(bad),
-                                 "--out", str(tmp_path / "d")])
+    result = runner.invoke(
+        app, ["predict", str(rig), "--omega", "7.7", "--against", str(bad), "--out", str(tmp_path / "d")]
+    )
     assert result.exit_code == 2 and "direct.csv: line 3, column 2 (s): 'oops' is not a number" in result.output
     assert not (tmp_path / "d").exists()
 
-    result = runner.invoke(app, ["predict", str(rig), "--study", str(STUDY), "--alpha", "6", "--gamma", "0.5",
-                                 "--out", str(tmp_path / "s")])
+    result = runner.invoke(
+        app,
+        ["predict", str(rig), "--study", str(STUDY), "--alpha", "6", "--gamma", "0.5", "--out", str(tmp_path / "s")],
+    )
     assert result.exit_code == 2
     assert "--alpha, --gamma: --study" in result.output and not (tmp_path / "s").exists()
 

@@ -10,6 +10,7 @@ Examples per property: ``HYPOTHESIS_PROFILE=test`` (the default, for `make
 test`) or ``reliability`` (`make reliability`, a larger budget). A failure
 Hypothesis finds is kept below as an ``@example``: a regular test from then on.
 """
+
 from __future__ import annotations
 
 import math
@@ -35,10 +36,10 @@ from gslrun.measured import read_measured  # noqa: E402
 from gslrun.study import load_study  # noqa: E402
 from gslrun.yamlio import load_yaml  # noqa: E402
 
-settings.register_profile("test", max_examples=40, deadline=None, derandomize=True,
-                          suppress_health_check=[HealthCheck.too_slow])
-settings.register_profile("reliability", max_examples=400, deadline=None,
-                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile(
+    "test", max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.register_profile("reliability", max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "test"))
 
 # ---- values a person might write for a number -----------------------------------
@@ -47,7 +48,7 @@ NUMBERS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
     st.floats(min_value=-10, max_value=10),
     st.floats(min_value=0, max_value=1),
-    st.integers(min_value=-10**30, max_value=10**30),
+    st.integers(min_value=-(10**30), max_value=10**30),
     st.integers(min_value=-5, max_value=5),
     st.booleans(),
     st.none(),
@@ -80,18 +81,33 @@ BASE_STUDY = {
 
 #: study field -> the RunSpec attribute of the target that must carry it when taken
 STUDY_NUMBERS = {
-    "wheel.mass": "mass", "wheel.diameter": "diameter", "wheel.width": "width",
-    "wheel.grouser_height": "grouser_height", "wheel.grouser_thickness": "grouser_thickness",
-    "wheel.n_grousers": "n_grousers", "durations.sink": "sink_time", "durations.drive": "drive_time",
-    "durations.output_interval": "output_interval", "target.gravity": "gravity",
-    "conditions.cases.0.theta_deg": "theta_deg", "conditions.cases.0.omega": "omega",
+    "wheel.mass": "mass",
+    "wheel.diameter": "diameter",
+    "wheel.width": "width",
+    "wheel.grouser_height": "grouser_height",
+    "wheel.grouser_thickness": "grouser_thickness",
+    "wheel.n_grousers": "n_grousers",
+    "durations.sink": "sink_time",
+    "durations.drive": "drive_time",
+    "durations.output_interval": "output_interval",
+    "target.gravity": "gravity",
+    "conditions.cases.0.theta_deg": "theta_deg",
+    "conditions.cases.0.omega": "omega",
     "launch.slip": "launch_slip",
 }
 
 
 #: fields the GSL test scales (so a value may be refused for the test it makes)
-SCALED = {"wheel.mass", "wheel.diameter", "wheel.width", "durations.sink", "durations.drive",
-          "durations.output_interval", "target.gravity", "conditions.cases.0.omega"}
+SCALED = {
+    "wheel.mass",
+    "wheel.diameter",
+    "wheel.width",
+    "durations.sink",
+    "durations.drive",
+    "durations.output_interval",
+    "target.gravity",
+    "conditions.cases.0.omega",
+}
 #: fields whose null means "the default" (the fidelity's output interval)
 NULL_IS_DEFAULT = {"durations.output_interval"}
 
@@ -161,6 +177,7 @@ def test_a_study_number_is_refused_by_name_or_planned_as_written(field, value):
 
 # ---- omega spellings and drive maps ----------------------------------------------
 
+
 @st.composite
 def omega_spelling(draw):
     """(text or number, the omega it denotes)."""
@@ -200,8 +217,10 @@ def test_a_drive_map_holds_one_time_per_omega_or_is_refused(a, b):
 SLURM_NAME = re.compile(r"[A-Za-z0-9_.-]+")
 
 
-@given(field=st.sampled_from(["partition", "account"]),
-       value=st.one_of(st.text(max_size=12), st.from_regex(SLURM_NAME, fullmatch=True), NUMBERS))
+@given(
+    field=st.sampled_from(["partition", "account"]),
+    value=st.one_of(st.text(max_size=12), st.from_regex(SLURM_NAME, fullmatch=True), NUMBERS),
+)
 @example(field="partition", value="a\n#SBATCH --account=x")
 @example(field="account", value="")
 @example(field="account", value=None)
@@ -222,8 +241,10 @@ def test_a_slurm_name_is_refused_by_name_or_reaches_sbatch_unchanged(tmp_path_fa
     assert settings_.sbatch_options()[field] == value
 
 
-@given(fields=st.lists(st.integers(min_value=0, max_value=120), min_size=1, max_size=3),
-       days=st.one_of(st.none(), st.integers(min_value=0, max_value=30)))
+@given(
+    fields=st.lists(st.integers(min_value=0, max_value=120), min_size=1, max_size=3),
+    days=st.one_of(st.none(), st.integers(min_value=0, max_value=30)),
+)
 def test_a_time_limit_is_read_as_sbatch_reads_it_or_refused(fields, days):
     text = ":".join(str(f) for f in fields)
     if days is not None:
@@ -254,9 +275,15 @@ def test_a_time_limit_is_read_as_sbatch_reads_it_or_refused(fields, days):
 UNITS = {"h": ["m", "cm", "mm"], "P": ["W", "mW", "kW"], "V": ["m/s", "cm/s", "mm/s"], "s": ["1", "%"]}
 
 
-@given(column=st.sampled_from(sorted(UNITS)), data=st.data(),
-       values=st.lists(st.one_of(st.floats(allow_nan=True, allow_infinity=True),
-                                 st.floats(min_value=-1e3, max_value=1e3)), min_size=2, max_size=6))
+@given(
+    column=st.sampled_from(sorted(UNITS)),
+    data=st.data(),
+    values=st.lists(
+        st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(min_value=-1e3, max_value=1e3)),
+        min_size=2,
+        max_size=6,
+    ),
+)
 @example(column="P", data=None, values=[1e306, 1.0])
 def test_a_measured_csv_is_refused_by_line_or_read_as_written_in_si(tmp_path_factory, column, data, values):
     unit = data.draw(st.sampled_from(UNITS[column])) if data is not None else "kW"
@@ -278,8 +305,13 @@ def test_a_measured_csv_is_refused_by_line_or_read_as_written_in_si(tmp_path_fac
 
 # ---- material files ---------------------------------------------------------------
 
-MATERIAL_NUMBERS = ["grain_density.value", "poisson_ratio.value", "soil_soil.sliding_friction.value",
-                    "soil_soil.restitution.value", "soil_wall.sliding_friction.value"]
+MATERIAL_NUMBERS = [
+    "grain_density.value",
+    "poisson_ratio.value",
+    "soil_soil.sliding_friction.value",
+    "soil_soil.restitution.value",
+    "soil_wall.sliding_friction.value",
+]
 
 
 @given(field=st.sampled_from(MATERIAL_NUMBERS), value=NUMBERS)

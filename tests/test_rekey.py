@@ -1,18 +1,19 @@
 """`gslrun store rekey`: verified results move to today's keys, nothing else does."""
+
 import json
 import math
 
 import pytest
+from conftest import FJS1
 from typer.testing import CliRunner
 
-from conftest import FJS1
 from gslrun import bedcache, keys, rekey
 from gslrun.bed import BedSpec
 from gslrun.cli import app
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.integrity import manifest
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 from gslrun.store import CaseStore
 from gslrun.wheel_run import WheelRunSpec, bed_spec_for
 from gslrun.workspace import atomic_write_json, stable_hash
@@ -29,9 +30,18 @@ def legacy(monkeypatch):
 
 
 def _spec(seed=1):
-    return WheelRunSpec(gravity=1.62, theta_deg=5.0, omega=math.pi, wheel=WheelGeometry(),
-                        material=load_material(FJS1), fidelity=get_fidelity("tiny"), sink_time=0.1,
-                        drive_time=0.2, output_interval=0.01, seed=seed)
+    return WheelRunSpec(
+        gravity=1.62,
+        theta_deg=5.0,
+        omega=math.pi,
+        wheel=WheelGeometry(),
+        material=load_material(FJS1),
+        fidelity=get_fidelity("tiny"),
+        sink_time=0.1,
+        drive_time=0.2,
+        output_interval=0.01,
+        seed=seed,
+    )
 
 
 def _stored_run(store: CaseStore, scene: str, seed=1) -> tuple[str, dict]:
@@ -85,8 +95,9 @@ def test_a_run_whose_spec_does_not_hash_to_its_name_stays(tmp_path, legacy):
     record = json.loads((moved / "done.json").read_text())
     atomic_write_json(moved / "done.json", {**record, "key": moved.name})
     atomic_write_json(moved / "spec.json", {"key": moved.name, "label": "x", **inputs})
-    atomic_write_json(moved / "done.json", {**record, "key": moved.name,
-                                            "files": manifest(moved, list(record["files"]))})
+    atomic_write_json(
+        moved / "done.json", {**record, "key": moved.name, "files": manifest(moved, list(record["files"]))}
+    )
     report = rekey.rekey(tmp_path)
     assert not report.moved and "does not hash" in dict(report.left)[str(moved)]
 
@@ -100,8 +111,9 @@ def _stored_bed(cache, code: str) -> tuple[str, BedSpec]:
     folder.mkdir(parents=True)
     for name in bedcache.FILES:
         (folder / name).write_text(f"{name}\n")
-    atomic_write_json(folder / "bed.json", {"key": key, "inputs": inputs, "n_grains": 10,
-                                            "files": manifest(folder, bedcache.FILES)})
+    atomic_write_json(
+        folder / "bed.json", {"key": key, "inputs": inputs, "n_grains": 10, "files": manifest(folder, bedcache.FILES)}
+    )
     return key, spec
 
 

@@ -4,9 +4,10 @@
 measured and did not narrow the spread of the GSL difference at equal cost,
 so it went (docs/wheel-scene.md, "Common random numbers").
 """
-import pytest
 
+import pytest
 from cli_checks import assert_refused, invoke
+
 from gslrun.errors import ConfigError
 from gslrun.study import load_study
 

@@ -1,4 +1,5 @@
 """Preset figures against the wheel (issue #14.1) and the cost estimate of a sweep (issue #15.5); no solver."""
+
 import dataclasses
 import math
 
@@ -9,9 +10,9 @@ from gslrun import estimate
 from gslrun.cli import app
 from gslrun.errors import ConfigError
 from gslrun.fidelity import BedDims
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.paper_scene import PAPER_GRAIN_DIAMETER
+from gslrun.presets import get_fidelity
 from gslrun.resolution import PATCH_SINKAGE, contact_length, preset_row, preset_table
 
 runner = CliRunner()
@@ -45,8 +46,9 @@ def test_contact_patch_from_the_sinkage_geometry():
     row = preset_row(get_fidelity("reference"), WHEEL, PATCH_SINKAGE)
     assert row["grains_under_patch"] == pytest.approx(WHEEL.width * contact_length(WHEEL, PATCH_SINKAGE) / 0.0035**2)
     # doubling the grain puts a quarter as many under the patch
-    assert preset_row(get_fidelity("standard").with_named_changes({"particle_radius": 0.0035}, where="test"),
-                      WHEEL)["grains_under_patch"] == pytest.approx(row["grains_under_patch"] / 4)
+    assert preset_row(get_fidelity("standard").with_named_changes({"particle_radius": 0.0035}, where="test"), WHEEL)[
+        "grains_under_patch"
+    ] == pytest.approx(row["grains_under_patch"] / 4)
     for bad in (0.0, -0.01, 0.2):
         with pytest.raises(ConfigError, match="sinkage"):
             contact_length(WHEEL, bad)
@@ -69,16 +71,17 @@ def test_grain_count_estimate_matches_measured_beds():
     from gslrun.paper_scene import segment
 
     assert estimate.grains_in(segment(0.26, 0.0105, width=0.08), BedDims(0.26, 0.094, 0.0105)) == pytest.approx(
-        5453, rel=0.03)
+        5453, rel=0.03
+    )
 
 
 def test_cost_per_rank_count():
     m = estimate.MEASURED
     assert estimate.core_hours(3.6e9, 1) == pytest.approx(3.6e9 / m.psteps_per_cpu_s / 3600)
-    assert estimate.core_hours(3.6e9, 8) == pytest.approx(
-        estimate.core_hours(3.6e9, 1) / (m.efficiency_2 or 1.0))
+    assert estimate.core_hours(3.6e9, 8) == pytest.approx(estimate.core_hours(3.6e9, 1) / (m.efficiency_2 or 1.0))
     assert estimate.core_hours(3.6e9, 8, dataclasses.replace(m, efficiency_2=0.5)) == pytest.approx(
-        2 * estimate.core_hours(3.6e9, 1))
+        2 * estimate.core_hours(3.6e9, 1)
+    )
     assert estimate.memory_per_rank(1_000_000, 4) < estimate.memory_per_rank(1_000_000, 1)
 
 
@@ -86,7 +89,15 @@ def test_dry_run_prints_grains_steps_memory_and_core_hours(write_study, tmp_path
     study = write_study({"fidelity": "paper", "conditions": {"grid": {"omega": ["pi"], "theta_deg": [0]}}})
     result = runner.invoke(app, ["sweep", str(study), "--dry-run", "--ranks", "16", "--output", str(tmp_path / "o")])
     assert result.exit_code == 0, result.output
-    for word in ("grains", "steps", "MB/rank", "core-h", "estimate at 16 rank(s)", "measured 2026-12-15", "docs/cluster.md"):
+    for word in (
+        "grains",
+        "steps",
+        "MB/rank",
+        "core-h",
+        "estimate at 16 rank(s)",
+        "measured 2026-12-15",
+        "docs/cluster.md",
+    ):
         assert word in result.output
     assert "2.4 x 0.2 x 0.3 m" in result.output  # the paper's box
     assert not (tmp_path / "o").exists()
@@ -114,8 +125,20 @@ def test_dry_run_on_slurm_estimates_at_the_profiles_ranks(write_study, tmp_path,
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
     profile = tmp_path / "site.yaml"
     profile.write_text(yaml.safe_dump({"partition": "compute", "ranks": 4}))
-    result = runner.invoke(app, ["sweep", str(write_study()), "--executor", "slurm", "--cluster", str(profile),
-                                 "--dry-run", "--output", str(tmp_path / "out")])
+    result = runner.invoke(
+        app,
+        [
+            "sweep",
+            str(write_study()),
+            "--executor",
+            "slurm",
+            "--cluster",
+            str(profile),
+            "--dry-run",
+            "--output",
+            str(tmp_path / "out"),
+        ],
+    )
     assert result.exit_code == 0, result.output
     assert "estimate at 4 rank(s) per run" in result.output and "--ntasks=4" in result.output
 

@@ -1,4 +1,5 @@
 """gslrun.results: the one read path for finished runs, every file verified."""
+
 import pytest
 
 from gslrun import results

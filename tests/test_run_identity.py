@@ -4,6 +4,7 @@ Issue 12: a label that prints omega/pi to 3 digits keyed the runs, so
 ``omega: [1.000, 1.001, 1.002]`` planned 4 runs instead of 6 and a 300 x 300
 grid 18,600 of 180,000.
 """
+
 import pandas as pd
 
 from gslrun import compare, sweep
@@ -11,9 +12,10 @@ from gslrun.study import load_study
 
 
 def test_close_omegas_are_all_planned(write_study, tmp_path):
-    study = load_study(write_study({"conditions": {"grid": {"omega": [1.000, 1.001, 1.002],
-                                                             "theta_deg": [0]}}}),
-                       output_dir=tmp_path / "out")
+    study = load_study(
+        write_study({"conditions": {"grid": {"omega": [1.000, 1.001, 1.002], "theta_deg": [0]}}}),
+        output_dir=tmp_path / "out",
+    )
     assert len(study.runs()) == 6  # a target and a gsl test for each omega
     states = sweep.plan(study)
     assert len(states) == 6
@@ -31,14 +33,22 @@ def test_a_300_by_300_grid_plans_every_run(write_study):
 
 def _series(folder):
     folder.mkdir(parents=True, exist_ok=True)
-    pd.DataFrame({"t": [0.0, 0.5, 1.0], "s": [0.1, 0.2, 0.2], "h": [0.01, 0.01, 0.01],
-                  "P": [1.0, 1.0, 1.0], "V": [0.1, 0.1, 0.1]}).to_csv(folder / "series.csv", index=False)
+    pd.DataFrame(
+        {
+            "t": [0.0, 0.5, 1.0],
+            "s": [0.1, 0.2, 0.2],
+            "h": [0.01, 0.01, 0.01],
+            "P": [1.0, 1.0, 1.0],
+            "V": [0.1, 0.1, 0.1],
+        }
+    ).to_csv(folder / "series.csv", index=False)
 
 
 def test_compare_lists_every_run_it_cannot_find(write_study, tmp_path, monkeypatch):
-    study = load_study(write_study({"conditions": {"grid": {"omega": [1.000, 1.001, 1.002],
-                                                             "theta_deg": [0]}}}),
-                       output_dir=tmp_path / "out")
+    study = load_study(
+        write_study({"conditions": {"grid": {"omega": [1.000, 1.001, 1.002], "theta_deg": [0]}}}),
+        output_dir=tmp_path / "out",
+    )
 
     def execute(study, state, profile, write_vtk=False):
         if abs(state.spec.omega - 1.002) < 1e-9:  # the target of the last omega

@@ -1,4 +1,5 @@
 """Scaled-down test wheels (methods.scaled_wheels): the Earth tests they ask for."""
+
 import math
 from pathlib import Path
 
@@ -32,7 +33,7 @@ def test_each_gamma_is_a_gsl_test_of_a_smaller_wheel_of_the_same_width(study):
         assert test.gravity == pytest.approx(9.81)
         assert test.diameter == pytest.approx(gamma * target.diameter)
         assert test.width == pytest.approx(target.width)  # beta = gamma^2 keeps B
-        assert test.mass == pytest.approx(gamma ** 2 * target.mass)
+        assert test.mass == pytest.approx(gamma**2 * target.mass)
         assert test.grouser_height == pytest.approx(gamma * target.grouser_height)
         alpha = 9.81 / target.gravity
         assert test.omega == pytest.approx(math.sqrt(alpha / gamma) * target.omega)

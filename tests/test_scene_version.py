@@ -4,14 +4,17 @@ Keys hash inputs, templates and a version (gslrun/keys.py), not code. This
 test keeps the protection hashing code gave: the code of each group is
 compared with the hash recorded for its version in tests/data/scene_code.json.
 """
+
 import json
 from pathlib import Path
 
 from gslrun import keys
 
 RECORD = Path(__file__).parent / "data" / "scene_code.json"
-HOW = ("If results may change, bump {var} in gslrun/keys.py (every stored {what} then reruns); "
-       "if it is a refactor only, keep the version. Then re-record the hash: `make scene-code`.")
+HOW = (
+    "If results may change, bump {var} in gslrun/keys.py (every stored {what} then reruns); "
+    "if it is a refactor only, keep the version. Then re-record the hash: `make scene-code`."
+)
 WHAT = {"scene": "wheel run and bed", "calibration": "calibration case"}
 
 
@@ -26,10 +29,12 @@ def test_scene_code_matches_the_hash_recorded_for_its_version():
         how = HOW.format(var=keys.VERSIONS[group], what=WHAT[group])
         assert now["version"] == then["version"], (
             f"{keys.VERSIONS[group]} is {now['version']}, the recorded hash is of version {then['version']}: "
-            f"re-record it (`make scene-code`)")
+            f"re-record it (`make scene-code`)"
+        )
         assert now["code"] == then["code"], (
             f"the {group} code ({', '.join(keys.CODE_GROUPS[group])}) differs from the code recorded for "
-            f"version {then['version']}. {how}")
+            f"version {then['version']}. {how}"
+        )
 
 
 def test_comments_docstrings_and_layout_do_not_count():

@@ -4,6 +4,7 @@ The solver is replaced by a stand-in that writes a series whose steady slip
 is set by the seed, so the answers are known; tests/test_seeding_solver.py
 runs the real binary.
 """
+
 import math
 from dataclasses import replace
 
@@ -14,8 +15,8 @@ from typer.testing import CliRunner
 
 from gslrun import gsl_stats, seeding, sweep
 from gslrun.cli import app
-from gslrun.results import read_series
 from gslrun.errors import ConfigError, SolverError
+from gslrun.results import read_series
 from gslrun.study import Condition, load_study
 
 #: Seed-to-seed scatter of the steady slip, per slope: the steep condition is the noisy one.
@@ -24,6 +25,7 @@ SCATTER = {0.0: 0.002, 10.0: 0.03}
 
 def fake_execute(calls, fail=()):
     """Each run: a flat slip, 0.2 plus a scatter fixed by (seed, gravity, slope), and a little noise."""
+
     def execute(study, state, profile, write_vtk=False):
         spec = state.spec
         calls.append(state.label)
@@ -35,14 +37,16 @@ def fake_execute(calls, fail=()):
         state.folder.mkdir(parents=True, exist_ok=True)
         pd.DataFrame({"t": t, "s": s, "h": 0.01, "P": 1.0, "V": 0.1}).to_csv(state.folder / "series.csv", index=False)
         return {"solver_wall_s": 0.0}
+
     return execute
 
 
 def status(n_seeds=3, n=3, half_width=0.05, precision=0.02, max_seeds=12):
     """A condition whose 95 % t half-width (t(n - 1) SE) is ``half_width``."""
     se = half_width / gsl_stats.t_two_sided(n - 1) if n >= 2 else half_width / 2
-    return seeding.ConditionSeeds(Condition(math.pi, 0.0), tuple(range(1, n_seeds + 1)), n, 0.0, se,
-                                  se / 2, 2 * se, precision, max_seeds)
+    return seeding.ConditionSeeds(
+        Condition(math.pi, 0.0), tuple(range(1, n_seeds + 1)), n, 0.0, se, se / 2, 2 * se, precision, max_seeds
+    )
 
 
 def test_seeds_to_add_follows_the_t_interval_within_bounds():
@@ -67,8 +71,9 @@ def test_next_seeds_are_the_lowest_numbers_not_used():
 
 
 def grid_study(write_study, tmp_path, seeds):
-    return load_study(write_study({"seeds": seeds, "durations": {"sink": 0.2, "drive": 1.5}}),
-                      output_dir=tmp_path / "out")
+    return load_study(
+        write_study({"seeds": seeds, "durations": {"sink": 0.2, "drive": 1.5}}), output_dir=tmp_path / "out"
+    )
 
 
 def test_the_noisy_condition_gets_more_seeds_and_both_run_in_parallel_rounds(write_study, tmp_path, monkeypatch):
@@ -76,8 +81,11 @@ def test_the_noisy_condition_gets_more_seeds_and_both_run_in_parallel_rounds(wri
     monkeypatch.setattr(sweep, "execute_run", fake_execute(calls))
     study = grid_study(write_study, tmp_path, {"precision": 0.02, "max": 8, "min": 2})
     rounds, heard = [], []
-    done = seeding.sweep_to_precision(study, lambda s: rounds.append(s) or sweep.sweep(s, jobs=2),
-                                      lambda number, statuses, extra: heard.append((number, extra)))
+    done = seeding.sweep_to_precision(
+        study,
+        lambda s: rounds.append(s) or sweep.sweep(s, jobs=2),
+        lambda number, statuses, extra: heard.append((number, extra)),
+    )
     quiet, steep = done.conditions
     assert quiet.condition.theta_deg == 0 and steep.condition.theta_deg == 10
     assert len(quiet.seeds) == 2 and quiet.reached  # scatter 0.002: done after min seeds
@@ -104,7 +112,8 @@ def test_a_second_sweep_resumes_with_every_seed_already_run(write_study, tmp_pat
     assert len(calls) == n_calls and again.rounds == 1  # all reused, nothing more asked for
     assert [c.seeds for c in again.conditions] == [c.seeds for c in first.conditions]
     assert sweep.plan(seeding.realised(study)) and all(
-        s.status == sweep.Status.REUSED for s in sweep.plan(seeding.realised(study)))
+        s.status == sweep.Status.REUSED for s in sweep.plan(seeding.realised(study))
+    )
 
 
 def test_a_failed_pair_is_tried_once_per_sweep_and_the_cap_holds(write_study, tmp_path, monkeypatch):
@@ -167,9 +176,11 @@ def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, 
     assert slip["steady_diff_dof"].tolist() == [1, 3]
     se_used = np.maximum(slip["steady_diff_se"], slip["steady_diff_se_within"])
     assert slip["steady_diff_ci95"].to_numpy() == pytest.approx(
-        [12.706204736174698 * se_used.iloc[0], 3.182446305284263 * se_used.iloc[1]])
+        [12.706204736174698 * se_used.iloc[0], 3.182446305284263 * se_used.iloc[1]]
+    )
     assert (slip["steady_diff_ci95_high"] - slip["steady_diff_ci95_low"]).to_numpy() == pytest.approx(
-        2 * slip["steady_diff_ci95"].to_numpy())
+        2 * slip["steady_diff_ci95"].to_numpy()
+    )
     assert slip["steady_diff_2se"].to_numpy() == pytest.approx(2 * se_used.to_numpy())  # unchanged meaning
     assert seeds["ci95_half_width"].to_numpy() == pytest.approx(slip["steady_diff_ci95"].to_numpy())
     assert seeds["dof"].tolist() == [1, 3]
@@ -201,10 +212,17 @@ def test_every_gsl_test_counts_and_the_noisiest_decides(write_study, tmp_path, m
         return out
 
     monkeypatch.setattr(sweep, "execute_run", execute)
-    study = load_study(write_study({
-        "seeds": {"precision": 0.02, "max": 8, "min": 2}, "durations": {"sink": 0.2, "drive": 1.5},
-        "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
-        "methods": {"gsl": {}, "scaled_wheels": [{"gamma": 0.5}]}}), output_dir=tmp_path / "out")
+    study = load_study(
+        write_study(
+            {
+                "seeds": {"precision": 0.02, "max": 8, "min": 2},
+                "durations": {"sink": 0.2, "drive": 1.5},
+                "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
+                "methods": {"gsl": {}, "scaled_wheels": [{"gamma": 0.5}]},
+            }
+        ),
+        output_dir=tmp_path / "out",
+    )
     done = seeding.sweep_to_precision(study, lambda s: sweep.sweep(s, jobs=2))
     (condition,) = done.conditions
     assert condition.method == "gsl_g0.5" and len(condition.seeds) > 2

@@ -3,9 +3,10 @@
 Seeded, so deterministic; the figures for many more studies come from
 ``scripts/precision_coverage.py`` (quoted in gslrun/seeding.py).
 """
+
+import math
 import sys
 from pathlib import Path
-import math
 
 import numpy as np
 import pytest

@@ -1,6 +1,7 @@
 """A precision study on the real binary, tiny preset: a loose precision stops after
 min seeds; a strict one in the same folder adds a seed, reuses the first three, and stops at max.
 (Three seeds: the 95 % t interval of two has t = 12.7, wider than any slip at the tiny scene.)"""
+
 import json
 
 import pandas as pd

@@ -9,8 +9,7 @@ import pytest
 
 from gslrun.bed import read_data_atoms, seed_primes, surface_profile
 from gslrun.errors import ParseError
-from gslrun.series import (RAW_COLUMNS, SERIES_COLUMNS, parse_log, parse_raw_series,
-                           steady_summary, tidy_series)
+from gslrun.series import RAW_COLUMNS, SERIES_COLUMNS, parse_log, parse_raw_series, steady_summary, tidy_series
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 #: Output of a real tiny-preset wheel run and of one the deck stopped as a blow-up,
@@ -29,8 +28,9 @@ def _data_lines(text):
 
 
 def _tidy(raw, **kw):
-    return tidy_series(raw, dt=DT, omega=OMEGA, diameter=D, surface_x=SURFACE["x"].to_numpy(),
-                       surface_z=SURFACE["z"].to_numpy(), **kw)
+    return tidy_series(
+        raw, dt=DT, omega=OMEGA, diameter=D, surface_x=SURFACE["x"].to_numpy(), surface_z=SURFACE["z"].to_numpy(), **kw
+    )
 
 
 def test_raw_series_reads_the_decks_table():
@@ -107,9 +107,20 @@ def test_tidy_series_without_drive_is_a_parse_error():
 
 def test_steady_summary_uses_the_late_window():
     t = np.linspace(0, 1, 101)
-    df = pd.DataFrame({"t": t, "x": 0.1 * t, "z": 0.1, "V": np.where(t < 0.5, 0.0, 0.1),
-                       "s": np.where(t < 0.5, 1.0, 0.2), "h": 0.01, "T": 1.0, "P": 2.0,
-                       "Fx": 0.0, "Fz": 30.0})
+    df = pd.DataFrame(
+        {
+            "t": t,
+            "x": 0.1 * t,
+            "z": 0.1,
+            "V": np.where(t < 0.5, 0.0, 0.1),
+            "s": np.where(t < 0.5, 1.0, 0.2),
+            "h": 0.01,
+            "T": 1.0,
+            "P": 2.0,
+            "Fx": 0.0,
+            "Fz": 30.0,
+        }
+    )
     out = steady_summary(df)
     assert out["t_from"] == pytest.approx(0.5)
     assert out["s_mean"] == pytest.approx(0.2)
@@ -130,7 +141,8 @@ def test_parse_log_markers_phases_and_speed():
     assert sink["steps"] == DRIVE_START - 3300 and drive["steps"] == 5120 - DRIVE_START
     drive_loops = [r for r in f.runs if r[0] == "drive"]
     assert drive["particle_steps_per_s_per_core"] == pytest.approx(
-        sum(r[3] * r[4] for r in drive_loops) / sum(r[1] for r in drive_loops))
+        sum(r[3] * r[4] for r in drive_loops) / sum(r[1] for r in drive_loops)
+    )
     assert f.rayleigh_measured == pytest.approx(RUN["rayleigh_fraction"])
     assert f.skin_ratio_max == pytest.approx(0.128495315101045)  # the largest GSLRUN_TS skin
 
@@ -181,9 +193,17 @@ def test_read_data_and_surface_profile():
 def test_surface_profile_is_a_local_mean_not_the_highest_grain():
     rng = np.random.default_rng(0)
     n = 4000
-    atoms = pd.DataFrame({"id": range(n), "type": 1, "diameter": 0.01, "density": 2890.0,
-                          "x": rng.uniform(0, 1, n), "y": rng.uniform(-0.05, 0.05, n),
-                          "z": rng.uniform(0, 0.05, n)})
+    atoms = pd.DataFrame(
+        {
+            "id": range(n),
+            "type": 1,
+            "diameter": 0.01,
+            "density": 2890.0,
+            "x": rng.uniform(0, 1, n),
+            "y": rng.uniform(-0.05, 0.05, n),
+            "z": rng.uniform(0, 0.05, n),
+        }
+    )
     atoms.loc[0, ["x", "y", "z"]] = [0.5, 0.0, 0.5]  # one stray grain high up
     surf = surface_profile(atoms, length=1.0, track_halfwidth=0.05, radius=0.005)
     assert surf["z"].median() == pytest.approx(0.055, abs=0.003)

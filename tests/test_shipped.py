@@ -1,4 +1,5 @@
 """The shipped files are found from any folder; `gslrun init` starts a study from an example."""
+
 from pathlib import Path
 
 import pytest
@@ -88,11 +89,14 @@ def test_init_never_overwrites(elsewhere, existing):
     assert sorted(p.name for p in folder.iterdir()) == [existing]  # nothing else written
 
 
-@pytest.mark.parametrize("args, words", [
-    (["init", "s", "--from", "nope"], ("--from", "quick", "omura2025")),
-    (["init", "s", "--name", "a b"], ("--name", "not a study name")),
-    (["init", "bad name"], ("folder's name", "--name")),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["init", "s", "--from", "nope"], ("--from", "quick", "omura2025")),
+        (["init", "s", "--name", "a b"], ("--name", "not a study name")),
+        (["init", "bad name"], ("folder's name", "--name")),
+    ],
+)
 def test_init_refuses_cleanly(elsewhere, args, words):
     result = runner.invoke(app, args)
     assert result.exit_code == 2, result.output

@@ -1,4 +1,5 @@
 """Runs finished by a sibling study are adopted, verified, instead of run again."""
+
 import json
 from pathlib import Path
 

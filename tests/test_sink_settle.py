@@ -1,15 +1,15 @@
 """The sink-in ends when the wheel has settled (no solver): the criterion in a run's
 own units, the same in dimensionless form for a GSL pair, and in the deck only when on."""
+
 import math
 
 import pytest
+from conftest import earth_test_of_moon, tiny_drive_context
 
 from gslrun import decks, gsl, wheel_run
 from gslrun.errors import ConfigError
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
-
-from conftest import earth_test_of_moon, tiny_drive_context
+from gslrun.presets import get_fidelity
 
 
 def test_a_gsl_pair_is_held_to_one_dimensionless_criterion():
@@ -19,8 +19,12 @@ def test_a_gsl_pair_is_held_to_one_dimensionless_criterion():
     for g, d in ((gsl.GRAVITY_BY_NAME["moon"], wheel.diameter), (test.condition.gravity, test.condition.diameter)):
         dt = fid.timestep(2890.0, 0.3, g)
         settle = wheel_run.sink_settle(fid, WheelGeometry(diameter=d), g, dt)
-        found[g] = (settle["speed"] / math.sqrt(g * d), settle["accel"] / g,
-                    settle["check_steps"] * dt / math.sqrt(d / g), settle["checks"])
+        found[g] = (
+            settle["speed"] / math.sqrt(g * d),
+            settle["accel"] / g,
+            settle["check_steps"] * dt / math.sqrt(d / g),
+            settle["checks"],
+        )
     moon, earth = found.values()
     assert moon[0] == pytest.approx(earth[0]) == pytest.approx(fid.sink_settle_speed)
     assert moon[1] == pytest.approx(earth[1]) == pytest.approx(fid.sink_settle_force)
@@ -46,6 +50,6 @@ def test_the_deck_checks_settling_between_sink_chunks_only_when_on():
     ctx, deck = _deck()
     assert ctx["sink_chunk_steps"] == ctx["settle"]["check_steps"]
     assert ctx["sink_chunks"] * ctx["sink_chunk_steps"] >= ctx["sink_steps"]  # the loop reaches the cap
-    assert "GSLRUN_SETTLE" in deck and f"{ctx['settle']['checks']}\" then \"variable settled equal 1\"" in deck
+    assert "GSLRUN_SETTLE" in deck and f'{ctx["settle"]["checks"]}" then "variable settled equal 1"' in deck
     ctx, deck = _deck(sink_settle_speed=None)
     assert ctx["settle"] is None and "GSLRUN_SETTLE" not in deck and "settled=${settled}" in deck

@@ -6,6 +6,7 @@ node, one 2-rank job runs at a time. Every run drives at lunar gravity on
 one bed (the GSL method with alpha = 1 asks for no Earth test): the first
 test's bed job settles it, the others reuse it (one bed cache for the module).
 """
+
 import json
 import os
 import re
@@ -17,7 +18,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-
 from conftest import FJS1, ROOT
 
 pytestmark = [pytest.mark.solver, pytest.mark.slurm]
@@ -52,8 +52,7 @@ def cluster(slurm, beds, tmp_path, monkeypatch):
     profile = tmp_path / "cluster.yaml"
     profile.write_text(yaml.safe_dump({"ranks": 2, "time": 30, "poll_s": 0.5}))
     yield tmp_path
-    ids = [e["job"] for path in tmp_path.glob("runs/*/slurm/jobs.json")
-           for e in json.loads(path.read_text()).values()]
+    ids = [e["job"] for path in tmp_path.glob("runs/*/slurm/jobs.json") for e in json.loads(path.read_text()).values()]
     if ids:
         subprocess.run(["scancel", *ids], capture_output=True)
 
@@ -61,30 +60,45 @@ def cluster(slurm, beds, tmp_path, monkeypatch):
 def write_study(folder: Path, name: str, conditions: dict, methods: dict, drive: float = 0.1) -> Path:
     """A study at the tiny preset; drives up to 0.5 s share one bed (its length is the minimum)."""
     path = folder / f"{name}.yaml"
-    path.write_text(yaml.safe_dump({"name": name, **STUDY, "conditions": conditions, "methods": methods,
-                                    "durations": {"sink": 0.05, "drive": drive}}))
+    path.write_text(
+        yaml.safe_dump(
+            {
+                "name": name,
+                **STUDY,
+                "conditions": conditions,
+                "methods": methods,
+                "durations": {"sink": 0.05, "drive": drive},
+            }
+        )
+    )
     return path
 
 
 def gslrun(*args, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
     """Run gslrun; past ``timeout`` it gets SIGTERM (a sweep then cancels its jobs), not SIGKILL."""
-    proc = subprocess.Popen([*GSLRUN, *map(str, args)], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [*GSLRUN, *map(str, args)], cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     timeout *= PATIENCE
     try:
         stdout, stderr = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         proc.terminate()
         stdout, stderr = proc.communicate(timeout=120 * PATIENCE)
-        raise AssertionError(f"gslrun {' '.join(map(str, args))} took over {timeout} s:\n{stdout}{stderr}")
+        raise AssertionError(f"gslrun {' '.join(map(str, args))} took over {timeout} s:\n{stdout}{stderr}") from None
     return subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr)
 
 
 def start_sweep(study: Path, cwd: Path) -> subprocess.Popen:
     # SIGINT as at a terminal, even where the test runner ignores it
-    return subprocess.Popen([*GSLRUN, "sweep", str(study), "--executor", "slurm", "--cluster", "cluster.yaml"],
-                            cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    return subprocess.Popen(
+        [*GSLRUN, "sweep", str(study), "--executor", "slurm", "--cluster", "cluster.yaml"],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
 
 
 def journal(out: Path) -> dict:
@@ -92,8 +106,11 @@ def journal(out: Path) -> dict:
 
 
 def squeue(job_ids) -> dict[str, str]:
-    text = subprocess.run(["squeue", "--noheader", "--states=all", "--format=%i %T", "--jobs",
-                           ",".join(job_ids)], capture_output=True, text=True).stdout
+    text = subprocess.run(
+        ["squeue", "--noheader", "--states=all", "--format=%i %T", "--jobs", ",".join(job_ids)],
+        capture_output=True,
+        text=True,
+    ).stdout
     return dict(line.split() for line in text.splitlines() if line.strip())
 
 
@@ -119,8 +136,9 @@ def running_run(out: Path) -> tuple[str, str] | None:
 
 
 def test_a_study_of_four_runs_with_two_ranks_each(cluster):
-    study = write_study(cluster, "four", {"grid": {"omega": ["pi"], "theta_deg": [0, 5, 10, 15]}},
-                        {"gsl": {"alpha": 1}})
+    study = write_study(
+        cluster, "four", {"grid": {"omega": ["pi"], "theta_deg": [0, 5, 10, 15]}}, {"gsl": {"alpha": 1}}
+    )
     result = gslrun("sweep", study, "--executor", "slurm", "--cluster", "cluster.yaml", cwd=cluster)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "4 run, 0 reused, 0 failed" in result.stdout
@@ -163,8 +181,10 @@ def test_a_failing_run_is_reported_and_the_others_go_on(cluster, monkeypatch):
     for path in (ROOT / "templates").glob("*.j2"):
         text = path.read_text()
         if path.name == "wheel_drive.j2":
-            text = text.replace('print "GSLRUN_PHASE drive',
-                                '{% if theta_deg > 2 %}not_a_liggghts_command{% endif %}\nprint "GSLRUN_PHASE drive')
+            text = text.replace(
+                'print "GSLRUN_PHASE drive',
+                '{% if theta_deg > 2 %}not_a_liggghts_command{% endif %}\nprint "GSLRUN_PHASE drive',
+            )
         (templates / path.name).write_text(text)
     monkeypatch.setenv("GSLRUN_TEMPLATES", str(templates))
     study = write_study(cluster, "fails", {"grid": {"omega": ["pi"], "theta_deg": [0, 5]}}, {"gsl": {"alpha": 1}})
@@ -196,11 +216,13 @@ def interrupt_a_run(study, cluster, out, act, wait_s):
 
 
 def test_resume_after_scancel_of_a_running_job(cluster):
-    study = write_study(cluster, "resume", {"grid": {"omega": ["pi"], "theta_deg": [0, 10]}}, {"gsl": {"alpha": 1}},
-                        drive=0.3)
+    study = write_study(
+        cluster, "resume", {"grid": {"omega": ["pi"], "theta_deg": [0, 10]}}, {"gsl": {"alpha": 1}}, drive=0.3
+    )
     out = cluster / "runs" / "resume"
     sweep, key, job, stdout, stderr = interrupt_a_run(
-        study, cluster, out, lambda _sweep, job: subprocess.run(["scancel", job], check=True), 120)
+        study, cluster, out, lambda _sweep, job: subprocess.run(["scancel", job], check=True), 120
+    )
     assert sweep.returncode == 4, stdout + stderr
     assert "1 run, 0 reused, 1 failed" in stdout
     assert f"Slurm job {job} was cancelled" in stderr
@@ -215,11 +237,13 @@ def test_resume_after_scancel_of_a_running_job(cluster):
 
 @pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
 def test_stopping_the_sweep_cancels_its_jobs(cluster, stop):
-    study = write_study(cluster, "stop", {"grid": {"omega": ["pi"], "theta_deg": [0, 15]}}, {"gsl": {"alpha": 1}},
-                        drive=0.3)
+    study = write_study(
+        cluster, "stop", {"grid": {"omega": ["pi"], "theta_deg": [0, 15]}}, {"gsl": {"alpha": 1}}, drive=0.3
+    )
     out = cluster / "runs" / "stop"
     sweep, key, job, stdout, stderr = interrupt_a_run(
-        study, cluster, out, lambda sweep, _job: sweep.send_signal(stop), 90)
+        study, cluster, out, lambda sweep, _job: sweep.send_signal(stop), 90
+    )
     assert sweep.returncode == 130, stdout + stderr
     ids = [e["job"] for e in journal(out).values()]
     assert len(ids) == 2
@@ -234,8 +258,9 @@ def test_stopping_the_sweep_cancels_its_jobs(cluster, stop):
 
 
 def test_a_sweep_killed_outright_leaves_its_jobs_to_the_next_one(cluster):
-    study = write_study(cluster, "adopt", {"grid": {"omega": ["pi"], "theta_deg": [0, 20]}}, {"gsl": {"alpha": 1}},
-                        drive=0.3)
+    study = write_study(
+        cluster, "adopt", {"grid": {"omega": ["pi"], "theta_deg": [0, 20]}}, {"gsl": {"alpha": 1}}, drive=0.3
+    )
     out = cluster / "runs" / "adopt"
     first = start_sweep(study, cluster)
     try:
@@ -248,8 +273,13 @@ def test_a_sweep_killed_outright_leaves_its_jobs_to_the_next_one(cluster):
     (queued,) = [e["job"] for e in journal(out).values() if e["kind"] == "run" and e["job"] != running]
     # the queued job waits (held) until the next sweep has said it follows it
     subprocess.run(["scontrol", "hold", queued], check=True, capture_output=True)
-    second = subprocess.Popen([*GSLRUN, "sweep", str(study), "--executor", "slurm", "--cluster", "cluster.yaml"],
-                              cwd=cluster, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    second = subprocess.Popen(
+        [*GSLRUN, "sweep", str(study), "--executor", "slurm", "--cluster", "cluster.yaml"],
+        cwd=cluster,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     said = []
     try:
         for line in second.stderr:  # the sweep says whom it follows before it waits for them
@@ -270,8 +300,9 @@ def test_a_sweep_killed_outright_leaves_its_jobs_to_the_next_one(cluster):
 
 def test_srun_starts_the_ranks_inside_the_job(cluster):
     """launcher: srun, through Slurm's PMIx plugin (Debian's needs libpmix-dev: `make apt`)."""
-    (cluster / "launch-srun.yaml").write_text(yaml.safe_dump({"ranks": 2, "time": 30, "poll_s": 0.5, "launcher": "srun",
-                                                       "launcher_args": ["--mpi=pmix"]}))
+    (cluster / "launch-srun.yaml").write_text(
+        yaml.safe_dump({"ranks": 2, "time": 30, "poll_s": 0.5, "launcher": "srun", "launcher_args": ["--mpi=pmix"]})
+    )
     study = write_study(cluster, "srun", {"grid": {"omega": ["pi"], "theta_deg": [0]}}, {"gsl": {"alpha": 1}})
     result = gslrun("sweep", study, "--executor", "slurm", "--cluster", "launch-srun.yaml", cwd=cluster)
     assert result.returncode == 0, result.stdout + result.stderr
@@ -282,6 +313,7 @@ def test_srun_starts_the_ranks_inside_the_job(cluster):
     assert "2 by 1 by 1 MPI processor grid" in log and " on 2 procs " in log
     # srun made a job step of the run's job (mpirun on one node makes none): slurmd says so
     config = subprocess.run(["scontrol", "show", "config"], capture_output=True, text=True, check=True).stdout
-    slurmd_log = Path(next(line.split("=", 1)[1].strip() for line in config.splitlines()
-                           if line.startswith("SlurmdLogFile")))
+    slurmd_log = Path(
+        next(line.split("=", 1)[1].strip() for line in config.splitlines() if line.startswith("SlurmdLogFile"))
+    )
     assert f"launch task StepId={entry['job']}.0 " in slurmd_log.read_text()

@@ -3,6 +3,7 @@
 pattern and refused with its field named; nothing is silently dropped.
 No Slurm is needed here.
 """
+
 from pathlib import Path
 
 import pytest
@@ -15,8 +16,20 @@ from gslrun.errors import ConfigError
 
 runner = CliRunner()
 
-BAD_STRINGS = ["", "a b", "a\nb", "gpu\n#SBATCH --account=other", "a\rb", "a\tb", "'a'", '"a"', "a;b",
-               "$(whoami)", "a#b", "caf\u00e9"]
+BAD_STRINGS = [
+    "",
+    "a b",
+    "a\nb",
+    "gpu\n#SBATCH --account=other",
+    "a\rb",
+    "a\tb",
+    "'a'",
+    '"a"',
+    "a;b",
+    "$(whoami)",
+    "a#b",
+    "caf\u00e9",
+]
 
 
 @pytest.mark.parametrize("field", ["partition", "account"])
@@ -37,14 +50,17 @@ def test_a_command_line_name_is_held_to_the_same_pattern(field, value):
         load_settings(None, **{field: value})
 
 
-@pytest.mark.parametrize("field, value", [("partition", "compute"), ("partition", "gpu,cpu-long"),
-                                          ("account", "rover_team.2"), ("account", "my-project")])
+@pytest.mark.parametrize(
+    "field, value",
+    [("partition", "compute"), ("partition", "gpu,cpu-long"), ("account", "rover_team.2"), ("account", "my-project")],
+)
 def test_real_slurm_names_are_taken(field, value):
     assert getattr(load_settings(None, **{field: value}), field) == value
 
 
-@pytest.mark.parametrize("text", ["1:99", "0:60", "1:60:00", "1:00:60", "1-24", "1-23:60", "1-00:00:75",
-                                  " 1:30\n#SBATCH --x"])
+@pytest.mark.parametrize(
+    "text", ["1:99", "0:60", "1:60:00", "1:00:60", "1-24", "1-23:60", "1-00:00:75", " 1:30\n#SBATCH --x"]
+)
 def test_a_time_limit_with_a_field_out_of_range_is_refused_not_carried_over(text):
     with pytest.raises(ValueError, match="not a Slurm time limit"):
         time_minutes(text)
@@ -57,28 +73,32 @@ def test_time_1_99_in_a_profile_is_named(tmp_path):
         load_settings(profile)
 
 
-@pytest.mark.parametrize("text, minutes", [("59:59", 60), ("23:59:59", 1440), ("1-23:59:59", 2880),
-                                           ("120", 120), ("1-23", 2820)])
+@pytest.mark.parametrize(
+    "text, minutes", [("59:59", 60), ("23:59:59", 1440), ("1-23:59:59", 2880), ("120", 120), ("1-23", 2820)]
+)
 def test_time_limits_at_the_edges_of_their_fields(text, minutes):
     assert time_minutes(text) == minutes
 
 
-@pytest.mark.parametrize("content, named", [
-    ({"sbatch": ["--qos=long\n#SBATCH --account=x"]}, "sbatch.0"),
-    ({"sbatch": ["--qos=a b"]}, "sbatch.0"),
-    ({"sbatch": ["--comment='x'"]}, "sbatch.0"),
-    ({"sbatch": ["--qos=$(id)"]}, "sbatch.0"),
-    ({"sbatch": ["--qos=long\n"]}, "sbatch.0"),
-    ({"sbatch": [" --qos=long"]}, "sbatch.0"),
-    ({"mem": "8G\n"}, "mem"),
-    ({"launcher_args": ["--mpi=pmix --x"]}, "launcher_args.0"),
-    ({"launcher_args": [""]}, "launcher_args.0"),
-    ({"launcher_args": ["a\nb"]}, "launcher_args.0"),
-    ({"setup": ["module load x\rrm -rf y"]}, "setup.0"),
-    ({"setup": ["echo \x00"]}, "setup.0"),
-    ({"python": ""}, "python"),
-    ({"python": "python3\nrm -rf x"}, "python"),
-])
+@pytest.mark.parametrize(
+    "content, named",
+    [
+        ({"sbatch": ["--qos=long\n#SBATCH --account=x"]}, "sbatch.0"),
+        ({"sbatch": ["--qos=a b"]}, "sbatch.0"),
+        ({"sbatch": ["--comment='x'"]}, "sbatch.0"),
+        ({"sbatch": ["--qos=$(id)"]}, "sbatch.0"),
+        ({"sbatch": ["--qos=long\n"]}, "sbatch.0"),
+        ({"sbatch": [" --qos=long"]}, "sbatch.0"),
+        ({"mem": "8G\n"}, "mem"),
+        ({"launcher_args": ["--mpi=pmix --x"]}, "launcher_args.0"),
+        ({"launcher_args": [""]}, "launcher_args.0"),
+        ({"launcher_args": ["a\nb"]}, "launcher_args.0"),
+        ({"setup": ["module load x\rrm -rf y"]}, "setup.0"),
+        ({"setup": ["echo \x00"]}, "setup.0"),
+        ({"python": ""}, "python"),
+        ({"python": "python3\nrm -rf x"}, "python"),
+    ],
+)
 def test_other_profile_strings_that_would_break_the_job_script_are_refused(tmp_path, content, named):
     profile = tmp_path / "site.yaml"
     profile.write_text(yaml.safe_dump(content))
@@ -88,8 +108,9 @@ def test_other_profile_strings_that_would_break_the_job_script_are_refused(tmp_p
 
 
 def test_sbatch_options_that_sites_use_are_taken():
-    settings = load_settings(None, sbatch=("--qos=normal", "--exclusive", "--constraint=a&b|c",
-                                           "--gres=gpu:2", "--mail-user=me@example.org"))
+    settings = load_settings(
+        None, sbatch=("--qos=normal", "--exclusive", "--constraint=a&b|c", "--gres=gpu:2", "--mail-user=me@example.org")
+    )
     assert settings.sbatch_options()["constraint"] == "a&b|c"
 
 
@@ -99,16 +120,20 @@ def test_a_job_folder_with_a_line_break_is_refused():
     assert check_job_folder(Path("/tmp/a b caf\u00e9/slurm"), "output")  # submitit quotes it
 
 
-@pytest.mark.parametrize("args, named", [
-    (["--partition", ""], "--partition"),
-    (["--partition", "a b"], "--partition"),
-    (["--account", "x\ny"], "--account"),
-    (["--time", "1:99"], "--time"),
-])
+@pytest.mark.parametrize(
+    "args, named",
+    [
+        (["--partition", ""], "--partition"),
+        (["--partition", "a b"], "--partition"),
+        (["--account", "x\ny"], "--account"),
+        (["--time", "1:99"], "--time"),
+    ],
+)
 def test_the_sweep_command_refuses_them_before_planning(write_study, tmp_path, args, named):
     out = tmp_path / "out"
-    result = runner.invoke(app, ["sweep", str(write_study()), "--executor", "slurm", *args, "--dry-run",
-                                 "--output", str(out)])
+    result = runner.invoke(
+        app, ["sweep", str(write_study()), "--executor", "slurm", *args, "--dry-run", "--output", str(out)]
+    )
     assert result.exit_code == 2, result.output
     assert named in result.output and "Traceback" not in result.output
     assert not out.exists()

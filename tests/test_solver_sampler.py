@@ -1,4 +1,5 @@
 """The /proc samplers read the solver of one case folder, and only it."""
+
 import subprocess
 import sys
 import time
@@ -22,8 +23,11 @@ def _busy_solver(folder: Path, seconds: float) -> subprocess.Popen:
 
 def test_cpu_and_memory_of_the_case_solver_are_read(tmp_path):
     case, other = tmp_path / "case", tmp_path / "other"
-    with CpuSampler(case, interval=0.1) as cpu, PeakRssSampler(case, interval=0.1) as rss, \
-            CpuSampler(other, interval=0.1) as elsewhere:
+    with (
+        CpuSampler(case, interval=0.1) as cpu,
+        PeakRssSampler(case, interval=0.1) as rss,
+        CpuSampler(other, interval=0.1) as elsewhere,
+    ):
         proc = _busy_solver(case, 0.6)
         proc.wait(timeout=30)
         time.sleep(0.05)

@@ -1,4 +1,5 @@
 """Steady state, measured (gslrun.steady), on synthetic series whose answer is known."""
+
 import math
 
 import numpy as np
@@ -72,8 +73,10 @@ def test_batch_means_se_direct():
 def test_stationary_noise_is_rarely_called_unsteady():
     """The quarters test is a 95 % test: pure noise fails it about 5 % of the time."""
     rng = np.random.default_rng(6)
-    fails = sum(not steady.steady_state(T, 0.2 + 0.03 * rng.standard_normal(len(T)), PITCH, "s", floor=0.0).steady
-                for _ in range(400))
+    fails = sum(
+        not steady.steady_state(T, 0.2 + 0.03 * rng.standard_normal(len(T)), PITCH, "s", floor=0.0).steady
+        for _ in range(400)
+    )
     assert fails / 400 < 0.09
 
 
@@ -128,8 +131,9 @@ def test_t_quantiles():
 
 def test_record_is_plain_data_per_metric():
     rng = np.random.default_rng(8)
-    df = pd.DataFrame({"t": T, "s": 0.2 + 0.01 * rng.standard_normal(len(T)), "h": 0.01 + 0.001 * T,
-                       "P": np.full(len(T), 2.0)})
+    df = pd.DataFrame(
+        {"t": T, "s": 0.2 + 0.01 * rng.standard_normal(len(T)), "h": 0.01 + 0.001 * T, "P": np.full(len(T), 2.0)}
+    )
     found = steady.record(df, PITCH)
     assert found["criterion"] == steady.CRITERION and found["pitch_s"] == PITCH
     assert found["s"]["steady"] and found["P"]["steady"]
@@ -138,6 +142,7 @@ def test_record_is_plain_data_per_metric():
 
 
 # --- over the seeds of one condition (steady.ensemble_steady) ---
+
 
 def _wander(rng, tau=0.4, amp=0.03):
     """A slow random wander (AR(1), correlation time ``tau`` s): noise no drive length removes."""
@@ -192,15 +197,27 @@ def test_one_run_is_not_judged_over_runs():
 def test_the_report_counts_the_failed_verdicts_against_chance():
     from gslrun.compare import over_seeds_summary
 
-    table = pd.DataFrame({"metric": ["s", "h", "P", "V"],
-                          "target_steady_over_seeds": ["yes", "no", "yes", "no"],  # V is not judged
-                          "prediction_steady_over_seeds": ["yes", "yes", "", "yes"]})
+    table = pd.DataFrame(
+        {
+            "metric": ["s", "h", "P", "V"],
+            "target_steady_over_seeds": ["yes", "no", "yes", "no"],  # V is not judged
+            "prediction_steady_over_seeds": ["yes", "yes", "", "yes"],
+        }
+    )
     text = over_seeds_summary(table)
     assert "1 of 5 verdicts" in text and "about 0.2 of 5" in text
-    assert "not judged" in over_seeds_summary(table.assign(target_steady_over_seeds="",
-                                                           prediction_steady_over_seeds=""))
+    assert "not judged" in over_seeds_summary(
+        table.assign(target_steady_over_seeds="", prediction_steady_over_seeds="")
+    )
     # two methods of one condition share its targets: their verdict counts once
-    two = pd.DataFrame({"method": ["gsl", "gsl", "scaled", "scaled"], "omega": [3.14] * 4, "theta_deg": [0] * 4,
-                        "metric": ["s", "h", "s", "h"], "target_steady_over_seeds": ["no", "yes", "no", "yes"],
-                        "prediction_steady_over_seeds": ["yes", "yes", "yes", "no"]})
+    two = pd.DataFrame(
+        {
+            "method": ["gsl", "gsl", "scaled", "scaled"],
+            "omega": [3.14] * 4,
+            "theta_deg": [0] * 4,
+            "metric": ["s", "h", "s", "h"],
+            "target_steady_over_seeds": ["no", "yes", "no", "yes"],
+            "prediction_steady_over_seeds": ["yes", "yes", "yes", "no"],
+        }
+    )
     assert "2 of 6 verdicts" in over_seeds_summary(two)

@@ -1,4 +1,5 @@
 """Study files: schema errors name the field; expansion into cases and runs."""
+
 import math
 
 import pytest
@@ -8,17 +9,16 @@ from gslrun.study import load_study, parse_angular_velocity
 
 
 def test_grid_expands_to_every_omega_theta_pair(write_study):
-    study = load_study(write_study({"conditions": {"grid": {"omega": ["pi", "2 pi"],
-                                                             "theta_deg": [-10, 0, 10]}}}))
+    study = load_study(write_study({"conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [-10, 0, 10]}}}))
     assert len(study.cases) == 6
     assert {(c.condition.omega, c.condition.theta_deg) for c in study.cases} == {
-        (w, th) for w in (math.pi, 2 * math.pi) for th in (-10, 0, 10)}
+        (w, th) for w in (math.pi, 2 * math.pi) for th in (-10, 0, 10)
+    }
     assert len(study.runs()) == 12  # a target and a gsl test each
 
 
 def test_explicit_cases_and_seeds_multiply(write_study):
-    study = load_study(write_study({
-        "conditions": {"cases": [{"omega": 3.0, "theta_deg": 5}]}, "seeds": [1, 2, 3]}))
+    study = load_study(write_study({"conditions": {"cases": [{"omega": 3.0, "theta_deg": 5}]}, "seeds": [1, 2, 3]}))
     assert len(study.cases) == 3
     assert sorted(c.seed for c in study.cases) == [1, 2, 3]
 
@@ -55,17 +55,20 @@ def test_pi_expressions():
         parse_angular_velocity("fast")
 
 
-@pytest.mark.parametrize("overrides, field, words", [
-    ({"colour": "red"}, "colour", "unknown key"),
-    ({"wheel": {"mass": -1}}, "wheel.mass", "greater than 0"),
-    ({"wheel": {"mass": "heavy"}}, "wheel.mass", "number"),
-    ({"conditions": {"grid": {"omega": [], "theta_deg": [0]}}}, "conditions.grid.omega", "at least 1"),
-    ({"conditions": {}}, "conditions", "grid"),
-    ({"target": {"gravity": "pluto"}}, "target.gravity", "pluto"),
-    ({"durations": {"drive": 0}}, "durations.drive", "greater than 0"),
-    ({"methods": {"gsl": {"alpha": -6}}}, "methods.gsl.alpha", "greater than or equal to 0.001"),
-    ({"methods": {"magic": {}}}, "methods.magic", "unknown key"),
-])
+@pytest.mark.parametrize(
+    "overrides, field, words",
+    [
+        ({"colour": "red"}, "colour", "unknown key"),
+        ({"wheel": {"mass": -1}}, "wheel.mass", "greater than 0"),
+        ({"wheel": {"mass": "heavy"}}, "wheel.mass", "number"),
+        ({"conditions": {"grid": {"omega": [], "theta_deg": [0]}}}, "conditions.grid.omega", "at least 1"),
+        ({"conditions": {}}, "conditions", "grid"),
+        ({"target": {"gravity": "pluto"}}, "target.gravity", "pluto"),
+        ({"durations": {"drive": 0}}, "durations.drive", "greater than 0"),
+        ({"methods": {"gsl": {"alpha": -6}}}, "methods.gsl.alpha", "greater than or equal to 0.001"),
+        ({"methods": {"magic": {}}}, "methods.magic", "unknown key"),
+    ],
+)
 def test_schema_errors_name_the_field(write_study, overrides, field, words):
     path = write_study(overrides)
     with pytest.raises(ConfigError) as info:
@@ -91,16 +94,24 @@ def test_fidelity_mapping_changes_named_fields_of_a_preset(write_study):
     study = load_study(write_study({"fidelity": {"preset": "tiny", "freeze_beyond": 0.8, "youngs_modulus": 6e6}}))
     assert study.fidelity.name == "tiny"
     assert study.fidelity.freeze_beyond == 0.8 and study.fidelity.youngs_modulus == 6e6
-    assert load_study(write_study({"fidelity": {"preset": "tiny", "freeze_beyond": None}})).fidelity.freeze_beyond is None
+    assert (
+        load_study(write_study({"fidelity": {"preset": "tiny", "freeze_beyond": None}})).fidelity.freeze_beyond is None
+    )
 
 
-@pytest.mark.parametrize("section, words", [
-    ({"preset": "tiny", "radius": 0.01}, r"fidelity\.radius: not a fidelity field"),
-    ({"preset": "tiny", "youngs_modulus": "soft"}, r"fidelity\.youngs_modulus: expected a number"),
-    ({"preset": "tiny", "stiffness_scales_with_gravity": 1}, r"fidelity\.stiffness_scales_with_gravity: expected true or false"),
-    ({"preset": "tiny", "freeze_beyond": -1}, r"fidelity\.freeze_beyond: must lie in \(0, 100\], got -1"),
-    ({"preset": "ultra"}, r"fidelity\.preset: unknown preset 'ultra'"),
-])
+@pytest.mark.parametrize(
+    "section, words",
+    [
+        ({"preset": "tiny", "radius": 0.01}, r"fidelity\.radius: not a fidelity field"),
+        ({"preset": "tiny", "youngs_modulus": "soft"}, r"fidelity\.youngs_modulus: expected a number"),
+        (
+            {"preset": "tiny", "stiffness_scales_with_gravity": 1},
+            r"fidelity\.stiffness_scales_with_gravity: expected true or false",
+        ),
+        ({"preset": "tiny", "freeze_beyond": -1}, r"fidelity\.freeze_beyond: must lie in \(0, 100\], got -1"),
+        ({"preset": "ultra"}, r"fidelity\.preset: unknown preset 'ultra'"),
+    ],
+)
 def test_fidelity_mapping_errors_name_the_field(write_study, section, words):
     with pytest.raises(ConfigError, match=words):
         load_study(write_study({"fidelity": section}))
@@ -143,8 +154,14 @@ def test_every_shipped_study_file_loads():
 
 
 def test_a_drive_per_omega_sets_each_conditions_drive_and_its_tests(write_study):
-    study = load_study(write_study({"conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0]}},
-                                    "durations": {"sink": 0.2, "drive": {"pi": 0.5, "2 pi": 0.8}}}))
+    study = load_study(
+        write_study(
+            {
+                "conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0]}},
+                "durations": {"sink": 0.2, "drive": {"pi": 0.5, "2 pi": 0.8}},
+            }
+        )
+    )
     drives = {round(c.condition.omega / math.pi): c.target.drive_time for c in study.cases}
     assert drives == {1: 0.5, 2: 0.8}
     for case in study.cases:
@@ -156,15 +173,22 @@ def test_a_single_drive_still_holds_for_every_omega(write_study):
     assert {c.target.drive_time for c in study.cases} == {0.5}
 
 
-@pytest.mark.parametrize("drive, words", [
-    ({"pi": 0.5}, ["no drive time for omega = 2 pi", "durations.drive"]),
-    ({"pi": 0.5, "2 pi": 0.8, "3 pi": 1.0}, ["omega = 3 pi", "in no condition"]),
-    ({"pi": 0.5, "2 pi": -1}, ["durations.drive", "greater than 0"]),
-    ({"fast": 0.5, "2 pi": 0.8}, ["durations.drive", "fast"]),
-])
+@pytest.mark.parametrize(
+    "drive, words",
+    [
+        ({"pi": 0.5}, ["no drive time for omega = 2 pi", "durations.drive"]),
+        ({"pi": 0.5, "2 pi": 0.8, "3 pi": 1.0}, ["omega = 3 pi", "in no condition"]),
+        ({"pi": 0.5, "2 pi": -1}, ["durations.drive", "greater than 0"]),
+        ({"fast": 0.5, "2 pi": 0.8}, ["durations.drive", "fast"]),
+    ],
+)
 def test_a_drive_per_omega_that_misses_or_adds_an_omega_is_refused(write_study, drive, words):
-    path = write_study({"conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0]}},
-                        "durations": {"sink": 0.2, "drive": drive}})
+    path = write_study(
+        {
+            "conditions": {"grid": {"omega": ["pi", "2 pi"], "theta_deg": [0]}},
+            "durations": {"sink": 0.2, "drive": drive},
+        }
+    )
     with pytest.raises(ConfigError) as info:
         load_study(path)
     for word in words:

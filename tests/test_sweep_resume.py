@@ -4,8 +4,8 @@ The solver is replaced here by a stand-in that writes a series: these tests
 check the hash-and-marker logic, not physics (tests/test_end_to_end.py runs
 the real binary).
 """
+
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -13,23 +13,23 @@ import textwrap
 import time
 
 import pandas as pd
-import pytest
-
-from gslrun.materials import dump_material, load_material
-from gslrun.workspace import code_only
 
 from gslrun import sweep
 from gslrun.errors import SolverError
+from gslrun.materials import dump_material, load_material
 from gslrun.study import load_study
+from gslrun.workspace import code_only
 
 
 def fake_execute(calls):
     def execute(study, state, profile, write_vtk=False):
         calls.append(state.label)
         state.folder.mkdir(parents=True, exist_ok=True)
-        pd.DataFrame({"t": [0.0, 1.0], "s": [0.1, 0.2], "h": [0.01, 0.01],
-                      "P": [1.0, 1.0], "V": [0.1, 0.1]}).to_csv(state.folder / "series.csv", index=False)
+        pd.DataFrame({"t": [0.0, 1.0], "s": [0.1, 0.2], "h": [0.01, 0.01], "P": [1.0, 1.0], "V": [0.1, 0.1]}).to_csv(
+            state.folder / "series.csv", index=False
+        )
         return {"solver_wall_s": 0.0}
+
     return execute
 
 
@@ -181,8 +181,7 @@ def test_the_latest_marker_of_a_case_is_the_one_that_counts(tmp_path):
     assert not (store.folder("k") / "interrupted.json").exists()
 
 
-def test_the_first_run_of_each_bed_goes_first_so_no_job_waits_on_another_s_settle(write_study, tmp_path,
-                                                                                 monkeypatch):
+def test_the_first_run_of_each_bed_goes_first_so_no_job_waits_on_another_s_settle(write_study, tmp_path, monkeypatch):
     """Two seeds x two slopes x (target, test): four beds. With one job the
     order is the start order, and the first four runs need four beds."""
     calls = []

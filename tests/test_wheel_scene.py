@@ -4,22 +4,22 @@ One bed is settled for the whole module (session-scoped cache in a tmp
 folder); every case after the first reuses it.  Earth gravity keeps the
 runs short (a few seconds each).
 """
+
 import json
 import math
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import EARTH_OMEGA
 
 from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverBlowUp
-from gslrun.presets import get_fidelity
 from gslrun.geometry import WheelGeometry
 from gslrun.materials import load_material
+from gslrun.presets import get_fidelity
 from gslrun.series import SERIES_COLUMNS
 from gslrun.wheel_run import WheelRunSpec, run_wheel
-
-from conftest import EARTH_OMEGA
 
 pytestmark = pytest.mark.solver
 
@@ -32,9 +32,17 @@ PROFILE = LaunchProfile(ranks=1, timeout_s=300)
 
 def _spec(theta, **kw):
     fid = get_fidelity("tiny")
-    args = dict(gravity=G, theta_deg=theta, omega=OMEGA, wheel=WheelGeometry(),
-                material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
-                fidelity=fid, sink_time=SINK, drive_time=DRIVE, output_interval=fid.output_interval)
+    args = dict(
+        gravity=G,
+        theta_deg=theta,
+        omega=OMEGA,
+        wheel=WheelGeometry(),
+        material=load_material(ROOT / "tests" / "data" / "fjs1-untuned.yaml"),
+        fidelity=fid,
+        sink_time=SINK,
+        drive_time=DRIVE,
+        output_interval=fid.output_interval,
+    )
     return WheelRunSpec(**{**args, **kw})
 
 
@@ -125,6 +133,7 @@ def test_vtk_output_only_when_asked(tmp_path, bed_cache, cases):
     assert not (plain / "post").exists()
     spec = _spec(0)
     import dataclasses
+
     same_bed = cases(0).metadata["bed"]["dims"]["length"]
     spec = dataclasses.replace(spec, write_vtk=True, drive_time=0.1, bed_length=same_bed)
     res = run_wheel(spec, tmp_path / "vtk", bed_cache, PROFILE)
@@ -138,8 +147,7 @@ def test_two_mpi_ranks_agree_with_one_within_noise(tmp_path, bed_cache, cases):
 
     one = cases(0)
     # a shorter drive on the same bed keeps this quick; compare the same window
-    spec = dataclasses.replace(_spec(0), drive_time=0.3,
-                               bed_length=one.metadata["bed"]["dims"]["length"])
+    spec = dataclasses.replace(_spec(0), drive_time=0.3, bed_length=one.metadata["bed"]["dims"]["length"])
     two = run_wheel(spec, tmp_path / "np2", bed_cache, LaunchProfile(ranks=2, timeout_s=300))
     assert two.metadata["ranks"] == 2 and two.metadata["bed"]["reused"]
 
@@ -224,8 +232,9 @@ def test_frozen_far_field_follows_the_wheel_and_keeps_the_weight_balance(tmp_pat
     # the scene; slabs come back ahead, soil behind is deleted, none is lost
     assert window["parked"]
     assert window["mean_active_fraction"] < window["mean_resident_fraction"] < 1.0
-    residents = [int(line.split("resident=")[1].split()[0]) for line in log.splitlines()
-                 if line.startswith("GSLRUN_WINDOW")]
+    residents = [
+        int(line.split("resident=")[1].split()[0]) for line in log.splitlines() if line.startswith("GSLRUN_WINDOW")
+    ]
     assert max(residents) < meta["particle_count"]
     assert "atoms added" in log, "the wheel must have reached a parked slab"
     assert any(b < a for a, b in zip(residents, residents[1:])), "soil behind the wheel must be deleted"
@@ -243,13 +252,17 @@ def test_a_frozen_far_field_on_two_ranks_is_cut_across_the_width_and_both_ranks_
 
     flat = cases(0)
     fid = dataclasses.replace(get_fidelity("tiny"), freeze_beyond=0.3)
-    spec = dataclasses.replace(_spec(0), fidelity=fid, drive_time=0.3,
-                               bed_length=flat.metadata["bed"]["dims"]["length"])
+    spec = dataclasses.replace(
+        _spec(0), fidelity=fid, drive_time=0.3, bed_length=flat.metadata["bed"]["dims"]["length"]
+    )
     res = run_wheel(spec, tmp_path / "frozen-np2", bed_cache, LaunchProfile(ranks=2, timeout_s=300))
     log = (res.case_dir / "log.liggghts").read_text()
     assert "1 by 2 by 1 MPI processor grid" in log
-    shares = [(float(line.split()[1]), float(line.split()[5])) for line in log.splitlines()
-              if line.startswith("Nlocal:") and " ave " in line]  # "Nlocal: AVE ave MAX max MIN min"
+    shares = [
+        (float(line.split()[1]), float(line.split()[5]))
+        for line in log.splitlines()
+        if line.startswith("Nlocal:") and " ave " in line
+    ]  # "Nlocal: AVE ave MAX max MIN min"
     chunks = [(ave, low) for ave, low in shares if ave > 0]
     assert len(chunks) >= 3
     assert min(low / ave for ave, low in chunks) > 0.8, chunks

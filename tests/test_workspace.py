@@ -1,4 +1,5 @@
 """Hashing and atomic writes."""
+
 import os
 
 import pytest

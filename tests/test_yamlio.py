@@ -1,4 +1,5 @@
 """Numbers in study and material files read as a scientist writes them."""
+
 import yaml
 
 from gslrun.yamlio import load_yaml, parse_scalar

@@ -54,8 +54,9 @@ BULK_DECK_VERSION = 2
 
 def mould_geometry(settings: CalibrationSettings) -> MouldGeometry:
     d = settings.diameter
-    return MouldGeometry(radius=0.5 * settings.sizes.mould_diameter * d,
-                         height=settings.sizes.mould_height * d, n_sides=MOULD_SIDES)
+    return MouldGeometry(
+        radius=0.5 * settings.sizes.mould_diameter * d, height=settings.sizes.mould_height * d, n_sides=MOULD_SIDES
+    )
 
 
 def context(material: Material, settings: CalibrationSettings, folder: Path) -> dict[str, Any]:
@@ -86,8 +87,7 @@ def context(material: Material, settings: CalibrationSettings, folder: Path) -> 
     pour_top = g.height + heap + layer_height + 3 * d
     return {
         **settings.deck_context(material, settle_max_chunks=80),
-        "domain": (-g.radius - spill, g.radius + spill, -g.radius - spill, g.radius + spill,
-                   -d, pour_top + 2 * d),
+        "domain": (-g.radius - spill, g.radius + spill, -g.radius - spill, g.radius + spill, -d, pour_top + 2 * d),
         "mesh_mould": "calib_mould.stl",
         "mould_radius": g.radius,
         "rim_height": g.height,
@@ -167,16 +167,24 @@ def wall_deficit(stdout: str, full_height: float, cell_area: float, mould_volume
     return sum(max(0.0, full_height - t) for t in tops) * cell_area / mould_volume
 
 
-def read_result(stdout: str, mould_volume: float, grain_density: float, layer_height: float,
-                full_height: float | None = None, cell_area: float | None = None) -> BulkDensityResult:
+def read_result(
+    stdout: str,
+    mould_volume: float,
+    grain_density: float,
+    layer_height: float,
+    full_height: float | None = None,
+    cell_area: float | None = None,
+) -> BulkDensityResult:
     deficit = 0.0
     if _NOT_FULL.search(stdout):
         if full_height is not None and cell_area is not None:
             deficit = wall_deficit(stdout, full_height, cell_area, mould_volume)
         if full_height is None or cell_area is None or deficit > MAX_WALL_DEFICIT:
             bound = f" (up to {100 * deficit:.2g} % of its volume)" if deficit else ""
-            raise ParseError("bulk density: the mould was not full at its wall after the last pour "
-                             f"layer{bound}, so its mass would read low; nothing is reported")
+            raise ParseError(
+                "bulk density: the mould was not full at its wall after the last pour "
+                f"layer{bound}, so its mass would read low; nothing is reported"
+            )
     m = _RESULT.search(stdout)
     p = _POURED.search(stdout)
     if m is None or p is None:

@@ -20,19 +20,29 @@ from typing import Optional
 
 import typer
 
+from .. import shipped
 from ..engine import LaunchProfile
 from ..errors import ConfigError
 from ..fidelity import Fidelity
-from ..presets import PRESETS, get_fidelity
 from ..materials import dump_material, load_material
-from .. import shipped
 from ..options import fidelity_with_settings, positive_seconds
+from ..presets import PRESETS, get_fidelity
 from ..study_checks import check_output_dir
 from ..workspace import stable_hash
 from . import report
 from .runner import Evaluation, Slots, evaluate, lock
-from .search import (DEFAULT_BUDGET, DEFAULT_METHOD, DEFAULT_PACKINGS, MAX_PACKINGS, METHODS, Point,
-                     fmt_params, search as run_search, tuned_material, tuned_provenance)
+from .search import (
+    DEFAULT_BUDGET,
+    DEFAULT_METHOD,
+    DEFAULT_PACKINGS,
+    MAX_PACKINGS,
+    METHODS,
+    Point,
+    fmt_params,
+    tuned_material,
+    tuned_provenance,
+)
+from .search import search as run_search
 from .settings import parse_stresses, settings_for
 
 log = logging.getLogger(__name__)
@@ -45,7 +55,7 @@ def _command_line() -> str:
     """`gslrun calibrate ...` as typed (for the report and the tuned file's record)."""
     args = sys.argv[1:]
     if "calibrate" in args:
-        args = args[args.index("calibrate") + 1:]
+        args = args[args.index("calibrate") + 1 :]
     return " ".join(["gslrun calibrate", *(shlex.quote(a) for a in args)])
 
 
@@ -59,8 +69,10 @@ def preset_grain(preset: str, grain_diameter: float | None) -> Fidelity:
     if grain_diameter is None:
         return fid
     if not (math.isfinite(grain_diameter) and 0.0 < grain_diameter <= MAX_GRAIN_DIAMETER):
-        raise ConfigError(f"--grain-diameter {grain_diameter:g}: a diameter in metres in (0, {MAX_GRAIN_DIAMETER:g}], "
-                          "e.g. 0.007 for 7 mm")
+        raise ConfigError(
+            f"--grain-diameter {grain_diameter:g}: a diameter in metres in (0, {MAX_GRAIN_DIAMETER:g}], "
+            "e.g. 0.007 for 7 mm"
+        )
     return fid.with_changes(particle_radius=grain_diameter / 2.0)
 
 
@@ -75,61 +87,102 @@ def default_folder(material: Path, settings, grain_diameter: float | None, assig
 
 def calibrate_command(
     material: Optional[Path] = typer.Option(
-        None, "--material", "-m", exists=True, dir_okay=False, readable=True,
+        None,
+        "--material",
+        "-m",
+        exists=True,
+        dir_okay=False,
+        readable=True,
         help="Material file (YAML) whose contact parameters are tested; its `targets:` are the lab "
-             "values to match and its `search_bounds:` bound --search. Never modified. "
-             "Default: the shipped FJS-1 (studies/materials/fjs1.yaml)."),
+        "values to match and its `search_bounds:` bound --search. Never modified. "
+        "Default: the shipped FJS-1 (studies/materials/fjs1.yaml).",
+    ),
     fidelity: str = typer.Option(
-        "standard", "--fidelity", "-f",
+        "standard",
+        "--fidelity",
+        "-f",
         help=f"Fidelity preset of the wheel runs ({', '.join(PRESETS)}): the tests use its "
-             "grain size and Young's modulus, since cohesion and rolling resistance do not scale "
-             "exactly with grain size."),
+        "grain size and Young's modulus, since cohesion and rolling resistance do not scale "
+        "exactly with grain size.",
+    ),
     grain_diameter: Optional[float] = typer.Option(
-        None, "--grain-diameter", metavar="<metres>",
+        None,
+        "--grain-diameter",
+        metavar="<metres>",
         help="Mean grain DIAMETER [m] instead of the preset's, the preset's other values (Young's "
-             "modulus, time step) kept: e.g. 0.007 for a 7 mm grain of the convergence studies "
-             "(studies/convergence/). Default: the preset's grain."),
+        "modulus, time step) kept: e.g. 0.007 for a 7 mm grain of the convergence studies "
+        "(studies/convergence/). Default: the preset's grain.",
+    ),
     search: bool = typer.Option(
-        False, "--search",
+        False,
+        "--search",
         help="Tune sliding friction, rolling friction and cohesion energy density to the targets "
-             f"(sequential linear response surfaces, at most {DEFAULT_BUDGET} evaluations by default, "
-             "stopping once within tolerance) and write "
-             "a NEW material file with a record of how it was obtained."),
+        f"(sequential linear response surfaces, at most {DEFAULT_BUDGET} evaluations by default, "
+        "stopping once within tolerance) and write "
+        "a NEW material file with a record of how it was obtained.",
+    ),
     jobs: int = typer.Option(
-        _default_jobs(), "--jobs", "-j", min=1,
-        help="LIGGGHTS runs at once (the tests of one evaluation, and the first design of a search, "
-             "run in parallel)."),
+        _default_jobs(),
+        "--jobs",
+        "-j",
+        min=1,
+        help="LIGGGHTS runs at once (the tests of one evaluation, and the first design of a search, run in parallel).",
+    ),
     out: Optional[Path] = typer.Option(
-        None, "--out", "-o", file_okay=False,
+        None,
+        "--out",
+        "-o",
+        file_okay=False,
         help="Output folder: report.md/json, figures, the case folders (cases/) and any tuned "
-             "material. Default: runs/calibration/<material>-<fidelity>. A rerun reuses finished "
-             "cases."),
+        "material. Default: runs/calibration/<material>-<fidelity>. A rerun reuses finished "
+        "cases.",
+    ),
     stresses: str = typer.Option(
-        "2,5,10", "--stresses",
-        help="Normal stresses of the direct shear tests, in kPa, comma-separated (at least three)."),
+        "2,5,10",
+        "--stresses",
+        help="Normal stresses of the direct shear tests, in kPa, comma-separated (at least three).",
+    ),
     budget: int = typer.Option(
-        DEFAULT_BUDGET, "--budget", min=5,
-        help="Most evaluations --search may spend (one evaluation = bulk density + every shear test)."),
+        DEFAULT_BUDGET,
+        "--budget",
+        min=5,
+        help="Most evaluations --search may spend (one evaluation = bulk density + every shear test).",
+    ),
     packings: Optional[int] = typer.Option(
-        None, "--packings", min=1, max=MAX_PACKINGS,
+        None,
+        "--packings",
+        min=1,
+        max=MAX_PACKINGS,
         help=f"Independent packings per evaluation (insertion seeds seed_offset 0..N-1), reported as "
-             f"their mean with each packing and the spread. Default: {PLAIN_PACKINGS} for a plain "
-             f"calibration, {DEFAULT_PACKINGS} per --search evaluation."),
+        f"their mean with each packing and the spread. Default: {PLAIN_PACKINGS} for a plain "
+        f"calibration, {DEFAULT_PACKINGS} per --search evaluation.",
+    ),
     method: str = typer.Option(
-        DEFAULT_METHOD, "--method",
-        help="Search method: " + ", ".join(METHODS) + " (see docs/calibration-search.md)."),
+        DEFAULT_METHOD, "--method", help="Search method: " + ", ".join(METHODS) + " (see docs/calibration-search.md)."
+    ),
     stop_at_tolerance: bool = typer.Option(
-        True, "--stop-at-tolerance/--spend-budget",
+        True,
+        "--stop-at-tolerance/--spend-budget",
         help="Stop --search at the first evaluation within tolerance on all three quantities "
-             "(bulk density 3 %, phi 1.5 deg, c 15 % or 0.5 kPa), or spend the whole budget."),
-    ranks: int = typer.Option(1, "--ranks", min=1, help="MPI ranks per LIGGGHTS run: 1 (cases run side by side "
-                              "with --jobs; more ranks are refused, see docs/calibration.md)."),
+        "(bulk density 3 %, phi 1.5 deg, c 15 % or 0.5 kPa), or spend the whole budget.",
+    ),
+    ranks: int = typer.Option(
+        1,
+        "--ranks",
+        min=1,
+        help="MPI ranks per LIGGGHTS run: 1 (cases run side by side "
+        "with --jobs; more ranks are refused, see docs/calibration.md).",
+    ),
     timeout: float = typer.Option(
-        3600.0, "--timeout", callback=positive_seconds, help="Wall-time limit per LIGGGHTS run [s]."),
+        3600.0, "--timeout", callback=positive_seconds, help="Wall-time limit per LIGGGHTS run [s]."
+    ),
     assignments: Optional[list[str]] = typer.Option(
-        None, "--set", metavar="FIELD=VALUE",
+        None,
+        "--set",
+        metavar="FIELD=VALUE",
         help="Change a field of the fidelity preset, as a study's fidelity does (repeatable), e.g. "
-             "--set youngs_modulus=2e7 --set rayleigh_fraction=0.15."),
+        "--set youngs_modulus=2e7 --set rayleigh_fraction=0.15.",
+    ),
 ) -> None:
     """Calibrate a DEM soil: loose-pour bulk density and direct shear tests in LIGGGHTS.
 
@@ -147,23 +200,32 @@ def calibrate_command(
     if ranks > 1:
         # the specimens are poured by insert/pack inside the test decks, and insert/pack places
         # no grain across a boundary between ranks: a wheel bed so placed kept a loose band there
-        raise ConfigError(f"--ranks {ranks}: calibration runs each case on 1 rank. LIGGGHTS' insert/pack "
-                          "places no grain across a boundary between ranks, and a bed placed so on 2 ranks "
-                          "kept a loose band there (docs/resolution.md, \"Beds settled on 2 ranks\"); the "
-                          "specimens' would bias the bulk density and the shear. Run cases side by side with --jobs.")
+        raise ConfigError(
+            f"--ranks {ranks}: calibration runs each case on 1 rank. LIGGGHTS' insert/pack "
+            "places no grain across a boundary between ranks, and a bed placed so on 2 ranks "
+            'kept a loose band there (docs/resolution.md, "Beds settled on 2 ranks"); the '
+            "specimens' would bias the bulk density and the shear. Run cases side by side with --jobs."
+        )
     material = Path(material) if material is not None else shipped.material_path()
     mat = load_material(material)
     assignments = list(assignments or [])
-    settings = settings_for(fidelity_with_settings(preset_grain(fidelity, grain_diameter), assignments), parse_stresses(stresses))
+    settings = settings_for(
+        fidelity_with_settings(preset_grain(fidelity, grain_diameter), assignments), parse_stresses(stresses)
+    )
     grain = mat.calibrated_grain(settings.radius, settings.youngs_modulus_at(mat.reference_gravity))
     if grain is not None:
         # this preset's grain has contact values of its own in the file
-        typer.echo(f"{material}: the contact values of its grains entry for d = {2e3 * grain.particle_radius:g} mm, "
-                   f"E = {grain.youngs_modulus:g} Pa (mu {grain.sliding_friction:g}, mu_r {grain.rolling_friction:g}, "
-                   f"k_c {grain.cohesion_energy_density:g} J/m3)")
+        typer.echo(
+            f"{material}: the contact values of its grains entry for d = {2e3 * grain.particle_radius:g} mm, "
+            f"E = {grain.youngs_modulus:g} Pa (mu {grain.sliding_friction:g}, mu_r {grain.rolling_friction:g}, "
+            f"k_c {grain.cohesion_energy_density:g} J/m3)"
+        )
         mat = mat.for_grain(grain.particle_radius, grain.youngs_modulus)
-    out = Path(out) if out is not None else Path("runs/calibration") / default_folder(material, settings, grain_diameter,
-                                                                                          assignments)
+    out = (
+        Path(out)
+        if out is not None
+        else Path("runs/calibration") / default_folder(material, settings, grain_diameter, assignments)
+    )
     check_output_dir(out, "--out")
     profile = LaunchProfile(ranks=ranks, timeout_s=timeout)
     profile.command(Path("deck.in"))  # a missing solver is one message, before any case starts
@@ -179,44 +241,67 @@ def calibrate_command(
         packing_evs: list[Evaluation] | None = None
         if not search:
             packings = packings or PLAIN_PACKINGS
-            typer.echo(f"calibrating {mat.name} at fidelity {settings.fidelity.name}: "
-                       f"{len(settings.normal_stresses)} shear tests + bulk density, {packings} packing(s), "
-                       f"{jobs} LIGGGHTS runs at a time")
+            typer.echo(
+                f"calibrating {mat.name} at fidelity {settings.fidelity.name}: "
+                f"{len(settings.normal_stresses)} shear tests + bulk density, {packings} packing(s), "
+                f"{jobs} LIGGGHTS runs at a time"
+            )
             with ThreadPoolExecutor(max_workers=packings) as pool:
-                packing_evs = list(pool.map(
-                    lambda k: evaluate(mat, dataclasses.replace(settings, seed_offset=k), cases, slots, profile),
-                    range(packings)))
+                packing_evs = list(
+                    pool.map(
+                        lambda k: evaluate(mat, dataclasses.replace(settings, seed_offset=k), cases, slots, profile),
+                        range(packings),
+                    )
+                )
             ev = packing_evs[0]
         else:
             packings = packings or DEFAULT_PACKINGS
-            typer.echo(f"searching {mat.name} at fidelity {settings.fidelity.name}: budget {budget} "
-                       f"evaluations x {packings} packing{'s' if packings > 1 else ''}, method {method}, "
-                       f"{jobs} LIGGGHTS runs at a time")
+            typer.echo(
+                f"searching {mat.name} at fidelity {settings.fidelity.name}: budget {budget} "
+                f"evaluations x {packings} packing{'s' if packings > 1 else ''}, method {method}, "
+                f"{jobs} LIGGGHTS runs at a time"
+            )
 
             def progress(pt: Point) -> None:
                 if pt.failed:
-                    typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} FAILED (left out of the models): "
-                               f"{pt.failed}")
+                    typer.echo(
+                        f"  #{pt.index}: {fmt_params(pt.parameters)} FAILED (left out of the models): {pt.failed}"
+                    )
                     return
                 m = pt.measured
                 spread = ""
                 if len(pt.packings) > 1:
                     sp = pt.spread()
-                    spread = (f" [spread {sp['min_bulk_density']:.0f} kg/m3, {sp['cohesion'] / 1e3:.2f} kPa, "
-                              f"{sp['friction_angle']:.1f} deg]")
-                typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} -> bulk {m['min_bulk_density']:.0f} kg/m3, "
-                           f"c {m['cohesion'] / 1e3:.2f} kPa, phi {m['friction_angle']:.1f} deg{spread}"
-                           + (" within tolerance" if pt.within_tolerance else "")
-                           + ("" if pt.settled else " AGITATED: a packing jittered instead of settling "
-                              "(left out of the models)")
-                           + (" (reused)" if pt.reused else f" ({pt.wall_time_s:.0f} s)"))
+                    spread = (
+                        f" [spread {sp['min_bulk_density']:.0f} kg/m3, {sp['cohesion'] / 1e3:.2f} kPa, "
+                        f"{sp['friction_angle']:.1f} deg]"
+                    )
+                typer.echo(
+                    f"  #{pt.index}: {fmt_params(pt.parameters)} -> bulk {m['min_bulk_density']:.0f} kg/m3, "
+                    f"c {m['cohesion'] / 1e3:.2f} kPa, phi {m['friction_angle']:.1f} deg{spread}"
+                    + (" within tolerance" if pt.within_tolerance else "")
+                    + (
+                        ""
+                        if pt.settled
+                        else " AGITATED: a packing jittered instead of settling (left out of the models)"
+                    )
+                    + (" (reused)" if pt.reused else f" ({pt.wall_time_s:.0f} s)")
+                )
 
-            ev, _all, record = run_search(mat, settings, cases, slots, budget, profile, on_point=progress,
-                                          packings=packings, method=method,
-                                          stop_at_tolerance=stop_at_tolerance)
+            ev, _all, record = run_search(
+                mat,
+                settings,
+                cases,
+                slots,
+                budget,
+                profile,
+                on_point=progress,
+                packings=packings,
+                method=method,
+                stop_at_tolerance=stop_at_tolerance,
+            )
             typer.echo(f"  stopped: {record.stopped_because}; best #{record.best_index}")
-            tuned = tuned_material(mat, ev, settings.youngs_modulus_at(mat.reference_gravity),
-                                   settings.fidelity.name)
+            tuned = tuned_material(mat, ev, settings.youngs_modulus_at(mat.reference_gravity), settings.fidelity.name)
             key = stable_hash(tuned.physics(), length=8)
             tuned_path = out / f"{material.stem}-tuned-{settings.fidelity.name}-{key}.yaml"
             if tuned_path.resolve() == material.resolve():
@@ -229,8 +314,9 @@ def calibrate_command(
             # the best point's packings (same contact parameters, another seed_offset)
             packing_evs = [e for e in _all if e.material == ev.material]
 
-        rep = report.write(ev, out, command, {**extra, "total_wall_time_s": time.perf_counter() - start},
-                           packings=packing_evs)
+        rep = report.write(
+            ev, out, command, {**extra, "total_wall_time_s": time.perf_counter() - start}, packings=packing_evs
+        )
         for row in rep["comparison"]:
             tgt = "-" if row["target"] is None else f"{row['target']:.4g}"
             err = "" if row["relative_error"] is None else f" ({100 * row['relative_error']:+.0f} %)"

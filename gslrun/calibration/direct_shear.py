@@ -32,8 +32,20 @@ FILL_TEMPLATE = "calib_shear_fill.j2"
 SHEAR_TEMPLATE = "calib_direct_shear.j2"
 SPECIMEN_FILE = "specimen.data"
 SERIES_FILE = "shear_series.txt"
-SERIES_COLUMNS = ("step", "disp", "fx_upper", "fx_plate", "fx_lower", "fz_plate",
-                  "fz_upper", "z_plate", "m_upper", "atoms", "core_szz", "core_sxz")
+SERIES_COLUMNS = (
+    "step",
+    "disp",
+    "fx_upper",
+    "fx_plate",
+    "fx_lower",
+    "fz_plate",
+    "fz_upper",
+    "z_plate",
+    "m_upper",
+    "atoms",
+    "core_szz",
+    "core_sxz",
+)
 
 
 def box_geometry(settings: CalibrationSettings) -> ShearBoxGeometry:
@@ -75,8 +87,9 @@ def grain_count(volume: float, packing: float, settings: CalibrationSettings) ->
     return int(round(volume * packing / mean_grain_volume(settings)))
 
 
-def servo_speed(material: Material, settings: CalibrationSettings, normal_stress: float,
-                youngs_modulus: float, dt: float) -> float:
+def servo_speed(
+    material: Material, settings: CalibrationSettings, normal_stress: float, youngs_modulus: float, dt: float
+) -> float:
     """Plate speed limit: a fraction of the Hertz overlap at the target stress per step."""
     nu = material.poisson_ratio
     e_star = youngs_modulus / (2.0 * (1.0 - nu**2))
@@ -106,18 +119,27 @@ def fill_context(material: Material, settings: CalibrationSettings, folder: Path
     rmax = settings.fidelity.max_radius
     s = _base(material, settings)
     x_hi = g.length + g.flange + settings.shear_strain * g.length + d
-    s.update({
-        "domain": (-g.flange - d, x_hi, -g.flange - d, g.width + g.flange + d, -d, g.h_top + d),
-        "fill_region": (rmax * 1.05, g.length - rmax * 1.05, rmax * 1.05, g.width - rmax * 1.05,
-                        rmax * 1.05, _fill_top(settings)),
-        "fill_grains": grain_count(g.area * _specimen_height(settings), settings.packing_fraction, settings),
-        "geometry": asdict(g),
-    })
+    s.update(
+        {
+            "domain": (-g.flange - d, x_hi, -g.flange - d, g.width + g.flange + d, -d, g.h_top + d),
+            "fill_region": (
+                rmax * 1.05,
+                g.length - rmax * 1.05,
+                rmax * 1.05,
+                g.width - rmax * 1.05,
+                rmax * 1.05,
+                _fill_top(settings),
+            ),
+            "fill_grains": grain_count(g.area * _specimen_height(settings), settings.packing_fraction, settings),
+            "geometry": asdict(g),
+        }
+    )
     return s
 
 
-def shear_context(material: Material, settings: CalibrationSettings, folder: Path,
-                  normal_stress: float) -> dict[str, Any]:
+def shear_context(
+    material: Material, settings: CalibrationSettings, folder: Path, normal_stress: float
+) -> dict[str, Any]:
     """Numbers for one shear deck at ``normal_stress`` [Pa]; writes the meshes into ``folder``."""
     g = box_geometry(settings)
     write_shear_box(folder, g, plate_z=0.0)
@@ -125,28 +147,31 @@ def shear_context(material: Material, settings: CalibrationSettings, folder: Pat
     dt = s["timestep"]
     force = normal_stress * g.area
     displacement = settings.shear_strain * g.length
-    s.update({
-        "normal_stress": normal_stress,
-        "plate_force": force,
-        "plate_com": (0.5 * g.length, 0.5 * g.width),
-        "plate_clearance": settings.fidelity.max_radius + 0.1 * settings.radius,
-        "servo_vel_max": servo_speed(material, settings, normal_stress, settings.youngs_modulus, dt),
-        "servo_kp": settings.servo_kp,
-        "h_split": g.h_split + 0.5 * g.split_gap,
-        # whole chunks: the chunk-averaged plate force is current only at their ends
-        "consolidate_steps": s["settle_chunk_steps"] * max(
-            1, int(math.ceil(settings.consolidate_time / dt / s["settle_chunk_steps"]))),
-        "consolidated_ke_per_grain": settings.settle_threshold(
-            material.grain_density, settings.consolidated_ke_per_grain),
-        "force_tolerance": settings.consolidated_force_tolerance,
-        "shear_velocity": settings.shear_velocity,
-        "shear_steps": int(math.ceil(displacement / settings.shear_velocity / dt)),
-        "output_steps": max(1, int(round(settings.output_every / dt))),
-        "series_file": SERIES_FILE,
-        "series_columns": list(SERIES_COLUMNS),  # the deck prints what read_series reads
-        "core": core_region(settings),
-        "geometry": asdict(g),
-    })
+    s.update(
+        {
+            "normal_stress": normal_stress,
+            "plate_force": force,
+            "plate_com": (0.5 * g.length, 0.5 * g.width),
+            "plate_clearance": settings.fidelity.max_radius + 0.1 * settings.radius,
+            "servo_vel_max": servo_speed(material, settings, normal_stress, settings.youngs_modulus, dt),
+            "servo_kp": settings.servo_kp,
+            "h_split": g.h_split + 0.5 * g.split_gap,
+            # whole chunks: the chunk-averaged plate force is current only at their ends
+            "consolidate_steps": s["settle_chunk_steps"]
+            * max(1, int(math.ceil(settings.consolidate_time / dt / s["settle_chunk_steps"]))),
+            "consolidated_ke_per_grain": settings.settle_threshold(
+                material.grain_density, settings.consolidated_ke_per_grain
+            ),
+            "force_tolerance": settings.consolidated_force_tolerance,
+            "shear_velocity": settings.shear_velocity,
+            "shear_steps": int(math.ceil(displacement / settings.shear_velocity / dt)),
+            "output_steps": max(1, int(round(settings.output_every / dt))),
+            "series_file": SERIES_FILE,
+            "series_columns": list(SERIES_COLUMNS),  # the deck prints what read_series reads
+            "core": core_region(settings),
+            "geometry": asdict(g),
+        }
+    )
     return s
 
 
@@ -168,6 +193,7 @@ def core_volume(settings: CalibrationSettings) -> float:
 
 
 # ---- reading -----------------------------------------------------------------
+
 
 def read_series(text: str) -> np.ndarray:
     """The shear series as a structured array (a truncated last line is dropped)."""
@@ -212,8 +238,7 @@ class ShearResult:
         return asdict(self)
 
 
-def curves(series: np.ndarray, area: float, gravity: float,
-           core_volume: float | None = None) -> dict[str, np.ndarray]:
+def curves(series: np.ndarray, area: float, gravity: float, core_volume: float | None = None) -> dict[str, np.ndarray]:
     """Displacement, shear stress, plane and plate normal stress. First row dropped
     (mesh forces are doubled on the first output of a run).
 
@@ -241,9 +266,15 @@ def smooth(y: np.ndarray, window: int) -> np.ndarray:
     return num / den
 
 
-def analyse(series: np.ndarray, area: float, gravity: float, normal_stress: float,
-            box_length: float, residual_window: float = 0.25,
-            core_volume: float | None = None) -> ShearResult:
+def analyse(
+    series: np.ndarray,
+    area: float,
+    gravity: float,
+    normal_stress: float,
+    box_length: float,
+    residual_window: float = 0.25,
+    core_volume: float | None = None,
+) -> ShearResult:
     """Peak and residual of one test.
 
     The curve is smoothed over 1 % of the box length (grain-scale stick-slip
@@ -267,13 +298,18 @@ def analyse(series: np.ndarray, area: float, gravity: float, normal_stress: floa
         core_tau_s = smooth(c["core_tau"], window)
         core_sig_s = smooth(c["core_sigma"], window)
         j = int(np.argmax(core_tau_s))
-        core = dict(core_sigma_peak=float(core_sig_s[j]), core_tau_peak=float(core_tau_s[j]),
-                    core_disp_peak=float(disp[j]),
-                    core_sigma_residual=float(np.mean(c["core_sigma"][tail])),
-                    core_tau_residual=float(np.mean(c["core_tau"][tail])))
+        core = dict(
+            core_sigma_peak=float(core_sig_s[j]),
+            core_tau_peak=float(core_tau_s[j]),
+            core_disp_peak=float(disp[j]),
+            core_sigma_residual=float(np.mean(c["core_sigma"][tail])),
+            core_tau_residual=float(np.mean(c["core_tau"][tail])),
+        )
     else:
-        core = dict.fromkeys(("core_sigma_peak", "core_tau_peak", "core_disp_peak",
-                              "core_sigma_residual", "core_tau_residual"), float("nan"))
+        core = dict.fromkeys(
+            ("core_sigma_peak", "core_tau_peak", "core_disp_peak", "core_sigma_residual", "core_tau_residual"),
+            float("nan"),
+        )
     return ShearResult(
         normal_stress_nominal=normal_stress,
         plate_stress_mean=float(np.mean(c["plate"])),

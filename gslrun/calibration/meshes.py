@@ -17,9 +17,9 @@ plane pass under the fixed half's wall instead of being ploughed by its edge.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
 
 from ..stl import stl_text
 

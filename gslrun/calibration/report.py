@@ -15,8 +15,7 @@ import numpy as np
 
 from ..workspace import atomic_write_json, atomic_write_text
 from . import direct_shear
-from .bulk_density import (RANDOM_CLOSE_PACKING, RANDOM_LOOSE_PACKING,
-                           RANDOM_LOOSE_PACKING_FRICTIONAL, mould_geometry)
+from .bulk_density import RANDOM_CLOSE_PACKING, RANDOM_LOOSE_PACKING, RANDOM_LOOSE_PACKING_FRICTIONAL, mould_geometry
 from .runner import Evaluation
 
 QUANTITIES = (
@@ -36,17 +35,31 @@ def comparison(ev: Evaluation, packings: list[Evaluation] | None = None) -> list
         t = ev.material.targets.get(key)
         values = [e.measured()[key] * k for e in evs]
         m = float(np.mean(values)) / k
-        row: dict[str, Any] = {"quantity": key, "label": label, "unit": unit,
-                               "measured": m * k, "target": None, "error": None,
-                               "relative_error": None, "source": None, "assumed": None,
-                               "state": None, "packings": values,
-                               "spread": float(max(values) - min(values)),
-                               "std": float(np.std(values, ddof=1)) if len(values) > 1 else None}
+        row: dict[str, Any] = {
+            "quantity": key,
+            "label": label,
+            "unit": unit,
+            "measured": m * k,
+            "target": None,
+            "error": None,
+            "relative_error": None,
+            "source": None,
+            "assumed": None,
+            "state": None,
+            "packings": values,
+            "spread": float(max(values) - min(values)),
+            "std": float(np.std(values, ddof=1)) if len(values) > 1 else None,
+        }
         if t is not None:
             tv = t.value * k
-            row.update(target=tv, error=m * k - tv,
-                       relative_error=(m * k - tv) / tv if tv else None,
-                       source=t.source, assumed=t.assumed, state=t.state)
+            row.update(
+                target=tv,
+                error=m * k - tv,
+                relative_error=(m * k - tv) / tv if tv else None,
+                source=t.source,
+                assumed=t.assumed,
+                state=t.state,
+            )
         rows.append(row)
     return rows
 
@@ -75,8 +88,9 @@ def figures(ev: Evaluation, out: Path) -> dict[str, str]:
         r = sh["shear"]
         if c is None:
             continue
-        line, = ax.plot(c["disp"] * 1e3, c["tau"] / 1e3, lw=0.8,
-                        label=f"sigma_n = {r['normal_stress_nominal'] / 1e3:.3g} kPa")
+        (line,) = ax.plot(
+            c["disp"] * 1e3, c["tau"] / 1e3, lw=0.8, label=f"sigma_n = {r['normal_stress_nominal'] / 1e3:.3g} kPa"
+        )
         ax.plot([r["disp_peak"] * 1e3], [r["tau_peak"] / 1e3], "o", color=line.get_color())
         drawn += 1
     ax.set_xlabel("shear displacement [mm]")
@@ -100,11 +114,21 @@ def figures(ev: Evaluation, out: Path) -> dict[str, str]:
     xs = np.linspace(0.0, smax, 50)
     pf, rf = ev.peak_fit, ev.residual_fit
     ax.plot(sp / 1e3, tp / 1e3, "o", color="C0", label="peaks")
-    ax.plot(xs / 1e3, pf.tau(xs) / 1e3, "-", color="C0",
-            label=f"peak: c = {pf.cohesion / 1e3:.2f} kPa, phi = {pf.friction_angle:.1f} deg")
+    ax.plot(
+        xs / 1e3,
+        pf.tau(xs) / 1e3,
+        "-",
+        color="C0",
+        label=f"peak: c = {pf.cohesion / 1e3:.2f} kPa, phi = {pf.friction_angle:.1f} deg",
+    )
     ax.plot(sr / 1e3, tr / 1e3, "s", color="C1", mfc="none", label="residuals")
-    ax.plot(xs / 1e3, rf.tau(xs) / 1e3, "--", color="C1",
-            label=f"residual: c = {rf.cohesion / 1e3:.2f} kPa, phi = {rf.friction_angle:.1f} deg")
+    ax.plot(
+        xs / 1e3,
+        rf.tau(xs) / 1e3,
+        "--",
+        color="C1",
+        label=f"residual: c = {rf.cohesion / 1e3:.2f} kPa, phi = {rf.friction_angle:.1f} deg",
+    )
     t = ev.material.targets
     if "cohesion" in t and "friction_angle" in t:
         tt = t["cohesion"].value + xs * math.tan(math.radians(t["friction_angle"].value))
@@ -147,8 +171,11 @@ def reachable_figure(search: dict[str, Any], out: Path) -> str | None:
     if "cohesion" in tg and "friction_angle" in tg:
         tc, tp = tg["cohesion"] / 1e3, tg["friction_angle"]
         dc, dp = tol.get("cohesion", 0.0) / 1e3, tol.get("friction_angle", 0.0)
-        ax.add_patch(matplotlib.patches.Rectangle((tc - dc, tp - dp), 2 * dc, 2 * dp, fill=False,
-                                                  ls="--", color="r", label="target within tolerance"))
+        ax.add_patch(
+            matplotlib.patches.Rectangle(
+                (tc - dc, tp - dp), 2 * dc, 2 * dp, fill=False, ls="--", color="r", label="target within tolerance"
+            )
+        )
         ax.plot([tc], [tp], "r+", ms=10)
         ax.legend(fontsize=7, loc="lower right")
     ax.set_xlabel("cohesion c [kPa]")
@@ -174,8 +201,9 @@ def _f(v: Any, nd: int = 3) -> str:
     return str(v)
 
 
-def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
-          packings: list[Evaluation] | None = None) -> dict[str, Any]:
+def build(
+    ev: Evaluation, command: str, extra: dict[str, Any] | None = None, packings: list[Evaluation] | None = None
+) -> dict[str, Any]:
     s = ev.settings
     g = direct_shear.box_geometry(s)
     mg = mould_geometry(s)
@@ -186,10 +214,13 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
         "material": ev.material.name,
         "command": command,
         "fidelity": s.fidelity.name,
-        "grain": {"mean_radius_m": s.radius, "radii_m": list(s.fidelity.radii),
-                  "volume_shares": list(s.fidelity.radius_weights),
-                  "youngs_modulus_pa": s.youngs_modulus,
-                  "timestep_s": ev.bulk.get("timestep")},
+        "grain": {
+            "mean_radius_m": s.radius,
+            "radii_m": list(s.fidelity.radii),
+            "volume_shares": list(s.fidelity.radius_weights),
+            "youngs_modulus_pa": s.youngs_modulus,
+            "timestep_s": ev.bulk.get("timestep"),
+        },
         "parameters": ev.to_dict()["parameters"],
         "cohesion_after_pour": ev.material.cohesion_after_pour,
         # the k_c the decks ran with: the file's, carried to this preset's E and the lab's g
@@ -198,9 +229,11 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
         "packings": len(evs),
         "agitated": {k: v for e in evs for k, v in e.agitated.items()},
         "bulk_density": bulk,
-        "packing_bounds": {"random_loose": RANDOM_LOOSE_PACKING,
-                           "random_loose_frictional": RANDOM_LOOSE_PACKING_FRICTIONAL,
-                           "random_close": RANDOM_CLOSE_PACKING},
+        "packing_bounds": {
+            "random_loose": RANDOM_LOOSE_PACKING,
+            "random_loose_frictional": RANDOM_LOOSE_PACKING_FRICTIONAL,
+            "random_close": RANDOM_CLOSE_PACKING,
+        },
         "shears": [sh["shear"] for sh in ev.shears],
         "peak_fit": ev.peak_fit.to_dict(),
         "residual_fit": ev.residual_fit.to_dict(),
@@ -208,21 +241,27 @@ def build(ev: Evaluation, command: str, extra: dict[str, Any] | None = None,
         "sizes": {
             "box_m": [g.length, g.width, 2 * g.h_split],
             "box_in_diameters": [g.length / d, g.width / d, 2 * g.h_split / d],
-            "box_in_max_diameters": [g.length / (2 * s.fidelity.max_radius),
-                                     g.width / (2 * s.fidelity.max_radius),
-                                     2 * g.h_split / (2 * s.fidelity.max_radius)],
+            "box_in_max_diameters": [
+                g.length / (2 * s.fidelity.max_radius),
+                g.width / (2 * s.fidelity.max_radius),
+                2 * g.h_split / (2 * s.fidelity.max_radius),
+            ],
             "mould_m": [2 * mg.radius, mg.height],
             "mould_in_diameters": [2 * mg.radius / d, mg.height / d],
         },
-        "rates": {"shear_velocity_m_s": s.shear_velocity, "final_displacement_m": s.shear_strain * g.length,
-                  "normal_stresses_pa": list(s.normal_stresses)},
+        "rates": {
+            "shear_velocity_m_s": s.shear_velocity,
+            "final_displacement_m": s.shear_strain * g.length,
+            "normal_stresses_pa": list(s.normal_stresses),
+        },
         # not packing 0's alone: a run that added packings to reused ones would call itself free
         "wall_time_s": max(e.wall_time_s for e in evs),  # packings run side by side
         "cpu_time_s": sum(e.cpu_time_s for e in evs),
         "case_time_s": sum(e.case_time_s for e in evs),
         "solver_cpu_s": [e.solver_cpu_s for e in evs],
-        "case_wall_s": [{"bulk": e.bulk.get("wall_time_s"), "shears": [s.get("wall_time_s") for s in e.shears]}
-                        for e in evs],
+        "case_wall_s": [
+            {"bulk": e.bulk.get("wall_time_s"), "shears": [s.get("wall_time_s") for s in e.shears]} for e in evs
+        ],
         "runs": sum(2 + len(e.shears) for e in evs),  # bulk, fill and the shears
         "reused": all(e.reused for e in evs),
         **(extra or {}),
@@ -234,110 +273,163 @@ def _acting_cohesion(rep: dict[str, Any]) -> list[str]:
     acting, given = rep.get("cohesion_energy_density_acting"), rep["parameters"].get("cohesion_energy_density")
     if acting is None or given is None or math.isclose(acting, given, rel_tol=1e-9):
         return []
-    return [f"The decks ran with k_c = {_f(acting, 4)} J/m3: the file's value carried by the contact law to "
-            f"this preset's E and the lab's gravity (x {acting / given:.4g}; docs/calibration.md).", ""]
+    return [
+        f"The decks ran with k_c = {_f(acting, 4)} J/m3: the file's value carried by the contact law to "
+        f"this preset's E and the lab's gravity (x {acting / given:.4g}; docs/calibration.md).",
+        "",
+    ]
 
 
 def markdown(rep: dict[str, Any]) -> str:
-    lines = [f"# Calibration report: {rep['material']}", "",
-             f"Command: `{rep['command']}`", "",
-             f"Fidelity `{rep['fidelity']}`: mean grain radius {rep['grain']['mean_radius_m'] * 1e3:.3g} mm "
-             f"(radii {', '.join(f'{r * 1e3:.3g}' for r in rep['grain']['radii_m'])} mm, volume shares "
-             f"{':'.join(f'{w:g}' for w in rep['grain']['volume_shares'])}), "
-             f"E = {rep['grain']['youngs_modulus_pa']:.3g} Pa, dt = {_f(rep['grain']['timestep_s'])} s.", "",
-             "Contact parameters (soil-soil): " + ", ".join(f"{k} = {_f(v, 4)}" for k, v in rep["parameters"].items()), "",
-             *_acting_cohesion(rep),
-             *(["Cohesion after the pour: the mould and the shear specimens are poured without cohesion; "
-                "the shear decks switch it on before they consolidate the specimen.", ""]
-               if rep.get("cohesion_after_pour") else []),
-             "## Measured versus target", "",
-             f"Measured: the mean of {rep.get('packings', 1)} independent packing(s), each packing's value "
-             "and their spread (max - min) beside it. The detail sections below are those of packing 0.", "",
-             "| quantity | measured | packings | spread | target | error | rel. error | state of the target "
-             "| target source | assumed |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"# Calibration report: {rep['material']}",
+        "",
+        f"Command: `{rep['command']}`",
+        "",
+        f"Fidelity `{rep['fidelity']}`: mean grain radius {rep['grain']['mean_radius_m'] * 1e3:.3g} mm "
+        f"(radii {', '.join(f'{r * 1e3:.3g}' for r in rep['grain']['radii_m'])} mm, volume shares "
+        f"{':'.join(f'{w:g}' for w in rep['grain']['volume_shares'])}), "
+        f"E = {rep['grain']['youngs_modulus_pa']:.3g} Pa, dt = {_f(rep['grain']['timestep_s'])} s.",
+        "",
+        "Contact parameters (soil-soil): " + ", ".join(f"{k} = {_f(v, 4)}" for k, v in rep["parameters"].items()),
+        "",
+        *_acting_cohesion(rep),
+        *(
+            [
+                "Cohesion after the pour: the mould and the shear specimens are poured without cohesion; "
+                "the shear decks switch it on before they consolidate the specimen.",
+                "",
+            ]
+            if rep.get("cohesion_after_pour")
+            else []
+        ),
+        "## Measured versus target",
+        "",
+        f"Measured: the mean of {rep.get('packings', 1)} independent packing(s), each packing's value "
+        "and their spread (max - min) beside it. The detail sections below are those of packing 0.",
+        "",
+        "| quantity | measured | packings | spread | target | error | rel. error | state of the target "
+        "| target source | assumed |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rep["comparison"]:
         rel = f"{100 * r['relative_error']:+.0f} %" if r["relative_error"] is not None else "-"
         each = ", ".join(_f(v, 4) for v in r.get("packings", [r["measured"]]))
-        lines.append(f"| {r['label']} [{r['unit']}] | {_f(r['measured'], 4)} | {each} | "
-                     f"{_f(r.get('spread'), 3)} | {_f(r['target'], 4)} | "
-                     f"{_f(r['error'], 3)} | {rel} | {r.get('state') or '-'} | {r['source'] or '-'} | "
-                     f"{'**assumed**' if r['assumed'] else ('no' if r['assumed'] is False else '-')} |")
+        lines.append(
+            f"| {r['label']} [{r['unit']}] | {_f(r['measured'], 4)} | {each} | "
+            f"{_f(r.get('spread'), 3)} | {_f(r['target'], 4)} | "
+            f"{_f(r['error'], 3)} | {rel} | {r.get('state') or '-'} | {r['source'] or '-'} | "
+            f"{'**assumed**' if r['assumed'] else ('no' if r['assumed'] is False else '-')} |"
+        )
     pf, rf = rep["peak_fit"], rep["residual_fit"]
     b = rep["bulk_density"]
     pb = rep["packing_bounds"]
     sz = rep["sizes"]
     if rep.get("agitated"):
-        lines += ["", "**Not a static soil:** settling stalled far above its threshold in "
-                  + ", ".join(f"{k} ({v:.0f} times)" for k, v in rep["agitated"].items())
-                  + "; the packing jittered, and the figures below describe no soil at rest."]
-    lines += ["",
-              f"Mohr-Coulomb fit through the peaks: c = {pf['cohesion'] / 1e3:.3g} ± {pf['cohesion_stderr'] / 1e3:.2g} kPa, "
-              f"phi = {pf['friction_angle']:.3g} ± {pf['friction_angle_stderr']:.2g} deg, "
-              f"rms residual {pf['rms_residual'] / 1e3:.2g} kPa, R² = {pf['r_squared']:.4f} ({pf['n_points']} points).",
-              f"Through the residuals: c = {rf['cohesion'] / 1e3:.3g} kPa, phi = {rf['friction_angle']:.3g} deg, "
-              f"rms residual {rf['rms_residual'] / 1e3:.2g} kPa.",
-              f"Diagnostic, from the grains' own stress in a core block around the shear plane clear of "
-              f"every wall: c = {rep['core_fit']['cohesion'] / 1e3:.3g} kPa, phi = "
-              f"{rep['core_fit']['friction_angle']:.3g} deg, rms residual "
-              f"{rep['core_fit']['rms_residual'] / 1e3:.2g} kPa (few grains in a small box: noisy).", "",
-              f"Bulk density {b['bulk_density']:.4g} kg/m3 = solid fraction {b['solid_fraction']:.3f} "
-              f"(equal spheres: random loose packing {pb['random_loose']:.3f}, {pb['random_loose_frictional']:.3f} for infinite friction; random close {pb['random_close']:.2f}); "
-              f"{b['grains']} grains in the mould.", "",
-              "## Direct shear tests", "",
-              "| sigma_n target [kPa] | plate [kPa] | sigma at peak [kPa] | tau peak [kPa] | at [mm] | "
-              "sigma resid. [kPa] | tau resid. [kPa] | grains | lost |",
-              "|---|---|---|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "**Not a static soil:** settling stalled far above its threshold in "
+            + ", ".join(f"{k} ({v:.0f} times)" for k, v in rep["agitated"].items())
+            + "; the packing jittered, and the figures below describe no soil at rest.",
+        ]
+    lines += [
+        "",
+        f"Mohr-Coulomb fit through the peaks: c = {pf['cohesion'] / 1e3:.3g} ± {pf['cohesion_stderr'] / 1e3:.2g} kPa, "
+        f"phi = {pf['friction_angle']:.3g} ± {pf['friction_angle_stderr']:.2g} deg, "
+        f"rms residual {pf['rms_residual'] / 1e3:.2g} kPa, R² = {pf['r_squared']:.4f} ({pf['n_points']} points).",
+        f"Through the residuals: c = {rf['cohesion'] / 1e3:.3g} kPa, phi = {rf['friction_angle']:.3g} deg, "
+        f"rms residual {rf['rms_residual'] / 1e3:.2g} kPa.",
+        f"Diagnostic, from the grains' own stress in a core block around the shear plane clear of "
+        f"every wall: c = {rep['core_fit']['cohesion'] / 1e3:.3g} kPa, phi = "
+        f"{rep['core_fit']['friction_angle']:.3g} deg, rms residual "
+        f"{rep['core_fit']['rms_residual'] / 1e3:.2g} kPa (few grains in a small box: noisy).",
+        "",
+        f"Bulk density {b['bulk_density']:.4g} kg/m3 = solid fraction {b['solid_fraction']:.3f} "
+        f"(equal spheres: random loose packing {pb['random_loose']:.3f}, "
+        f"{pb['random_loose_frictional']:.3f} for infinite friction; random close {pb['random_close']:.2f}); "
+        f"{b['grains']} grains in the mould.",
+        "",
+        "## Direct shear tests",
+        "",
+        "| sigma_n target [kPa] | plate [kPa] | sigma at peak [kPa] | tau peak [kPa] | at [mm] | "
+        "sigma resid. [kPa] | tau resid. [kPa] | grains | lost |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for s in rep["shears"]:
-        lines.append(f"| {s['normal_stress_nominal'] / 1e3:.3g} | {s['plate_stress_mean'] / 1e3:.3g} | "
-                     f"{s['sigma_peak'] / 1e3:.3g} | {s['tau_peak'] / 1e3:.3g} | {s['disp_peak'] * 1e3:.3g} | "
-                     f"{s['sigma_residual'] / 1e3:.3g} | {s['tau_residual'] / 1e3:.3g} | {s['grains']} | {s['lost_grains']} |")
-    lines += ["",
-              "sigma is the normal stress on the shear plane: plate force plus the weight of the grains above "
-              "the plane plus the vertical force the upper walls take, over the box area. tau: x force on the "
-              "fixed upper half and the plate over the box area. Peak: largest value of the curve smoothed over "
-              "1 % of the box length; residual: mean over the last quarter of the displacement.", "",
-              "## Sizes", "",
-              f"- Shear box {sz['box_m'][0] * 1e3:.0f} x {sz['box_m'][1] * 1e3:.0f} mm, specimen halves "
-              f"{sz['box_m'][2] * 1e3 / 2:.0f} mm each: **{sz['box_in_diameters'][0]:.0f} x "
-              f"{sz['box_in_diameters'][1]:.0f} x {sz['box_in_diameters'][2]:.0f} mean grain diameters** "
-              f"({sz['box_in_max_diameters'][0]:.1f} largest-grain diameters wide, "
-              f"{sz['box_in_max_diameters'][2]:.1f} thick; ASTM D3080 asks for at least 10 and 6). "
-              "A lab box holds hundreds of real grains; coarse DEM grains make this one small.",
-              f"- Mould {sz['mould_m'][0] * 1e3:.0f} mm across, {sz['mould_m'][1] * 1e3:.0f} mm tall: "
-              f"**{sz['mould_in_diameters'][0]:.0f} x {sz['mould_in_diameters'][1]:.0f} grain diameters**",
-              f"- Shear at {rep['rates']['shear_velocity_m_s'] * 1e3:.3g} mm/s to "
-              f"{rep['rates']['final_displacement_m'] * 1e3:.3g} mm.", "",
-              "## Cost", "",
-              f"The {rep['runs']} LIGGGHTS runs behind this report took {rep['case_time_s']:.0f} s of solver "
-              f"wall time in all (summed; from each case's result.json). This invocation: "
-              f"{rep.get('total_wall_time_s', rep['wall_time_s']):.0f} s wall; new runs took "
-              f"{rep['cpu_time_s']:.0f} s of solver wall time"
-              + (" (every run reused from an earlier invocation)" if rep["reused"] else "") + ".",
-              "Solver CPU per packing (all its runs, sampled from /proc): "
-              + ", ".join("-" if c is None else f"{c:.0f} s" for c in rep.get("solver_cpu_s", [])) + ".", ""]
+        lines.append(
+            f"| {s['normal_stress_nominal'] / 1e3:.3g} | {s['plate_stress_mean'] / 1e3:.3g} | "
+            f"{s['sigma_peak'] / 1e3:.3g} | {s['tau_peak'] / 1e3:.3g} | {s['disp_peak'] * 1e3:.3g} | "
+            f"{s['sigma_residual'] / 1e3:.3g} | {s['tau_residual'] / 1e3:.3g} | {s['grains']} | {s['lost_grains']} |"
+        )
+    lines += [
+        "",
+        "sigma is the normal stress on the shear plane: plate force plus the weight of the grains above "
+        "the plane plus the vertical force the upper walls take, over the box area. tau: x force on the "
+        "fixed upper half and the plate over the box area. Peak: largest value of the curve smoothed over "
+        "1 % of the box length; residual: mean over the last quarter of the displacement.",
+        "",
+        "## Sizes",
+        "",
+        f"- Shear box {sz['box_m'][0] * 1e3:.0f} x {sz['box_m'][1] * 1e3:.0f} mm, specimen halves "
+        f"{sz['box_m'][2] * 1e3 / 2:.0f} mm each: **{sz['box_in_diameters'][0]:.0f} x "
+        f"{sz['box_in_diameters'][1]:.0f} x {sz['box_in_diameters'][2]:.0f} mean grain diameters** "
+        f"({sz['box_in_max_diameters'][0]:.1f} largest-grain diameters wide, "
+        f"{sz['box_in_max_diameters'][2]:.1f} thick; ASTM D3080 asks for at least 10 and 6). "
+        "A lab box holds hundreds of real grains; coarse DEM grains make this one small.",
+        f"- Mould {sz['mould_m'][0] * 1e3:.0f} mm across, {sz['mould_m'][1] * 1e3:.0f} mm tall: "
+        f"**{sz['mould_in_diameters'][0]:.0f} x {sz['mould_in_diameters'][1]:.0f} grain diameters**",
+        f"- Shear at {rep['rates']['shear_velocity_m_s'] * 1e3:.3g} mm/s to "
+        f"{rep['rates']['final_displacement_m'] * 1e3:.3g} mm.",
+        "",
+        "## Cost",
+        "",
+        f"The {rep['runs']} LIGGGHTS runs behind this report took {rep['case_time_s']:.0f} s of solver "
+        f"wall time in all (summed; from each case's result.json). This invocation: "
+        f"{rep.get('total_wall_time_s', rep['wall_time_s']):.0f} s wall; new runs took "
+        f"{rep['cpu_time_s']:.0f} s of solver wall time"
+        + (" (every run reused from an earlier invocation)" if rep["reused"] else "")
+        + ".",
+        "Solver CPU per packing (all its runs, sampled from /proc): "
+        + ", ".join("-" if c is None else f"{c:.0f} s" for c in rep.get("solver_cpu_s", []))
+        + ".",
+        "",
+    ]
     if rep.get("figures"):
         lines += ["## Figures", ""] + [f"![{k}]({v})" for k, v in rep["figures"].items()] + [""]
     if rep.get("search"):
         srch = rep["search"]
-        lines += ["## Search", "", f"Method: {srch['method']}.", "",
-                  f"Budget {srch['budget']} evaluations, spent {len(srch['evaluations'])}; "
-                  f"stopped: {srch['stopped_because']}; best: #{srch['best_index']}.", "",
-                  "| # | mu | mu_r | k_c [J/m3] | bulk density | c [kPa] | phi [deg] | misfit |",
-                  "|---|---|---|---|---|---|---|---|"]
+        lines += [
+            "## Search",
+            "",
+            f"Method: {srch['method']}.",
+            "",
+            f"Budget {srch['budget']} evaluations, spent {len(srch['evaluations'])}; "
+            f"stopped: {srch['stopped_because']}; best: #{srch['best_index']}.",
+            "",
+            "| # | mu | mu_r | k_c [J/m3] | bulk density | c [kPa] | phi [deg] | misfit |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
         for e in srch["evaluations"]:
             p, m = e["parameters"], e["measured"]
-            lines.append(f"| {e['index']} | {p['sliding_friction']:.3g} | {p['rolling_friction']:.3g} | "
-                         f"{p['cohesion_energy_density']:.4g} | {m['min_bulk_density']:.4g} | "
-                         f"{m['cohesion'] / 1e3:.3g} | {m['friction_angle']:.3g} | {e['misfit']:.3g} |")
+            lines.append(
+                f"| {e['index']} | {p['sliding_friction']:.3g} | {p['rolling_friction']:.3g} | "
+                f"{p['cohesion_energy_density']:.4g} | {m['min_bulk_density']:.4g} | "
+                f"{m['cohesion'] / 1e3:.3g} | {m['friction_angle']:.3g} | {e['misfit']:.3g} |"
+            )
         lines.append("")
         if rep.get("tuned_material"):
             lines += [f"Tuned material written to `{rep['tuned_material']}`.", ""]
     return "\n".join(lines)
 
 
-def write(ev: Evaluation, out: Path, command: str, extra: dict[str, Any] | None = None,
-          make_figures: bool = True, packings: list[Evaluation] | None = None) -> dict[str, Any]:
+def write(
+    ev: Evaluation,
+    out: Path,
+    command: str,
+    extra: dict[str, Any] | None = None,
+    make_figures: bool = True,
+    packings: list[Evaluation] | None = None,
+) -> dict[str, Any]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rep = build(ev, command, extra, packings)

@@ -29,10 +29,11 @@ import re
 import shutil
 import threading
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from .. import decks, keys
 from ..engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck
@@ -62,7 +63,7 @@ class Slots:
         self.jobs = max(1, int(jobs))
         self._sem = threading.BoundedSemaphore(self.jobs)
 
-    def __enter__(self) -> "Slots":
+    def __enter__(self) -> Slots:
         self._sem.acquire()
         return self
 
@@ -104,10 +105,17 @@ def case_key(kind: str, identity: dict[str, Any]) -> tuple[str, dict[str, Any]]:
     return keys.calibration_case_key(kind, identity)
 
 
-def run_case(root: Path, kind: str, identity: dict[str, Any],
-             build: Callable[[Path], Path], read: Callable[[Path], dict[str, Any]],
-             slots: Slots, profile: LaunchProfile, needs: tuple[str, ...] = (),
-             reread: Callable[[Path], dict[str, Any]] | None = None) -> dict[str, Any]:
+def run_case(
+    root: Path,
+    kind: str,
+    identity: dict[str, Any],
+    build: Callable[[Path], Path],
+    read: Callable[[Path], dict[str, Any]],
+    slots: Slots,
+    profile: LaunchProfile,
+    needs: tuple[str, ...] = (),
+    reread: Callable[[Path], dict[str, Any]] | None = None,
+) -> dict[str, Any]:
     """Run (or reuse) one case; returns its result dict (with ``folder`` and ``reused``).
 
     A case is reused when the store verifies it (see the module's notes) and
@@ -145,8 +153,16 @@ def run_case(root: Path, kind: str, identity: dict[str, Any],
         return _run(store, key, inputs, build, read, slots, profile, needs)
 
 
-def _run(store: CaseStore, key: str, inputs: dict[str, Any], build, read, slots: Slots,
-         profile: LaunchProfile, needs: tuple[str, ...]) -> dict[str, Any]:
+def _run(
+    store: CaseStore,
+    key: str,
+    inputs: dict[str, Any],
+    build,
+    read,
+    slots: Slots,
+    profile: LaunchProfile,
+    needs: tuple[str, ...],
+) -> dict[str, Any]:
     folder = store.begin(key, inputs)
     try:
         deck = build(folder)
@@ -185,8 +201,9 @@ def _read_again(store: CaseStore, key: str, reread, needs: tuple[str, ...]) -> d
         result = reread(folder)
         result.update(folder=str(folder), wall_time_s=0.0, cpu_time_s=None, reread=True)
         atomic_write_json(folder / RESULT, result)
-        store.finish(key, (SPEC, LEGACY_PARAMS, RESULT, STDOUT_NAME, *needs), {"kind": key.split("-")[0],
-                                                                             "reread": True})
+        store.finish(
+            key, (SPEC, LEGACY_PARAMS, RESULT, STDOUT_NAME, *needs), {"kind": key.split("-")[0], "reread": True}
+        )
     except (OSError, ValueError, GslrunError) as exc:
         log.info("%s: its output cannot be read again (%s); running it again", folder.name, exc)
         return None
@@ -228,35 +245,50 @@ def _adopt_legacy(store: CaseStore, key: str, needs: tuple[str, ...]) -> str | N
     if not isinstance(result, dict) or absent:
         return f"a case of an older gslrun without {', '.join(absent) or 'a readable result'}"
     atomic_write_json(folder / SPEC, {"key": key, **params})
-    store.finish(key, (SPEC, LEGACY_PARAMS, RESULT, *files),
-                 {"kind": key.split("-")[0], "adopted": "a case folder of an older gslrun, without checksums"})
+    store.finish(
+        key,
+        (SPEC, LEGACY_PARAMS, RESULT, *files),
+        {"kind": key.split("-")[0], "adopted": "a case folder of an older gslrun, without checksums"},
+    )
     log.info("%s: adopted (a case of an older gslrun: its params hash to its name)", folder.name)
     return None
 
 
 # ---- the three kinds of case ---------------------------------------------------
 
+
 def _contact(material: Material, settings: CalibrationSettings) -> dict[str, Any]:
-    return decks.contact_context(material, settings.youngs_modulus, settings.gravity,
-                                 settings.youngs_ratio(material))
+    return decks.contact_context(material, settings.youngs_modulus, settings.gravity, settings.youngs_ratio(material))
 
 
-def run_bulk_density(material: Material, settings: CalibrationSettings, root: Path,
-                     slots: Slots, profile: LaunchProfile) -> dict[str, Any]:
+def run_bulk_density(
+    material: Material, settings: CalibrationSettings, root: Path, slots: Slots, profile: LaunchProfile
+) -> dict[str, Any]:
     material = material.as_poured()  # the loose pour: no cohesion if it acts only once the soil lies
-    identity = {"test": "bulk_density", "material": material_identity(material),
-                "settings": settings.identity(), "bulk_deck": bulk_density.BULK_DECK_VERSION}
+    identity = {
+        "test": "bulk_density",
+        "material": material_identity(material),
+        "settings": settings.identity(),
+        "bulk_deck": bulk_density.BULK_DECK_VERSION,
+    }
     ctx: dict[str, Any] = {}
 
     def build(folder: Path) -> Path:
         ctx.update(bulk_density.context(material, settings, folder))
-        return decks.render(bulk_density.TEMPLATE, folder / "bulk_density.in",
-                            {"s": ctx, "contact": _contact(material, settings)})
+        return decks.render(
+            bulk_density.TEMPLATE, folder / "bulk_density.in", {"s": ctx, "contact": _contact(material, settings)}
+        )
 
     def read(folder: Path) -> dict[str, Any]:
         text = (folder / "stdout.txt").read_text(errors="replace")
-        res = bulk_density.read_result(text, ctx["geometry"]["volume"], material.grain_density,
-                                       ctx["layer_height"], ctx["full_height"], ctx["wall_cell_area"])
+        res = bulk_density.read_result(
+            text,
+            ctx["geometry"]["volume"],
+            material.grain_density,
+            ctx["layer_height"],
+            ctx["full_height"],
+            ctx["wall_cell_area"],
+        )
         return {"bulk_density": res.to_dict(), "timestep": ctx["timestep"]}
 
     def reread(folder: Path) -> dict[str, Any]:
@@ -274,26 +306,35 @@ def _fill_identity(material: Material, settings: CalibrationSettings) -> dict[st
     return {"test": "shear_fill", "material": material_identity(material.as_poured()), "settings": ident}
 
 
-def run_fill(material: Material, settings: CalibrationSettings, root: Path,
-             slots: Slots, profile: LaunchProfile) -> dict[str, Any]:
+def run_fill(
+    material: Material, settings: CalibrationSettings, root: Path, slots: Slots, profile: LaunchProfile
+) -> dict[str, Any]:
     def build(folder: Path) -> Path:
         poured = material.as_poured()
         ctx = direct_shear.fill_context(poured, settings, folder)
-        return decks.render(direct_shear.FILL_TEMPLATE, folder / "shear_fill.in",
-                            {"s": ctx, "contact": _contact(poured, settings)})
+        return decks.render(
+            direct_shear.FILL_TEMPLATE, folder / "shear_fill.in", {"s": ctx, "contact": _contact(poured, settings)}
+        )
 
     def read(folder: Path) -> dict[str, Any]:
         if not (folder / direct_shear.SPECIMEN_FILE).exists():
             raise ParseError(f"{folder}: the fill deck wrote no specimen")
         return {"specimen": direct_shear.SPECIMEN_FILE}
 
-    return run_case(root, "fill", _fill_identity(material, settings), build, read, slots, profile,
-                    needs=(direct_shear.SPECIMEN_FILE,))
+    return run_case(
+        root,
+        "fill",
+        _fill_identity(material, settings),
+        build,
+        read,
+        slots,
+        profile,
+        needs=(direct_shear.SPECIMEN_FILE,),
+    )
 
 
 def _shear_identity(material: Material, settings: CalibrationSettings, normal_stress: float) -> dict[str, Any]:
-    identity = {"test": "direct_shear", "fill": _fill_identity(material, settings),
-                "normal_stress": normal_stress}
+    identity = {"test": "direct_shear", "fill": _fill_identity(material, settings), "normal_stress": normal_stress}
     if material.cohesion_after_pour:  # the fill no longer names the cohesion the shear runs with
         identity["material"] = material_identity(material)
     youngs_ratio = settings.youngs_ratio(material)
@@ -303,31 +344,45 @@ def _shear_identity(material: Material, settings: CalibrationSettings, normal_st
     return identity
 
 
-def run_shear(material: Material, settings: CalibrationSettings, root: Path, fill: dict[str, Any],
-              normal_stress: float, slots: Slots, profile: LaunchProfile) -> dict[str, Any]:
+def run_shear(
+    material: Material,
+    settings: CalibrationSettings,
+    root: Path,
+    fill: dict[str, Any],
+    normal_stress: float,
+    slots: Slots,
+    profile: LaunchProfile,
+) -> dict[str, Any]:
     identity = _shear_identity(material, settings, normal_stress)
     geometry = direct_shear.box_geometry(settings)
 
     def build(folder: Path) -> Path:
         shutil.copyfile(Path(fill["folder"]) / fill["specimen"], folder / direct_shear.SPECIMEN_FILE)
         ctx = direct_shear.shear_context(material, settings, folder, normal_stress)
-        return decks.render(direct_shear.SHEAR_TEMPLATE, folder / "direct_shear.in",
-                            {"s": ctx, "contact": _contact(material, settings)})
+        return decks.render(
+            direct_shear.SHEAR_TEMPLATE, folder / "direct_shear.in", {"s": ctx, "contact": _contact(material, settings)}
+        )
 
     def read(folder: Path) -> dict[str, Any]:
         series = direct_shear.read_series((folder / direct_shear.SERIES_FILE).read_text())
-        res = direct_shear.analyse(series, geometry.area, settings.gravity, normal_stress,
-                                   geometry.length, settings.residual_window,
-                                   direct_shear.core_volume(settings))
+        res = direct_shear.analyse(
+            series,
+            geometry.area,
+            settings.gravity,
+            normal_stress,
+            geometry.length,
+            settings.residual_window,
+            direct_shear.core_volume(settings),
+        )
         if res.lost_grains > LOST_GRAIN_LIMIT * res.grains:
-            raise SolverBlowUp("lost_grains", f"{res.lost_grains} of {res.grains} grains left the box",
-                               folder=folder)
+            raise SolverBlowUp("lost_grains", f"{res.lost_grains} of {res.grains} grains left the box", folder=folder)
         return {"shear": res.to_dict()}
 
     return run_case(root, "shear", identity, build, read, slots, profile)
 
 
 # ---- one evaluation: every test of one material ------------------------------------
+
 
 @dataclass
 class Evaluation:
@@ -368,15 +423,16 @@ class Evaluation:
 
     def measured(self) -> dict[str, float]:
         """The three calibrated quantities, keyed like the material's targets."""
-        return {"min_bulk_density": self.bulk_density, "cohesion": self.cohesion,
-                "friction_angle": self.friction_angle}
+        return {"min_bulk_density": self.bulk_density, "cohesion": self.cohesion, "friction_angle": self.friction_angle}
 
     def to_dict(self) -> dict[str, Any]:
         ss = self.material.soil_soil
         return {
-            "parameters": {"sliding_friction": ss.sliding_friction,
-                           "rolling_friction": ss.rolling_friction,
-                           "cohesion_energy_density": self.material.cohesion_energy_density},
+            "parameters": {
+                "sliding_friction": ss.sliding_friction,
+                "rolling_friction": ss.rolling_friction,
+                "cohesion_energy_density": self.material.cohesion_energy_density,
+            },
             "measured": self.measured(),
             "bulk": self.bulk,
             "shears": self.shears,
@@ -392,8 +448,13 @@ class Evaluation:
         }
 
 
-def evaluate(material: Material, settings: CalibrationSettings, root: Path, slots: Slots,
-             profile: LaunchProfile = LaunchProfile()) -> Evaluation:
+def evaluate(
+    material: Material,
+    settings: CalibrationSettings,
+    root: Path,
+    slots: Slots,
+    profile: LaunchProfile = LaunchProfile(),
+) -> Evaluation:
     """Bulk density and direct shear at every normal stress, in parallel."""
     start = time.perf_counter()
     root = Path(root)
@@ -408,25 +469,31 @@ def evaluate(material: Material, settings: CalibrationSettings, root: Path, slot
         bulk_f = pool.submit(run_bulk_density, material, settings, root, slots, profile)
         fill = run_fill(material, settings, root, slots, profile)
         _refuse_agitated(fill, threshold)  # (the bulk test already running finishes first)
-        shear_fs = [pool.submit(run_shear, material, settings, root, fill, s, slots, profile)
-                    for s in settings.normal_stresses]
+        shear_fs = [
+            pool.submit(run_shear, material, settings, root, fill, s, slots, profile) for s in settings.normal_stresses
+        ]
         shears = [f.result() for f in shear_fs]
         bulk = bulk_f.result()
     peak = fit([r["shear"]["sigma_peak"] for r in shears], [r["shear"]["tau_peak"] for r in shears])
-    resid = fit([r["shear"]["sigma_residual"] for r in shears],
-                [r["shear"]["tau_residual"] for r in shears])
-    core = fit([r["shear"]["core_sigma_peak"] for r in shears],
-               [r["shear"]["core_tau_peak"] for r in shears])
+    resid = fit([r["shear"]["sigma_residual"] for r in shears], [r["shear"]["tau_residual"] for r in shears])
+    core = fit([r["shear"]["core_sigma_peak"] for r in shears], [r["shear"]["core_tau_peak"] for r in shears])
     cases = [bulk, fill, *shears]
     cpu = sum(c.get("wall_time_s", 0.0) for c in cases if not c.get("reused"))
     return Evaluation(
-        material=material, settings=settings, bulk=bulk, shears=shears,
-        peak_fit=peak, residual_fit=resid, core_fit=core,
-        wall_time_s=time.perf_counter() - start, cpu_time_s=cpu,
+        material=material,
+        settings=settings,
+        bulk=bulk,
+        shears=shears,
+        peak_fit=peak,
+        residual_fit=resid,
+        core_fit=core,
+        wall_time_s=time.perf_counter() - start,
+        cpu_time_s=cpu,
         reused=all(c.get("reused") for c in cases),
         case_time_s=sum(c.get("wall_time_s", 0.0) for c in cases),
-        solver_cpu_s=(sum(c["cpu_time_s"] for c in cases)
-                      if all(c.get("cpu_time_s") is not None for c in cases) else None),
+        solver_cpu_s=(
+            sum(c["cpu_time_s"] for c in cases) if all(c.get("cpu_time_s") is not None for c in cases) else None
+        ),
         agitated=agitated_cases(cases, settings.settle_threshold(material.grain_density)),
     )
 
@@ -458,8 +525,10 @@ def _refuse_agitated(fill: dict[str, Any], threshold: float) -> None:
     found = agitated_cases([fill], threshold)
     if found:
         name, ratio = next(iter(found.items()))
-        raise AgitatedPacking(f"{name}: the shear specimen stalled at {ratio:.0f} times the settling "
-                              "threshold instead of coming to rest; no test of this point is run")
+        raise AgitatedPacking(
+            f"{name}: the shear specimen stalled at {ratio:.0f} times the settling "
+            "threshold instead of coming to rest; no test of this point is run"
+        )
 
 
 def agitated_cases(cases: list[dict[str, Any]], threshold: float) -> dict[str, float]:

@@ -51,11 +51,12 @@ import itertools
 import logging
 import math
 import time
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any, Callable, Protocol, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -164,6 +165,7 @@ def to_unit(params: dict[str, float], bounds: np.ndarray, transform: str = KC_TR
 
 # ---- misfit -------------------------------------------------------------------------
 
+
 def tolerances(targets: dict[str, float]) -> dict[str, float]:
     """The acceptance tolerance of each quantity, in its own unit.
 
@@ -192,22 +194,20 @@ def misfit(measured: dict[str, float], targets: dict[str, float], scale: dict[st
     return float(sum(((measured[t] - targets[t]) / scale[t]) ** 2 for t in TARGETS))
 
 
-def scaled_errors(measured: dict[str, float], targets: dict[str, float],
-                  scale: dict[str, float]) -> dict[str, float]:
+def scaled_errors(measured: dict[str, float], targets: dict[str, float], scale: dict[str, float]) -> dict[str, float]:
     """(measured - target) / tolerance per quantity."""
     return {t: float((measured[t] - targets[t]) / scale[t]) for t in TARGETS}
 
 
-def within_tolerance(measured: dict[str, float], targets: dict[str, float],
-                     scale: dict[str, float]) -> bool:
+def within_tolerance(measured: dict[str, float], targets: dict[str, float], scale: dict[str, float]) -> bool:
     """True when every quantity is within one tolerance of its target."""
     return all(abs(e) <= 1.0 for e in scaled_errors(measured, targets, scale).values())
 
 
 # ---- the response-surface proposal --------------------------------------------------
 
-def propose(xs: np.ndarray, ys: np.ndarray, targets: dict[str, float],
-            scale: dict[str, float]) -> np.ndarray:
+
+def propose(xs: np.ndarray, ys: np.ndarray, targets: dict[str, float], scale: dict[str, float]) -> np.ndarray:
     """Next point: the minimiser, inside [0, 1]^3, of the linear models' misfit.
 
     xs: (n, 3) unit coordinates run so far; ys: (n, 3) measured responses in
@@ -262,6 +262,7 @@ def box_least_squares(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 # ---- methods: what proposes the next point ------------------------------------------
 
+
 class Proposer(Protocol):
     """A search method: a first batch (run in parallel), then one point at a time.
 
@@ -286,14 +287,16 @@ class ResponseSurface:
 
     name = "response_surface"
 
-    def __init__(self, targets: dict[str, float], scale: dict[str, float], bounds: np.ndarray,
-                 transform: str = KC_TRANSFORM) -> None:
+    def __init__(
+        self, targets: dict[str, float], scale: dict[str, float], bounds: np.ndarray, transform: str = KC_TRANSFORM
+    ) -> None:
         self.targets, self.scale, self.bounds, self.transform = targets, scale, bounds, transform
         self.why = ""
         self.description = (
             "sequential linear response surfaces: 2^(3-1) fractional factorial + centre "
             "(5 evaluations, parallel), then refits of weighted first-order models and "
-            f"bounded least-squares proposals; k_c in {transform} coordinates")
+            f"bounded least-squares proposals; k_c in {transform} coordinates"
+        )
 
     def initial(self) -> list[np.ndarray]:
         return list(design_points())
@@ -310,7 +313,8 @@ class ResponseSurface:
 # Other methods register here: name -> factory(targets, scale, bounds, transform, seed).
 METHODS: dict[str, Callable[..., Proposer]] = {
     "response_surface": lambda targets, scale, bounds, transform, seed=0: ResponseSurface(
-        targets, scale, bounds, transform),
+        targets, scale, bounds, transform
+    ),
 }
 DEFAULT_METHOD = "response_surface"
 METHOD = ResponseSurface({}, {}, np.zeros((3, 2))).description  # the default's description
@@ -323,8 +327,9 @@ METHOD = ResponseSurface({}, {}, np.zeros((3, 2))).description  # the default's 
 PointEvaluator = Callable[[dict[str, float], int], tuple[dict[str, float], Any]]
 
 
-def liggghts_evaluator(material: Material, settings: CalibrationSettings, root: Path,
-                       slots: Slots, profile=None) -> PointEvaluator:
+def liggghts_evaluator(
+    material: Material, settings: CalibrationSettings, root: Path, slots: Slots, profile=None
+) -> PointEvaluator:
     """The real evaluator: bulk density + direct shear of ``material`` with the
     point's contact parameters; packing k uses seed_offset = settings.seed_offset + k."""
     from ..engine import LaunchProfile
@@ -332,8 +337,7 @@ def liggghts_evaluator(material: Material, settings: CalibrationSettings, root: 
     profile = profile or LaunchProfile()
 
     def run(params: dict[str, float], packing: int) -> tuple[dict[str, float], Evaluation]:
-        st = settings if packing == 0 else dataclasses.replace(
-            settings, seed_offset=settings.seed_offset + packing)
+        st = settings if packing == 0 else dataclasses.replace(settings, seed_offset=settings.seed_offset + packing)
         ev = evaluate(material.with_contact(**params), st, root, slots, profile)
         return ev.measured(), ev
 
@@ -372,16 +376,14 @@ class Point:
         """max - min over the packings, per quantity (0 for one packing)."""
         if not self.packings:
             return {t: float("nan") for t in TARGETS}
-        return {t: float(max(p[t] for p in self.packings) - min(p[t] for p in self.packings))
-                for t in TARGETS}
+        return {t: float(max(p[t] for p in self.packings) - min(p[t] for p in self.packings)) for t in TARGETS}
 
     def std(self) -> dict[str, float]:
         """Sample standard deviation over the packings (0 for one packing)."""
         n = len(self.packings)
         if n == 0:
             return {t: float("nan") for t in TARGETS}
-        return {t: float(np.std([p[t] for p in self.packings], ddof=1)) if n > 1 else 0.0
-                for t in TARGETS}
+        return {t: float(np.std([p[t] for p in self.packings], ddof=1)) if n > 1 else 0.0 for t in TARGETS}
 
     def to_record(self) -> dict[str, Any]:
         return {
@@ -420,29 +422,52 @@ class SearchRecord:
     bounds: dict[str, list[float]] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"method": self.method, "budget": self.budget, "evaluations": self.evaluations,
-                "best_index": self.best_index, "stopped_because": self.stopped_because,
-                "method_name": self.method_name, "packings": self.packings,
-                "kc_transform": self.transform, "targets": dict(self.targets),
-                "tolerances": dict(self.tolerances), "bounds": dict(self.bounds),
-                "within_tolerance": bool(self.evaluations and self.best_index >= 0
-                                         and self.evaluations[self.best_index]["within_tolerance"])}
+        return {
+            "method": self.method,
+            "budget": self.budget,
+            "evaluations": self.evaluations,
+            "best_index": self.best_index,
+            "stopped_because": self.stopped_because,
+            "method_name": self.method_name,
+            "packings": self.packings,
+            "kc_transform": self.transform,
+            "targets": dict(self.targets),
+            "tolerances": dict(self.tolerances),
+            "bounds": dict(self.bounds),
+            "within_tolerance": bool(
+                self.evaluations and self.best_index >= 0 and self.evaluations[self.best_index]["within_tolerance"]
+            ),
+        }
 
 
-def make_proposer(method: str, targets: dict[str, float], scale: dict[str, float],
-                  bounds: np.ndarray, transform: str = KC_TRANSFORM, seed: int = 0) -> Proposer:
+def make_proposer(
+    method: str,
+    targets: dict[str, float],
+    scale: dict[str, float],
+    bounds: np.ndarray,
+    transform: str = KC_TRANSFORM,
+    seed: int = 0,
+) -> Proposer:
     if method not in METHODS:
         raise ConfigError(f"unknown search method {method!r}: one of {', '.join(METHODS)}")
     return METHODS[method](targets, scale, bounds, transform, seed=seed)
 
 
-def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict[str, float], *,
-               budget: int = DEFAULT_BUDGET, packings: int = DEFAULT_PACKINGS,
-               method: str | Proposer = DEFAULT_METHOD, transform: str = KC_TRANSFORM,
-               stop_at_tolerance: bool = True, seed: int = 0, workers: int | None = None,
-               on_point: Callable[[Point], None] | None = None,
-               confirm_packings: int = DEFAULT_CONFIRM_PACKINGS,
-               ) -> tuple[list[Point], SearchRecord]:
+def run_search(
+    evaluate_point: PointEvaluator,
+    bounds: np.ndarray,
+    targets: dict[str, float],
+    *,
+    budget: int = DEFAULT_BUDGET,
+    packings: int = DEFAULT_PACKINGS,
+    method: str | Proposer = DEFAULT_METHOD,
+    transform: str = KC_TRANSFORM,
+    stop_at_tolerance: bool = True,
+    seed: int = 0,
+    workers: int | None = None,
+    on_point: Callable[[Point], None] | None = None,
+    confirm_packings: int = DEFAULT_CONFIRM_PACKINGS,
+) -> tuple[list[Point], SearchRecord]:
     """The search loop, whatever evaluates a point.
 
     Spends at most ``budget`` evaluations (each on ``packings`` packings);
@@ -460,12 +485,17 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
     if not 1 <= packings <= MAX_PACKINGS:
         raise ConfigError(f"packings must lie in 1..{MAX_PACKINGS} (independent insertion seeds)")
     scale = tolerances(targets)
-    proposer = (make_proposer(method, targets, scale, bounds, transform, seed)
-                if isinstance(method, str) else method)
-    record = SearchRecord(method=proposer.description, budget=budget, packings=packings,
-                          tolerances=scale, targets=dict(targets), transform=transform,
-                          method_name=proposer.name,
-                          bounds={p: [float(lo), float(hi)] for p, (lo, hi) in zip(PARAMETERS, bounds)})
+    proposer = make_proposer(method, targets, scale, bounds, transform, seed) if isinstance(method, str) else method
+    record = SearchRecord(
+        method=proposer.description,
+        budget=budget,
+        packings=packings,
+        tolerances=scale,
+        targets=dict(targets),
+        transform=transform,
+        method_name=proposer.name,
+        bounds={p: [float(lo), float(hi)] for p, (lo, hi) in zip(PARAMETERS, bounds)},
+    )
     points: list[Point] = []
 
     def measure(batch: Sequence[np.ndarray], stage: str) -> None:
@@ -473,6 +503,7 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
         jobs = [(i, k) for i in range(len(batch)) for k in range(packings)]
         start = time.perf_counter()
         n = workers or len(jobs)
+
         def attempt(ik: tuple[int, int]) -> tuple[dict[str, float], Any] | GslrunError:
             # one failed test (a mould that would not fill, a blown-up shear)
             # costs its point, not the search and the points beside it
@@ -499,13 +530,25 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
                     on_point(pt)
                 continue
             evs = [e for _m, e in got]
-            pt = Point(index=len(points), parameters=p, unit=[float(v) for v in to_unit(p, bounds, transform)],
-                       measured={}, packings=[{t: float(m[t]) for t in TARGETS} for m, _e in got],
-                       evaluations=evs, misfit=math.inf, errors={}, within_tolerance=False,
-                       # the packings run side by side: the slowest is the point's elapsed time
-                       wall_time_s=(max(float(getattr(e, "wall_time_s", 0.0)) for e in evs)
-                                    if all(hasattr(e, "wall_time_s") for e in evs) else wall),
-                       reused=all(bool(getattr(e, "reused", False)) for e in evs), stage=stage)
+            pt = Point(
+                index=len(points),
+                parameters=p,
+                unit=[float(v) for v in to_unit(p, bounds, transform)],
+                measured={},
+                packings=[{t: float(m[t]) for t in TARGETS} for m, _e in got],
+                evaluations=evs,
+                misfit=math.inf,
+                errors={},
+                within_tolerance=False,
+                # the packings run side by side: the slowest is the point's elapsed time
+                wall_time_s=(
+                    max(float(getattr(e, "wall_time_s", 0.0)) for e in evs)
+                    if all(hasattr(e, "wall_time_s") for e in evs)
+                    else wall
+                ),
+                reused=all(bool(getattr(e, "reused", False)) for e in evs),
+                stage=stage,
+            )
             pt.score(targets, scale)
             points.append(pt)
             record.evaluations.append(pt.to_record())
@@ -525,8 +568,7 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
     record.stopped_because = "budget spent"
     while not done() and len(points) < budget:
         # the models learn from settled soils only (an agitated one is no data point)
-        fit_on = ([pt for pt in points if pt.settled]
-                  or [pt for pt in points if not pt.failed])
+        fit_on = [pt for pt in points if pt.settled] or [pt for pt in points if not pt.failed]
         if not fit_on:
             record.stopped_because = "every evaluation so far failed"
             break
@@ -542,8 +584,15 @@ def run_search(evaluate_point: PointEvaluator, bounds: np.ndarray, targets: dict
     return points, record
 
 
-def _confirm(best: Point, packings: int, evaluate_point: PointEvaluator, targets: dict[str, float],
-             scale: dict[str, float], record: SearchRecord, workers: int | None) -> None:
+def _confirm(
+    best: Point,
+    packings: int,
+    evaluate_point: PointEvaluator,
+    targets: dict[str, float],
+    scale: dict[str, float],
+    record: SearchRecord,
+    workers: int | None,
+) -> None:
     """Measure ``best`` on packings len(best.packings) .. packings-1 and update its figures."""
     extra = list(range(len(best.packings), min(packings, MAX_PACKINGS)))
     if not extra:
@@ -587,24 +636,45 @@ def best_index(points: Sequence[Point]) -> int:
     return min(pool, key=lambda p: p.misfit).index
 
 
-def _failed_point(index: int, params: dict[str, float], bounds: np.ndarray, transform: str,
-                  stage: str, why: str) -> Point:
+def _failed_point(
+    index: int, params: dict[str, float], bounds: np.ndarray, transform: str, stage: str, why: str
+) -> Point:
     """A point whose tests did not all finish: recorded, never fitted or chosen."""
     nan = {t: float("nan") for t in TARGETS}
-    return Point(index=index, parameters=params, unit=[float(v) for v in to_unit(params, bounds, transform)],
-                 measured=nan, packings=[], evaluations=[], misfit=float("inf"), errors=dict(nan),
-                 within_tolerance=False, wall_time_s=0.0, reused=False, stage=stage,
-                 settled=False, failed=why)
+    return Point(
+        index=index,
+        parameters=params,
+        unit=[float(v) for v in to_unit(params, bounds, transform)],
+        measured=nan,
+        packings=[],
+        evaluations=[],
+        misfit=float("inf"),
+        errors=dict(nan),
+        within_tolerance=False,
+        wall_time_s=0.0,
+        reused=False,
+        stage=stage,
+        settled=False,
+        failed=why,
+    )
 
 
-def search(material: Material, settings: CalibrationSettings, root: Path, slots: Slots,
-           budget: int = DEFAULT_BUDGET, profile=None,
-           on_point: Callable[[Point], None] | None = None, *,
-           packings: int = DEFAULT_PACKINGS, method: str = DEFAULT_METHOD,
-           transform: str = KC_TRANSFORM, stop_at_tolerance: bool = True,
-           evaluator: PointEvaluator | None = None,
-           confirm_packings: int = DEFAULT_CONFIRM_PACKINGS,
-           ) -> tuple[Evaluation, list[Evaluation], SearchRecord]:
+def search(
+    material: Material,
+    settings: CalibrationSettings,
+    root: Path,
+    slots: Slots,
+    budget: int = DEFAULT_BUDGET,
+    profile=None,
+    on_point: Callable[[Point], None] | None = None,
+    *,
+    packings: int = DEFAULT_PACKINGS,
+    method: str = DEFAULT_METHOD,
+    transform: str = KC_TRANSFORM,
+    stop_at_tolerance: bool = True,
+    evaluator: PointEvaluator | None = None,
+    confirm_packings: int = DEFAULT_CONFIRM_PACKINGS,
+) -> tuple[Evaluation, list[Evaluation], SearchRecord]:
     """The LIGGGHTS search: spend at most ``budget`` evaluations of ``packings`` packings.
 
     Returns the best point's first-packing Evaluation (for the report's
@@ -615,10 +685,18 @@ def search(material: Material, settings: CalibrationSettings, root: Path, slots:
     bounds = bounds_of(material)
     targets = targets_of(material)
     ev_fn = evaluator or liggghts_evaluator(material, settings, root, slots, profile)
-    points, record = run_search(ev_fn, bounds, targets, budget=budget, packings=packings,
-                                method=method, transform=transform,
-                                stop_at_tolerance=stop_at_tolerance, on_point=on_point,
-                                confirm_packings=confirm_packings)
+    points, record = run_search(
+        ev_fn,
+        bounds,
+        targets,
+        budget=budget,
+        packings=packings,
+        method=method,
+        transform=transform,
+        stop_at_tolerance=stop_at_tolerance,
+        on_point=on_point,
+        confirm_packings=confirm_packings,
+    )
     evals = [e for p in points for e in p.evaluations]
     return points[record.best_index].evaluations[0], evals, record
 
@@ -628,16 +706,16 @@ def _params(ev: Evaluation) -> tuple[float, float, float]:
     return (ss.sliding_friction, ss.rolling_friction, ev.material.cohesion_energy_density)
 
 
-def tuned_provenance(record: SearchRecord, best: Evaluation, source: Path,
-                     settings: CalibrationSettings, command: str) -> dict[str, Any]:
+def tuned_provenance(
+    record: SearchRecord, best: Evaluation, source: Path, settings: CalibrationSettings, command: str
+) -> dict[str, Any]:
     """The record written into the tuned material file."""
-    best_rec = (record.evaluations[record.best_index]
-                if 0 <= record.best_index < len(record.evaluations) else {})
+    best_rec = record.evaluations[record.best_index] if 0 <= record.best_index < len(record.evaluations) else {}
     return {
         "tuned_by": "gslrun calibrate --search",
         "rolling_model": best.material.rolling_model,
         "command": command,
-        "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "date": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "from_material_file": str(source),
         "fidelity": settings.fidelity.name,
         "grain_radius_m": settings.radius,
@@ -660,8 +738,9 @@ def tuned_provenance(record: SearchRecord, best: Evaluation, source: Path,
     }
 
 
-def tuned_material(material: Material, best: Evaluation, youngs_modulus: float | None = None,
-                   preset: str = "") -> Material:
+def tuned_material(
+    material: Material, best: Evaluation, youngs_modulus: float | None = None, preset: str = ""
+) -> Material:
     """The input material with the best evaluation's contact parameters and sources.
 
     ``youngs_modulus``: the E the search ran at (its preset's, at the reference
@@ -680,18 +759,46 @@ def tuned_material(material: Material, best: Evaluation, youngs_modulus: float |
         changes["cohesion_reference_youngs_modulus"] = youngs_modulus
         sources["cohesion.reference_youngs_modulus"] = (
             f"the Young's modulus of the {preset or 'calibration'} preset, at which "
-            "`gslrun calibrate --search` tuned energy_density")
+            "`gslrun calibrate --search` tuned energy_density"
+        )
     return dataclasses.replace(tuned, sources=sources, name=material.name, **changes)
 
 
 def fmt_params(p: dict[str, float]) -> str:
-    return (f"mu={p['sliding_friction']:.3g} mu_r={p['rolling_friction']:.3g} "
-            f"k_c={p['cohesion_energy_density']:.4g} J/m3")
+    return (
+        f"mu={p['sliding_friction']:.3g} mu_r={p['rolling_friction']:.3g} k_c={p['cohesion_energy_density']:.4g} J/m3"
+    )
 
 
-__all__ = ["search", "run_search", "liggghts_evaluator", "PointEvaluator", "Point", "Proposer",
-           "ResponseSurface", "METHODS", "DEFAULT_METHOD", "make_proposer", "propose",
-           "design_points", "misfit", "scales", "tolerances", "scaled_errors", "within_tolerance",
-           "best_index", "to_params", "to_unit", "tuned_material", "tuned_provenance", "METHOD",
-           "DEFAULT_BUDGET", "DEFAULT_PACKINGS", "KC_TRANSFORM", "KC_TRANSFORMS", "PARAMETERS",
-           "TARGETS", "SearchRecord"]
+__all__ = [
+    "search",
+    "run_search",
+    "liggghts_evaluator",
+    "PointEvaluator",
+    "Point",
+    "Proposer",
+    "ResponseSurface",
+    "METHODS",
+    "DEFAULT_METHOD",
+    "make_proposer",
+    "propose",
+    "design_points",
+    "misfit",
+    "scales",
+    "tolerances",
+    "scaled_errors",
+    "within_tolerance",
+    "best_index",
+    "to_params",
+    "to_unit",
+    "tuned_material",
+    "tuned_provenance",
+    "METHOD",
+    "DEFAULT_BUDGET",
+    "DEFAULT_PACKINGS",
+    "KC_TRANSFORM",
+    "KC_TRANSFORMS",
+    "PARAMETERS",
+    "TARGETS",
+    "SearchRecord",
+]

@@ -50,8 +50,9 @@ import math
 import struct
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -86,43 +87,71 @@ class SyntheticSoil:
     noise: float = 1.0  # multiplies every sigma (0: noise-free)
 
     @classmethod
-    def draw(cls, seed: int, targets: dict[str, float] = TARGETS_ISSUE, noise: float = 1.0) -> "SyntheticSoil":
+    def draw(cls, seed: int, targets: dict[str, float] = TARGETS_ISSUE, noise: float = 1.0) -> SyntheticSoil:
         rng = np.random.default_rng([20261214, seed])
         mu = rng.uniform(0.45, 0.95)
         mur = rng.uniform(0.02, 0.35)
         kc = math.exp(rng.uniform(math.log(3e5), math.log(1.4e6)))
         p, g_r, b_k = rng.uniform(2.0, 3.0), rng.uniform(-4.0, 6.0), rng.uniform(6.0, 12.0)
         a_r, a_k = rng.uniform(0.02, 0.05), rng.uniform(0.02, 0.05)
-        soil = cls(seed=seed, targets=tuple(targets.items()), truth=(mu, mur, kc), p=p, g_r=g_r,
-                   b_k=b_k, a_r=a_r, a_k=a_k, phi0=0.0, amp=1.0, f0=0.0, noise=noise)
+        soil = cls(
+            seed=seed,
+            targets=tuple(targets.items()),
+            truth=(mu, mur, kc),
+            p=p,
+            g_r=g_r,
+            b_k=b_k,
+            a_r=a_r,
+            a_k=a_k,
+            phi0=0.0,
+            amp=1.0,
+            f0=0.0,
+            noise=noise,
+        )
         raw = soil._shape(mu, mur, kc)
         t = dict(targets)
-        return cls(seed=seed, targets=soil.targets, truth=soil.truth, p=p, g_r=g_r, b_k=b_k,
-                   a_r=a_r, a_k=a_k, phi0=t["friction_angle"] - raw["friction_angle"],
-                   amp=(t["cohesion"] - C_BOX) / raw["cohesion"],
-                   f0=t["min_bulk_density"] / GRAIN_DENSITY - raw["min_bulk_density"], noise=noise)
+        return cls(
+            seed=seed,
+            targets=soil.targets,
+            truth=soil.truth,
+            p=p,
+            g_r=g_r,
+            b_k=b_k,
+            a_r=a_r,
+            a_k=a_k,
+            phi0=t["friction_angle"] - raw["friction_angle"],
+            amp=(t["cohesion"] - C_BOX) / raw["cohesion"],
+            f0=t["min_bulk_density"] / GRAIN_DENSITY - raw["min_bulk_density"],
+            noise=noise,
+        )
 
     def _shape(self, mu: float, mur: float, kc: float) -> dict[str, float]:
         """The parts that the anchoring constants phi0, amp, f0 shift or scale."""
         return {
-            "friction_angle": 8.0 * (1 - math.exp(-(mu - 0.1) / 0.3)) + self.g_r * mur
-                              + self.b_k * (1 - math.exp(-kc / 1e6)),
+            "friction_angle": 8.0 * (1 - math.exp(-(mu - 0.1) / 0.3))
+            + self.g_r * mur
+            + self.b_k * (1 - math.exp(-kc / 1e6)),
             "cohesion": (max(kc, 0.0) / 1e6) ** self.p * (1 + 0.15 * (mu - 0.6)),
-            "min_bulk_density": -0.015 * (mu - 0.2) / 0.8 - self.a_r * (1 - math.exp(-mur / 0.1))
-                                - self.a_k * (1 - math.exp(-kc / 5e5)),
+            "min_bulk_density": -0.015 * (mu - 0.2) / 0.8
+            - self.a_r * (1 - math.exp(-mur / 0.1))
+            - self.a_k * (1 - math.exp(-kc / 5e5)),
         }
 
     def true_response(self, params: dict[str, float]) -> dict[str, float]:
         mu, mur, kc = (params[p] for p in PARAMETERS)
         s = self._shape(mu, mur, kc)
-        return {"min_bulk_density": GRAIN_DENSITY * (self.f0 + s["min_bulk_density"]),
-                "cohesion": C_BOX + self.amp * s["cohesion"],
-                "friction_angle": self.phi0 + s["friction_angle"]}
+        return {
+            "min_bulk_density": GRAIN_DENSITY * (self.f0 + s["min_bulk_density"]),
+            "cohesion": C_BOX + self.amp * s["cohesion"],
+            "friction_angle": self.phi0 + s["friction_angle"],
+        }
 
     def sigma(self, true: dict[str, float]) -> dict[str, float]:
-        return {"min_bulk_density": SIGMA_BULK * self.noise,
-                "cohesion": math.hypot(SIGMA_C_ABS, SIGMA_C_REL * true["cohesion"]) * self.noise,
-                "friction_angle": SIGMA_PHI * self.noise}
+        return {
+            "min_bulk_density": SIGMA_BULK * self.noise,
+            "cohesion": math.hypot(SIGMA_C_ABS, SIGMA_C_REL * true["cohesion"]) * self.noise,
+            "friction_angle": SIGMA_PHI * self.noise,
+        }
 
     def __call__(self, params: dict[str, float], packing: int) -> tuple[dict[str, float], None]:
         """A :data:`.search.PointEvaluator`: one noisy packing of the point."""
@@ -135,6 +164,7 @@ class SyntheticSoil:
 
 
 # ---- library methods ----------------------------------------------------------------
+
 
 def _design() -> list[np.ndarray]:
     return list(design_points())
@@ -158,15 +188,16 @@ class TPEProposer:
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         self.optuna = optuna
         self.startup = startup
-        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=search.DESIGN_POINTS,
-                                             multivariate=True)
+        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=search.DESIGN_POINTS, multivariate=True)
         self.study = optuna.create_study(direction="minimize", sampler=sampler)
         self.dists = {f"x{i}": optuna.distributions.FloatDistribution(0.0, 1.0) for i in range(3)}
         self.trials: list[Any] = []
         self.told = 0
         self.why = ""
-        self.description = (f"optuna {optuna.__version__} TPESampler (multivariate, 5 startup trials: "
-                            f"the 2^(3-1) design + centre), k_c in {transform} coordinates")
+        self.description = (
+            f"optuna {optuna.__version__} TPESampler (multivariate, 5 startup trials: "
+            f"the 2^(3-1) design + centre), k_c in {transform} coordinates"
+        )
 
     def _ask(self) -> np.ndarray:
         trial = self.study.ask(self.dists)
@@ -201,23 +232,28 @@ class GPProposer:
         from bayes_opt import BayesianOptimization, acquisition
 
         self.opt = BayesianOptimization(
-            f=None, pbounds={f"x{i}": (0.0, 1.0) for i in range(3)},
+            f=None,
+            pbounds={f"x{i}": (0.0, 1.0) for i in range(3)},
             acquisition_function=acquisition.ExpectedImprovement(xi=0.01, random_state=seed),
-            random_state=seed, verbose=0, allow_duplicate_points=True)
+            random_state=seed,
+            verbose=0,
+            allow_duplicate_points=True,
+        )
         self.opt.set_gp_params(alpha=1e-2)
         self.told = 0
         self.why = ""
-        self.description = (f"bayesian-optimization {bayes_opt.__version__} GP (Matern 5/2) + expected "
-                            f"improvement on -log(1 + misfit), from the 2^(3-1) design + centre, "
-                            f"k_c in {transform} coordinates")
+        self.description = (
+            f"bayesian-optimization {bayes_opt.__version__} GP (Matern 5/2) + expected "
+            f"improvement on -log(1 + misfit), from the 2^(3-1) design + centre, "
+            f"k_c in {transform} coordinates"
+        )
 
     def initial(self) -> list[np.ndarray]:
         return _design()
 
     def next(self, xs, ys, misfits) -> np.ndarray:
         for i in range(self.told, len(misfits)):
-            self.opt.register({f"x{j}": float(v) for j, v in enumerate(xs[i])},
-                              -math.log1p(float(misfits[i])))
+            self.opt.register({f"x{j}": float(v) for j, v in enumerate(xs[i])}, -math.log1p(float(misfits[i])))
         self.told = len(misfits)
         s = self.opt.suggest()
         return np.clip(np.array([s[f"x{i}"] for i in range(3)], dtype=float), 0.0, 1.0)
@@ -235,8 +271,11 @@ METHODS: dict[str, tuple[Callable[..., Any], str, str | None]] = {
     "rs-log": (_rs("log"), "log", None),
     "tpe-sqrt": (TPEProposer, "sqrt", "optuna"),
     "tpe-linear": (TPEProposer, "linear", "optuna"),
-    "tpe-random-start": (lambda targets, scale, bounds, tr, seed=0: TPEProposer(
-        targets, scale, bounds, tr, seed=seed, startup="random"), "sqrt", "optuna"),
+    "tpe-random-start": (
+        lambda targets, scale, bounds, tr, seed=0: TPEProposer(targets, scale, bounds, tr, seed=seed, startup="random"),
+        "sqrt",
+        "optuna",
+    ),
     "gp-sqrt": (GPProposer, "sqrt", "bayes_opt"),
 }
 
@@ -254,6 +293,7 @@ def available(method: str) -> bool:
 
 # ---- one run, many runs, the table ---------------------------------------------------
 
+
 @dataclass
 class Outcome:
     method: str
@@ -268,25 +308,47 @@ class Outcome:
     seconds: float  # the method's own time (the synthetic soil costs nothing)
 
 
-def run_one(method: str, seed: int, budget: int = 12, packings: int = 2,
-            targets: dict[str, float] = TARGETS_ISSUE, stop_at_tolerance: bool = True,
-            noise: float = 1.0) -> Outcome:
+def run_one(
+    method: str,
+    seed: int,
+    budget: int = 12,
+    packings: int = 2,
+    targets: dict[str, float] = TARGETS_ISSUE,
+    stop_at_tolerance: bool = True,
+    noise: float = 1.0,
+) -> Outcome:
     factory, transform, _lib = METHODS[method]
     soil = SyntheticSoil.draw(seed, targets, noise)
     scale = search.tolerances(targets)
     proposer = factory(targets, scale, BOUNDS, transform, seed=seed)
     start = time.perf_counter()
-    points, record = search.run_search(soil, BOUNDS, targets, budget=budget, packings=packings,
-                                       method=proposer, transform=transform,
-                                       stop_at_tolerance=stop_at_tolerance, workers=1)
+    points, record = search.run_search(
+        soil,
+        BOUNDS,
+        targets,
+        budget=budget,
+        packings=packings,
+        method=proposer,
+        transform=transform,
+        stop_at_tolerance=stop_at_tolerance,
+        workers=1,
+    )
     seconds = time.perf_counter() - start
     best = points[record.best_index]
     true = soil.true_response(best.parameters)
     first = next((p.index + 1 for p in points if p.within_tolerance), None)
-    return Outcome(method=method, seed=seed, evaluations=len(points), stopped_because=record.stopped_because,
-                   true_misfit=search.misfit(true, targets, scale), measured_misfit=best.misfit,
-                   true_within=search.within_tolerance(true, targets, scale),
-                   measured_within=best.within_tolerance, first_within=first, seconds=seconds)
+    return Outcome(
+        method=method,
+        seed=seed,
+        evaluations=len(points),
+        stopped_because=record.stopped_because,
+        true_misfit=search.misfit(true, targets, scale),
+        measured_misfit=best.misfit,
+        true_within=search.within_tolerance(true, targets, scale),
+        measured_within=best.within_tolerance,
+        first_within=first,
+        seconds=seconds,
+    )
 
 
 def summarise(outcomes: list[Outcome]) -> dict[str, Any]:
@@ -294,56 +356,71 @@ def summarise(outcomes: list[Outcome]) -> dict[str, Any]:
     ev = np.array([o.evaluations for o in outcomes])
     firsts = [o.first_within for o in outcomes if o.first_within is not None]
     q1, med, q3 = np.percentile(tm, [25, 50, 75])
-    return {"runs": len(outcomes), "true_misfit_q1": q1, "true_misfit_median": med, "true_misfit_q3": q3,
-            "true_within": float(np.mean([o.true_within for o in outcomes])),
-            "measured_within": float(np.mean([o.measured_within for o in outcomes])),
-            "evaluations_median": float(np.median(ev)),
-            "first_within_median": float(np.median(firsts)) if firsts else None,
-            "seconds_per_run": float(np.mean([o.seconds for o in outcomes]))}
+    return {
+        "runs": len(outcomes),
+        "true_misfit_q1": q1,
+        "true_misfit_median": med,
+        "true_misfit_q3": q3,
+        "true_within": float(np.mean([o.true_within for o in outcomes])),
+        "measured_within": float(np.mean([o.measured_within for o in outcomes])),
+        "evaluations_median": float(np.median(ev)),
+        "first_within_median": float(np.median(firsts)) if firsts else None,
+        "seconds_per_run": float(np.mean([o.seconds for o in outcomes])),
+    }
 
 
 def table(rows: dict[str, dict[str, Any]], budget: int, packings: int) -> str:
-    lines = [f"| method | true misfit median [q1, q3] | truly within tol. | measured within tol. | "
-             f"evaluations spent (median, budget {budget}) | evaluations to first within (median) | s/run |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        f"| method | true misfit median [q1, q3] | truly within tol. | measured within tol. | "
+        f"evaluations spent (median, budget {budget}) | evaluations to first within (median) | s/run |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for name, s in rows.items():
         if s is None:
             lines.append(f"| {name} | (library not installed) | | | | | |")
             continue
         fw = "-" if s["first_within_median"] is None else f"{s['first_within_median']:.0f}"
-        lines.append(f"| {name} | {s['true_misfit_median']:.2f} [{s['true_misfit_q1']:.2f}, "
-                     f"{s['true_misfit_q3']:.2f}] | {100 * s['true_within']:.0f} % | "
-                     f"{100 * s['measured_within']:.0f} % | {s['evaluations_median']:.0f} | {fw} | "
-                     f"{s['seconds_per_run']:.2f} |")
+        lines.append(
+            f"| {name} | {s['true_misfit_median']:.2f} [{s['true_misfit_q1']:.2f}, "
+            f"{s['true_misfit_q3']:.2f}] | {100 * s['true_within']:.0f} % | "
+            f"{100 * s['measured_within']:.0f} % | {s['evaluations_median']:.0f} | {fw} | "
+            f"{s['seconds_per_run']:.2f} |"
+        )
     return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gslrun.calibration.search_benchmark",
-                                 description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(
+        prog="python -m gslrun.calibration.search_benchmark", description=__doc__.split("\n\n")[0]
+    )
     ap.add_argument("--seeds", type=int, default=50, help="replicates of the synthetic soil (default 50)")
     ap.add_argument("--budget", type=int, default=12, help="evaluations per search (default 12)")
     ap.add_argument("--packings", type=int, default=2, help="packings per evaluation (default 2)")
     ap.add_argument("--methods", default=",".join(METHODS), help="comma-separated, of: " + ", ".join(METHODS))
-    ap.add_argument("--targets", default="1500,8130,39.4",
-                    help="bulk density [kg/m3], c [Pa], phi [deg] (default: 1500,8130,39.4)")
+    ap.add_argument(
+        "--targets", default="1500,8130,39.4", help="bulk density [kg/m3], c [Pa], phi [deg] (default: 1500,8130,39.4)"
+    )
     ap.add_argument("--noise", type=float, default=1.0, help="noise multiplier (0: noise-free)")
     ap.add_argument("--no-stop", action="store_true", help="spend the whole budget (no stop at tolerance)")
     args = ap.parse_args(argv)
     tb, tc, tp = (float(v) for v in args.targets.split(","))
     targets = {"min_bulk_density": tb, "cohesion": tc, "friction_angle": tp}
     tol = search.tolerances(targets)
-    print(f"synthetic soil, {args.seeds} seeds, budget {args.budget} evaluations x {args.packings} packings, "
-          f"targets bulk {tb:g} kg/m3 c {tc / 1e3:g} kPa phi {tp:g} deg; tolerances "
-          f"{tol['min_bulk_density']:.0f} kg/m3, {tol['cohesion'] / 1e3:.2f} kPa, {tol['friction_angle']} deg; "
-          f"noise x{args.noise:g}; {'no stop' if args.no_stop else 'stop at tolerance'}")
+    print(
+        f"synthetic soil, {args.seeds} seeds, budget {args.budget} evaluations x {args.packings} packings, "
+        f"targets bulk {tb:g} kg/m3 c {tc / 1e3:g} kPa phi {tp:g} deg; tolerances "
+        f"{tol['min_bulk_density']:.0f} kg/m3, {tol['cohesion'] / 1e3:.2f} kPa, {tol['friction_angle']} deg; "
+        f"noise x{args.noise:g}; {'no stop' if args.no_stop else 'stop at tolerance'}"
+    )
     rows: dict[str, Any] = {}
     for name in args.methods.split(","):
         if not available(name):
             rows[name] = None
             continue
-        outs = [run_one(name, s, args.budget, args.packings, targets, not args.no_stop, args.noise)
-                for s in range(args.seeds)]
+        outs = [
+            run_one(name, s, args.budget, args.packings, targets, not args.no_stop, args.noise)
+            for s in range(args.seeds)
+        ]
         rows[name] = summarise(outs)
         print(f"  {name}: done", file=sys.stderr)
     print(table(rows, args.budget, args.packings))

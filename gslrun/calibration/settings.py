@@ -62,10 +62,8 @@ class Sizes:
 # Sizes per fidelity: box and mould several tens of grains where affordable;
 # `tiny` (tests only) is small on purpose and says so in its report.
 SIZES: dict[str, Sizes] = {
-    "tiny": Sizes(box_length=10.0, box_width=10.0, half_height=3.5,
-                  mould_diameter=12.0, mould_height=8.0),
-    "quick": Sizes(box_length=20.0, box_width=20.0, half_height=4.0,
-                   mould_diameter=20.0, mould_height=14.0),
+    "tiny": Sizes(box_length=10.0, box_width=10.0, half_height=3.5, mould_diameter=12.0, mould_height=8.0),
+    "quick": Sizes(box_length=20.0, box_width=20.0, half_height=4.0, mould_diameter=20.0, mould_height=14.0),
     "standard": Sizes(),
     "reference": Sizes(),
 }
@@ -216,10 +214,14 @@ class CalibrationSettings:
         return {
             # only what the calibration scenes use: a new bed-only field of the
             # preset must not invalidate finished calibration runs
-            "fidelity": {"name": fid.name, "radii": list(fid.radii),
-                         "radius_weights": list(fid.radius_weights),
-                         "youngs_modulus": self.youngs_modulus,
-                         "rayleigh_fraction": fid.rayleigh_fraction, "skin": fid.skin},
+            "fidelity": {
+                "name": fid.name,
+                "radii": list(fid.radii),
+                "radius_weights": list(fid.radius_weights),
+                "youngs_modulus": self.youngs_modulus,
+                "rayleigh_fraction": fid.rayleigh_fraction,
+                "skin": fid.skin,
+            },
             "sizes": dataclasses.asdict(self.sizes),
             "normal_stresses": list(self.normal_stresses),
             "gravity": self.gravity,
@@ -244,8 +246,9 @@ class CalibrationSettings:
         }
 
 
-def settings_for(fidelity: str | Fidelity, normal_stresses: tuple[float, ...] | None = None,
-                 **changes: Any) -> CalibrationSettings:
+def settings_for(
+    fidelity: str | Fidelity, normal_stresses: tuple[float, ...] | None = None, **changes: Any
+) -> CalibrationSettings:
     """Settings at a fidelity preset's grain, with that preset's scene sizes."""
     fid = get_fidelity(fidelity) if isinstance(fidelity, str) else fidelity
     sizes = SIZES.get(fid.name, Sizes())
@@ -265,5 +268,12 @@ def parse_stresses(text: str) -> tuple[float, ...]:
     return values
 
 
-__all__ = ["CalibrationSettings", "Sizes", "SIZES", "settings_for", "parse_stresses",
-           "DEFAULT_NORMAL_STRESSES", "EARTH_G"]
+__all__ = [
+    "CalibrationSettings",
+    "Sizes",
+    "SIZES",
+    "settings_for",
+    "parse_stresses",
+    "DEFAULT_NORMAL_STRESSES",
+    "EARTH_G",
+]

@@ -21,6 +21,7 @@ It writes next to itself:
 The files are small (a run of half a second); regenerate them whenever the deck's output changes
 (tests/test_series.py then checks the parsers against the new output).
 """
+
 from __future__ import annotations
 
 import json
@@ -38,9 +39,9 @@ sys.path.insert(0, str(ROOT))
 
 from gslrun.engine import STDOUT_NAME, LaunchProfile  # noqa: E402
 from gslrun.errors import SolverBlowUp  # noqa: E402
-from gslrun.presets import get_fidelity  # noqa: E402
 from gslrun.geometry import WheelGeometry  # noqa: E402
 from gslrun.materials import load_material  # noqa: E402
+from gslrun.presets import get_fidelity  # noqa: E402
 from gslrun.wheel_run import WheelRunSpec, run_wheel  # noqa: E402
 
 GRAVITY = 9.81
@@ -48,12 +49,22 @@ OMEGA = math.pi * math.sqrt(6)  # rad/s: the paper's slow lunar case (pi) as its
 SINK, DRIVE = 0.1, 0.4  # s
 BED_LENGTH = 0.34  # m: the shortest bed the tiny preset allows is 0.332 m; the wheel meets its end
 
+
 def spec(**changes) -> WheelRunSpec:
     fid = get_fidelity("tiny")
-    return WheelRunSpec(gravity=GRAVITY, theta_deg=0.0, omega=OMEGA, wheel=WheelGeometry(),
-                        material=load_material(ROOT / "studies" / "materials" / "fjs1.yaml"),
-                        fidelity=fid, sink_time=SINK, drive_time=DRIVE,
-                        output_interval=fid.output_interval, bed_length=BED_LENGTH, **changes)
+    return WheelRunSpec(
+        gravity=GRAVITY,
+        theta_deg=0.0,
+        omega=OMEGA,
+        wheel=WheelGeometry(),
+        material=load_material(ROOT / "studies" / "materials" / "fjs1.yaml"),
+        fidelity=fid,
+        sink_time=SINK,
+        drive_time=DRIVE,
+        output_interval=fid.output_interval,
+        bed_length=BED_LENGTH,
+        **changes,
+    )
 
 
 def main() -> int:
@@ -75,16 +86,24 @@ def main() -> int:
         shutil.copyfile(run / "surface.csv", HERE / "wheel_surface.csv")
         shutil.copyfile(run / "series.csv", HERE / "wheel_series.csv")
         meta = result.metadata
-        version = subprocess.run(["dpkg-query", "-W", "-f", "${Version}", "liggghts"],
-                                 capture_output=True, text=True).stdout.strip() or None
+        version = (
+            subprocess.run(
+                ["dpkg-query", "-W", "-f", "${Version}", "liggghts"], capture_output=True, text=True
+            ).stdout.strip()
+            or None
+        )
         facts = {
             "made_by": "tests/data/make_series_logs.py",
             "made_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
             "liggghts_debian_package": version,
             "preset": "tiny",
-            "gravity": GRAVITY, "theta_deg": 0.0, "omega": OMEGA,
+            "gravity": GRAVITY,
+            "theta_deg": 0.0,
+            "omega": OMEGA,
             "diameter": result.metadata["inputs"]["wheel"]["diameter"],
-            "sink_time": SINK, "drive_time": DRIVE, "bed_length": BED_LENGTH,
+            "sink_time": SINK,
+            "drive_time": DRIVE,
+            "bed_length": BED_LENGTH,
             "timestep": meta["timestep"],
             "n_grains": meta["particle_count"],
             "hub_mass": meta["hub_mass"],
@@ -93,8 +112,14 @@ def main() -> int:
             "wall_s": round(time.perf_counter() - start, 1),
         }
         (HERE / "wheel_run.json").write_text(json.dumps(facts, indent=2, sort_keys=True) + "\n")
-    for name in ("wheel_series.txt", "wheel_log.txt", "wheel_blowup_log.txt", "wheel_surface.csv",
-                 "wheel_series.csv", "wheel_run.json"):
+    for name in (
+        "wheel_series.txt",
+        "wheel_log.txt",
+        "wheel_blowup_log.txt",
+        "wheel_surface.csv",
+        "wheel_series.csv",
+        "wheel_run.json",
+    ):
         print(f"{HERE / name}: {(HERE / name).stat().st_size} bytes")
     return 0
 
