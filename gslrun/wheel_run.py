@@ -44,7 +44,17 @@ log = logging.getLogger(__name__)
 #: Target time between the deck's checks and window updates [s].
 CHUNK_TIME = 0.05
 
-__all__ = ["WheelGeometry", "WheelRunSpec", "WheelResult", "run_wheel", "box_top_for"]
+__all__ = [
+    "WheelGeometry",
+    "WheelRunSpec",
+    "WheelResult",
+    "run_wheel",
+    "run_on_bed",
+    "write_inputs",
+    "execute",
+    "read_results",
+    "box_top_for",
+]
 
 SERIES_CSV = "series.csv"
 META_JSON = "meta.json"
@@ -299,10 +309,20 @@ def freeze_window(
     return {**window, "park": {"shell": shell, "slab_width": width, "slabs": slabs}}
 
 
+@dataclass
+class Written:
+    """What :func:`write_inputs` put into a case folder, for the two steps after it."""
+
+    bed: Bed
+    surface: pd.DataFrame  # the settled surface under the track
+    ctx: dict  # the deck's numbers
+    mesh: dict  # the wheel mesh's report
+
+
 def run_wheel(
     spec: WheelRunSpec, case_dir: Path, bed_cache: Path, profile: LaunchProfile = LaunchProfile()
 ) -> WheelResult:
-    """Run one wheel case in ``case_dir``; write ``series.csv`` and ``meta.json``.
+    """Run one wheel case in ``case_dir`` on its bed from ``bed_cache`` (settled there if missing).
 
     Raises :class:`SolverBlowUp` (with the log tail) when grains are lost, the
     soil's kinetic energy explodes, the wheel leaves the bed or NaN appears
@@ -310,17 +330,29 @@ def run_wheel(
     checks, see :func:`gslrun.series.abort_kind`); :class:`SolverError` when
     LIGGGHTS fails otherwise.
     """
-    case_dir = Path(case_dir)
-    case_dir.mkdir(parents=True, exist_ok=True)
-    bspec = bed_spec_for(spec)
     t0 = time.perf_counter()
     # absolute: the decks run inside their own folders
-    bed = get_bed(bspec, Path(bed_cache).resolve(), profile)
-    bed_wall = time.perf_counter() - t0
+    bed = get_bed(bed_spec_for(spec), Path(bed_cache).resolve(), profile)
+    return run_on_bed(spec, case_dir, bed, profile, bed_wall_s=time.perf_counter() - t0)
+
+
+def run_on_bed(
+    spec: WheelRunSpec, case_dir: Path, bed: Bed, profile: LaunchProfile = LaunchProfile(), bed_wall_s: float = 0.0
+) -> WheelResult:
+    """One wheel case on the bed handed in, in three steps: write the inputs, execute, read the results."""
+    case_dir = Path(case_dir)
+    case_dir.mkdir(parents=True, exist_ok=True)
+    written = write_inputs(spec, case_dir, bed, profile.ranks)
+    run, cpu_s = execute(spec, case_dir, written, profile)
+    return read_results(spec, case_dir, written, run, cpu_s, profile.ranks, bed_wall_s)
+
+
+def write_inputs(spec: WheelRunSpec, case_dir: Path, bed: Bed, ranks: int = 1) -> Written:
+    """The case folder's inputs: the track's surface, the wheel mesh, the deck and the bed's restart."""
     surface = bed.track_surface(spec.wheel.width / 2.0)
     atomic_write_text(case_dir / "surface.csv", surface.to_csv(index=False, float_format="%.7g"))
 
-    ctx = drive_context(spec, bed, surface, profile.ranks)
+    ctx = drive_context(spec, bed, surface, ranks)
     hub = ctx["hub"]
     tris = wheel_triangles(spec.wheel, (hub["x"], hub["y"], hub["z"]))
     report = mesh_report(tris)
@@ -334,6 +366,12 @@ def run_wheel(
     for stale in ("series.txt", SERIES_CSV, META_JSON):
         (case_dir / stale).unlink(missing_ok=True)
 
+    return Written(bed, surface, ctx, report)
+
+
+def execute(spec: WheelRunSpec, case_dir: Path, written: Written, profile: LaunchProfile) -> tuple:
+    """Run the deck in ``case_dir``; the finished run and the solver's CPU seconds (blow-ups raised typed)."""
+    bed, ctx = written.bed, written.ctx
     log.info("wheel run in %s: g=%.4g theta=%.3g omega=%.4g", case_dir, spec.gravity, spec.theta_deg, spec.omega)
     with CpuSampler(case_dir) as cpu:
         try:
@@ -347,6 +385,15 @@ def run_wheel(
             for parked in case_dir.glob("park*.dump"):
                 parked.unlink()  # the parked far field's slabs: scratch, the bed holds them
             (case_dir / RESTART).unlink(missing_ok=True)  # the bed cache keeps the bed
+    return run, cpu.cpu_s
+
+
+def read_results(
+    spec: WheelRunSpec, case_dir: Path, written: Written, run, cpu_s: float | None, ranks: int, bed_wall_s: float
+) -> WheelResult:
+    """Read the finished run's log and series, check them, and write ``series.csv`` and ``meta.json``."""
+    bed, surface, ctx, report = written.bed, written.surface, written.ctx, written.mesh
+    hub = ctx["hub"]
     log_text = run.stdout_path.read_text(errors="replace")
     facts = parse_log(log_text)
     log_tail = tail(run.stdout_path)
@@ -406,17 +453,17 @@ def run_wheel(
             "driven_time": float(series["t"].iloc[-1]) if len(series) else 0.0,
         },
         "wall_time_s": {
-            "bed": bed_wall if not bed.reused else 0.0,
+            "bed": bed_wall_s if not bed.reused else 0.0,
             "settle": bed.meta["settle_wall_time_s"],
             "wheel_deck": run.wall_time_s,
         },
         "particle_steps_per_s_per_core": drive["particle_steps_per_s_per_core"],
         # per CPU-second of the solver processes: independent of other load on the machine
-        "solver_cpu_time_s": cpu.cpu_s,
-        "particle_steps_per_cpu_s": (_all_particle_steps(facts) / cpu.cpu_s) if cpu.cpu_s else None,
+        "solver_cpu_time_s": cpu_s,
+        "particle_steps_per_cpu_s": (_all_particle_steps(facts) / cpu_s) if cpu_s else None,
         "frozen_far_field": _window_record(ctx["freeze"], facts, bed.n_grains),
         "mesh": {k: report[k] for k in ("n_triangles", "min_angle_deg", "max_neighbours", "degenerate")},
-        "ranks": profile.ranks,
+        "ranks": ranks,
         "steady": steady,
         # whether it reached steady state: a reading of series.csv, which compare makes afresh
         "steady_state": steady_record(series, grouser_pitch_time(spec.wheel.n_grousers, spec.omega)),
