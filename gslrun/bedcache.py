@@ -31,6 +31,7 @@ from . import integrity
 from .bed import DATA, META, RESTART, SURFACE, Bed, BedSpec, settle_bed
 from .engine import STDOUT_NAME, LaunchProfile, tail
 from .errors import GslrunError, Interrupted, SolverError
+from .store import StoreError, writes
 from .workspace import atomic_write_json
 
 log = logging.getLogger(__name__)
@@ -93,10 +94,12 @@ def _settle(spec: BedSpec, cache: Path, final: Path, profile: LaunchProfile) -> 
     tmp = Path(tempfile.mkdtemp(dir=cache, prefix=f".bed-{key}.{os.getpid()}.", suffix=".tmp"))
     try:
         meta = settle_bed(spec, tmp, profile)
+        with writes(tmp / META):
+            integrity.check_room(tmp, FILES)  # LIGGGHTS may have cut its restart short on a full disk
         meta["files"] = integrity.manifest(tmp, FILES)
         atomic_write_json(tmp / META, meta)  # last: it vouches for the files above
         os.replace(tmp, final)
-    except Interrupted:
+    except (Interrupted, StoreError):  # stopped, or a full disk: its files are worth nothing
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     except GslrunError as err:

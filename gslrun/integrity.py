@@ -10,7 +10,9 @@ halved or overwritten after the fact is named, never used.
 
 from __future__ import annotations
 
+import errno
 import hashlib
+import os
 from pathlib import Path
 
 from .errors import GslrunError
@@ -27,6 +29,32 @@ class DamagedFile(GslrunError):
         self.path = Path(path)
         self.problem = problem
         super().__init__(f"{self.path}: {problem}")
+
+
+#: Free space below which a folder's disk counts as full: a solver that met a full disk
+#: may have cut its output short without saying so (LIGGGHTS does not check its writes).
+MIN_FREE_BYTES = 1 << 20
+
+
+def check_room(folder: Path, names) -> None:
+    """Refuse to vouch for ``names`` in ``folder`` when its disk is full (an OSError, ENOSPC).
+
+    Called before a manifest is recorded: files written by another program
+    onto a full disk may be torn though that program exited cleanly, and a
+    manifest would then vouch for the torn bytes. The error names the first
+    file and the folder whose disk is full.
+    """
+    folder = Path(folder)
+    stats = os.statvfs(folder)
+    free = stats.f_bavail * stats.f_frsize
+    if free < MIN_FREE_BYTES:
+        first = folder / next(iter(names), "")
+        raise OSError(
+            errno.ENOSPC,
+            f"{os.strerror(errno.ENOSPC)}: {free} bytes free where {folder} is, so its "
+            f"files may be cut short; not recorded as good",
+            str(first),
+        )
 
 
 def digest(data: bytes) -> str:

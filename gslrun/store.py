@@ -198,6 +198,7 @@ class CaseStore:
         folder = self.folder(key)
         names = [name for name in results if (folder / name).is_file()]
         with writes(folder / DONE):
+            integrity.check_room(folder, names)  # no checksum over files a full disk cut short
             files = integrity.manifest(folder, names)
             done = {**record, "schema": SCHEMA, "key": key, "files": files}
             atomic_write_json(folder / DONE, done)

@@ -1,0 +1,64 @@
+"""Issue 36 item 4: nothing is recorded as good on a full disk (files there may be cut short)."""
+
+import os
+from collections import namedtuple
+
+import pytest
+
+from gslrun import bedcache, integrity
+from gslrun.store import CaseStore, StoreError
+
+Stat = namedtuple("Stat", "f_bavail f_frsize")
+
+
+@pytest.fixture
+def full_disk(monkeypatch):
+    real = os.statvfs
+    monkeypatch.setattr(integrity.os, "statvfs", lambda path: Stat(3, 4096) if "full" in str(path) else real(path))
+
+
+def test_a_run_on_a_full_disk_is_not_recorded_done_and_the_error_names_its_file(tmp_path, full_disk):
+    store = CaseStore(tmp_path / "full")
+    folder = store.begin("k", {"label": "x"})
+    (folder / "series.csv").write_text("t,s\n0,0.1\n")
+    with pytest.raises(StoreError) as err:
+        store.finish("k", ("series.csv", "spec.json"), {})
+    assert err.value.disk_full and str(folder / "series.csv") in str(err.value)
+    assert not store.check("k").reusable and not (folder / "done.json").exists()
+
+
+def test_a_bed_settled_onto_a_full_disk_is_not_cached(tmp_path, full_disk, monkeypatch):
+    import math
+
+    from conftest import FJS1
+
+    from gslrun.geometry import WheelGeometry
+    from gslrun.materials import load_material
+    from gslrun.presets import get_fidelity
+    from gslrun.wheel_run import WheelRunSpec, bed_spec_for
+
+    spec = bed_spec_for(
+        WheelRunSpec(
+            gravity=1.62,
+            theta_deg=0.0,
+            omega=math.pi,
+            wheel=WheelGeometry(),
+            material=load_material(FJS1),
+            fidelity=get_fidelity("tiny"),
+            sink_time=0.1,
+            drive_time=0.2,
+            output_interval=0.01,
+        )
+    )
+
+    def settle(spec, folder, profile):  # what a settle leaves, torn or not
+        for name in bedcache.FILES:
+            (folder / name).write_text("x\n")
+        return {"key": spec.key(), "inputs": spec.key_dict(), "n_grains": 1, "settle_wall_time_s": 0.0}
+
+    monkeypatch.setattr(bedcache, "settle_bed", settle)
+    cache = tmp_path / "full-cache"
+    with pytest.raises(StoreError) as err:
+        bedcache.get_bed(spec, cache)
+    assert err.value.disk_full and any(name in str(err.value) for name in bedcache.FILES)
+    assert not list(cache.glob("bed-*")) and not list(cache.glob(".bed-*.tmp"))
