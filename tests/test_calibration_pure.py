@@ -244,7 +244,7 @@ def test_report_writes_files_and_figures(tmp_path):
 
 def _app():
     typer = pytest.importorskip("typer")
-    from gslrun.calibration.command import calibrate_command
+    from gslrun.cli.calibrate import calibrate_command
 
     app = typer.Typer()
     app.command()(calibrate_command)
@@ -377,8 +377,8 @@ def test_calibrate_command_plain_and_search_write_reports(monkeypatch, tmp_path)
     import typer
     from typer.testing import CliRunner
 
-    from gslrun.calibration import command
     from gslrun.calibration import search as search_mod
+    from gslrun.cli import calibrate as command
 
     fake = _fake_evaluate_factory(tmp_path)
     monkeypatch.setattr(command, "evaluate", fake)

@@ -426,7 +426,7 @@ def test_benchmark_runs_and_prints_a_table(capsys):
 
 def _app():
     typer = pytest.importorskip("typer")
-    from gslrun.calibration.command import calibrate_command
+    from gslrun.cli.calibrate import calibrate_command
 
     app = typer.Typer()
     app.command()(calibrate_command)

@@ -338,7 +338,7 @@ def test_the_archived_search_cases_hash_to_their_names():
 
 
 def test_a_second_calibration_into_a_busy_folder_is_refused(tmp_path, monkeypatch, held):
-    from gslrun.calibration import command
+    from gslrun.cli import calibrate as command
     from gslrun.cli import app
 
     monkeypatch.setattr(command, "evaluate", lambda *a, **k: pytest.fail("no case may start"))

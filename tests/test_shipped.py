@@ -112,7 +112,7 @@ def test_init_into_a_file_is_refused(elsewhere):
 
 def test_calibrate_and_bench_default_to_the_shipped_material_from_any_folder(elsewhere, monkeypatch):
     from gslrun import materials
-    from gslrun.calibration import command
+    from gslrun.cli import calibrate as command
 
     seen = []
 

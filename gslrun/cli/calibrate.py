@@ -1,4 +1,4 @@
-"""`gslrun calibrate`: the command function (registered by gslrun/cli.py).
+"""`gslrun calibrate`: the command function (registered by gslrun/cli/__init__.py).
 
 It parses nothing itself beyond Typer's options, calls the library, prints a
 short summary and the report's path. It catches nothing: the CLI layer turns
@@ -21,17 +21,9 @@ from typing import Optional
 import typer
 
 from .. import shipped
-from ..engine import LaunchProfile
-from ..errors import ConfigError
-from ..fidelity import Fidelity
-from ..materials import dump_material, load_material
-from ..options import fidelity_with_settings, positive_seconds
-from ..presets import PRESETS, get_fidelity
-from ..study_checks import check_output_dir
-from ..workspace import stable_hash
-from . import report
-from .runner import Evaluation, Slots, evaluate, lock
-from .search import (
+from ..calibration import report
+from ..calibration.runner import Evaluation, Slots, evaluate, lock
+from ..calibration.search import (
     DEFAULT_BUDGET,
     DEFAULT_METHOD,
     DEFAULT_PACKINGS,
@@ -42,8 +34,16 @@ from .search import (
     tuned_material,
     tuned_provenance,
 )
-from .search import search as run_search
-from .settings import parse_stresses, settings_for
+from ..calibration.search import search as run_search
+from ..calibration.settings import parse_stresses, settings_for
+from ..engine import LaunchProfile
+from ..errors import ConfigError
+from ..fidelity import Fidelity
+from ..materials import dump_material, load_material
+from ..options import fidelity_with_settings, positive_seconds
+from ..presets import PRESETS, get_fidelity
+from ..study_checks import check_output_dir
+from ..workspace import stable_hash
 
 log = logging.getLogger(__name__)
 

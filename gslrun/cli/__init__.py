@@ -22,10 +22,10 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import __version__, engine, gsl, procs, shipped
-from .errors import ConfigError, GslrunError
-from .geometry import WheelGeometry
-from .options import positive_seconds
+from .. import __version__, engine, gsl, procs, shipped
+from ..errors import ConfigError, GslrunError
+from ..geometry import WheelGeometry
+from ..options import positive_seconds
 
 app = typer.Typer(
     name="gslrun",
@@ -185,7 +185,7 @@ def presets_cmd(
 ) -> None:
     """List the fidelity presets: grain DIAMETER, stiffness, time step, bed, and how fine each is
     against the paper's wheel (grouser height and width in grains, grains under the contact patch)."""
-    from .resolution import PATCH_SINKAGE, markdown_lines, patch_note, preset_table
+    from ..resolution import PATCH_SINKAGE, markdown_lines, patch_note, preset_table
 
     h = PATCH_SINKAGE if sinkage is None else sinkage
     table = preset_table(sinkage=h)
@@ -221,7 +221,7 @@ def init_cmd(
 
     Existing files are never overwritten. Edit FOLDER/study.yaml, then sweep it.
     """
-    from .starter import init_study
+    from ..starter import init_study
 
     study, material = init_study(folder, example, name)
     out.print(
@@ -230,7 +230,7 @@ def init_cmd(
 
 
 def _load_study_or_folder(path: Path, output: Path | None = None):
-    from .study import load_study
+    from ..study import load_study
 
     if path.is_dir():
         saved = path / "study.yaml"
@@ -255,7 +255,7 @@ def _check_solver(ranks: int) -> None:
 
 def _status_table(states, jobs: int | None, estimates=None) -> Table:
     """The runs and their states; with ``estimates`` (gslrun.estimate), their cost instead of wall times."""
-    from .sweep import Status, eta_seconds
+    from ..sweep import Status, eta_seconds
 
     colours = {
         Status.PENDING: "dim",
@@ -312,7 +312,7 @@ def _status_table(states, jobs: int | None, estimates=None) -> Table:
 
 def _estimate_summary(states, costs, ranks: int, measured=None) -> str:
     """Total cost of the runs still to do, and of settling their beds, at ``ranks`` ranks per run."""
-    from .estimate import source_line
+    from ..estimate import source_line
 
     todo = [c for s, c in zip(states, costs) if s.status.value != "reused"]
     beds = {c.bed.key: c.bed for c in todo}
@@ -338,7 +338,7 @@ def _estimate_summary(states, costs, ranks: int, measured=None) -> str:
 
 
 def _progress_line(state, states, jobs: int) -> str:
-    from .sweep import eta_seconds
+    from ..sweep import eta_seconds
 
     finished = sum(s.status.value in ("done", "reused", "failed") for s in states)
     eta = eta_seconds(states, _at_once(states, jobs))
@@ -424,9 +424,9 @@ def sweep_cmd(
     """
     from rich.live import Live
 
-    from . import run_study
-    from .study import load_study
-    from .sweep import Status
+    from .. import run_study
+    from ..study import load_study
+    from ..sweep import Status
 
     _log_warnings()
     batch = _batch_executor(
@@ -528,7 +528,7 @@ def _print_round(number: int, statuses, extra: dict) -> None:
 
 def _print_seeds(precise) -> None:
     """The seeds each condition got and whether its precision was reached."""
-    from .seeding import several_tests
+    from ..seeding import several_tests
 
     policy = precise.study.seed_precision
     table = Table(
@@ -566,8 +566,8 @@ def _batch_executor(name: str, profile: Optional[Path], timeout: Optional[float]
         return None
     if name != "slurm":
         raise ConfigError(f"--executor: unknown executor {name!r}; choose local or slurm")
-    from .cluster import load_settings
-    from .slurm_sweep import SlurmExecutor
+    from ..cluster import load_settings
+    from ..slurm_sweep import SlurmExecutor
 
     return SlurmExecutor(load_settings(profile, **options), timeout_s=timeout)
 
@@ -594,7 +594,7 @@ def _print_jobs(executor, study, states) -> None:
         soft_wrap=True,
     )
     if executor.settings.time_min is None:
-        from .cluster import TIME_FLOOR_MIN, TIME_SAFETY, TIME_STEP_MIN
+        from ..cluster import TIME_FLOOR_MIN, TIME_SAFETY, TIME_STEP_MIN
 
         out.print(
             f"time limits (no --time given): {TIME_SAFETY:g} x each job's estimated wall time at "
@@ -683,7 +683,7 @@ def compare_cmd(
     time, raw and averaged over one grouser pitch, and steady-state
     differences; figures of the time series and the RMSE.
     """
-    from .compare import bias_summary, compare_study
+    from ..compare import bias_summary, compare_study
 
     study = _load_study_or_folder(target, output)
     report = compare_study(study, plots=plots)
@@ -799,7 +799,7 @@ def predict_cmd(
     errors.md and timeseries_gsl_omega<k>pi.png; with --against also the
     errors against the direct run and rmse_gsl.png.
     """
-    from . import predict
+    from .. import predict
 
     test_options = {
         "--target": target,
@@ -886,8 +886,8 @@ def export_cmd(
 
     Only a run whose results verify against their checksums is written.
     """
-    from .predict import export_run
-    from .workspace import atomic_write_text
+    from ..predict import export_run
+    from ..workspace import atomic_write_text
 
     text = export_run(_load_study_or_folder(target, output), run)
     if output_file is None:
@@ -945,8 +945,8 @@ def bench_cmd(
     rerun; one benchmark at a time per folder). Prints where the tables
     (Markdown and CSV) and the Pareto plot went.
     """
-    from . import bench
-    from .materials import load_material
+    from .. import bench
+    from ..materials import load_material
 
     sections = tuple(section) if section else bench.SECTIONS
     unknown = sorted(set(sections) - set(bench.SECTIONS))
@@ -958,7 +958,7 @@ def bench_cmd(
         raise ConfigError("--quick and --plan: give one of them")
     plan = bench.load_plan(plan_file) if plan_file is not None else (bench.quick_plan() if quick else bench.full_plan())
     if candidate:
-        from .presets import get_fidelity
+        from ..presets import get_fidelity
 
         base = get_fidelity(plan.base)
         plan = bench.with_candidates(plan, [bench.parse_candidate(c, base) for c in candidate])
@@ -1006,18 +1006,18 @@ def wheel_run_cmd(
     """
     import logging
 
-    from .geometry import WheelGeometry
-    from .materials import load_material
-    from .presets import get_fidelity
-    from .study import check_run_options
-    from .wheel_run import WheelRunSpec, run_summary, run_wheel
+    from ..geometry import WheelGeometry
+    from ..materials import load_material
+    from ..presets import get_fidelity
+    from ..study import check_run_options
+    from ..wheel_run import WheelRunSpec, run_summary, run_wheel
 
     # the study file's rules, before any bed settles
     check_run_options(
         gravity=gravity, theta=theta, omega=omega, mass=mass, sink=sink, drive=drive, interval=interval, seed=seed
     )
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    from .options import fidelity_with_settings
+    from ..options import fidelity_with_settings
 
     fid = fidelity_with_settings(get_fidelity(fidelity), assignments or [])
     wheel = WheelGeometry() if mass is None else WheelGeometry(mass=mass)
@@ -1044,7 +1044,7 @@ def wheel_run_cmd(
 
 
 def _register_calibrate() -> None:
-    from .calibration.command import calibrate_command
+    from .calibrate import calibrate_command
 
     command("calibrate")(calibrate_command)
 
@@ -1056,7 +1056,7 @@ def _smoke_run(ranks: int) -> str:
     """Run the one-grain probe deck; say how it went."""
     import tempfile
 
-    from . import decks
+    from .. import decks
 
     with tempfile.TemporaryDirectory(prefix="gslrun-doctor-") as tmp:
         deck = decks.render(
@@ -1083,7 +1083,7 @@ def store_rekey(
     folders: list[Path] = typer.Argument(..., help="Study output folders (with runs/) or bed caches (bed-*)."),
 ) -> None:
     """Move verified runs and beds to the keys today's code gives them (after a change of key formula)."""
-    from .rekey import rekey
+    from ..rekey import rekey
 
     for folder in folders:
         if not folder.is_dir():
@@ -1102,7 +1102,7 @@ def golden_cmd(
     jobs: int = typer.Option(2, "--jobs", "-j", min=1, max=MAX_JOBS, help="Runs at once."),
 ) -> None:
     """Rerun the golden study and compare it with its record (the result regression guard)."""
-    from . import golden
+    from .. import golden
 
     if record is not None:
         golden.record(output, record, jobs)
