@@ -338,8 +338,8 @@ def test_the_archived_search_cases_hash_to_their_names():
 
 
 def test_a_second_calibration_into_a_busy_folder_is_refused(tmp_path, monkeypatch, held):
-    from gslrun.cli import calibrate as command
     from gslrun.cli import app
+    from gslrun.cli import calibrate as command
 
     monkeypatch.setattr(command, "evaluate", lambda *a, **k: pytest.fail("no case may start"))
     out = tmp_path / "calib"
