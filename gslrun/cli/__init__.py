@@ -1069,10 +1069,6 @@ def _smoke_run(ranks: int) -> str:
         return f"ok ({run.wall_time_s:.2f} s)"
 
 
-if __name__ == "__main__":  # pragma: no cover
-    app()
-
-
 store_app = typer.Typer(help="Work on stored results: carry them over to today's keys.", no_args_is_help=True)
 app.add_typer(store_app, name="store")
 
