@@ -25,6 +25,7 @@ from . import keys, sweep
 from .errors import GslrunError
 from .shipped import shipped_dir
 from .study import load_study
+from .workspace import atomic_write_text
 
 #: The figures compared, from each run's meta.json "steady" record.
 FIGURES = ("s_mean", "h_mean", "P_mean", "Fz_mean")
@@ -120,5 +121,5 @@ def record(out: Path, reason: str, jobs: int = 2) -> dict:
         "tolerance": {k: list(v) for k, v in TOLERANCE.items()},
         "runs": run(out, jobs),
     }
-    record_path().write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
+    atomic_write_text(record_path(), json.dumps(data, indent=2, sort_keys=True) + "\n")
     return data

@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from .metrics import METRICS  # noqa: E402
+from .workspace import atomic_savefig  # noqa: E402
 
 LABELS = {
     "s": "slip ratio s [-]",
@@ -118,7 +119,7 @@ def _timeseries_figure(name, target_gravity, method, omega, items, folder: Path)
     fig.suptitle(textwrap.fill(title, max(30, int(10 * (3.2 * ncols + 1)))))
     fig.tight_layout()
     path = folder / f"timeseries_{method}_omega{omega / math.pi:.3g}pi.png"
-    fig.savefig(path, dpi=110)
+    atomic_savefig(fig, path, dpi=110)
     plt.close(fig)
     return path
 
@@ -147,7 +148,7 @@ def _rmse_figure(name, method, rows: pd.DataFrame, folder: Path) -> Path:
     fig.suptitle(f"{name}: RMSE of the {method_title(method)}")
     fig.tight_layout()
     path = folder / f"rmse_{method}.png"
-    fig.savefig(path, dpi=110)
+    atomic_savefig(fig, path, dpi=110)
     plt.close(fig)
     return path
 
@@ -176,6 +177,6 @@ def pareto_figure(rows: list[dict], path: Path, title: str) -> Path:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    atomic_savefig(fig, path, dpi=120)
     plt.close(fig)
     return path

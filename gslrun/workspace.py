@@ -143,6 +143,16 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
 
 
+def atomic_savefig(fig: Any, path: Path, **options: Any) -> None:
+    """A matplotlib figure written whole or not at all: rendered in memory, then :func:`atomic_write_bytes`
+    (an interrupted report leaves the figure before it, or none, never a torn one)."""
+    import io
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=Path(path).suffix.lstrip(".") or "png", **options)
+    atomic_write_bytes(path, buffer.getvalue())
+
+
 def atomic_write_json(path: Path, obj: Any) -> None:
     atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, default=str) + "\n")
 

@@ -62,3 +62,28 @@ def test_a_bed_settled_onto_a_full_disk_is_not_cached(tmp_path, full_disk, monke
         bedcache.get_bed(spec, cache)
     assert err.value.disk_full and any(name in str(err.value) for name in bedcache.FILES)
     assert not list(cache.glob("bed-*")) and not list(cache.glob(".bed-*.tmp"))
+
+
+def test_an_interrupted_figure_leaves_nothing_behind(tmp_path):
+    """Issue 36 item 4: a report's figure is written whole or not at all."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from gslrun.workspace import atomic_savefig
+
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    atomic_savefig(fig, tmp_path / "a.png", dpi=50)
+    assert (tmp_path / "a.png").read_bytes()[:4] == b"\x89PNG"
+
+    class Stopped:
+        def savefig(self, buffer, **options):
+            buffer.write(b"\x89PNG half")
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        atomic_savefig(Stopped(), tmp_path / "b.png")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.png"]
+    plt.close(fig)

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..workspace import atomic_write_json, atomic_write_text
+from ..workspace import atomic_savefig, atomic_write_json, atomic_write_text
 from . import direct_shear
 from .bulk_density import RANDOM_CLOSE_PACKING, RANDOM_LOOSE_PACKING, RANDOM_LOOSE_PACKING_FRICTIONAL, mould_geometry
 from .runner import Evaluation
@@ -101,7 +101,7 @@ def figures(ev: Evaluation, out: Path) -> dict[str, str]:
         ax.legend(fontsize=8)
     fig.tight_layout()
     p = out / "shear_curves.png"
-    fig.savefig(p, dpi=120)
+    atomic_savefig(fig, p, dpi=120)
     plt.close(fig)
     paths["shear_curves"] = p.name
 
@@ -142,7 +142,7 @@ def figures(ev: Evaluation, out: Path) -> dict[str, str]:
     ax.legend(fontsize=7)
     fig.tight_layout()
     p = out / "mohr_coulomb.png"
-    fig.savefig(p, dpi=120)
+    atomic_savefig(fig, p, dpi=120)
     plt.close(fig)
     paths["mohr_coulomb"] = p.name
     return paths
@@ -184,7 +184,7 @@ def reachable_figure(search: dict[str, Any], out: Path) -> str | None:
     ax.grid(alpha=0.3)
     fig.tight_layout()
     path = Path(out) / "reachable.png"
-    fig.savefig(path, dpi=120)
+    atomic_savefig(fig, path, dpi=120)
     plt.close(fig)
     return path.name
 
