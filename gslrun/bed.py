@@ -86,11 +86,6 @@ class Bed:
         return surface_profile(atoms, dims["length"], halfwidth, r)
 
 
-def deck_fingerprint() -> str:
-    """Hash of the templates a bed is made with (:func:`gslrun.keys.bed_templates`)."""
-    return keys.bed_templates()
-
-
 # ---- primes for LIGGGHTS seeds ------------------------------------------------
 
 

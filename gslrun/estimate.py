@@ -179,35 +179,15 @@ def _steps(duration: float, dt: float) -> int:
 
 
 def _wheel(run: RunSpec) -> WheelGeometry:
-    return WheelGeometry(
-        diameter=run.diameter,
-        width=run.width,
-        n_grousers=run.n_grousers,
-        grouser_height=run.grouser_height,
-        grouser_thickness=run.grouser_thickness,
-        mass=run.mass,
-    )
+    from .wheel_run import wheel_of_run
+
+    return wheel_of_run(run)
 
 
 def _bed_spec(study: Study, run: RunSpec) -> BedSpec:
-    from .wheel_run import WheelRunSpec, bed_spec_for
+    from .wheel_run import bed_spec_for, spec_of_run
 
-    wheel = _wheel(run)
-    return bed_spec_for(
-        WheelRunSpec(
-            gravity=run.gravity,
-            theta_deg=run.theta_deg,
-            omega=run.omega,
-            wheel=wheel,
-            material=study.material,
-            fidelity=study.fidelity,
-            sink_time=run.sink_time,
-            drive_time=run.drive_time,
-            output_interval=run.output_interval,
-            seed=run.seed,
-            launch_slip=run.launch_slip,
-        )
-    )
+    return bed_spec_for(spec_of_run(run, study.material, study.fidelity))
 
 
 def estimate_bed(spec: BedSpec, ranks: int = 1, measured: Measured = MEASURED) -> BedEstimate:

@@ -183,30 +183,9 @@ def wheel_spec(study: Study, state: RunState, write_vtk: bool = False):
 
 def wheel_spec_of(study: Study, s: RunSpec, write_vtk: bool = False):
     """The :class:`gslrun.wheel_run.WheelRunSpec` of the run ``s`` of ``study``."""
-    from . import geometry, wheel_run
+    from .wheel_run import spec_of_run
 
-    wheel = geometry.WheelGeometry(
-        diameter=s.diameter,
-        width=s.width,
-        n_grousers=s.n_grousers,
-        grouser_height=s.grouser_height,
-        grouser_thickness=s.grouser_thickness,
-        mass=s.mass,
-    )
-    return wheel_run.WheelRunSpec(
-        gravity=s.gravity,
-        theta_deg=s.theta_deg,
-        omega=s.omega,
-        wheel=wheel,
-        material=study.material,
-        fidelity=study.fidelity,
-        sink_time=s.sink_time,
-        drive_time=s.drive_time,
-        output_interval=s.output_interval,
-        seed=s.seed,
-        launch_slip=s.launch_slip,
-        write_vtk=write_vtk,
-    )
+    return spec_of_run(s, study.material, study.fidelity, write_vtk)
 
 
 def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile, write_vtk: bool = False) -> dict:

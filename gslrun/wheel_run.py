@@ -132,6 +132,36 @@ class WheelResult:
         return self.metadata["steady"]
 
 
+def wheel_of_run(run) -> WheelGeometry:
+    """The wheel of a study's run (:class:`gslrun.study.RunSpec`)."""
+    return WheelGeometry(
+        diameter=run.diameter,
+        width=run.width,
+        n_grousers=run.n_grousers,
+        grouser_height=run.grouser_height,
+        grouser_thickness=run.grouser_thickness,
+        mass=run.mass,
+    )
+
+
+def spec_of_run(run, material: Material, fidelity: Fidelity, write_vtk: bool = False) -> WheelRunSpec:
+    """The wheel run of a study's run (:class:`gslrun.study.RunSpec`) on ``material`` at ``fidelity``."""
+    return WheelRunSpec(
+        gravity=run.gravity,
+        theta_deg=run.theta_deg,
+        omega=run.omega,
+        wheel=wheel_of_run(run),
+        material=material,
+        fidelity=fidelity,
+        sink_time=run.sink_time,
+        drive_time=run.drive_time,
+        output_interval=run.output_interval,
+        seed=run.seed,
+        launch_slip=run.launch_slip,
+        write_vtk=write_vtk,
+    )
+
+
 def box_top_for(depth: float, wheel: WheelGeometry) -> float:
     """Box ceiling: room for the wheel resting on a bed a bit above ``depth``."""
     top = 1.15 * depth + 2.0 * wheel.outer_radius + 0.7 * wheel.diameter
