@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import statistics
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -102,17 +103,17 @@ def learned(runs: list[dict], measured: Measured = MEASURED) -> Measured:
     the parallel efficiency and the memory stay the measured ones. Without
     such runs, ``measured`` as it is.
     """
-    rates = sorted(
+    rates = [
         float(m["particle_steps_per_cpu_s"])
         for m in runs
         if m.get("ranks", 1) == 1
         and isinstance(m.get("particle_steps_per_cpu_s"), (int, float))
         and m["particle_steps_per_cpu_s"] > 0
-    )
+    ]
     if not rates:
         return measured
     n = len(rates)
-    median = rates[n // 2] if n % 2 else 0.5 * (rates[n // 2 - 1] + rates[n // 2])
+    median = statistics.median(rates)
     return dataclasses.replace(
         measured,
         psteps_per_cpu_s=median,

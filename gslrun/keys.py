@@ -221,7 +221,8 @@ def code_hashes() -> dict[str, dict[str, Any]]:
     hashes = {}
     for group, modules in CODE_GROUPS.items():
         code = {Path(name).name: code_only((_PACKAGE / name).read_text()) for name in modules}
-        hashes[group] = {"version": globals()[VERSIONS[group]], "code": stable_hash(code)}
+        version = {"scene": SCENE_VERSION, "calibration": CALIBRATION_VERSION}[group]
+        hashes[group] = {"version": version, "code": stable_hash(code)}
     return hashes
 
 

@@ -29,7 +29,7 @@ from pathlib import Path
 
 from . import bedcache, keys
 from .bed import META as BED_META
-from .store import DONE, SPEC, CaseStore
+from .store import SPEC, CaseStore
 from .workspace import atomic_write_json, stable_hash
 
 log = logging.getLogger(__name__)
@@ -85,21 +85,21 @@ def rekey_runs(root: Path) -> RekeyReport:
             if isinstance(verdict, str):
                 (report.current.append(where) if verdict == "current" else report.left.append((where, verdict)))
                 continue
-            new_key, spec = verdict
+            new_key, spec, record = verdict
             target = store.folder(new_key)
             if target.exists():
                 if store.check(new_key).reusable:
                     report.left.append((where, f"a verified run already sits under its new key {new_key}"))
                     continue
                 shutil.rmtree(target)  # an attempt that never finished: the verified result wins
-            _move_run(store, folder.name, new_key, spec)
+            _move_run(store, folder.name, new_key, spec, record)
             report.moved.append((folder.name, new_key))
             log.info("re-keyed run %s -> %s", folder.name, new_key)
     return report
 
 
 def _run_verdict(store: CaseStore, key: str, scene: str):
-    """``(new key, new spec)`` for a run to move; else why not (or ``"current"``)."""
+    """``(new key, new spec, done record)`` for a run to move; else why not (or ``"current"``)."""
     check = store.check(key)
     if not check.reusable:
         return f"not a verified run ({check.describe()})"
@@ -122,11 +122,10 @@ def _run_verdict(store: CaseStore, key: str, scene: str):
         )
     new_inputs = {**inputs, "scene": scene}
     new_key = keys.wheel_run_key(new_inputs)
-    return new_key, {"key": new_key, "label": spec.get("label"), **new_inputs}
+    return new_key, {"key": new_key, "label": spec.get("label"), **new_inputs}, check.record
 
 
-def _move_run(store: CaseStore, old: str, new: str, spec: dict) -> None:
-    record = json.loads((store.folder(old) / DONE).read_text())
+def _move_run(store: CaseStore, old: str, new: str, spec: dict, record: dict) -> None:
     os.rename(store.folder(old), store.folder(new))
     atomic_write_json(store.folder(new) / SPEC, spec)
     extra = {k: v for k, v in record.items() if k not in ("schema", "key", "files")}

@@ -62,11 +62,13 @@ def finished_runs(output_dir: Path) -> Iterator[FinishedRun]:
         if not store.check(key).reusable:
             continue
         try:
-            store.open(key)  # spec.json belongs to this key
             spec = json.loads(store.read(key, SPEC))
             meta = json.loads(store.read(key, "meta.json"))
         except (GslrunError, ValueError) as err:
             log.warning("%s: left out (%s)", folder, err)
+            continue
+        if spec.get("key") != key:  # spec.json must belong to this key
+            log.warning("%s: left out (%s belongs to key %r)", folder, SPEC, spec.get("key"))
             continue
         yield FinishedRun(store, key, str(spec.get("label", key)), spec, meta)
 

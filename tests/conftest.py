@@ -55,6 +55,26 @@ def tiny_drive_context(
     return wheel_run.drive_context(spec, bed, surface)
 
 
+def tiny_wheel_spec(theta_deg: float = 0.0, seed: int = 1):
+    """A lunar wheel run at the tiny preset (no solver): for tests of keys, beds and stores."""
+    from gslrun.materials import load_material
+    from gslrun.presets import get_fidelity
+    from gslrun.wheel_run import WheelRunSpec
+
+    return WheelRunSpec(
+        gravity=1.62,
+        theta_deg=theta_deg,
+        omega=math.pi,
+        wheel=WheelGeometry(),
+        material=load_material(FJS1),
+        fidelity=get_fidelity("tiny"),
+        sink_time=0.1,
+        drive_time=0.2,
+        output_interval=0.01,
+        seed=seed,
+    )
+
+
 SLURM_START = ROOT / "tests" / "slurm" / "start.sh"
 SLURM_STOP = ROOT / "tests" / "slurm" / "stop.sh"
 #: lines for the end of the session's report (what was left running, and why)

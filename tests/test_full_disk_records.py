@@ -28,28 +28,11 @@ def test_a_run_on_a_full_disk_is_not_recorded_done_and_the_error_names_its_file(
 
 
 def test_a_bed_settled_onto_a_full_disk_is_not_cached(tmp_path, full_disk, monkeypatch):
-    import math
+    from conftest import tiny_wheel_spec
 
-    from conftest import FJS1
+    from gslrun.wheel_run import bed_spec_for
 
-    from gslrun.geometry import WheelGeometry
-    from gslrun.materials import load_material
-    from gslrun.presets import get_fidelity
-    from gslrun.wheel_run import WheelRunSpec, bed_spec_for
-
-    spec = bed_spec_for(
-        WheelRunSpec(
-            gravity=1.62,
-            theta_deg=0.0,
-            omega=math.pi,
-            wheel=WheelGeometry(),
-            material=load_material(FJS1),
-            fidelity=get_fidelity("tiny"),
-            sink_time=0.1,
-            drive_time=0.2,
-            output_interval=0.01,
-        )
-    )
+    spec = bed_spec_for(tiny_wheel_spec())
 
     def settle(spec, folder, profile):  # what a settle leaves, torn or not
         for name in bedcache.FILES:

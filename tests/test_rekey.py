@@ -1,21 +1,17 @@
 """`gslrun store rekey`: verified results move to today's keys, nothing else does."""
 
 import json
-import math
 
 import pytest
-from conftest import FJS1
+from conftest import tiny_wheel_spec
 from typer.testing import CliRunner
 
 from gslrun import bedcache, keys, rekey
 from gslrun.bed import BedSpec
 from gslrun.cli import app
-from gslrun.geometry import WheelGeometry
 from gslrun.integrity import manifest
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
 from gslrun.store import CaseStore
-from gslrun.wheel_run import WheelRunSpec, bed_spec_for
+from gslrun.wheel_run import bed_spec_for
 from gslrun.workspace import atomic_write_json, stable_hash
 
 OLD_SCENE = "0123456789abcdef"
@@ -30,18 +26,7 @@ def legacy(monkeypatch):
 
 
 def _spec(seed=1):
-    return WheelRunSpec(
-        gravity=1.62,
-        theta_deg=5.0,
-        omega=math.pi,
-        wheel=WheelGeometry(),
-        material=load_material(FJS1),
-        fidelity=get_fidelity("tiny"),
-        sink_time=0.1,
-        drive_time=0.2,
-        output_interval=0.01,
-        seed=seed,
-    )
+    return tiny_wheel_spec(theta_deg=5.0, seed=seed)
 
 
 def _stored_run(store: CaseStore, scene: str, seed=1) -> tuple[str, dict]:

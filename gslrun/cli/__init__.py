@@ -310,7 +310,7 @@ def _status_table(states, jobs: int | None, estimates=None) -> Table:
     return table
 
 
-def _estimate_summary(states, costs, ranks: int, measured=None) -> str:
+def _estimate_summary(states, costs, ranks: int, measured) -> str:
     """Total cost of the runs still to do, and of settling their beds, at ``ranks`` ranks per run."""
     from ..estimate import source_line
 
@@ -333,7 +333,7 @@ def _estimate_summary(states, costs, ranks: int, measured=None) -> str:
             f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
             f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours"
         )
-    lines.append(source_line(measured) if measured is not None else source_line())
+    lines.append(source_line(measured))
     return "\n".join(lines)
 
 
