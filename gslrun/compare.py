@@ -190,7 +190,9 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
         from . import plots as plots_mod
 
         figures = plots_mod.write_figures(study, table, series_for_plots, folder, steady_table)
-    page = report_html.write(folder, study.name, paragraph, figures, steady_table, table, bias_table, missing)
+    page = report_html.write(
+        folder, study.name, paragraph, figures, steady_table, table, bias_table, missing, unsettled, made
+    )
     return ComparisonReport(
         table, folder, figures, missing, steady_table, seeds, bias_table, made, unsettled, paragraph, page
     )

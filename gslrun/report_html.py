@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import tables, verdict
+from . import provenance, tables, verdict
 from .metrics import PRECISION_SE
 from .workspace import atomic_write_text
 
@@ -235,6 +235,38 @@ def _bias_section(bias_table: pd.DataFrame | None) -> str:
     )
 
 
+def _unsettled_section(labels: Sequence[str]) -> str:
+    """The runs whose sink-in reached its cap: their drive began from a wheel still moving."""
+    if not labels:
+        return ""
+    items = "".join(f"<li>{html.escape(label)}</li>" for label in labels)
+    return (
+        f'<h2 id="unsettled">Runs that began driving before the wheel settled ({len(labels)})</h2>'
+        "<p>The sink-in reached its cap (<code>sink.settled: false</code> in meta.json), so a test and its "
+        "target may start driving from different states. A longer sink-in (<code>durations.sink</code>) "
+        f"lets them settle.</p><ul>{items}</ul>"
+    )
+
+
+def _provenance_section(prov: dict | None) -> str:
+    """Who made the page, with which builds, by which command (the page's copy of provenance.json)."""
+    if not prov:
+        return ""
+    rows = [
+        ("gslrun", prov.get("gslrun")),
+        ("LIGGGHTS", provenance.describe(prov.get("liggghts"))),
+        ("host", prov.get("host")),
+        ("time", prov.get("time")),
+        ("folder", prov.get("cwd")),
+        ("command", prov.get("command")),
+    ]
+    cells = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows)
+    builds = prov.get("runs_by_build") or {}
+    listed = "".join(f"<li>{count} run(s): {html.escape(str(build))}</li>" for build, count in builds.items())
+    runs = f"<p>The runs it reads, by the LIGGGHTS build that made them:</p><ul>{listed}</ul>" if listed else ""
+    return f'<h2 id="provenance">Provenance</h2><table>{cells}</table>{runs}'
+
+
 def page(
     name: str,
     paragraph: str,
@@ -244,8 +276,12 @@ def page(
     bias_table: pd.DataFrame | None = None,
     missing: Sequence[str] = (),
     records: Sequence[str] = (),
+    unsettled: Sequence[str] = (),
+    made: dict | None = None,
 ) -> str:
-    """The page's HTML. ``figures`` are image files in the page's folder; ``records``: files there to link."""
+    """The page's HTML. ``figures`` are image files in the page's folder; ``records``: files there to link;
+    ``unsettled``: labels of runs that began driving before the wheel settled;
+    ``made``: who made the page (provenance.json's record)."""
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en">',
@@ -272,6 +308,7 @@ def page(
     if missing:
         items = "".join(f"<li>{html.escape(m)}</li>" for m in missing)
         parts.append(f"<h2>Runs without a usable result ({len(missing)}, left out)</h2><ul>{items}</ul>")
+    parts += [_unsettled_section(unsettled), _provenance_section(made)]
     links = [(f, what) for f, what in RECORDS if f in records]
     if links:
         items = "".join(f'<li><a href="{html.escape(f)}">{html.escape(f)}</a>: {html.escape(w)}</li>' for f, w in links)
@@ -289,6 +326,8 @@ def write(
     table: pd.DataFrame | None = None,
     bias_table: pd.DataFrame | None = None,
     missing: Sequence[str] = (),
+    unsettled: Sequence[str] = (),
+    made: dict | None = None,
 ) -> Path:
     """Write ``folder/index.html`` atomically; the figures must be in ``folder`` (the page names them relative)."""
     folder = Path(folder)
@@ -297,5 +336,8 @@ def write(
         raise ValueError(f"figures outside the report folder {folder}: {', '.join(outside)}")
     records = [f for f, _ in RECORDS if (folder / f).is_file()]
     path = folder / PAGE
-    atomic_write_text(path, page(name, paragraph, figures, steady_table, table, bias_table, missing, records))
+    atomic_write_text(
+        path,
+        page(name, paragraph, figures, steady_table, table, bias_table, missing, records, unsettled, made),
+    )
     return path

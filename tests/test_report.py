@@ -8,6 +8,7 @@ installs; the `browser` tests are skipped without it).
 """
 
 import html
+import json
 import math
 import os
 import re
@@ -346,3 +347,14 @@ def test_the_page_renders_in_a_headless_browser_with_every_image(report, tmp_pat
     shot = tmp_path / "page.png"
     done = _chromium("--window-size=1200,2400", f"--screenshot={shot}", (folder / "index.html").as_uri())
     assert done.returncode == 0 and shot.stat().st_size > 10_000, done.stderr[-2000:]
+
+
+def test_the_page_says_who_made_it_and_which_runs_began_unsettled(report):
+    folder, _ = report
+    made = json.loads((folder / "provenance.json").read_text())
+    text = (folder / "index.html").read_text()
+    assert 'id="provenance"' in text and html.escape(made["command"]) in text and made["gslrun"] in text
+    assert 'id="unsettled"' not in text  # the stand-in's runs record no sink-in, so none is named
+    page = report_html.page("two", "", [], unsettled=["gsl w=pi th=+0 s1", "target w=pi th=+0 s1"])
+    assert 'id="unsettled"' in page and "Runs that began driving before the wheel settled (2)" in page
+    assert "<li>gsl w=pi th=+0 s1</li>" in page
