@@ -44,11 +44,16 @@ def test_init_writes_a_study_that_sweeps_at_once(elsewhere):
     result = runner.invoke(app, ["init", "my-study"])
     assert result.exit_code == 0, result.output
     study, material = elsewhere / "my-study" / "study.yaml", elsewhere / "my-study" / "fjs1.yaml"
-    assert material.read_text() == shipped.material_path().read_text()
     raw = yaml.safe_load(study.read_text())
     assert raw["name"] == "my-study" and raw["material"] == "fjs1.yaml"
     # the example's comments come along
     assert "reduced-weight baseline" in study.read_text()
+    # the material is short, and points to the shipped file for where its values came from
+    text = material.read_text()
+    assert len(text.splitlines()) < 80 < len(shipped.material_path().read_text().splitlines())
+    assert str(shipped.material_path()) in text and "gslrun docs reference/material-file" in text
+    assert "provenance" not in yaml.safe_load(text)
+    assert sorted(p.name for p in (elsewhere / "my-study").iterdir()) == ["fjs1.yaml", "study.yaml"]
 
     dry = runner.invoke(app, ["sweep", "my-study/study.yaml", "--dry-run"])
     assert dry.exit_code == 0, dry.output
@@ -64,11 +69,103 @@ def test_init_from_another_example_and_name(elsewhere):
     assert dry.exit_code == 0 and "60 runs" in dry.output, dry.output  # 10 conditions x 2 runs x 3 seeds
 
 
-def test_init_from_a_benchmark_example_copies_the_material_it_names(elsewhere):
-    # its material is ../materials/fjs1.yaml; the copy sits next to the study
-    assert runner.invoke(app, ["init", "seeds", "--from", "omura2025-seeds"]).exit_code == 0
-    assert yaml.safe_load((elsewhere / "seeds" / "study.yaml").read_text())["material"] == "fjs1.yaml"
-    assert runner.invoke(app, ["sweep", "seeds/study.yaml", "--dry-run"]).exit_code == 0
+def test_init_offers_the_user_examples_only(elsewhere):
+    listed = runner.invoke(app, ["init", "--list"])
+    assert listed.exit_code == 0, listed.output
+    names = [e.name for e in shipped.USER_EXAMPLES]
+    assert names == ["quick", "omura2025", "omura2025-fixed-cohesion", "scaled-wheel", "predict-example"]
+    assert all(n in listed.output for n in names)
+    internal = set(shipped.examples()) - set(names)
+    assert {"omura2025-seeds", "golden", "mass-12", "grain-5mm", "mass-3kg-fixed"} <= internal
+    assert not any(n in listed.output for n in internal)
+    assert not any(elsewhere.iterdir())  # --list writes nothing
+    # a benchmark is shipped but not offered
+    refused = runner.invoke(app, ["init", "seeds", "--from", "omura2025-seeds"])
+    assert refused.exit_code == 2 and "not an example to start from" in refused.output, refused.output
+    assert "predict-example" in refused.output and not any(elsewhere.iterdir())
+
+
+def test_init_copies_the_files_an_example_needs_and_it_runs_from_there(elsewhere):
+    result = runner.invoke(app, ["init", "pred", "--from", "predict-example"])
+    assert result.exit_code == 0, result.output
+    folder = elsewhere / "pred"
+    assert sorted(p.name for p in folder.iterdir()) == [
+        "fjs1.yaml",
+        "predict-example-earth.csv",
+        "predict-example-moon.csv",
+        "study.yaml",
+    ]
+    shipped_dir = shipped.shipped_dir("studies") / "examples"
+    for name in ("predict-example-earth.csv", "predict-example-moon.csv"):
+        assert (folder / name).read_bytes() == (shipped_dir / name).read_bytes()
+    assert "then: gslrun predict pred/predict-example-earth.csv --study pred/study.yaml" in result.output
+    dry = runner.invoke(app, ["sweep", "pred/study.yaml", "--dry-run"])
+    assert dry.exit_code == 0 and "2 runs (0 done already)" in dry.output, dry.output
+    # the measured files and the study, from their new folder: the condition the header states, the target
+    predict = runner.invoke(
+        app,
+        [
+            "predict",
+            "pred/predict-example-earth.csv",
+            "--study",
+            "pred/study.yaml",
+            "--against",
+            "pred/predict-example-moon.csv",
+            "--out",
+            "out",
+        ],
+    )
+    assert predict.exit_code == 0, predict.output
+    assert (elsewhere / "out" / "errors.csv").is_file() and (elsewhere / "out" / "prediction.csv").is_file()
+
+
+@pytest.mark.parametrize("example", [e.name for e in shipped.USER_EXAMPLES])
+def test_an_initialised_study_has_the_shipped_examples_runs(elsewhere, example):
+    """The short material simulates as the shipped one: the copy's runs have the example's keys."""
+    from gslrun import sweep
+    from gslrun.study import load_study
+
+    assert runner.invoke(app, ["init", "s", "--from", example]).exit_code == 0
+    _, source = shipped.user_example(example)
+    mine, theirs = load_study(elsewhere / "s" / "study.yaml"), load_study(source)
+    keys = [sorted(sweep.run_key(study, spec) for _, spec in study.runs()) for study in (mine, theirs)]
+    assert keys[0] == keys[1] and keys[0]
+
+
+def test_the_short_material_keeps_every_value_at_every_preset(tmp_path):
+    from gslrun.materials import load_material
+    from gslrun.presets import PRESETS
+    from gslrun.short_material import short_material
+
+    copy = tmp_path / "fjs1.yaml"
+    copy.write_text(short_material(shipped.material_path()))
+    mine, theirs = load_material(copy), load_material(shipped.material_path())
+    assert mine.grains == theirs.grains and mine.cohesion_measurements == theirs.cohesion_measurements
+    assert mine.search_bounds == theirs.search_bounds
+    assert {k: (t.value, t.state, t.assumed) for k, t in mine.targets.items()} == {
+        k: (t.value, t.state, t.assumed) for k, t in theirs.targets.items()
+    }
+    for fidelity in PRESETS.values():
+        assert mine.for_fidelity(fidelity).physics() == theirs.for_fidelity(fidelity).physics(), fidelity
+    # an assumed value stays marked assumed, the others point to the shipped file
+    assert mine.sources["poisson_ratio"].startswith("assumed")
+    assert mine.sources["soil_soil.sliding_friction"] == "shipped FJS-1"
+
+
+def test_init_writes_the_example_slurm_profile(elsewhere):
+    from gslrun.cluster import load_settings
+
+    alone = runner.invoke(app, ["init", "--slurm-profile", "site.yaml"])
+    assert alone.exit_code == 0, alone.output
+    assert (elsewhere / "site.yaml").read_text() == shipped.slurm_profile_path().read_text()
+    assert load_settings(elsewhere / "site.yaml").ranks == 4
+    again = runner.invoke(app, ["init", "--slurm-profile", "site.yaml"])
+    assert again.exit_code == 2 and "already exists" in again.output, again.output
+    # with a study: both, or (the profile exists) neither
+    assert runner.invoke(app, ["init", "s", "--slurm-profile", "s/site.yaml"]).exit_code == 0
+    assert sorted(p.name for p in (elsewhere / "s").iterdir()) == ["fjs1.yaml", "site.yaml", "study.yaml"]
+    both = runner.invoke(app, ["init", "t", "--slurm-profile", "site.yaml"])
+    assert both.exit_code == 2 and not (elsewhere / "t").exists(), both.output
 
 
 def test_a_folder_name_that_yaml_reads_as_a_number_stays_a_name(elsewhere):
@@ -95,6 +192,7 @@ def test_init_never_overwrites(elsewhere, existing):
         (["init", "s", "--from", "nope"], ("--from", "quick", "omura2025")),
         (["init", "s", "--name", "a b"], ("--name", "not a study name")),
         (["init", "bad name"], ("folder's name", "--name")),
+        (["init"], ("FOLDER", "--slurm-profile", "--list")),
     ],
 )
 def test_init_refuses_cleanly(elsewhere, args, words):
@@ -136,4 +234,4 @@ def test_calibrate_and_bench_default_to_the_shipped_material_from_any_folder(els
 
 def test_an_unknown_kind_is_a_programming_error():
     with pytest.raises(ValueError):
-        shipped.shipped_dir("docs")
+        shipped.shipped_dir("scripts")

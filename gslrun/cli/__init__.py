@@ -31,7 +31,10 @@ app = typer.Typer(
     name="gslrun",
     help=(
         "Granular-scaling-law studies of a rover wheel on loose soil, run in LIGGGHTS.\n\n"
-        "calibrate the soil, sweep a study's cases, compare Earth tests with low-gravity runs."
+        "calibrate the soil, sweep a study's cases, compare Earth tests with low-gravity runs.\n\n"
+        "Start with `gslrun init my-study`. The documentation ships with gslrun: `gslrun docs` lists its "
+        "pages, and a page a message names (docs/how-to/run-on-slurm.md) prints with "
+        "`gslrun docs how-to/run-on-slurm`."
     ),
     no_args_is_help=True,
     add_completion=False,
@@ -216,28 +219,88 @@ def presets_cmd(
 
 @command("init")
 def init_cmd(
-    folder: Path = typer.Argument(..., help="Folder for the new study (made if missing)."),
+    folder: Optional[Path] = typer.Argument(
+        None, help="Folder for the new study (made if missing); not needed with --list or --slurm-profile alone."
+    ),
     example: str = typer.Option(
         shipped.DEFAULT_EXAMPLE,
         "--from",
-        help="The shipped example to start from: quick (2 lunar conditions, a few minutes), "
-        "omura2025 (the paper's 10 conditions), or a study of studies/benchmarks/ by its "
-        "name (omura2025-seeds, ...).",
+        help="The example to start from: " + ", ".join(e.name for e in shipped.USER_EXAMPLES) + " (--list says "
+        "what each is).",
     ),
     name: Optional[str] = typer.Option(
         None, help="The study's name (its output folder is runs/<name>); default: the folder's name."
     ),
+    slurm_profile: Optional[Path] = typer.Option(
+        None,
+        "--slurm-profile",
+        metavar="FILE.yaml",
+        help="Write the example Slurm profile to FILE.yaml, for sweep --executor slurm --cluster FILE.yaml "
+        "(docs/how-to/run-on-slurm.md); with or without a study.",
+    ),
+    list_examples: bool = typer.Option(False, "--list", help="List the examples to start from, and exit."),
 ) -> None:
-    """Start a study of your own: a shipped example's study file and its material, in FOLDER.
+    """Start a study of your own: a shipped example's study file, a short copy of its material (the values,
+    pointing to the shipped file for where they came from) and any file it needs, in FOLDER.
 
     Existing files are never overwritten. Edit FOLDER/study.yaml, then sweep it.
     """
-    from ..starter import init_study
+    from ..starter import init_study, write_slurm_profile
 
-    study, material = init_study(folder, example, name)
-    out.print(
-        f"study: {study}\nmaterial: {material}\nnext: gslrun sweep {study} --dry-run", highlight=False, markup=False
-    )
+    if list_examples:
+        table = Table(title="Examples to start from (gslrun init FOLDER --from NAME)")
+        table.add_column("name")
+        table.add_column("what")
+        for e in shipped.USER_EXAMPLES:
+            table.add_row(e.name + (" (default)" if e.name == shipped.DEFAULT_EXAMPLE else ""), e.about)
+        out.print(table)
+        return
+    if folder is None and slurm_profile is None:
+        raise ConfigError("give a FOLDER for the new study (or --slurm-profile FILE.yaml, or --list)")
+    lines = []
+    if folder is not None:
+        started = init_study(folder, example, name, profile=slurm_profile)
+        lines += [f"study: {started.study}", f"material: {started.material}"]
+        lines += [f"file: {p}" for p in started.files]
+        if started.profile is not None:
+            lines.append(f"Slurm profile: {started.profile}")
+        lines.append(f"next: gslrun sweep {started.study} --dry-run")
+        if started.then:
+            lines.append(f"then: {started.then}")
+    else:
+        profile = write_slurm_profile(slurm_profile)
+        lines += [
+            f"Slurm profile: {profile}",
+            f"next: edit it for your site, then gslrun sweep STUDY --executor slurm --cluster {profile} --dry-run",
+        ]
+    out.print("\n".join(lines), highlight=False, markup=False, soft_wrap=True)
+
+
+@command("docs")
+def docs_cmd(
+    page: Optional[str] = typer.Argument(
+        None,
+        help="The page: as messages name it (docs/how-to/run-on-slurm.md), its path under docs/ "
+        "(how-to/run-on-slurm) or its name alone (run-on-slurm). Default: list the pages.",
+    ),
+    path: bool = typer.Option(False, "--path", help="Print where the page's file is instead of its text."),
+) -> None:
+    """Print a page of the documentation (Markdown), shipped with gslrun; without PAGE, list them."""
+    from .. import doc_pages
+
+    if page is None:
+        if path:
+            print(doc_pages.shipped_dir())
+            return
+        table = Table(title=f"Documentation pages (in {doc_pages.shipped_dir()}; gslrun docs PAGE prints one)")
+        table.add_column("page")
+        table.add_column("title")
+        for topic, file in doc_pages.pages().items():
+            table.add_row(topic, doc_pages.title(file))
+        out.print(table)
+        return
+    found = doc_pages.find(page)
+    print(found if path else found.read_text(encoding="utf-8"), end="\n" if path else "")
 
 
 def _load_study_or_folder(path: Path, output: Path | None = None):
