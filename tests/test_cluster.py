@@ -177,6 +177,13 @@ def test_the_profile_in_the_slurm_how_to_is_valid(tmp_path):
     settings = load_settings(profile)
     assert settings.ranks == 4 and settings.time_min == 240 and settings.partition == "compute"
     assert settings.sbatch_options()["constraint"] == "skylake"
+    # the profile `gslrun init --slurm-profile` writes is this one, under a header of comments
+    from gslrun import shipped
+
+    written = shipped.slurm_profile_path().read_text()
+    header, body = written.split("partition: compute ", 1)
+    assert "partition: compute " + body == block and all(line.startswith("#") for line in header.splitlines())
+    assert load_settings(shipped.slurm_profile_path()) == settings
 
 
 @pytest.mark.parametrize(
