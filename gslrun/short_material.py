@@ -8,9 +8,11 @@ for the rest: each ``source`` says so (an assumed value stays marked
 assumed), the calibration records (``provenance``) are left out, and the
 header names the shipped file and the pages that explain it.
 
-The sources of ``cohesion.measured_at`` entries are kept as they are: a bed's
-key hashes them (``Material.physics`` keeps the entry of the scene's grain
-whole), so a copy with other words there would settle its beds anew.
+The sources of ``cohesion.measured_at`` entries are kept as they are:
+``Material.physics`` keeps the entry of the scene's grain whole, sources
+included, and a calibration case's key (and the bed of a soil whose
+cohesion acts while it is poured) hashes that, so a copy with other words
+there would be calibrated or settled anew.
 """
 
 from __future__ import annotations

@@ -124,12 +124,18 @@ def test_an_initialised_study_has_the_shipped_examples_runs(elsewhere, example):
     """The short material simulates as the shipped one: the copy's runs have the example's keys."""
     from gslrun import sweep
     from gslrun.study import load_study
+    from gslrun.wheel_run import bed_spec_for
 
     assert runner.invoke(app, ["init", "s", "--from", example]).exit_code == 0
     _, source = shipped.user_example(example)
     mine, theirs = load_study(elsewhere / "s" / "study.yaml"), load_study(source)
     keys = [sorted(sweep.run_key(study, spec) for _, spec in study.runs()) for study in (mine, theirs)]
     assert keys[0] == keys[1] and keys[0]
+    beds = [
+        sorted({bed_spec_for(sweep.wheel_spec_of(study, spec)).key() for _, spec in study.runs()})
+        for study in (mine, theirs)
+    ]
+    assert beds[0] == beds[1] and beds[0]
 
 
 def test_the_short_material_keeps_every_value_at_every_preset(tmp_path):
