@@ -49,13 +49,14 @@ def material_path(name: str = DEFAULT_MATERIAL) -> Path:
     return path
 
 
-#: Folders of shipped YAML files that are not studies: materials, benchmark plans, the Slurm profile.
-NOT_STUDIES = ("materials", "plans", "slurm")
+#: Folders of shipped YAML files that are not studies: materials, benchmark plans, machine figures,
+#: the Slurm profile.
+NOT_STUDIES = ("materials", "plans", "machines", "slurm")
 
 
 def examples() -> dict[str, Path]:
-    """Every shipped study by name (their file's stem), materials, benchmark plans and profiles left out:
-    the user's examples and the project's own benchmark, convergence and regression studies."""
+    """Every shipped study by name (their file's stem), the folders of NOT_STUDIES left out: the user's
+    examples and the project's own benchmark, convergence, regime and regression studies."""
     root = shipped_dir("studies")
     files = sorted(p for p in root.rglob("*.yaml") if not set(NOT_STUDIES) & set(p.relative_to(root).parts))
     return {p.stem: p for p in files}

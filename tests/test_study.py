@@ -147,7 +147,9 @@ def test_every_shipped_study_file_loads():
     # a study shipped with a typo would otherwise surface only when someone runs it
     from conftest import STUDIES
 
-    files = [p for p in sorted(STUDIES.rglob("*.yaml")) if not {"materials", "plans", "machines"} & set(p.parts)]
+    files = [
+        p for p in sorted(STUDIES.rglob("*.yaml")) if not {"materials", "plans", "machines", "slurm"} & set(p.parts)
+    ]
     assert len(files) > 20
     for path in files:
         assert load_study(path).runs(), path
