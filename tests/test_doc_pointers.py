@@ -2,6 +2,7 @@
 found by `gslrun docs` (issue 38 item 5); tests/test_install.py checks the same from a wheel."""
 
 import re
+import subprocess
 import tomllib
 from pathlib import Path
 
@@ -50,7 +51,9 @@ def test_the_shipped_pages_are_the_wheels_package_data():
     data = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     assert data["package-dir"]["gslrun.docs"] == "docs"
     assert tuple(data["package-data"]["gslrun.docs"]) == doc_pages.PATTERNS
-    assert set(doc_pages.pages().values()) == set((ROOT / "docs").rglob("*.md"))  # no page is left behind
+    # no tracked page is left behind (a checkout may also hold ignored, generated reports under docs/)
+    tracked = subprocess.run(["git", "ls-files", "docs/*.md"], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert {ROOT / line for line in tracked.stdout.split()} <= set(doc_pages.pages().values())
 
 
 @pytest.mark.parametrize(
