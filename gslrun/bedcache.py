@@ -1,43 +1,47 @@
 """The bed cache: settled beds by key, verified before use, settled once.
 
-An entry ``<cache>/bed-<key>/`` is settled in a temporary sibling
-``.bed-<key>.<pid>.<random>.tmp`` under the per-key lock ``.bed-<key>.lock``
-(an ``fcntl.flock``: cases that need one bed at the same time, in threads or
-processes, settle it once), then moved into place. Its ``bed.json`` is
-written last and records the size and SHA-256 of ``bed.restart``,
-``bed.data`` and ``surface.csv`` with the grain count; an entry whose files
-do not match is named in a warning and settled again, never driven on.
+The bed cache is a case store (:class:`gslrun.store.CaseStore`) with the
+store's rules: a bed is reused only when its record verifies, a failed,
+interrupted, half-made or damaged one is settled again and named. Its names
+are the cache's own since before the store: an entry ``<cache>/bed-<key>/``
+whose record, ``bed.json`` (the store's done record with the bed's figures:
+grain count, settle time, surface), is written last and holds the size and
+SHA-256 of ``bed.restart``, ``bed.data`` and ``surface.csv``; so beds
+settled by any earlier gslrun are read as they are.
 
-A settle that fails keeps its folder as ``<cache>/failed/bed-<key>/`` (the
-error names it, with its log tail); an interrupted one is removed. A temp
-folder whose key nobody holds the lock of was left by a process that died:
+Sweeps of several studies share one cache, so a bed is locked alone (the
+store's :meth:`~gslrun.store.CaseStore.key_lock`, ``.bed-<key>.lock``: runs
+that need one bed at the same time, in threads or processes, settle it
+once) and settled in the store's staging folder
+``.bed-<key>.<pid>.<random>.tmp``, moved into place whole. A settle that
+fails is kept in the bed's place with its ``failed.json`` (the error names
+it, with its log tail); an interrupted one is removed. A staging folder
+whose key nobody holds the lock of was left by a process that died:
 :func:`remove_stale_temps` removes it.
 """
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
-import json
+import io
 import logging
-import os
-import shutil
 import time
+from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
-from . import integrity, provenance
+from . import provenance
 from .bed import DATA, META, RESTART, SURFACE, Bed, BedSpec, settle_bed
 from .engine import STDOUT_NAME, LaunchProfile, tail
 from .errors import GslrunError, Interrupted, SolverError
-from .store import StoreError, writes
-from .workspace import atomic_write_json, temp_dir
+from .folderlock import FolderBusy
+from .integrity import DamagedFile
+from .store import CaseState, CaseStore, Check, StoreError
 
 log = logging.getLogger(__name__)
 
 FILES = (RESTART, DATA, SURFACE)
-FAILED_DIR = "failed"
 #: What to do about a bed settled with another LIGGGHTS build (gslrun.provenance)
 BED_ADVICE = (
     "settle the beds anew under this build in another cache (GSLRUN_BED_CACHE=NEW_FOLDER), "
@@ -45,94 +49,145 @@ BED_ADVICE = (
 )
 
 
+def store_of(cache: Path) -> CaseStore:
+    """The bed cache ``cache`` as a case store: folders ``bed-<key>``, records ``bed.json``."""
+    return CaseStore(Path(cache), cases="", what="bed settle", prefix="bed-", marker=META)
+
+
 def get_bed(spec: BedSpec, cache: Path, profile: LaunchProfile = LaunchProfile()) -> Bed:
     """The settled bed for ``spec``: from ``cache`` if there and intact, else settled now."""
-    cache = Path(cache)
-    cache.mkdir(parents=True, exist_ok=True)
+    store = store_of(cache)
     key = spec.key()
-    final = cache / f"bed-{key}"
-    problem = check(final, key)
-    reused = problem is None
+    found = verified(store, key)
+    reused = found.reusable
     if not reused:
-        with key_lock(cache / f".bed-{key}.lock"):
-            problem = check(final, key)  # someone may have settled it while we waited
-            reused = problem is None
-            if not reused:
-                if final.exists():
-                    log.warning("bed %s is damaged (%s); settling it again", final, problem)
-                    shutil.rmtree(final)
-                log.info("settling bed %s (%s, g=%.4g, seed %d)", key, spec.fidelity.name, spec.gravity, spec.seed)
-                started = time.perf_counter()
-                _settle(spec, cache, final, profile)
-                after = check(final, key)
-                if after is not None:
-                    raise SolverError(f"bed cache entry {final} does not verify after settling: {after}", folder=final)
-                log.info("bed %s settled in %.0f s", key, time.perf_counter() - started)
-    meta = json.loads((final / META).read_text())
+        found, reused = settle_once(spec, store, profile)
+    meta = found.record
     if reused:
-        provenance.refuse_other_build(meta, f"bed {final}", BED_ADVICE)
+        provenance.refuse_other_build(meta, f"bed {store.folder(key)}", BED_ADVICE)
         log.debug("reusing bed %s", key)
-    surface = pd.read_csv(final / SURFACE)
+    surface = pd.read_csv(io.BytesIO(store.read(key, SURFACE, found)))
+    final = store.folder(key)
     return Bed(folder=final, spec_key=key, restart=final / RESTART, surface=surface, meta=meta, reused=reused)
+
+
+def settle_once(
+    spec: BedSpec, store: CaseStore, profile: LaunchProfile, optional_lock: bool = False
+) -> tuple[Check, bool]:
+    """The bed of ``spec`` in ``store``, settled unless a verified one is there; (its check, reused).
+
+    Under the bed's lock, so one settle runs per bed whoever asks (``optional_lock``:
+    a filesystem without flock goes on without it, as a Slurm bed job does).
+    """
+    key = spec.key()
+    with store.key_lock(key, optional=optional_lock):
+        found = verified(store, key)  # someone may have settled it while we waited
+        if found.reusable:
+            return found, True
+        if found.detail:
+            log.warning("bed %s is %s; settling it again", store.folder(key), found.describe())
+        log.info("settling bed %s (%s, g=%.4g, seed %d)", key, spec.fidelity.name, spec.gravity, spec.seed)
+        started = time.perf_counter()
+        _settle(spec, store, profile)
+        after = verified(store, key)
+        if not after.reusable:
+            raise SolverError(
+                f"bed cache entry {store.folder(key)} does not verify after settling: {after.describe()}",
+                folder=store.folder(key),
+            )
+        log.info("bed %s settled in %.0f s", key, time.perf_counter() - started)
+        return after, False
+
+
+def verified(store: CaseStore, key: str) -> Check:
+    """What ``store`` holds for bed ``key``: the store's check, and a bed's own fields."""
+    found = store.check(key)
+    if found.reusable:
+        files, grains = found.record.get("files", {}), found.record.get("n_grains")
+        if set(files) != set(FILES) or not isinstance(grains, int):
+            return Check(
+                CaseState.DAMAGED,
+                f"{store.folder(key) / META}: records no checksums or grain count (written by an older gslrun)",
+            )
+    return found
 
 
 def check(folder: Path, key: str) -> str | None:
     """What is wrong with the cache entry ``folder`` for ``key``, or None when it verifies."""
-    if not folder.is_dir():
-        return "missing"
-    try:
-        meta = json.loads((folder / META).read_text())
-    except FileNotFoundError:
-        return f"{folder / META}: missing (settle never finished)"
-    except (OSError, ValueError) as err:
-        return f"{folder / META}: unreadable ({err})"
-    if meta.get("key") != key:
-        return f"{folder / META}: belongs to key {meta.get('key')!r}"
-    files = meta.get("files")
-    if not isinstance(files, dict) or set(files) != set(FILES) or not isinstance(meta.get("n_grains"), int):
-        return f"{folder / META}: records no checksums or grain count (written by an older gslrun)"
-    found = integrity.problems(folder, files)
-    if found:
-        return "; ".join(f"{folder / name}: {issue}" for name, issue in sorted(found.items()))
-    return None
+    folder = Path(folder)
+    found = verified(store_of(folder.parent), key)
+    if found.reusable:
+        return None
+    return found.detail or found.describe()
 
 
-def _settle(spec: BedSpec, cache: Path, final: Path, profile: LaunchProfile) -> None:
+@dataclass(frozen=True)
+class FinishedBed:
+    """A verified bed of a cache: its key and record (``bed.json``); its files read verified."""
+
+    store: CaseStore
+    key: str
+    record: dict
+
+    @property
+    def folder(self) -> Path:
+        return self.store.folder(self.key)
+
+    def read(self, name: str) -> bytes:
+        """The bytes of the bed's file ``name``, checked against its record."""
+        return self.store.read(self.key, name)
+
+
+def finished_beds(cache: Path) -> Iterator[FinishedBed]:
+    """Every verified bed of ``cache``, by key (what reports and analysis scripts read)."""
+    store = store_of(cache)
+    for key in store.keys():
+        found = verified(store, key)
+        if found.reusable:
+            yield FinishedBed(store, key, found.record)
+
+
+def open_bed(folder: Path) -> FinishedBed:
+    """The verified bed in ``folder`` (``<cache>/bed-<key>``); raises
+    :class:`~gslrun.integrity.DamagedFile` if it is not one."""
+    folder = Path(folder)
+    store = store_of(folder.parent)
+    key = folder.name[len(store.prefix) :]
+    found = (
+        verified(store, key) if folder.name.startswith(store.prefix) else Check(CaseState.MISSING, "not a bed folder")
+    )
+    if not found.reusable:
+        raise DamagedFile(folder / META, found.describe())
+    return FinishedBed(store, key, found.record)
+
+
+def _settle(spec: BedSpec, store: CaseStore, profile: LaunchProfile) -> None:
     key = spec.key()
-    tmp = temp_dir(cache, prefix=f".bed-{key}.{os.getpid()}.")
+    tmp = store.begin(key, {"inputs": spec.key_dict()}, staged=True)
     try:
         meta = settle_bed(spec, tmp, profile)
-        with writes(tmp / META):
-            integrity.check_room(tmp, FILES)  # LIGGGHTS may have cut its restart short on a full disk
-        meta["files"] = integrity.manifest(tmp, FILES)
         meta["provenance"] = provenance.record(profile.binary)
-        atomic_write_json(tmp / META, meta)  # last: it vouches for the files above
-        os.replace(tmp, final)
+        store.finish(key, FILES, meta, staged=tmp)  # its record last: it vouches for the files
     except (Interrupted, StoreError):  # stopped, or a full disk: its files are worth nothing
-        shutil.rmtree(tmp, ignore_errors=True)
+        store.discard(tmp)
         raise
     except GslrunError as err:
-        named = _named(err, _keep_failed(tmp, cache, key))
+        named = _named(err, _keep_failed(store, key, tmp, err))
         if named is err:
             raise
         raise named from err
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
+        store.discard(tmp)
         raise
 
 
-def _keep_failed(tmp: Path, cache: Path, key: str) -> Path:
-    """Move a failed settle's folder where it stays (the last failure per key)."""
-    kept = cache / FAILED_DIR / f"bed-{key}"
+def _keep_failed(store: CaseStore, key: str, tmp: Path, err: GslrunError) -> Path:
+    """Keep a failed settle's folder in the bed's place, with its failed.json (the last failure per key)."""
     try:
-        kept.parent.mkdir(exist_ok=True)
-        if kept.exists():
-            shutil.rmtree(kept)
-        os.replace(tmp, kept)
-    except OSError as err:  # keep it where it is rather than lose the log
-        log.warning("could not move the failed settle %s to %s: %s", tmp, kept, err)
+        return store.fail(key, f"bed settle failed: {err}", staged=tmp)
+    except StoreError as why:  # keep it where it is rather than lose the log
+        log.warning("could not keep the failed settle %s as %s: %s", tmp, store.folder(key), why)
         return tmp
-    return kept
 
 
 def _named(err: GslrunError, kept: Path) -> GslrunError:
@@ -146,41 +201,32 @@ def _named(err: GslrunError, kept: Path) -> GslrunError:
     return SolverError(f"bed settle failed: {err}", folder=kept, log_tail=log_tail)
 
 
-@contextlib.contextmanager
-def key_lock(path: Path):
-    """Exclusive lock on one key's bed (flock: blocks other threads and processes)."""
-    with open(path, "a+") as handle:
-        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+def key_lock(cache: Path, key: str, optional: bool = False):
+    """The lock of one bed of ``cache`` (:meth:`gslrun.store.CaseStore.key_lock`)."""
+    return store_of(cache).key_lock(key, optional=optional)
 
 
 def remove_stale_temps(cache: Path) -> list[Path]:
-    """Remove temp folders of settles whose owner is gone; return them.
+    """Remove staging folders of settles whose owner is gone; return them.
 
-    A settle holds its key's lock from start to end, so a temp folder whose
+    A settle holds its key's lock from start to end, so a staging folder whose
     key lock is free was left by a process that died (a SIGKILL leaves no
     chance to clean up); one whose lock is held is a settle under way.
     """
     cache = Path(cache)
-    removed = []
+    removed: list[Path] = []
     if not cache.is_dir():
         return removed
+    store = store_of(cache)
     for tmp in sorted(cache.glob(".bed-*.tmp")):
         if not tmp.is_dir():
             continue
         key = tmp.name[len(".bed-") :].split(".")[0]
-        with open(cache / f".bed-{key}.lock", "a+") as handle:
-            try:
-                fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                continue  # being settled now
-            try:
-                shutil.rmtree(tmp, ignore_errors=True)
+        try:
+            with store.key_lock(key, wait=False):
+                store.discard(tmp)
                 removed.append(tmp)
                 log.info("removed %s, left by a settle whose process is gone", tmp)
-            finally:
-                fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+        except FolderBusy:
+            continue  # being settled now
     return removed

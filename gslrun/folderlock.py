@@ -1,4 +1,5 @@
-"""One writer per output folder: an ``fcntl.flock`` on ``<folder>/.gslrun.lock``.
+"""gslrun's one lock: an ``fcntl.flock`` on ``<folder>/.gslrun.lock`` (one writer per
+output folder) or on another lock file there (one settle per bed: ``.bed-<key>.lock``).
 
 The kernel holds the lock for the open file and drops it when the holder
 exits, however it dies (SIGKILL included), so a lock is never left behind
@@ -8,8 +9,11 @@ cannot see through: a child that inherited the locked file outlives its
 parent. When the recorded holder is dead but the lock is still held, the
 file is unlinked and a fresh one taken (the stale lock is taken over).
 
-Locks are re-entrant within one process: the CLI takes the lock before it
-plans a sweep, and the sweep it calls finds it already held.
+A folder's lock is re-entrant within one process: the CLI takes it before
+it plans a sweep, and the sweep it calls finds it already held. A case's
+lock (``per_thread``) also keeps the threads of one process apart: two runs
+of one sweep that need one bed settle it once. Where the filesystem has no
+flock (Lustre mounted without it), ``optional`` goes on without the lock.
 """
 
 from __future__ import annotations
@@ -49,13 +53,17 @@ class FolderBusy(GslrunError):
         )
 
 
-_HELD: dict[Path, list] = {}  # lock path -> [fd, depth]
+_HELD: dict[Path, list] = {}  # lock path -> [fd (None: no flock there), depth]
+_GATES: dict[Path, threading.Lock] = {}  # lock path -> taking it, one thread at a time
 _HELD_LOCK = threading.Lock()
+_THREADS: dict[Path, threading.RLock] = {}  # lock path -> the thread holding it (per_thread locks)
+#: flock's errors on a filesystem without it
+_NO_FLOCK = (errno.ENOSYS, errno.EOPNOTSUPP, errno.ENOLCK, errno.EINVAL)
 
 
-def holder(folder: Path) -> dict | None:
+def holder(folder: Path, name: str = LOCK_NAME) -> dict | None:
     """The recorded holder of ``folder``'s lock (it may be gone), or None."""
-    path = Path(folder) / LOCK_NAME
+    path = Path(folder) / name
     try:
         if not stat.S_ISREG(os.lstat(path).st_mode):
             return None  # a FIFO would block the read; _open refuses what is not a file
@@ -72,45 +80,72 @@ def hold(
     on_wait: Callable[[dict], None] | None = None,
     poll_s: float = 0.5,
     what: str = "sweep",
+    name: str = LOCK_NAME,
+    per_thread: bool = False,
+    optional: bool = False,
 ) -> Iterator[None]:
-    """Hold ``folder``'s lock for the block; raise :class:`FolderBusy` or wait.
+    """Hold the lock file ``name`` of ``folder`` for the block; raise :class:`FolderBusy` or wait.
 
     ``what`` names the kind of writer (a sweep, a benchmark, a calibration) in the message.
+    ``per_thread``: one thread of this process at a time, too (re-entrant in that thread).
+    ``optional``: a filesystem without flock gets no lock rather than an error.
     """
     folder = Path(folder)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise GslrunError(f"{folder}: cannot be used as an output folder: {err.strerror or err}") from None
-    path = folder.resolve() / LOCK_NAME  # not the lock resolved: a symlink there is refused (_open)
-    with _HELD_LOCK:
-        if path in _HELD:
-            _HELD[path][1] += 1
-            reentered = True
-        else:
-            reentered = False
-    if reentered:
-        try:
+    path = folder.resolve() / name  # not the lock resolved: a symlink there is refused (_open)
+    if not per_thread:
+        with _process_lock(path, wait, on_wait, poll_s, what, optional):
             yield
-        finally:
-            with _HELD_LOCK:
-                _HELD[path][1] -= 1
         return
-
-    fd = _acquire(path, wait, on_wait, poll_s, what)
     with _HELD_LOCK:
-        _HELD[path] = [fd, 1]
+        mine = _THREADS.setdefault(path, threading.RLock())
+    if not mine.acquire(blocking=False):
+        if not wait:
+            raise FolderBusy(path.parent, holder(path.parent, name) or {}, what)
+        if on_wait is not None:
+            on_wait(holder(path.parent, name) or {})
+        mine.acquire()
+    try:
+        with _process_lock(path, wait, on_wait, poll_s, what, optional):
+            yield
+    finally:
+        mine.release()
+
+
+@contextlib.contextmanager
+def _process_lock(path: Path, wait: bool, on_wait, poll_s: float, what: str, optional: bool) -> Iterator[None]:
+    """The flock on ``path`` for this process: re-entrant (a depth count), from any of its
+    threads; the last one out releases it."""
+    with _HELD_LOCK:
+        gate = _GATES.setdefault(path, threading.Lock())
+    with gate:  # one thread of this process takes (or joins) the flock at a time
+        with _HELD_LOCK:
+            held = _HELD.get(path)
+            if held is not None:
+                held[1] += 1
+        if held is None:
+            fd = _acquire(path, wait, on_wait, poll_s, what, optional)  # None: no flock here
+            with _HELD_LOCK:
+                _HELD[path] = [fd, 1]
     try:
         yield
     finally:
         with _HELD_LOCK:
-            del _HELD[path]
-        with contextlib.suppress(OSError):
-            os.ftruncate(fd, 0)  # nobody holds it now
-        os.close(fd)  # releases the flock
+            held = _HELD[path]
+            held[1] -= 1
+            last = held[1] == 0
+            if last:
+                del _HELD[path]
+        if last and held[0] is not None:
+            with contextlib.suppress(OSError):
+                os.ftruncate(held[0], 0)  # nobody holds it now
+            os.close(held[0])  # releases the flock
 
 
-def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str) -> int:
+def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str, optional: bool = False) -> int | None:
     told = False
     suspect = None  # a dead holder seen once; taken over if seen again
     while True:
@@ -143,6 +178,12 @@ def _acquire(path: Path, wait: bool, on_wait, poll_s: float, what: str) -> int:
                 told = True
             time.sleep(poll_s)
             continue
+        except OSError as err:
+            os.close(fd)
+            if optional and err.errno in _NO_FLOCK:
+                log.debug("%s: no flock on this filesystem; going on without the lock", path)
+                return None
+            raise
         if not _same_file(fd, path):  # unlinked by a takeover while we waited
             os.close(fd)
             continue

@@ -137,19 +137,20 @@ def _move_run(store: CaseStore, old: str, new: str, spec: dict, record: dict) ->
 
 
 def rekey_beds(cache: Path) -> RekeyReport:
-    """Move the verified beds of the bed cache ``cache`` to today's keys."""
+    """Move the verified beds of the bed cache ``cache`` to today's keys (each under its lock)."""
     report = RekeyReport()
-    for folder in sorted(p for p in Path(cache).glob("bed-*") if p.is_dir()):
-        old = folder.name[len("bed-") :]
+    store = bedcache.store_of(cache)
+    for old in store.keys():
+        folder = store.folder(old)
         where = str(folder)
-        with bedcache.key_lock(Path(cache) / f".bed-{old}.lock"):
+        with store.key_lock(old):
             verdict = _bed_verdict(folder, old)
             if isinstance(verdict, str):
                 (report.current.append(where) if verdict == "current" else report.left.append((where, verdict)))
                 continue
             new, meta = verdict
-            target = Path(cache) / f"bed-{new}"
-            with bedcache.key_lock(Path(cache) / f".bed-{new}.lock"):
+            target = store.folder(new)
+            with store.key_lock(new):
                 if target.exists():
                     if bedcache.check(target, new) is None:
                         report.left.append((where, f"a verified bed already sits under its new key {new}"))

@@ -4,7 +4,9 @@ Reports (compare, predict, seeding), the dry run's estimate and the
 analysis scripts read a study's runs here instead of opening run folders: a run counts only when its ``done.json``
 verifies, its ``spec.json`` belongs to its key, and each file read is the one
 ``done.json`` vouches for (:meth:`gslrun.store.CaseStore.read`). A run that
-does not verify is left out and named in the log.
+does not verify is left out and named in the log. Settled beds are read the
+same way, through the bed cache's store (:func:`gslrun.bedcache.finished_beds`,
+:func:`gslrun.bedcache.open_bed`).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import io
 import json
 import logging
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -33,13 +35,15 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class FinishedRun:
-    """A verified finished run: its key, label, inputs (spec.json) and record (meta.json)."""
+    """A verified finished run: its key, label, inputs (spec.json), record (meta.json) and
+    the store's record of it (done.json: which files it vouches for)."""
 
     store: CaseStore
     key: str
     label: str
     spec: dict
     meta: dict
+    done: dict = field(default_factory=dict)
 
     @property
     def folder(self) -> Path:
@@ -56,22 +60,18 @@ class FinishedRun:
 def finished_runs(output_dir: Path) -> Iterator[FinishedRun]:
     """Every verified finished wheel run of the study output folder ``output_dir``, by key."""
     store = CaseStore(Path(output_dir))
-    if not store.cases.is_dir():
-        return
-    for folder in sorted(p for p in store.cases.iterdir() if p.is_dir() and not p.name.startswith(".")):
-        key = folder.name
-        if not store.check(key).reusable:
-            continue
+    for key, check in store.finished():
+        folder = store.folder(key)
         try:
-            spec = json.loads(store.read(key, SPEC))
-            meta = json.loads(store.read(key, "meta.json"))
+            spec = json.loads(store.read(key, SPEC, check))
+            meta = json.loads(store.read(key, "meta.json", check))
         except (GslrunError, ValueError) as err:
             log.warning("%s: left out (%s)", folder, err)
             continue
         if spec.get("key") != key:  # spec.json must belong to this key
             log.warning("%s: left out (%s belongs to key %r)", folder, SPEC, spec.get("key"))
             continue
-        yield FinishedRun(store, key, str(spec.get("label", key)), spec, meta)
+        yield FinishedRun(store, key, str(spec.get("label", key)), spec, meta, check.record)
 
 
 def parse_series(data: bytes, path: Path) -> pd.DataFrame:

@@ -22,11 +22,7 @@ the filesystem has one, for a local sweep that shares the cache.)
 
 from __future__ import annotations
 
-import contextlib
-import errno
-import fcntl
 import os
-import shutil
 import signal
 import time
 from pathlib import Path
@@ -44,24 +40,14 @@ class JobSignalled(Interrupted):
 def settle_bed(spec: BedSpec, cache: Path, profile: engine.LaunchProfile) -> dict:
     """Settle the bed of ``spec`` into ``cache`` unless a verified one is there; return its record."""
     _signals_as_errors()
-    cache = Path(cache)
-    key = spec.key()
-    final = cache / f"bed-{key}"
+    start = time.perf_counter()
     try:
-        if bedcache.check(final, key) is None:
-            return {"bed": key, "settled": False}
-        cache.mkdir(parents=True, exist_ok=True)
-        with _lock_if_possible(cache / f".bed-{key}.lock"):
-            if bedcache.check(final, key) is None:  # a local sweep sharing the cache settled it
-                return {"bed": key, "settled": False}
-            if final.exists():
-                shutil.rmtree(final)
-            start = time.perf_counter()
-            bedcache._settle(spec, cache, final, profile)
-        problem = bedcache.check(final, key)
-        if problem is not None:
-            raise SolverError(f"bed cache entry {final} does not verify after settling: {problem}", folder=final)
-        return {"bed": key, "settled": True, "wall_s": time.perf_counter() - start}
+        # the bed's lock where the filesystem has flock (nothing relies on it across
+        # nodes: this job is the bed's only writer), for a local sweep sharing the cache
+        _found, reused = bedcache.settle_once(spec, bedcache.store_of(cache), profile, optional_lock=True)
+        if reused:
+            return {"bed": spec.key(), "settled": False}
+        return {"bed": spec.key(), "settled": True, "wall_s": time.perf_counter() - start}
     except BaseException as exc:
         _write_error(exc)
         raise
@@ -117,30 +103,6 @@ def run_case(study, state, profile: engine.LaunchProfile, write_vtk: bool = Fals
         )
         _write_error(exc)
         raise
-
-
-@contextlib.contextmanager
-def _lock_if_possible(path: Path):
-    """The bed cache's per-key flock where the filesystem has flock; nothing where it has not.
-
-    Nothing relies on it across nodes (this job is the bed's only writer:
-    the sweep submits one job per key). It is taken so that a local sweep
-    sharing the cache neither settles the same bed at the same time nor
-    takes this job's temp folder for one a dead process left.
-    """
-    try:
-        handle = open(path, "a+")
-        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
-    except OSError as err:
-        if err.errno not in (errno.ENOSYS, errno.EOPNOTSUPP, errno.ENOLCK, errno.EINVAL):
-            raise
-        yield  # e.g. Lustre mounted without flock
-        return
-    try:
-        yield
-    finally:
-        fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
-        handle.close()
 
 
 def error_file(folder: Path, job_id: str) -> Path:

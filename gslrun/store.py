@@ -1,11 +1,11 @@
 """The case store: one folder per case, named by its key, and what became of it.
 
-One store per output folder, for every kind of case gslrun keeps: a
+One store per folder of cases, for every kind of case gslrun keeps: a
 sweep's wheel runs (``<output>/runs/``), the benchmark's points
-(``<out>/runs/``) and the calibration's test cases (``<out>/cases/``, whose
-keys name their kind: ``fill-<hash>``); the settled beds keep the same
-rules in :mod:`gslrun.bedcache`, one lock per bed. Layout under a store's
-root (``runs/`` below is ``cases``, the store's case folder)::
+(``<out>/runs/``), the calibration's test cases (``<out>/cases/``, whose
+keys name their kind: ``fill-<hash>``) and the settled beds (the bed cache,
+:mod:`gslrun.bedcache`: folders ``bed-<key>``, record ``bed.json``). Layout
+under a store's root (``runs/`` below is ``cases``, the store's case folder)::
 
     .gslrun.lock            who writes here now (gslrun.folderlock)
     runs/<key>/spec.json    the inputs the key hashes (re-checked on open)
@@ -13,6 +13,11 @@ root (``runs/`` below is ``cases``, the store's case folder)::
     runs/<key>/done.json    written last: the result files' sizes and SHA-256
     runs/<key>/failed.json  or this, with the error
     runs/<key>/interrupted.json   or this: stopped by a signal, not by itself
+
+A store whose cases are shared by writers that run at once (the bed cache:
+sweeps of several studies) locks one case at a time (:meth:`CaseStore.key_lock`,
+``.<key>.lock``) instead of the whole folder, and builds a case in a hidden
+staging folder moved into place whole (``begin(staged=True)``).
 
 One retry rule: a case is reused only when its ``done.json`` verifies
 (every file it lists has the size and checksum recorded); a case that
@@ -31,13 +36,13 @@ import errno
 import json
 import os
 import shutil
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import folderlock, integrity, provenance
 from .errors import GslrunError
-from .workspace import atomic_write_json
+from .workspace import atomic_write_json, temp_dir
 
 SCHEMA = 2
 SPEC = "spec.json"
@@ -110,15 +115,36 @@ class CaseStore:
     """The cases under ``root/cases`` (``cases=""``: the case folders are in ``root`` itself).
 
     ``what`` names the writer in a :class:`~gslrun.folderlock.FolderBusy` message.
+    A case's folder is ``prefix + key``; its record of checksums is ``marker``
+    (``done.json``; the bed cache keeps its historical names, ``bed-<key>/bed.json``).
     """
 
-    def __init__(self, root: Path, cases: str = "runs", what: str = "sweep") -> None:
+    def __init__(self, root: Path, cases: str = "runs", what: str = "sweep", prefix: str = "", marker: str = DONE):
         self.root = Path(root)
         self.cases = self.root / cases if cases else self.root
         self.what = what
+        self.prefix = prefix
+        self.marker = marker
 
     def folder(self, key: str) -> Path:
-        return self.cases / key
+        return self.cases / f"{self.prefix}{key}"
+
+    def keys(self) -> list[str]:
+        """The keys of every case folder here (finished or not), sorted."""
+        if not self.cases.is_dir():
+            return []
+        return sorted(
+            p.name[len(self.prefix) :]
+            for p in self.cases.iterdir()
+            if p.is_dir() and not p.name.startswith(".") and p.name.startswith(self.prefix)
+        )
+
+    def finished(self) -> Iterator[tuple[str, Check]]:
+        """``(key, check)`` of every case here whose record verifies, by key."""
+        for key in self.keys():
+            check = self.check(key)
+            if check.reusable:
+                yield key, check
 
     # ---- reading ---------------------------------------------------------
 
@@ -127,7 +153,7 @@ class CaseStore:
         folder = self.folder(key)
         if not folder.is_dir():
             return Check(CaseState.MISSING)
-        marker = folder / DONE
+        marker = folder / self.marker
         if marker.exists():
             try:
                 record = json.loads(marker.read_text())
@@ -168,9 +194,12 @@ class CaseStore:
             raise integrity.DamagedFile(folder / SPEC, f"belongs to key {spec.get('key')!r}, not {key}")
         return folder
 
-    def read(self, key: str, name: str) -> bytes:
-        """The bytes of result ``name`` of a done case, verified against its ``done.json``."""
-        check = self.check(key)
+    def read(self, key: str, name: str, check: Check | None = None) -> bytes:
+        """The bytes of result ``name`` of a done case, verified against its ``done.json``.
+
+        ``check``: this case's :meth:`check`, made just before (so its files are not hashed twice).
+        """
+        check = check if check is not None else self.check(key)
         folder = self.folder(key)
         if check.state is CaseState.DAMAGED:
             raise integrity.DamagedFile(folder / name, check.detail)
@@ -183,34 +212,58 @@ class CaseStore:
 
     # ---- writing (the caller holds the lock) -----------------------------
 
-    def begin(self, key: str, inputs: dict) -> Path:
-        """A clean folder for ``key`` with its ``spec.json``; an earlier attempt is removed."""
+    def begin(self, key: str, inputs: dict, staged: bool = False) -> Path:
+        """A clean folder for ``key`` with its ``spec.json``; an earlier attempt is removed.
+
+        ``staged``: a new hidden folder beside the case's instead, which :meth:`finish`
+        (or :meth:`fail`) moves into place; a reader meanwhile sees the case as it was.
+        The caller holds the store's lock, or with ``staged`` the case's (:meth:`key_lock`).
+        """
         folder = self.folder(key)
         with writes(folder / SPEC):
-            if folder.exists():
-                shutil.rmtree(folder)
-            folder.mkdir(parents=True)
+            if staged:
+                self.cases.mkdir(parents=True, exist_ok=True)
+                folder = temp_dir(self.cases, prefix=f".{folder.name}.{os.getpid()}.")
+            else:
+                if folder.exists():
+                    shutil.rmtree(folder)
+                folder.mkdir(parents=True)
             atomic_write_json(folder / SPEC, {"key": key, **inputs})
         return folder
 
-    def finish(self, key: str, results: Iterable[str], record: dict, stamp: bool = True) -> dict:
+    def finish(
+        self, key: str, results: Iterable[str], record: dict, stamp: bool = True, staged: Path | None = None
+    ) -> dict:
         """Record ``key`` as done: the results' checksums go into ``done.json``, last.
 
         With ``stamp``, the record gets this process's :func:`gslrun.provenance.record`
         (gslrun's version, the LIGGGHTS build, host, command line, time) unless it has one.
+        ``staged``: the folder :meth:`begin` staged, moved into place once its record is written.
         """
-        folder = self.folder(key)
+        folder = staged if staged is not None else self.folder(key)
         names = [name for name in results if (folder / name).is_file()]
         if stamp and "provenance" not in record:
             record = {**record, "provenance": provenance.record()}
-        with writes(folder / DONE):
+        with writes(folder / self.marker):
             integrity.check_room(folder, names)  # no checksum over files a full disk cut short
             files = integrity.manifest(folder, names)
             done = {**record, "schema": SCHEMA, "key": key, "files": files}
-            atomic_write_json(folder / DONE, done)
+            atomic_write_json(folder / self.marker, done)
             for stale in (FAILED, INTERRUPTED):  # an earlier attempt's (a case read again)
                 (folder / stale).unlink(missing_ok=True)
+            if staged is not None:
+                self._place(key, staged)
         return done
+
+    def discard(self, staged: Path) -> None:
+        """Drop a staged folder whose files are worth nothing (stopped, or a full disk)."""
+        shutil.rmtree(staged, ignore_errors=True)
+
+    def _place(self, key: str, staged: Path) -> None:
+        final = self.folder(key)
+        if final.exists():  # a failed or damaged attempt, or one a dead process began
+            shutil.rmtree(final)
+        os.replace(staged, final)
 
     def copy_from(self, other: CaseStore, key: str) -> Check:
         """Copy the verified case ``key`` of ``other`` into this store; what this store then holds.
@@ -222,7 +275,7 @@ class CaseStore:
         if not other.check(key).reusable:
             return Check(CaseState.MISSING, f"{other.folder(key)} holds no verified case")
         target = self.folder(key)
-        partial = target.with_name(f".{key}.adopting")
+        partial = target.with_name(f".{target.name}.adopting")
         with writes(target):
             shutil.rmtree(partial, ignore_errors=True)
             target.parent.mkdir(parents=True, exist_ok=True)
@@ -234,8 +287,13 @@ class CaseStore:
             return Check(CaseState.MISSING, f"the copy of {other.folder(key)} did not verify: {check.describe()}")
         return check
 
-    def fail(self, key: str, error: str) -> None:
+    def fail(self, key: str, error: str, staged: Path | None = None) -> Path:
+        """Record ``key`` as failed; a ``staged`` folder is kept in the case's place, with its log. Its folder."""
+        if staged is not None:
+            with writes(self.folder(key)):
+                self._place(key, staged)
         self._mark(key, FAILED, {"error": error})
+        return self.folder(key)
 
     def interrupt(self, key: str, reason: str) -> None:
         self._mark(key, INTERRUPTED, {"reason": reason})
@@ -246,7 +304,7 @@ class CaseStore:
             folder.mkdir(parents=True, exist_ok=True)
             # the latest verdict is the one that counts (a batch job may
             # have recorded an interruption its sweep then calls a failure)
-            for other in (DONE, FAILED, INTERRUPTED):
+            for other in (self.marker, FAILED, INTERRUPTED):
                 if other != name:
                     (folder / other).unlink(missing_ok=True)
             atomic_write_json(folder / name, {"key": key, **record})
@@ -254,3 +312,15 @@ class CaseStore:
     def lock(self, wait: bool = False, on_wait=None):
         """Hold the store's lock (see :mod:`gslrun.folderlock`)."""
         return folderlock.hold(self.root, wait=wait, on_wait=on_wait, what=self.what)
+
+    def key_lock(self, key: str, wait: bool = True, optional: bool = False):
+        """Hold the lock of the one case ``key`` (``.<folder>.lock``): against other
+        processes and this one's other threads (see :mod:`gslrun.folderlock`)."""
+        return folderlock.hold(
+            self.cases,
+            wait=wait,
+            what=self.what,
+            name=f".{self.folder(key).name}.lock",
+            per_thread=True,
+            optional=optional,
+        )

@@ -9,7 +9,6 @@ for (series.csv, meta.json, surface.csv). Unpack into an output folder
 `gslrun sweep STUDY --output OUT` to go on from the finished runs.
 """
 
-import json
 import sys
 import tarfile
 from pathlib import Path
@@ -22,7 +21,7 @@ def main(out: Path, archive: Path) -> None:
     archive.parent.mkdir(parents=True, exist_ok=True)
     with tarfile.open(archive, "w:xz") as tar:
         for run in results.finished_runs(out):
-            names = {"spec.json", "done.json", *json.loads((run.folder / "done.json").read_text())["files"]}
+            names = {"spec.json", "done.json", *run.done["files"]}
             for name in sorted(names):
                 tar.add(run.folder / name, arcname=f"runs/{run.key}/{name}")
             count += 1

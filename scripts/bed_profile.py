@@ -11,18 +11,19 @@ on 2 ranks showed a loose band there (docs/results/grain-size.md, "Beds settled 
 several ranks").
 """
 
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from gslrun import bedcache
 from gslrun.bed import DATA, read_data_atoms
 
 
 def solid_fraction(folder: Path, bins: int) -> np.ndarray:
-    dims = json.loads((folder / "bed.json").read_text())["inputs"]["dims"]
-    atoms = read_data_atoms((folder / DATA).read_text(errors="replace"), source=folder / DATA)
+    bed = bedcache.open_bed(folder)  # its files verified against its bed.json
+    dims = bed.record["inputs"]["dims"]
+    atoms = read_data_atoms(bed.read(DATA).decode(errors="replace"), source=folder / DATA)
     soil = atoms[atoms["type"] == 1]
     edges = np.linspace(0.0, dims["length"], bins + 1)
     volume, _ = np.histogram(soil["x"], edges, weights=np.pi / 6 * soil["diameter"] ** 3)

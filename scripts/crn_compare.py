@@ -19,7 +19,6 @@ off arm is studies/benchmarks/shared-packing-off.yaml, still run as it is;
 folders of either arm made before the removal compare as they are.
 """
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -27,7 +26,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from gslrun import results
+from gslrun import bedcache, results
+from gslrun.integrity import DamagedFile
 
 METRICS = {"s": ("slip", 1.0, "{:+.3f}"), "h": ("sinkage mm", 1e3, "{:+.2f}"), "P": ("power W", 1.0, "{:+.3f}")}
 
@@ -37,8 +37,10 @@ def _runs(out: Path) -> list[dict]:
     for run in results.finished_runs(out):
         meta = run.meta
         inputs = meta["inputs"]
-        bed_json = Path(meta["bed"]["folder"]) / "bed.json"
-        bed = json.loads(bed_json.read_text()) if bed_json.is_file() else {}
+        try:
+            bed = bedcache.open_bed(Path(meta["bed"]["folder"])).record
+        except DamagedFile:  # the bed is gone or changed since: its figures are not known
+            bed = {}
         radius = inputs["wheel"]["diameter"] / 2
         rows.append(
             {

@@ -11,13 +11,12 @@ settling wall seconds per gravity and bed length (each bed settles on one core).
 Quoted in docs/results/gsl-accuracy.md.
 """
 
-import json
 import statistics
 import sys
 from collections import defaultdict
 from pathlib import Path
 
-from gslrun import results
+from gslrun import bedcache, results
 
 
 def main(out: Path, beds: Path) -> None:
@@ -40,8 +39,8 @@ def main(out: Path, beds: Path) -> None:
     if throughput:
         print(f"  median throughput {statistics.median(throughput):.3g} particle-steps per CPU s")
     settle = defaultdict(list)
-    for record in sorted(beds.glob("bed-*/bed.json")):
-        bed = json.loads(record.read_text())
+    for found in bedcache.finished_beds(beds):
+        bed = found.record
         if bed_keys - {None} and bed["key"] not in bed_keys:
             continue
         settle[(bed["inputs"]["gravity"], bed["inputs"]["dims"]["length"])].append(bed["settle_wall_time_s"])

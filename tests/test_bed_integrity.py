@@ -224,3 +224,77 @@ def test_a_damaged_real_bed_is_settled_again_to_the_same_bed(settled, tmp_path, 
     for name in (RESTART, DATA, SURFACE):
         assert (folder / name).read_bytes() == (settled.folder / name).read_bytes(), name
     assert len(again.track_surface(0.04)) > 0
+
+
+# ---- the bed cache is a case store ---------------------------------------------------
+
+
+def test_a_bed_settled_by_an_earlier_gslrun_is_reused_as_it_is(fake_settle, tmp_path):
+    """A bed folder of the cache before the store (bed.json with its checksums, no spec.json) is read as it is."""
+    from gslrun.integrity import manifest
+
+    spec = _bed_spec()
+    folder = tmp_path / f"bed-{spec.key()}"
+    folder.mkdir()
+    (folder / RESTART).write_bytes(b"restart" * 100)
+    (folder / DATA).write_text(DATA_TEXT)
+    (folder / SURFACE).write_text("x,z\n0.1,0.02\n")
+    record = {"key": spec.key(), "inputs": spec.key_dict(), "n_grains": 2, "files": manifest(folder, bedcache.FILES)}
+    (folder / META).write_text(json.dumps(record))
+    bed = bedcache.get_bed(spec, tmp_path)
+    assert bed.reused and fake_settle == [] and bed.n_grains == 2
+    assert not (folder / "spec.json").exists()  # read, not rewritten
+    assert [b.key for b in bedcache.finished_beds(tmp_path)] == [spec.key()]
+
+
+def test_a_failed_settle_stays_in_the_bed_s_place_and_is_settled_again(monkeypatch, fake_settle, tmp_path):
+    def failing(spec, folder, profile):
+        (folder / "stdout.txt").write_text("ERROR: Lost atoms\n")
+        raise SolverError("ERROR: Lost atoms", folder=folder, returncode=1)
+
+    spec = _bed_spec()
+    with monkeypatch.context() as m:
+        m.setattr(bedcache, "settle_bed", failing)
+        with pytest.raises(SolverError) as info:
+            bedcache.get_bed(spec, tmp_path)
+    folder = tmp_path / f"bed-{spec.key()}"
+    assert info.value.folder == folder and "Lost atoms" in info.value.log_tail
+    failed = json.loads((folder / "failed.json").read_text())
+    assert failed["key"] == spec.key() and "Lost atoms" in failed["error"]
+    assert bedcache.store_of(tmp_path).check(spec.key()).state.value == "failed"
+    bed = bedcache.get_bed(spec, tmp_path)  # the store's rule: a failed case runs again
+    assert not bed.reused and len(fake_settle) == 1 and not (folder / "failed.json").exists()
+    assert json.loads((folder / "spec.json").read_text())["key"] == spec.key()
+
+
+def test_threads_that_need_one_bed_settle_it_once(monkeypatch, tmp_path):
+    import threading
+    import time
+
+    calls = []
+
+    def slow(spec, folder, profile):
+        calls.append(folder)
+        time.sleep(0.3)
+        for name in (RESTART, DATA, SURFACE):
+            (folder / name).write_text(DATA_TEXT if name == DATA else "x,z\n0.1,0.02\n")
+        return {"key": spec.key(), "inputs": spec.key_dict(), "n_grains": 2}
+
+    monkeypatch.setattr(bedcache, "settle_bed", slow)
+    beds = []
+    threads = [threading.Thread(target=lambda: beds.append(bedcache.get_bed(_bed_spec(), tmp_path))) for _ in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(calls) == 1 and sorted(b.reused for b in beds) == [False, True, True]
+
+
+def test_open_bed_names_a_damaged_bed(fake_settle, tmp_path):
+    from gslrun.integrity import DamagedFile
+
+    bed = bedcache.get_bed(_bed_spec(), tmp_path)
+    assert bedcache.open_bed(bed.folder).read(DATA) == DATA_TEXT.encode()
+    (bed.folder / DATA).write_text("changed")
+    with pytest.raises(DamagedFile, match=DATA):
+        bedcache.open_bed(bed.folder)

@@ -19,6 +19,7 @@ import pandas as pd
 import pytest
 from conftest import EARTH_OMEGA
 
+from gslrun import bedcache
 from gslrun.bed import _settle_figures
 from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverBlowUp
@@ -138,7 +139,10 @@ def test_absurd_time_step_blows_the_bed_up_while_settling(tmp_path):
     assert "while the bed settled" in err.value.message
     assert "GSLRUN_SETTLED" in err.value.log_tail
     assert not (tmp_path / "dt5" / "series.csv").exists()
-    assert not [p for p in beds.iterdir() if p.name.startswith("bed-")]  # no bed cached
+    # no bed cached: the failed settle stays in the bed's place with its failed.json, settled again next time
+    kept = [p for p in beds.iterdir() if p.name.startswith("bed-")]
+    assert kept and all((p / "failed.json").is_file() and bedcache.check(p, p.name[4:]) for p in kept)
+    assert err.value.folder in kept
 
 
 @pytest.mark.solver

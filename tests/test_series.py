@@ -214,12 +214,12 @@ def test_bed_lock_serialises_threads(tmp_path):
     import threading
     import time as _time
 
-    from gslrun.bedcache import key_lock as _key_lock
+    from gslrun.bedcache import key_lock
 
     inside, overlaps = [], []
 
     def worker():
-        with _key_lock(tmp_path / "k.lock"):
+        with key_lock(tmp_path, "k"):
             if inside:
                 overlaps.append(1)
             inside.append(1)
