@@ -55,7 +55,8 @@ def preview(study: Study, ranks: int = 1) -> Preview:
     """The runs a sweep of ``study`` would plan (seeds realised) and their cost at ``ranks`` ranks."""
     states = sweep.plan(seeding.realised(study))
     measured = estimate.learned(sweep.finished_meta(study, states))
-    costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=ranks, measured=measured)
+    runs = [(s.label, s.spec) for s in states if s.spec is not None]  # (a wheel run's state has its spec)
+    costs = estimate.estimate_runs(study, runs, ranks=ranks, measured=measured)
     return Preview(states, costs, measured, builds(study, states))
 
 

@@ -27,9 +27,9 @@ import signal
 import time
 from pathlib import Path
 
-from . import bedcache, engine, provenance
+from . import bedcache, caseloop, engine
 from .bed import BedSpec
-from .errors import GslrunError, Interrupted, SolverError
+from .errors import GslrunError, Interrupted
 from .store import StoreError
 
 
@@ -44,7 +44,7 @@ def settle_bed(spec: BedSpec, cache: Path, profile: engine.LaunchProfile) -> dic
     try:
         # the bed's lock where the filesystem has flock (nothing relies on it across
         # nodes: this job is the bed's only writer), for a local sweep sharing the cache
-        _found, reused = bedcache.settle_once(spec, bedcache.store_of(cache), profile, optional_lock=True)
+        found, reused = bedcache.settle_once(spec, bedcache.store_of(cache), profile, optional_lock=True)
         if reused:
             return {"bed": spec.key(), "settled": False}
         return {"bed": spec.key(), "settled": True, "wall_s": time.perf_counter() - start}
@@ -54,39 +54,21 @@ def settle_bed(spec: BedSpec, cache: Path, profile: engine.LaunchProfile) -> dic
 
 
 def run_case(study, state, profile: engine.LaunchProfile, write_vtk: bool = False) -> dict:
-    """Run one case of ``study`` into its folder of the case store; return its done record."""
-    from . import sweep, wheel_run
+    """Run one case of ``study`` into its folder of the case store; return its done record.
+
+    The case is run as the local loop runs it (:func:`gslrun.caseloop.run_one`); a run
+    whose bed the cache does not hold fails (its bed job settles it first).
+    """
+    from . import sweep
 
     _signals_as_errors()
     store = sweep.store_of(study)
     job = os.environ.get("SLURM_JOB_ID", "?")
-    start = time.perf_counter()
+    state.started = time.perf_counter()
+    kind = sweep.wheel_cases(study, write_vtk, settles_beds=False)
     try:
-        store.begin(state.key, {"label": state.label, **sweep.run_inputs(study, state.spec, state.fingerprint)})
-        bspec = wheel_run.bed_spec_for(sweep.wheel_spec(study, state, write_vtk))
-        cache = sweep.bed_cache_dir(study)
-        problem = bedcache.check(cache / f"bed-{bspec.key()}", bspec.key())
-        if problem is not None:
-            raise SolverError(
-                f"the bed this run needs is not in the bed cache {cache} ({problem}); "
-                "the sweep's bed job should have settled it: run the sweep again"
-            )
-        meta = sweep.execute_run(study, state, profile, write_vtk)
-        wall = time.perf_counter() - start
-        if not (state.folder / "series.csv").is_file():
-            raise StoreError(f"{state.folder}: the run left no series.csv")
-        return store.finish(
-            state.key,
-            sweep.RESULT_FILES,
-            {
-                "label": state.label,
-                "wall_s": wall,
-                "solver_wall_s": float(meta.get("solver_wall_s", wall)),
-                "executor": "slurm",
-                "slurm_job": job,
-                "provenance": provenance.record(profile.binary),
-            },
-        )
+        _meta, done = caseloop.run_one(store, state, kind, profile, {"executor": "slurm", "slurm_job": job})
+        return done
     except (KeyboardInterrupt, Interrupted) as exc:
         _record(
             store.interrupt,

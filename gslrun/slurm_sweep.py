@@ -38,7 +38,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import bedcache, engine, slurm_jobs, slurm_queue, sweep
+from . import bedcache, caseloop, engine, slurm_jobs, slurm_queue, sweep
 from .cluster import SlurmSettings, check_job_folder, time_for_estimate, time_text
 from .errors import ConfigError, LaunchError
 from .store import CaseState, StoreError
@@ -238,7 +238,7 @@ class SlurmExecutor:
             slurm_queue.command(name)
         folder = self.job_folder(study)
         folder.mkdir(parents=True, exist_ok=True)
-        previous = sweep._sigterm_as_interrupt()
+        previous = caseloop.sigterm_as_interrupt()
         tracker = _Tracker(self, study, store, states, notify, folder)
         try:
             tracker.adopt(jobs)

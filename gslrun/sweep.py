@@ -8,29 +8,33 @@ written last, verifies against the files it lists; any other run (never
 started, failed, interrupted, killed mid-way or damaged) runs again, and a
 damaged one is named. One sweep at a time writes to an output folder.
 
-:func:`execute` is gslrun's one run loop (threads, Ctrl-C and SIGTERM, a
-full disk, the store's markers); a :class:`CaseKind` says what one case is.
-The sweep's wheel runs are one kind (:func:`wheel_cases`), the benchmark's
-points another (:mod:`gslrun.bench`).
+The runs go through gslrun's one run loop (:mod:`gslrun.caseloop`) as one
+kind of case (:func:`wheel_cases`), on this machine (:class:`LocalExecutor`)
+or a batch system's (:class:`Executor`), into the same store.
 """
 
 from __future__ import annotations
 
-import enum
-import errno
+import json
 import logging
 import os
-import signal
-import threading
 import time
-from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
-from . import bedcache, engine, keys, procs, provenance
-from .errors import GslrunError, Interrupted
+from . import bedcache, engine, keys
+from .caseloop import (  # noqa: F401 (the loop's names, re-exported for the sweep's callers)
+    CaseKind,
+    Listener,
+    RunState,
+    Status,
+    SweepSummary,
+    eta_seconds,
+    execute,
+    first_of_each_share,
+)
+from .errors import GslrunError, SolverError
 from .run_spec import RunSpec
 from .store import DONE, FAILED, INTERRUPTED, SPEC, CaseState, CaseStore, Check, StoreError  # noqa: F401 (re-exported)
 from .study import Study
@@ -39,64 +43,6 @@ log = logging.getLogger(__name__)
 
 #: The files of a finished run whose checksums done.json records.
 RESULT_FILES = ("series.csv", "meta.json", "surface.csv", SPEC)
-
-
-class Status(str, enum.Enum):
-    PENDING = "pending"
-    QUEUED = "queued"  # submitted to a batch system, waiting there
-    RUNNING = "running"
-    DONE = "done"
-    REUSED = "reused"
-    FAILED = "failed"
-    INTERRUPTED = "interrupted"
-
-
-@dataclass
-class RunState:
-    key: str
-    label: str
-    spec: RunSpec  # the run's own numbers (the material and fidelity are its kind's)
-    folder: Path
-    fingerprint: str = ""
-    status: Status = Status.PENDING
-    started: float | None = None
-    wall_s: float | None = None
-    error: str | None = None
-    found: Check = field(default_factory=lambda: Check(CaseState.MISSING))  # what the store held
-    job: str | None = None  # the batch job that runs it (an executor other than the local one)
-
-    @property
-    def warning(self) -> str | None:
-        """A line worth printing before the run: it is run again for a reason."""
-        if self.status != Status.PENDING or self.found.state in (CaseState.MISSING, CaseState.DONE):
-            return None
-        return f"{self.label} [{self.key}]: {self.found.describe()}; running it again"
-
-    @property
-    def simulated_time(self) -> float:
-        return self.spec.sink_time + self.spec.drive_time
-
-
-@dataclass
-class SweepSummary:
-    runs: list[RunState]
-    wall_s: float
-    solver_s: float = 0.0
-    overhead_s: float = 0.0
-    stopped: str | None = None  # why the sweep stopped early (a full disk)
-
-    def count(self, status: Status) -> int:
-        return sum(1 for r in self.runs if r.status == status)
-
-    @property
-    def ok(self) -> bool:
-        return self.count(Status.FAILED) == 0 and self.stopped is None
-
-    @property
-    def overhead_fraction(self) -> float | None:
-        """Non-solver share of the finished runs' time (None: no run finished)."""
-        ran = sum(r.wall_s or 0.0 for r in self.runs if r.status == Status.DONE)
-        return self.overhead_s / ran if ran > 0 else None
 
 
 def scene_fingerprint() -> str:
@@ -159,8 +105,6 @@ def plan(study: Study) -> list[RunState]:
 
 def finished_meta(study: Study, states: list[RunState]) -> list[dict]:
     """The ``meta.json`` of every finished run among ``states``, each verified by the store."""
-    import json
-
     store = store_of(study)
     found = []
     for state in states:
@@ -202,33 +146,22 @@ def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile, wr
     return {**metadata, "solver_wall_s": solver}
 
 
-Listener = Callable[[RunState, list[RunState]], None]
+def wheel_cases(study: Study, write_vtk: bool = False, settles_beds: bool = True) -> CaseKind:
+    """A study's wheel runs as a kind of case.
 
-
-@dataclass(frozen=True)
-class CaseKind:
-    """What :func:`execute` needs to know about one kind of case."""
-
-    #: what the case's spec.json records (its key's inputs and a label)
-    inputs: Callable[[RunState], dict]
-    #: runs the case into ``state.folder`` (made by the store); returns its
-    #: metadata, with the solver's share of the time as ``solver_wall_s``
-    run: Callable[[RunState, engine.LaunchProfile], dict]
-    #: the result files done.json vouches for (those of them the run wrote)
-    results: tuple[str, ...] = RESULT_FILES
-    #: where the runs settle their beds (stale settle folders there are removed first)
-    bed_cache: Path | None = None
-    #: work of a case, to start the costliest first (default: its simulated time)
-    cost: Callable[[RunState], float] | None = None
-    #: what a case needs that another may be making (a wheel run's bed): cases sharing
-    #: one start after the first of each has begun, so no job waits on another's settle
-    shares: Callable[[RunState], object] | None = None
-
-
-def wheel_cases(study: Study, write_vtk: bool = False) -> CaseKind:
-    """A study's wheel runs as a kind of case."""
+    ``settles_beds=False``: a run whose bed the cache does not hold fails rather than
+    settle it (a batch job, whose bed another job settles first).
+    """
 
     def run(state: RunState, profile: engine.LaunchProfile) -> dict:
+        if not settles_beds:
+            cache, key = bed_cache_dir(study), bed_of(state)
+            problem = bedcache.check(cache / f"bed-{key}", key)
+            if problem is not None:
+                raise SolverError(
+                    f"the bed this run needs is not in the bed cache {cache} ({problem}); "
+                    "the sweep's bed job should have settled it: run the sweep again"
+                )
         meta = execute_run(study, state, profile, write_vtk)  # looked up here: tests stand in for it
         if not (state.folder / "series.csv").is_file():
             raise StoreError(f"{state.folder}: the run left no series.csv")
@@ -308,176 +241,3 @@ def sweep(
     with store.lock(wait=wait_for_lock):
         states = states if states is not None else plan(study)
         return executor.run(study, store, states, on_change, write_vtk, start)
-
-
-def execute(
-    store: CaseStore,
-    states: list[RunState],
-    kind: CaseKind,
-    jobs: int | None = None,
-    ranks: int = 1,
-    timeout_s: float | None = None,
-    on_change: Listener | None = None,
-    wait_for_lock: bool = False,
-    start: float | None = None,
-) -> SweepSummary:
-    """Run the pending ``states`` of ``store``, ``jobs`` at a time, under the store's lock.
-
-    What each case is comes from ``kind``; the rest (the store's markers, the
-    retry rule, Ctrl-C and SIGTERM, a full disk) is the same for every kind,
-    as :func:`sweep` describes.
-    """
-    start = time.perf_counter() if start is None else start
-    with store.lock(wait=wait_for_lock):
-        if kind.bed_cache is not None:
-            bedcache.remove_stale_temps(kind.bed_cache)
-        return _run_all(store, states, kind, jobs, ranks, timeout_s, on_change, start)
-
-
-def _run_all(store, states, kind: CaseKind, jobs, ranks, timeout_s, on_change, start) -> SweepSummary:
-    todo = [s for s in states if s.status == Status.PENDING]
-    for state in todo:
-        if state.warning:
-            log.warning("%s", state.warning)
-    # Longest first, so the pool drains evenly. Two runs needing the same
-    # bed wait for each other in gslrun.bedcache, which settles it once; so
-    # the first run of each bed goes ahead of the rest, and a free job settles
-    # another bed rather than wait (one seed of the paper study: 12.3 min
-    # wall with 208 core-s idle before, docs/results/speed-and-cost.md).
-    cost = kind.cost or (lambda s: s.simulated_time)
-    todo.sort(key=lambda s: -cost(s))
-    if kind.shares is not None:
-        todo = first_of_each_share(todo, kind.shares)
-    jobs = max(1, jobs or procs.default_jobs(ranks))
-    profile = engine.LaunchProfile(ranks=ranks, timeout_s=timeout_s)
-    notify = on_change or (lambda state, all_states: None)
-    solver_s = 0.0
-    lock = threading.Lock()
-    stopping = threading.Event()  # set on Ctrl-C or kill: runs under way are interrupted
-    disk_full: list[str] = []
-
-    def record(what, *args) -> None:
-        try:
-            what(*args)
-        except StoreError as exc:  # the marker cannot be written either: the run reruns anyway
-            log.error("%s", exc)
-
-    def one(state: RunState) -> None:
-        nonlocal solver_s
-        if stopping.is_set() or disk_full:
-            return
-        state.status, state.started = Status.RUNNING, time.perf_counter()
-        notify(state, states)
-        try:
-            store.begin(state.key, kind.inputs(state))
-            meta = kind.run(state, profile)
-            state.wall_s = time.perf_counter() - state.started
-            store.finish(
-                state.key,
-                kind.results,
-                {"label": state.label, "wall_s": state.wall_s, "provenance": provenance.record(profile.binary)},
-            )
-        except Interrupted as exc:
-            _interrupted(state, exc)
-        except (GslrunError, OSError) as exc:
-            if stopping.is_set():  # it failed because we stopped it
-                _interrupted(state, exc)
-            else:
-                exc = _as_store_error(state, exc) if isinstance(exc, OSError) else exc
-                state.status, state.error = Status.FAILED, str(exc)
-                state.wall_s = time.perf_counter() - state.started
-                if isinstance(exc, StoreError) and exc.disk_full:
-                    disk_full.append(str(exc))
-                record(store.fail, state.key, str(exc))
-                log.error("run failed: %s\n%s", state.label, exc)
-        else:
-            with lock:
-                solver_s += float(meta.get("solver_wall_s", state.wall_s))
-            state.status = Status.DONE
-        notify(state, states)
-
-    def _interrupted(state: RunState, exc: BaseException) -> None:
-        state.status, state.error = Status.INTERRUPTED, "interrupted"
-        record(store.interrupt, state.key, f"stopped by a signal to gslrun: {exc}")
-
-    previous = _sigterm_as_interrupt()
-    pool = ThreadPoolExecutor(max_workers=jobs, thread_name_prefix="run")
-    futures: set[Future] = set()
-    try:
-        futures = {pool.submit(one, s) for s in todo}
-        while futures:
-            done, futures = wait(futures, timeout=1.0, return_when=FIRST_COMPLETED)
-            for f in done:
-                f.result()  # re-raise a bug in our own code, not a solver failure
-            if disk_full:  # every run after this one would fail the same way
-                for f in futures:
-                    f.cancel()
-    except BaseException:
-        stopping.set()
-        for f in futures:
-            f.cancel()
-        # a run waiting for a bed another run settled must not start a solver now
-        engine.terminate_all(refuse_new=True)
-        pool.shutdown(wait=True)  # the runs under way record themselves as interrupted
-        raise
-    finally:
-        pool.shutdown(wait=True)
-        engine.allow_launches()
-        if threading.current_thread() is threading.main_thread():
-            signal.signal(signal.SIGTERM, previous)
-    wall = time.perf_counter() - start
-    summary = SweepSummary(states, wall, solver_s)
-    # only finished runs have a solver time to set against their wall time
-    ran = sum(s.wall_s or 0.0 for s in states if s.status == Status.DONE)
-    summary.overhead_s = max(0.0, ran - solver_s)
-    if disk_full:
-        summary.stopped = (
-            f"{disk_full[0]}. The sweep stopped; the runs finished before are kept. "
-            "Free some space and run the sweep again to resume."
-        )
-    return summary
-
-
-def first_of_each_share(todo: list, shares: Callable[[RunState], object]) -> list:
-    """``todo`` with the first case of each distinct ``shares(case)`` moved ahead, both parts in their order."""
-    seen: set = set()
-    first, rest = [], []
-    for state in todo:
-        share = shares(state)
-        (rest if share in seen else first).append(state)
-        seen.add(share)
-    return first + rest
-
-
-def _as_store_error(state: RunState, exc: OSError) -> StoreError:
-    full = exc.errno in (errno.ENOSPC, errno.EDQUOT)
-    reason = "the disk is full" if full else (exc.strerror or str(exc))
-    where = f" ({exc.filename})" if exc.filename else ""
-    return StoreError(f"cannot write the results of {state.label} in {state.folder}: {reason}{where}", disk_full=full)
-
-
-def _sigterm_as_interrupt():
-    """A `kill` stops the sweep like Ctrl-C does: solvers killed, done runs kept."""
-
-    def handler(signum, frame):
-        raise KeyboardInterrupt
-
-    if threading.current_thread() is threading.main_thread():
-        return signal.signal(signal.SIGTERM, handler)
-    return signal.getsignal(signal.SIGTERM)
-
-
-def eta_seconds(states: list[RunState], jobs: int) -> float | None:
-    """Time left, from the wall time per simulated second of finished runs."""
-    finished = [s for s in states if s.status == Status.DONE and s.wall_s]
-    if not finished:
-        return None
-    rate = sum(s.wall_s for s in finished) / sum(s.simulated_time for s in finished)
-    now = time.perf_counter()
-    left = 0.0
-    for s in states:
-        if s.status in (Status.PENDING, Status.QUEUED):
-            left += rate * s.simulated_time
-        elif s.status == Status.RUNNING and s.started is not None:
-            left += max(0.0, rate * s.simulated_time - (now - s.started))
-    return left / max(1, jobs)

@@ -41,11 +41,12 @@ def test_sweep_without_j_runs_affinity_over_ranks_at_once(write_study, tmp_path,
 
 
 def test_the_run_loop_takes_the_same_default(write_study, tmp_path, monkeypatch):
+    from gslrun import caseloop
     from gslrun.study import load_study
 
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(4)))
     pools = []
-    real = sweep.ThreadPoolExecutor
+    real = caseloop.ThreadPoolExecutor
 
     def pool(max_workers, **kw):
         pools.append(max_workers)
@@ -54,7 +55,7 @@ def test_the_run_loop_takes_the_same_default(write_study, tmp_path, monkeypatch)
     def fails(study, state, profile, write_vtk=False):  # what runs does not matter here, only how many at once
         raise sweep.StoreError("stand-in")
 
-    monkeypatch.setattr(sweep, "ThreadPoolExecutor", pool)
+    monkeypatch.setattr(caseloop, "ThreadPoolExecutor", pool)
     monkeypatch.setattr(sweep, "execute_run", fails)
     sweep.sweep(load_study(write_study(), output_dir=tmp_path / "out"), ranks=2)
     assert pools == [2]

@@ -16,13 +16,16 @@ name, whose ``result.json`` reads and which has its log and the files later
 cases need is adopted once (its ``done.json`` written from the files as
 they are) and reused from then on; any other is run again.
 
-At most ``jobs`` LIGGGHTS processes run at once (one semaphore shared by all
-evaluations of a search), each on ``profile.ranks`` MPI ranks. One
-calibration at a time writes to a cases folder (:func:`lock`).
+The cases run through gslrun's one run loop (:func:`gslrun.caseloop.execute`:
+the store's markers, the failure rule, Ctrl-C); at most ``jobs`` LIGGGHTS
+processes run at once (one semaphore shared by all evaluations of a
+search), each on ``profile.ranks`` MPI ranks. One calibration at a time
+writes to a cases folder (:func:`lock`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import re
@@ -30,14 +33,14 @@ import shutil
 import threading
 import time
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .. import decks, keys
+from .. import caseloop, decks, keys
+from ..caseloop import RunState, Status
 from ..engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck
-from ..errors import GslrunError, Interrupted, ParseError, SolverBlowUp, SolverError
+from ..errors import GslrunError, ParseError, SolverBlowUp, SolverError
 from ..materials import Material
 from ..store import SPEC, CaseState, CaseStore, StoreError
 from ..workspace import atomic_write_json, read_json, stable_hash
@@ -105,6 +108,22 @@ def case_key(kind: str, identity: dict[str, Any]) -> tuple[str, dict[str, Any]]:
     return keys.calibration_case_key(kind, identity)
 
 
+@dataclass(frozen=True)
+class Case:
+    """One calibration test to run or reuse: its key's inputs, how to write its deck, how to read it."""
+
+    kind: str
+    identity: dict[str, Any]
+    build: Callable[[Path], Path]
+    read: Callable[[Path], dict[str, Any]]
+    needs: tuple[str, ...] = ()
+    reread: Callable[[Path], dict[str, Any]] | None = None
+
+    @property
+    def key(self) -> str:
+        return case_key(self.kind, self.identity)[0]
+
+
 def run_case(
     root: Path,
     kind: str,
@@ -116,74 +135,98 @@ def run_case(
     needs: tuple[str, ...] = (),
     reread: Callable[[Path], dict[str, Any]] | None = None,
 ) -> dict[str, Any]:
-    """Run (or reuse) one case; returns its result dict (with ``folder`` and ``reused``).
+    """Run (or reuse) one case; returns its result dict (with ``folder`` and ``reused``) (see :func:`run_cases`)."""
+    return run_cases(root, [Case(kind, identity, build, read, needs, reread)], slots, profile)[0]
+
+
+def run_cases(root: Path, cases: list[Case], slots: Slots, profile: LaunchProfile) -> list[dict[str, Any]]:
+    """Run (or reuse) ``cases`` side by side through gslrun's run loop; their result dicts, in order.
 
     A case is reused when the store verifies it (see the module's notes) and
-    the files in ``needs`` (what later cases read from it) are among its
+    the files in its ``needs`` (what later cases read from it) are among its
     verified files; a case folder restored without them (an archive of
-    results) runs again. A case that fails is recorded as failed (and runs
-    again next time) and its error raised. With ``reread``, a case whose
-    deck ran to its end but whose output the reader refused (a reader since
-    made wiser) is read again rather than run again: ``reread`` raises
-    unless the deck's final line is there.
+    results) runs again. With ``reread``, a case whose deck ran to its end but
+    whose output the reader refused (a reader since made wiser) is read again
+    rather than run again: ``reread`` raises unless the deck's final line is
+    there. The others run in :func:`gslrun.caseloop.execute`, at most
+    ``slots.jobs`` solvers at once across every caller; a case that fails is
+    recorded as failed (and runs again next time), the others go on, and the
+    first failure is raised once they are done.
     """
     store = store_of(root)
-    key, inputs = case_key(kind, identity)
-    folder = store.folder(key)
-    with _key_lock(folder):
-        legacy = _adopt_legacy(store, key, needs)
-        check = store.check(key)
-        missing = [n for n in needs if n not in check.record.get("files", {})] if check.reusable else []
-        if check.reusable and not missing:
-            result = json.loads(store.read(key, RESULT))
-            result["reused"] = True
-            result["folder"] = str(folder)  # where it is now, if it was moved
-            log.info("reusing %s", folder.name)
-            return result
-        if reread is not None and check.state in (CaseState.FAILED, CaseState.STARTED):
-            result = _read_again(store, key, reread, needs)
+    keyed = {case.key: case for case in cases}
+    found: dict[str, dict[str, Any]] = {}
+    with contextlib.ExitStack() as held:
+        for key in sorted(keyed):  # in one order: two callers never wait on each other
+            held.enter_context(_key_lock(store.folder(key)))
+        pending = []
+        for key, case in keyed.items():
+            result = _reuse(store, key, case)
             if result is not None:
-                return result
-        if legacy:
-            log.warning("%s: %s; running it again", folder, legacy)
-        elif missing:
-            log.warning("%s: finished but without %s; running it again", folder, ", ".join(missing))
-        elif check.state is not CaseState.MISSING:
-            log.warning("%s: %s; running it again", folder, check.describe())
-        return _run(store, key, inputs, build, read, slots, profile, needs)
+                found[key] = result
+            else:
+                pending.append(RunState(key, key, None, store.folder(key)))
+        if pending:
+            summary = caseloop.execute(store, pending, _case_kind(keyed, slots), jobs=len(pending), profile=profile)
+            if summary.stopped:  # a full disk: the cases after it were not started
+                raise StoreError(summary.stopped, disk_full=True)
+            failed = [state for state in pending if state.status not in (Status.DONE, Status.REUSED)]
+            if failed:
+                raise failed[0].exception or GslrunError(f"{failed[0].folder}: {failed[0].error}")
+            for state in pending:
+                found[state.key] = {**json.loads(store.read(state.key, RESULT)), "reused": False}
+    return [found[case.key] for case in cases]
 
 
-def _run(
-    store: CaseStore,
-    key: str,
-    inputs: dict[str, Any],
-    build,
-    read,
-    slots: Slots,
-    profile: LaunchProfile,
-    needs: tuple[str, ...],
-) -> dict[str, Any]:
-    folder = store.begin(key, inputs)
-    try:
-        deck = build(folder)
+def _reuse(store: CaseStore, key: str, case: Case) -> dict[str, Any] | None:
+    """The result of ``case`` if the store holds it (or it can be read again), else None (it runs)."""
+    folder = store.folder(key)
+    legacy = _adopt_legacy(store, key, case.needs)
+    check = store.check(key)
+    missing = [n for n in case.needs if n not in check.record.get("files", {})] if check.reusable else []
+    if check.reusable and not missing:
+        result = json.loads(store.read(key, RESULT, check))
+        result["reused"] = True
+        result["folder"] = str(folder)  # where it is now, if it was moved
+        log.info("reusing %s", folder.name)
+        return result
+    if case.reread is not None and check.state in (CaseState.FAILED, CaseState.STARTED):
+        result = _read_again(store, key, case.reread, case.needs)
+        if result is not None:
+            return result
+    if legacy:
+        log.warning("%s: %s; running it again", folder, legacy)
+    elif missing:
+        log.warning("%s: finished but without %s; running it again", folder, ", ".join(missing))
+    elif check.state is not CaseState.MISSING:
+        log.warning("%s: %s; running it again", folder, check.describe())
+    return None
+
+
+def _case_kind(cases: dict[str, Case], slots: Slots) -> caseloop.CaseKind:
+    """Calibration tests as a kind of case of the run loop: write the deck, run it (in a slot), read it."""
+
+    def run(state: RunState, profile: LaunchProfile) -> dict[str, Any]:
+        case, folder = cases[state.key], state.folder
+        deck = case.build(folder)
         with slots:
             log.info("running %s", folder.name)
             with CpuSampler(folder) as cpu:
-                run = run_deck(deck, folder, profile)
-        result = read(folder)
-        result["wall_time_s"] = run.wall_time_s
+                ran = run_deck(deck, folder, profile)
+        result = case.read(folder)
+        result["wall_time_s"] = ran.wall_time_s
         result["cpu_time_s"] = cpu.cpu_s  # the solver's own CPU: comparable on a shared machine
         result["folder"] = str(folder)
         atomic_write_json(folder / RESULT, result)
-        store.finish(key, (SPEC, RESULT, STDOUT_NAME, *needs), {"kind": key.split("-")[0]})
-    except (Interrupted, KeyboardInterrupt) as exc:
-        _mark(store.interrupt, key, f"stopped: {exc}")
-        raise
-    except (GslrunError, OSError) as exc:
-        _mark(store.fail, key, str(exc))
-        raise
-    result["reused"] = False
-    return result
+        return {"solver_wall_s": ran.wall_time_s}
+
+    return caseloop.CaseKind(
+        inputs=lambda state: case_key(cases[state.key].kind, cases[state.key].identity)[1],
+        run=run,
+        results_of=lambda state: (SPEC, RESULT, STDOUT_NAME, *cases[state.key].needs),
+        record=lambda state: {"kind": state.key.split("-")[0]},
+        cost=lambda state: float(bool(cases[state.key].needs)),  # a fill first: the shears wait on it
+    )
 
 
 def _read_again(store: CaseStore, key: str, reread, needs: tuple[str, ...]) -> dict[str, Any] | None:
@@ -210,14 +253,6 @@ def _read_again(store: CaseStore, key: str, reread, needs: tuple[str, ...]) -> d
     log.info("read %s again from its finished output", folder.name)
     result["reused"] = True
     return result
-
-
-def _mark(how, key: str, text: str) -> None:
-    """Record a case as failed or interrupted; a full disk must not hide the case's own error."""
-    try:
-        how(key, text)
-    except StoreError as err:
-        log.error("%s", err)
 
 
 def _adopt_legacy(store: CaseStore, key: str, needs: tuple[str, ...]) -> str | None:
@@ -264,6 +299,11 @@ def _contact(material: Material, settings: CalibrationSettings) -> dict[str, Any
 def run_bulk_density(
     material: Material, settings: CalibrationSettings, root: Path, slots: Slots, profile: LaunchProfile
 ) -> dict[str, Any]:
+    return run_cases(root, [bulk_case(material, settings)], slots, profile)[0]
+
+
+def bulk_case(material: Material, settings: CalibrationSettings) -> Case:
+    """The loose-pour bulk density test."""
     material = material.as_poured()  # the loose pour: no cohesion if it acts only once the soil lies
     identity = {
         "test": "bulk_density",
@@ -296,7 +336,7 @@ def run_bulk_density(
         ctx.update(bulk_density.context(material, settings, folder))
         return read(folder)
 
-    return run_case(root, "bulk", identity, build, read, slots, profile, reread=reread)
+    return Case("bulk", identity, build, read, reread=reread)
 
 
 def _fill_identity(material: Material, settings: CalibrationSettings) -> dict[str, Any]:
@@ -309,6 +349,12 @@ def _fill_identity(material: Material, settings: CalibrationSettings) -> dict[st
 def run_fill(
     material: Material, settings: CalibrationSettings, root: Path, slots: Slots, profile: LaunchProfile
 ) -> dict[str, Any]:
+    return run_cases(root, [fill_case(material, settings)], slots, profile)[0]
+
+
+def fill_case(material: Material, settings: CalibrationSettings) -> Case:
+    """The shear specimen's fill: its packing, which every shear test of the material starts from."""
+
     def build(folder: Path) -> Path:
         poured = material.as_poured()
         ctx = direct_shear.fill_context(poured, settings, folder)
@@ -321,16 +367,7 @@ def run_fill(
             raise ParseError(f"{folder}: the fill deck wrote no specimen")
         return {"specimen": direct_shear.SPECIMEN_FILE}
 
-    return run_case(
-        root,
-        "fill",
-        _fill_identity(material, settings),
-        build,
-        read,
-        slots,
-        profile,
-        needs=(direct_shear.SPECIMEN_FILE,),
-    )
+    return Case("fill", _fill_identity(material, settings), build, read, needs=(direct_shear.SPECIMEN_FILE,))
 
 
 def _shear_identity(material: Material, settings: CalibrationSettings, normal_stress: float) -> dict[str, Any]:
@@ -353,6 +390,11 @@ def run_shear(
     slots: Slots,
     profile: LaunchProfile,
 ) -> dict[str, Any]:
+    return run_cases(root, [shear_case(material, settings, fill, normal_stress)], slots, profile)[0]
+
+
+def shear_case(material: Material, settings: CalibrationSettings, fill: dict[str, Any], normal_stress: float) -> Case:
+    """The direct shear test at ``normal_stress``, from the specimen of the finished ``fill``."""
     identity = _shear_identity(material, settings, normal_stress)
     geometry = direct_shear.box_geometry(settings)
 
@@ -378,7 +420,7 @@ def run_shear(
             raise SolverBlowUp("lost_grains", f"{res.lost_grains} of {res.grains} grains left the box", folder=folder)
         return {"shear": res.to_dict()}
 
-    return run_case(root, "shear", identity, build, read, slots, profile)
+    return Case("shear", identity, build, read)
 
 
 # ---- one evaluation: every test of one material ------------------------------------
@@ -458,22 +500,18 @@ def evaluate(
     """Bulk density and direct shear at every normal stress, in parallel."""
     start = time.perf_counter()
     root = Path(root)
-    n = len(settings.normal_stresses)
     threshold = settings.settle_threshold(material.grain_density)
     # a specimen that never came to rest is no static soil: with its fill
     # known to be agitated, no test of this point is worth running
     known = _finished_fill(material, settings, root)
     if known is not None:
         _refuse_agitated(known, threshold)
-    with ThreadPoolExecutor(max_workers=n + 2) as pool:
-        bulk_f = pool.submit(run_bulk_density, material, settings, root, slots, profile)
-        fill = run_fill(material, settings, root, slots, profile)
-        _refuse_agitated(fill, threshold)  # (the bulk test already running finishes first)
-        shear_fs = [
-            pool.submit(run_shear, material, settings, root, fill, s, slots, profile) for s in settings.normal_stresses
-        ]
-        shears = [f.result() for f in shear_fs]
-        bulk = bulk_f.result()
+    # through the run loop, side by side: the fill and the bulk test, then the shears from the fill's specimen
+    fill, bulk = run_cases(root, [fill_case(material, settings), bulk_case(material, settings)], slots, profile)
+    _refuse_agitated(fill, threshold)
+    shears = run_cases(
+        root, [shear_case(material, settings, fill, s) for s in settings.normal_stresses], slots, profile
+    )
     peak = fit([r["shear"]["sigma_peak"] for r in shears], [r["shear"]["tau_peak"] for r in shears])
     resid = fit([r["shear"]["sigma_residual"] for r in shears], [r["shear"]["tau_residual"] for r in shears])
     core = fit([r["shear"]["core_sigma_peak"] for r in shears], [r["shear"]["core_tau_peak"] for r in shears])
