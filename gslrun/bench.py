@@ -21,16 +21,18 @@ import json
 import logging
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
 
 from . import frozen_cost, gsl, integrity, keys, provenance, scoring, study_checks, sweep, tables, wheel_run
 from .benchplan import (  # noqa: F401 (re-exported)
+    REPLICA_SHIFT,
     BenchPlan,
     Condition,
     Durations,
+    Point,
+    Variant,
     earth_condition,
     earth_test,
     full_plan,
@@ -55,45 +57,6 @@ log = logging.getLogger(__name__)
 #: A point's result files: a finished run's, or the outcome of one that blew up.
 OUTCOME = "outcome.json"
 RESULT_FILES = (wheel_run.SERIES_CSV, wheel_run.META_JSON, "surface.csv", OUTCOME, SPEC)
-
-
-@dataclass(frozen=True)
-class Variant:
-    """One scene: a fidelity (and material variant) to cost and score."""
-
-    name: str
-    knob: str
-    fidelity: Fidelity
-    material: Material
-    bed_length: float | None = None
-
-
-@dataclass
-class Point:
-    variant: Variant
-    condition: Condition
-    gravity: float
-    omega: float
-    durations: Durations = Durations()
-    seed: int = 1
-    start_shift: float = 0.0  # m: a replica on the same bed (see REPLICA_SHIFT)
-    status: str = "pending"
-    key: str | None = None  # the store's key (see point_key)
-    folder: Path | None = None
-    meta: dict = field(default_factory=dict)
-    series: pd.DataFrame | None = None
-    error: str | None = None
-
-    @property
-    def factors(self) -> gsl.ScalingFactors:
-        """How the run maps to its condition: an Earth test has alpha = g_test / g; a direct run, none."""
-        return gsl.ScalingFactors(alpha=self.gravity / self.condition.gravity)
-
-
-#: Replica k of a point starts the wheel k * REPLICA_SHIFT further along the
-#: same bed.  A run is chaotic: identical decks but for omega's tenth digit
-#: gave 9.7 and 12.7 mm of sinkage, so every accuracy claim needs the spread.
-REPLICA_SHIFT = 0.002
 
 
 def knob_variants(base: Fidelity, material: Material, steps: dict[str, Iterable]) -> list[Variant]:

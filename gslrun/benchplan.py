@@ -16,7 +16,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pydantic
 
@@ -24,12 +24,15 @@ from . import gsl, shipped
 from .errors import ConfigError
 from .fidelity import Fidelity
 from .geometry import WheelGeometry
-from .materials import ROLLING_MODELS
+from .materials import ROLLING_MODELS, Material
 from .presets import get_fidelity
 from .schema_errors import config_error
 from .schema_types import Seed, Text, count, real
 from .study import Gravity, Omega, Slope, same_omega
 from .yamlio import load_yaml, parse_assignments
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 MOON = gsl.GRAVITY_BY_NAME["moon"]
 #: Knobs that are the material's, not the fidelity's (moved on the material).
@@ -334,3 +337,45 @@ def with_candidates(plan: BenchPlan, candidates: Iterable[tuple[str, dict]]) -> 
     if clash:
         raise ConfigError(f"--try: the name {clash[0]!r} is already a scene of the benchmark")
     return dataclasses.replace(plan, spread=plan.spread + extra)
+
+
+# ---- the points of a plan (what bench runs and scoring scores) ------------------------
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One scene: a fidelity (and material variant) to cost and score."""
+
+    name: str
+    knob: str
+    fidelity: Fidelity
+    material: Material
+    bed_length: float | None = None
+
+
+@dataclass
+class Point:
+    variant: Variant
+    condition: Condition
+    gravity: float
+    omega: float
+    durations: Durations = Durations()
+    seed: int = 1
+    start_shift: float = 0.0  # m: a replica on the same bed (see REPLICA_SHIFT)
+    status: str = "pending"
+    key: str | None = None  # the store's key (see point_key)
+    folder: Path | None = None
+    meta: dict = dataclasses.field(default_factory=dict)
+    series: pd.DataFrame | None = None
+    error: str | None = None
+
+    @property
+    def factors(self) -> gsl.ScalingFactors:
+        """How the run maps to its condition: an Earth test has alpha = g_test / g; a direct run, none."""
+        return gsl.ScalingFactors(alpha=self.gravity / self.condition.gravity)
+
+
+#: Replica k of a point starts the wheel k * REPLICA_SHIFT further along the
+#: same bed.  A run is chaotic: identical decks but for omega's tenth digit
+#: gave 9.7 and 12.7 mm of sinkage, so every accuracy claim needs the spread.
+REPLICA_SHIFT = 0.002

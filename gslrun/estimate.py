@@ -43,10 +43,11 @@ from typing import Any
 from . import numbers
 from .bed import BedSpec, settle_context
 from .errors import ConfigError
-from .fidelity import BedDims, Fidelity
+from .fidelity import BedDims, Fidelity, grains_in, mean_grain_volume  # noqa: F401 (re-exported)
 from .run_spec import RunSpec
 from .shipped import shipped_dir
 from .study import Study
+from .wheel_run import WheelRunSpec, bed_spec_for
 from .yamlio import load_yaml
 
 __all__ = [
@@ -158,19 +159,6 @@ class RunEstimate:
     bed: BedEstimate
 
 
-def mean_grain_volume(fid: Fidelity) -> float:
-    """Mean volume of a grain [m3]: the preset's weights are shares of MASS
-    (LIGGGHTS' particledistribution/discrete), so small grains are more numerous."""
-    volumes = [4.0 / 3.0 * math.pi * r**3 for r in fid.radii]
-    return 1.0 / sum(w / v for w, v in zip(fid.radius_weights, volumes))
-
-
-def grains_in(fid: Fidelity, dims: BedDims) -> int:
-    """Grains a settled bed of ``dims`` holds, about (see the module's notes)."""
-    solid = fid.fill_fraction * fid.fill_height_ratio * dims.length * dims.width * dims.depth
-    return int(round(solid / mean_grain_volume(fid)))
-
-
 def efficiency(ranks: int, measured: Measured = MEASURED) -> float:
     if ranks <= 1 or measured.efficiency_2 is None:
         return 1.0
@@ -190,10 +178,7 @@ def _steps(duration: float, dt: float) -> int:
 
 
 def _bed_spec(study: Study, run: RunSpec) -> BedSpec:
-    from .sweep import wheel_spec_of
-    from .wheel_run import bed_spec_for
-
-    return bed_spec_for(wheel_spec_of(study, run))
+    return bed_spec_for(WheelRunSpec(run, study.material, study.fidelity))
 
 
 def estimate_bed(spec: BedSpec, ranks: int = 1, measured: Measured = MEASURED) -> BedEstimate:

@@ -295,3 +295,17 @@ DRIVE_ONLY_FIELDS = frozenset(
         "sink_settle_checks",
     }
 )
+
+
+def mean_grain_volume(fid: Fidelity) -> float:
+    """Mean volume of a grain [m3]: the preset's weights are shares of MASS
+    (LIGGGHTS' particledistribution/discrete), so small grains are more numerous."""
+    volumes = [4.0 / 3.0 * math.pi * r**3 for r in fid.radii]
+    return 1.0 / sum(w / v for w, v in zip(fid.radius_weights, volumes))
+
+
+def grains_in(fid: Fidelity, dims: BedDims) -> int:
+    """Grains a settled bed of ``dims`` holds, about: the preset's fill fraction of the
+    poured height, over the mean grain volume (:mod:`gslrun.estimate` checks it against beds)."""
+    solid = fid.fill_fraction * fid.fill_height_ratio * dims.length * dims.width * dims.depth
+    return int(round(solid / mean_grain_volume(fid)))

@@ -1,6 +1,6 @@
 """Scoring benchmark points: their cost and their errors against a reference.
 
-Pure arithmetic on finished points (:class:`gslrun.bench.Point`: its
+Pure arithmetic on finished points (:class:`gslrun.benchplan.Point`: its
 ``meta.json`` and series), no runs and no files; :mod:`gslrun.bench` plans
 and runs the points and writes the tables these rows fill.
 
@@ -23,7 +23,7 @@ import pandas as pd
 from . import metrics
 
 if TYPE_CHECKING:
-    from .bench import Point
+    from .benchplan import Point
 
 #: Sinkage "at the start of driving" is the mean h over this first part of the drive [s].
 DRIVE_START_WINDOW = 0.05

@@ -4,8 +4,9 @@ A run's key hashes everything that fixes its result, so a run that another
 study under the same parent folder has finished (``runs/<study>/runs/<key>``)
 is this study's run too: a fixed-cohesion variant of a study shares its Earth
 tests, a scaled-wheel study its lunar targets. A sibling's case is adopted
-by the store's verified copy (:meth:`gslrun.store.CaseStore.copy_from`: never
-a link, as a sibling may later be deleted or rerun).
+by the store's own verified copy (:meth:`gslrun.store.CaseStore.adopt`, the
+one place a case moves between stores: never a link, as a sibling may later
+be deleted or rerun).
 """
 
 from __future__ import annotations
@@ -13,7 +14,8 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from .store import CaseStore
+from .caseloop import Status
+from .store import CaseState, CaseStore
 
 log = logging.getLogger(__name__)
 
@@ -35,19 +37,13 @@ def adopt(store: CaseStore, states: list, siblings: list[CaseStore]) -> list:
     The caller holds ``store``'s lock. Returns the states adopted; their
     ``found`` and ``status`` say they are done (``Status.REUSED``).
     """
-    from .store import CaseState
-    from .sweep import Status
-
     adopted = []
     for state in states:
         if state.status is not Status.PENDING or state.found.state is not CaseState.MISSING:
             continue  # done already, or a folder of our own that the sweep must deal with
-        for sibling in siblings:
-            check = store.copy_from(sibling, state.key)
-            if not check.reusable:  # none there, or changed while we copied: run it ourselves
-                continue
+        check, source = store.adopt(state.key, siblings)  # none there, or changed while copied: it runs
+        if source is not None:
             state.found, state.status = check, Status.REUSED
-            log.info("%s [%s]: adopted from %s", state.label, state.key, sibling.root)
+            log.info("%s [%s]: adopted from %s", state.label, state.key, source.root)
             adopted.append(state)
-            break
     return adopted

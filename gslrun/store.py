@@ -287,6 +287,15 @@ class CaseStore:
             return Check(CaseState.MISSING, f"the copy of {other.folder(key)} did not verify: {check.describe()}")
         return check
 
+    def adopt(self, key: str, sources: Iterable[CaseStore]) -> tuple[Check, CaseStore | None]:
+        """Copy the case ``key`` from the first of ``sources`` that holds it verified
+        (:meth:`copy_from`); what this store then holds, and where it came from (None: nowhere)."""
+        for source in sources:
+            check = self.copy_from(source, key)
+            if check.reusable:
+                return check, source
+        return Check(CaseState.MISSING), None
+
     def fail(self, key: str, error: str, staged: Path | None = None) -> Path:
         """Record ``key`` as failed; a ``staged`` folder is kept in the case's place, with its log. Its folder."""
         if staged is not None:

@@ -105,7 +105,7 @@ def check_deck_numbers(where: str, spec) -> None:
     its surface level at its depth.
     """
     from . import bed, decks, wheel_run
-    from .estimate import grains_in
+    from .fidelity import grains_in
 
     run = spec.run
     about = (
