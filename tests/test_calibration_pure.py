@@ -378,10 +378,11 @@ def test_calibrate_command_plain_and_search_write_reports(monkeypatch, tmp_path)
     from typer.testing import CliRunner
 
     from gslrun.calibration import search as search_mod
+    from gslrun.calibration import session
     from gslrun.cli import calibrate as command
 
     fake = _fake_evaluate_factory(tmp_path)
-    monkeypatch.setattr(command, "evaluate", fake)
+    monkeypatch.setattr(session, "evaluate", fake)
     monkeypatch.setattr(search_mod, "evaluate", fake)
     app = typer.Typer()
     app.command()(command.calibrate_command)

@@ -338,10 +338,10 @@ def test_the_archived_search_cases_hash_to_their_names():
 
 
 def test_a_second_calibration_into_a_busy_folder_is_refused(tmp_path, monkeypatch, held):
+    from gslrun.calibration import session
     from gslrun.cli import app
-    from gslrun.cli import calibrate as command
 
-    monkeypatch.setattr(command, "evaluate", lambda *a, **k: pytest.fail("no case may start"))
+    monkeypatch.setattr(session, "evaluate", lambda *a, **k: pytest.fail("no case may start"))
     out = tmp_path / "calib"
     first = held(out / "cases", "calibration")
     result = CliRunner().invoke(app, ["calibrate", "--material", str(FJS1), "--fidelity", "tiny", "--out", str(out)])

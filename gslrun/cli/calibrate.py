@@ -7,21 +7,17 @@ short summary and the report's path. It catches nothing: the CLI layer turns
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 import shlex
 import sys
-import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Optional
 
 import typer
 
 from .. import decks, shipped
-from ..calibration import report
-from ..calibration.runner import Evaluation, Slots, evaluate, lock
+from ..calibration import session
 from ..calibration.search import (
     DEFAULT_BUDGET,
     DEFAULT_METHOD,
@@ -30,15 +26,13 @@ from ..calibration.search import (
     METHODS,
     Point,
     fmt_params,
-    tuned_material,
-    tuned_provenance,
 )
-from ..calibration.search import search as run_search
+from ..calibration.session import PLAIN_PACKINGS
 from ..calibration.settings import parse_stresses, settings_for
 from ..engine import LaunchProfile
 from ..errors import ConfigError
 from ..fidelity import Fidelity
-from ..materials import Material, dump_material, load_material
+from ..materials import Material, load_material
 from ..options import fidelity_with_settings, integer, positive_seconds, real
 from ..presets import PRESETS, get_fidelity
 from ..study_checks import check_output_dir
@@ -47,7 +41,6 @@ from ..workspace import stable_hash
 log = logging.getLogger(__name__)
 
 MAX_GRAIN_DIAMETER = 0.1  # m: twice the largest radius a preset accepts (gslrun/fidelity.py RANGES)
-PLAIN_PACKINGS = 2  # a calibration figure is the mean of independent packings, with their spread
 
 
 def _command_line() -> str:
@@ -256,100 +249,69 @@ def calibrate_command(
     _check_deck_numbers(material, mat, settings, search)
     profile = LaunchProfile(ranks=ranks, timeout_s=timeout)
     profile.command(Path("deck.in"))  # a missing solver is one message, before any case starts
-    out.mkdir(parents=True, exist_ok=True)
-    cases = out / "cases"
-    slots = Slots(jobs)
-    command = _command_line()
-    start = time.perf_counter()
-    extra: dict = {}
 
-    # one calibration at a time in a folder: a second one says who holds it
-    with lock(cases):
-        packing_evs: list[Evaluation] | None = None
-        if not search:
-            packings = packings or PLAIN_PACKINGS
-            typer.echo(
-                f"calibrating {mat.name} at fidelity {settings.fidelity.name}: "
-                f"{len(settings.normal_stresses)} shear tests + bulk density, {packings} packing(s), "
-                f"{jobs} LIGGGHTS runs at a time"
-            )
-            with ThreadPoolExecutor(max_workers=packings) as pool:
-                packing_evs = list(
-                    pool.map(
-                        lambda k: evaluate(mat, dataclasses.replace(settings, seed_offset=k), cases, slots, profile),
-                        range(packings),
-                    )
-                )
-            ev = packing_evs[0]
-        else:
-            packings = packings or DEFAULT_PACKINGS
+    def started(packings: int) -> None:
+        if search:
             typer.echo(
                 f"searching {mat.name} at fidelity {settings.fidelity.name}: budget {budget} "
                 f"evaluations x {packings} packing{'s' if packings > 1 else ''}, method {method}, "
                 f"{jobs} LIGGGHTS runs at a time"
             )
-
-            def progress(pt: Point) -> None:
-                if pt.failed:
-                    typer.echo(
-                        f"  #{pt.index}: {fmt_params(pt.parameters)} FAILED (left out of the models): {pt.failed}"
-                    )
-                    return
-                m = pt.measured
-                spread = ""
-                if len(pt.packings) > 1:
-                    sp = pt.spread()
-                    spread = (
-                        f" [spread {sp['min_bulk_density']:.0f} kg/m3, {sp['cohesion'] / 1e3:.2f} kPa, "
-                        f"{sp['friction_angle']:.1f} deg]"
-                    )
-                typer.echo(
-                    f"  #{pt.index}: {fmt_params(pt.parameters)} -> bulk {m['min_bulk_density']:.0f} kg/m3, "
-                    f"c {m['cohesion'] / 1e3:.2f} kPa, phi {m['friction_angle']:.1f} deg{spread}"
-                    + (" within tolerance" if pt.within_tolerance else "")
-                    + (
-                        ""
-                        if pt.settled
-                        else " AGITATED: a packing jittered instead of settling (left out of the models)"
-                    )
-                    + (" (reused)" if pt.reused else f" ({pt.wall_time_s:.0f} s)")
-                )
-
-            ev, _all, record = run_search(
-                mat,
-                settings,
-                cases,
-                slots,
-                budget,
-                profile,
-                on_point=progress,
-                packings=packings,
-                method=method,
-                stop_at_tolerance=stop_at_tolerance,
+        else:
+            typer.echo(
+                f"calibrating {mat.name} at fidelity {settings.fidelity.name}: "
+                f"{len(settings.normal_stresses)} shear tests + bulk density, {packings} packing(s), "
+                f"{jobs} LIGGGHTS runs at a time"
             )
-            typer.echo(f"  stopped: {record.stopped_because}; best #{record.best_index}")
-            tuned = tuned_material(mat, ev, settings.youngs_modulus_at(mat.reference_gravity), settings.fidelity.name)
-            key = stable_hash(tuned.physics(), length=8)
-            tuned_path = out / f"{material.stem}-tuned-{settings.fidelity.name}-{key}.yaml"
-            if tuned_path.resolve() == material.resolve():
-                raise ConfigError(f"{tuned_path}: would overwrite the input material file")
-            if tuned_path.exists():
-                typer.echo(f"tuned material already written by an earlier run: {tuned_path}")
-            else:
-                dump_material(tuned, tuned_path, tuned_provenance(record, ev, material, settings, command))
-            extra = {"search": record.to_dict(), "tuned_material": str(tuned_path)}
-            # the best point's packings (same contact parameters, another seed_offset)
-            packing_evs = [e for e in _all if e.material == ev.material]
 
-        rep = report.write(
-            ev, out, command, {**extra, "total_wall_time_s": time.perf_counter() - start}, packings=packing_evs
+    done = session.calibrate(
+        mat,
+        material,
+        settings,
+        out,
+        jobs,
+        profile,
+        _command_line(),
+        search=search,
+        packings=packings,
+        budget=budget,
+        method=method,
+        stop_at_tolerance=stop_at_tolerance,
+        on_start=started,
+        on_point=_print_point,
+    )
+    if search:
+        typer.echo(f"  stopped: {done.stopped_because}; best #{done.best_index}")
+        if done.tuned_was_there:
+            typer.echo(f"tuned material already written by an earlier run: {done.tuned_material}")
+    for row in done.report["comparison"]:
+        tgt = "-" if row["target"] is None else f"{row['target']:.4g}"
+        err = "" if row["relative_error"] is None else f" ({100 * row['relative_error']:+.0f} %)"
+        flag = " [target assumed]" if row["assumed"] else ""
+        spread = f" (spread {row['spread']:.3g} over {len(row['packings'])})" if len(row["packings"]) > 1 else ""
+        typer.echo(f"  {row['label']:<28} {row['measured']:10.4g} {row['unit']:<6}{spread} target {tgt}{err}{flag}")
+    typer.echo(f"report: {out / 'report.md'} ({done.elapsed_s:.0f} s)")
+    if search:
+        typer.echo(f"tuned material: {done.tuned_material}")
+
+
+def _print_point(pt: Point) -> None:
+    """One line per point a search measured."""
+    if pt.failed:
+        typer.echo(f"  #{pt.index}: {fmt_params(pt.parameters)} FAILED (left out of the models): {pt.failed}")
+        return
+    m = pt.measured
+    spread = ""
+    if len(pt.packings) > 1:
+        sp = pt.spread()
+        spread = (
+            f" [spread {sp['min_bulk_density']:.0f} kg/m3, {sp['cohesion'] / 1e3:.2f} kPa, "
+            f"{sp['friction_angle']:.1f} deg]"
         )
-        for row in rep["comparison"]:
-            tgt = "-" if row["target"] is None else f"{row['target']:.4g}"
-            err = "" if row["relative_error"] is None else f" ({100 * row['relative_error']:+.0f} %)"
-            flag = " [target assumed]" if row["assumed"] else ""
-            spread = f" (spread {row['spread']:.3g} over {len(row['packings'])})" if len(row["packings"]) > 1 else ""
-            typer.echo(f"  {row['label']:<28} {row['measured']:10.4g} {row['unit']:<6}{spread} target {tgt}{err}{flag}")
-        typer.echo(f"report: {out / 'report.md'} ({time.perf_counter() - start:.0f} s)")
-        if search:
-            typer.echo(f"tuned material: {extra['tuned_material']}")
+    typer.echo(
+        f"  #{pt.index}: {fmt_params(pt.parameters)} -> bulk {m['min_bulk_density']:.0f} kg/m3, "
+        f"c {m['cohesion'] / 1e3:.2f} kPa, phi {m['friction_angle']:.1f} deg{spread}"
+        + (" within tolerance" if pt.within_tolerance else "")
+        + ("" if pt.settled else " AGITATED: a packing jittered instead of settling (left out of the models)")
+        + (" (reused)" if pt.reused else f" ({pt.wall_time_s:.0f} s)")
+    )
