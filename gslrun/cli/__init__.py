@@ -158,30 +158,20 @@ def _omega_option(text: str, flag: str = "--omega") -> float:
 @command("doctor")
 def doctor() -> None:
     """Check that LIGGGHTS, MPI and stdbuf are installed, with their versions."""
-    found = engine.versions()
-    hints = {
-        "liggghts": "apt-get install --no-install-recommends liggghts liggghts-doc (or `make install`)",
-        "mpirun": "apt-get install --no-install-recommends openmpi-bin (or `make install`)",
-        "stdbuf": "apt-get install coreutils",
-    }
+    from .. import doctor as checks
+
+    found = checks.diagnose()
     table = Table(title="gslrun doctor")
     table.add_column("tool")
     table.add_column("status")
-    missing = []
-    for tool, version in found.items():
-        if version is None:
-            missing.append(tool)
-            table.add_row(tool, f"[red]missing[/]: {hints[tool]}")
-        else:
-            table.add_row(tool, version)
-    table.add_row("python", sys.version.split()[0])
-    if "liggghts" not in missing:
-        table.add_row("smoke run", _smoke_run(ranks=1))
-        if "mpirun" not in missing:
-            table.add_row("smoke run, 2 MPI ranks", _smoke_run(ranks=2))
+    for tool, version in found.versions.items():
+        table.add_row(tool, version if version is not None else f"[red]missing[/]: {checks.HINTS[tool]}")
+    table.add_row("python", found.python)
+    for name, (ok, text) in found.smoke.items():
+        table.add_row(name, text if ok else f"[red]failed[/]: {text}")
     out.print(table)
-    if missing:
-        err.print(f"missing: {', '.join(missing)}. Install them as shown, then run `gslrun doctor` again.")
+    if found.missing:
+        err.print(f"missing: {', '.join(found.missing)}. Install them as shown, then run `gslrun doctor` again.")
         raise typer.Exit(3)
 
 
@@ -1246,23 +1236,6 @@ def _register_calibrate() -> None:
 
 
 _register_calibrate()
-
-
-def _smoke_run(ranks: int) -> str:
-    """Run the one-grain probe deck; say how it went."""
-    import tempfile
-
-    from .. import decks
-
-    with tempfile.TemporaryDirectory(prefix="gslrun-doctor-") as tmp:
-        deck = decks.render(
-            "doctor_probe.j2", Path(tmp) / "probe.in", {"steps": 1000, "timestep": 1e-5, "atom_type": 1}
-        )
-        try:
-            run = engine.run_deck(deck, Path(tmp), engine.LaunchProfile(ranks=ranks, timeout_s=120))
-        except GslrunError as exc:
-            return f"[red]failed[/]: {str(exc).splitlines()[0]}"
-        return f"ok ({run.wall_time_s:.2f} s)"
 
 
 store_app = typer.Typer(help="Work on stored results: carry them over to today's keys.", no_args_is_help=True)
