@@ -13,6 +13,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -259,7 +260,11 @@ def _first_line(cmd: list[str]) -> str:
 def _liggghts_version(binary: str) -> str:
     # `liggghts -h` prints "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, ...)".
     try:
-        out = subprocess.run([binary, "-h"], capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+        # in a scratch folder: LIGGGHTS writes log.liggghts into its working folder, even for -h
+        with tempfile.TemporaryDirectory(prefix="gslrun-doctor-") as scratch:
+            out = subprocess.run(
+                [binary, "-h"], capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL, cwd=scratch
+            )
     except (OSError, subprocess.TimeoutExpired) as err:
         return f"found, but `liggghts -h` failed: {err}"
     match = re.search(r"LIGGGHTS[^\n]*Version[^\n]*", out.stdout)
