@@ -15,7 +15,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import cohesion_report, gsl_stats, integrity, provenance, report_html, steady, tables, verdict
+from . import cohesion_report, gsl_stats, integrity, provenance, report_html, steady, study_runs, tables, verdict
+from .caseloop import Status
 from .errors import ConfigError
 from .metrics import (
     PRECISION_SE,
@@ -50,12 +51,10 @@ class ComparisonReport:
 
 def read_sink_ends(study: Study) -> dict[RunSpec, dict]:
     """Each finished run's sink-in record from its verified ``meta.json`` (``{}`` when it has none)."""
-    from . import sweep
-
-    store = sweep.store_of(study)
+    store = study_runs.store_of(study)
     found: dict[RunSpec, dict] = {}
-    for spec, state in sweep.locate(study).items():
-        if state.status != sweep.Status.REUSED:
+    for spec, state in study_runs.locate(study).items():
+        if state.status != Status.REUSED:
             continue
         try:
             found[spec] = json.loads(store.read(state.key, "meta.json")).get("sink") or {}

@@ -22,7 +22,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import gsl, integrity, measured, numbers, provenance, tables
+from . import gsl, integrity, measured, numbers, provenance, study_runs, tables
+from .caseloop import Status
 from .errors import ConfigError, ParseError
 from .geometry import WheelGeometry
 from .metrics import METRICS, STEADY_FRACTION, UNITS, compare_series, grouser_pitch_time, map_to_target, steady_mean
@@ -491,7 +492,6 @@ def export_run(study, label: str) -> str:
     The series is the verified ``series.csv`` compare reads, cut to the
     measured columns, every number kept exactly; comment lines say which run.
     """
-    from . import sweep
     from .results import parse_series
 
     by_label = dict(study.runs())
@@ -500,8 +500,8 @@ def export_run(study, label: str) -> str:
         more = f", ... ({len(names)} runs)" if len(names) > 12 else ""
         raise ConfigError(f"--run {label!r}: no such run in {study.path}; its runs are: {', '.join(names[:12])}{more}")
     spec = by_label[label]
-    state = sweep.locate(study)[spec]
-    if state.status != sweep.Status.REUSED:
+    state = study_runs.locate(study)[spec]
+    if state.status != Status.REUSED:
         from .results import not_found_hint, where
 
         raise ConfigError(
@@ -509,7 +509,7 @@ def export_run(study, label: str) -> str:
         )
     path = state.folder / "series.csv"
     try:
-        series = parse_series(sweep.store_of(study).read(state.key, "series.csv"), path)
+        series = parse_series(study_runs.store_of(study).read(state.key, "series.csv"), path)
     except (integrity.DamagedFile, ParseError) as err:
         raise ConfigError(f"--run {label!r} [{state.key}]: damaged: {err}; `gslrun sweep` runs it again") from None
     columns = [c for c in measured.COLUMNS if c in series.columns]

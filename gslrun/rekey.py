@@ -144,7 +144,7 @@ def rekey_beds(cache: Path) -> RekeyReport:
         folder = store.folder(old)
         where = str(folder)
         with store.key_lock(old):
-            verdict = _bed_verdict(folder, old)
+            verdict = _bed_verdict(store, old)
             if isinstance(verdict, str):
                 (report.current.append(where) if verdict == "current" else report.left.append((where, verdict)))
                 continue
@@ -157,17 +157,22 @@ def rekey_beds(cache: Path) -> RekeyReport:
                         continue
                     shutil.rmtree(target)
                 os.rename(folder, target)
-                atomic_write_json(target / BED_META, meta)  # last: it names the key
+                if (target / SPEC).is_file():  # (beds of earlier versions have none)
+                    atomic_write_json(target / SPEC, {"key": new, "inputs": meta["inputs"]})
+                extra = {k: v for k, v in meta.items() if k not in ("schema", "key", "files")}
+                # its record last, written as the store writes every record: it names the key
+                store.finish(new, list(meta["files"]), extra, stamp=False)
         report.moved.append((old, new))
         log.info("re-keyed bed %s -> %s", old, new)
     return report
 
 
-def _bed_verdict(folder: Path, key: str):
-    problem = bedcache.check(folder, key)
-    if problem is not None:
-        return f"not a verified bed ({problem})"
-    meta = json.loads((folder / BED_META).read_text())
+def _bed_verdict(store: CaseStore, key: str):
+    """``(new key, new record)`` for a bed to move; else why not (or ``"current"``)."""
+    found = bedcache.verified(store, key)
+    if not found.reusable:
+        return f"not a verified bed ({found.detail or found.describe()})"
+    meta = found.record
     inputs = meta.get("inputs")
     if not isinstance(inputs, dict) or stable_hash(inputs) != key:
         return f"{BED_META}'s inputs do not hash to the folder's name"

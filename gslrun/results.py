@@ -94,14 +94,15 @@ def read_series(study: Study, records: list[dict] | None = None) -> tuple[dict[R
     left out, never used in part. ``records``, when given, gets the
     ``done.json`` record of every run read.
     """
-    from . import sweep
+    from . import study_runs
+    from .caseloop import Status
 
-    store = sweep.store_of(study)
-    located = sweep.locate(study)
+    store = study_runs.store_of(study)
+    located = study_runs.locate(study)
     by_key: dict[str, pd.DataFrame | None] = {}
     missing: list[str] = []
     for state in {s.key: s for s in located.values()}.values():
-        if state.status != sweep.Status.REUSED:
+        if state.status != Status.REUSED:
             missing.append(f"{state.label} [{state.key}]: {where(state)}")
             by_key[state.key] = None
             continue

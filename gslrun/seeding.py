@@ -226,10 +226,10 @@ def realised(study: Study) -> Study:
     policy = study.seed_precision
     if policy is None:
         return study
-    from . import store, sweep
+    from . import store, study_runs
 
     every = study.with_seeds({c: list(range(1, policy.max + 1)) for c in study.conditions})
-    located = sweep.locate(every)
+    located = study_runs.locate(every)
     seeds = {}
     for condition in study.conditions:
         chosen = set(study.seeds_of(condition))
