@@ -102,11 +102,11 @@ def _settle(spec: BedSpec, cache: Path, final: Path, profile: LaunchProfile) -> 
     tmp = temp_dir(cache, prefix=f".bed-{key}.{os.getpid()}.")
     try:
         meta = settle_bed(spec, tmp, profile)
-        with writes(tmp / META):
-            integrity.check_room(tmp, FILES)  # LIGGGHTS may have cut its restart short on a full disk
-        meta["files"] = integrity.manifest(tmp, FILES)
         meta["provenance"] = provenance.record(profile.binary)
-        atomic_write_json(tmp / META, meta)  # last: it vouches for the files above
+        with writes(tmp / META):  # a full or failing disk: a StoreError naming the file, nothing cached
+            integrity.check_room(tmp, FILES)  # LIGGGHTS may have cut its restart short on a full disk
+            meta["files"] = integrity.manifest(tmp, FILES)  # each file synced to the disk first
+            atomic_write_json(tmp / META, meta)  # last, verified: it vouches for the files above
         os.replace(tmp, final)
     except (Interrupted, StoreError):  # stopped, or a full disk: its files are worth nothing
         shutil.rmtree(tmp, ignore_errors=True)

@@ -33,6 +33,7 @@ from typing import Annotated, Any, Literal
 import pydantic
 
 from . import numbers
+from .characters import unsafe_character
 from .errors import ConfigError
 from .schema_errors import config_error
 from .schema_types import Text, count, real
@@ -63,15 +64,17 @@ RESERVED = {
 # a newline would end sbatch's reading of the options (or add one), a blank or a
 # quote would be read by sbatch or the shell. Patterns are matched whole (fullmatch:
 # '$' would let a trailing newline through).
-_SBATCH_ARG = re.compile(r"--([a-z][a-z0-9-]*)(?:=([A-Za-z0-9_.,:=+@%/&|!*\[\]-]+))?")
+_SBATCH_ARG = re.compile(r"--([a-z][a-z0-9-]*)(?:=([A-Za-z0-9_.,:=+@%/&|!*\[\]][A-Za-z0-9_.,:=+@%/&|!*\[\]-]*))?")
 _TIME = re.compile(r"(?:([0-9]+)-)?([0-9]+)(?::([0-9]+))?(?::([0-9]+))?")
 _MEM = re.compile(r"[0-9]+[KMGT]?")
-#: Slurm names (partition, account): letters, digits, '_', '.', '-'; partitions may be a comma list
-_NAME = re.compile(r"[A-Za-z0-9_.-]+")
-_NAMES = re.compile(r"[A-Za-z0-9_.-]+(?:,[A-Za-z0-9_.-]+)*")
+#: Slurm names (partition, account): letters, digits, '_', '.', '-', not starting with '-'
+#: (it would read as an option); partitions may be a comma list
+_NAME = re.compile(r"[A-Za-z0-9_.][A-Za-z0-9_.-]*")
+_NAMES = re.compile(r"[A-Za-z0-9_.][A-Za-z0-9_.-]*(?:,[A-Za-z0-9_.][A-Za-z0-9_.-]*)*")
 #: one argument of the launcher: no blanks (two arguments are two items) and no quotes
 _ARG = re.compile(r"[A-Za-z0-9_.,:=+@%/-]+")
-_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
+#: No string of a profile is longer: a job script line is short, and sbatch's own limits are lower.
+MAX_STRING = 256
 
 
 def time_minutes(value: Any) -> int:
@@ -155,6 +158,8 @@ def time_text(minutes: int) -> str:
 
 
 def _sbatch_arg(text: str) -> str:
+    if len(text) > MAX_STRING:
+        raise ValueError(f"an sbatch option of {len(text):,} characters is too long (at most {MAX_STRING})")
     match = _SBATCH_ARG.fullmatch(text)
     if not match:
         raise ValueError(
@@ -169,15 +174,17 @@ def _sbatch_arg(text: str) -> str:
 
 
 def _mem(text: str) -> str:
-    if not _MEM.fullmatch(text):
+    if len(text) > 32 or not _MEM.fullmatch(text):
         raise ValueError(f"{text!r} is not an sbatch memory size such as 4000, 8G or 512M")
     return text
 
 
 def _matching(pattern: re.Pattern, what: str):
     def check(text: str) -> str:
+        if len(text) > MAX_STRING:
+            raise ValueError(f"{len(text):,} characters is too long for {what} (at most {MAX_STRING})")
         if not pattern.fullmatch(text):
-            raise ValueError(f"{text!r} is not {what}")
+            raise ValueError(f"{text[:60]!r}{'...' if len(text) > 60 else ''} is not {what}")
         return text
 
     return check
@@ -186,8 +193,11 @@ def _matching(pattern: re.Pattern, what: str):
 def _line(text: str) -> str:
     if "\n" in text or "\r" in text:
         raise ValueError("one shell line per item")
-    if _CONTROL.search(text):
-        raise ValueError(f"{text!r} holds a control character")
+    if len(text) > 4 * MAX_STRING:
+        raise ValueError(f"a shell line of {len(text):,} characters is too long (at most {4 * MAX_STRING})")
+    unsafe = unsafe_character(text)
+    if unsafe:
+        raise ValueError(f"{text[:60]!r} holds {unsafe}")
     return text
 
 
@@ -202,10 +212,11 @@ def check_job_folder(folder: Path, field: str) -> Path:
 
     submitit quotes it for the shell, but a line break still ends the options sbatch reads.
     """
-    if _CONTROL.search(str(folder)):
+    unsafe = unsafe_character(str(folder))
+    if unsafe:
         raise ConfigError(
-            f"{field}: the Slurm job folder {str(folder)!r} holds a line break or another "
-            "control character, which would break the job script; choose another folder"
+            f"{field}: the Slurm job folder {str(folder)!r} holds {unsafe}, a line break, control or "
+            "invisible character, which would break the job script or hide what it says; choose another folder"
         )
     return folder
 

@@ -256,8 +256,10 @@ def field_problems(values: dict) -> list[tuple[str, str]]:
         elif not within(value, interval):
             problems.append((name, f"must lie in {interval}, got {value!r}"))
     for flag in ("stiffness_scales_with_gravity", "park_far_field"):
-        if not isinstance(values.get(flag), bool):
-            problems.append((flag, "must be true or false"))
+        try:
+            numbers.flag_value(values.get(flag))
+        except numbers.NumberError as err:
+            problems.append((flag, str(err)))
     checks = values.get("sink_settle_checks")
     if _is_number(checks) and math.isfinite(checks) and checks != int(checks):
         problems.append(("sink_settle_checks", f"must be a whole number, got {checks!r}"))
@@ -272,9 +274,10 @@ def _field_value(name: str, value, annotation: str):
     """A value from a file or a command line for a field of this annotation, by
     :mod:`gslrun.numbers`' rules (a number is finite and written as one; true is not 1)."""
     if annotation == "bool":
-        if not isinstance(value, bool):
-            raise ConfigError(f"{name}: expected true or false, got {value!r}")
-        return value
+        try:
+            return numbers.flag_value(value)
+        except numbers.NumberError as err:
+            raise ConfigError(f"{name}: {err}") from None
     if value is None and "None" in annotation:
         return None
     try:

@@ -22,7 +22,7 @@ import subprocess
 from pathlib import Path
 
 from . import keys, sweep
-from .errors import GslrunError
+from .errors import ConfigError, GslrunError
 from .shipped import shipped_dir
 from .study import load_study
 from .workspace import atomic_write_text
@@ -53,7 +53,16 @@ def recorded_runs() -> dict[str, dict[str, float]]:
 
 
 def run(out: Path, jobs: int = 2) -> dict[str, dict[str, float]]:
-    """Sweep the golden study into ``out`` (empty: nothing reused); each run's steady figures by label."""
+    """Sweep the golden study into ``out`` (empty: nothing reused); each run's steady figures by label.
+
+    A folder that already holds runs is refused: they would be reused, and the check would
+    compare the record with itself. Beds are reused by design (GSLRUN_BED_CACHE).
+    """
+    held = Path(out) / "runs"
+    if held.is_dir() and any(held.iterdir()):
+        raise ConfigError(
+            f"--output {out}: already holds runs ({held}); the golden study reruns every run: give an empty folder"
+        )
     study = load_study(study_path(), out)
     summary = sweep.sweep(study, jobs=jobs)
     if not summary.ok:

@@ -72,10 +72,30 @@ def file_entry(path: Path) -> dict:
     return {"size": size, "sha256": h.hexdigest()}
 
 
+def synced_entry(path: Path) -> dict:
+    """:func:`file_entry` of a file first flushed to the disk (fsync).
+
+    For files another program wrote (the solver's restart and data files):
+    a write the disk could not take may surface only at fsync (ENOSPC, EIO),
+    and a checksum must not be recorded over bytes the disk does not hold.
+    The OSError names ``path``.
+    """
+    path = Path(path)
+    try:
+        fd = os.open(path, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        return file_entry(path)
+    except OSError as err:
+        raise OSError(err.errno, err.strerror or str(err), str(path)) from err
+
+
 def manifest(folder: Path, names) -> dict[str, dict]:
-    """Manifest of ``names`` in ``folder``; every one must exist."""
+    """Manifest of ``names`` in ``folder``, each synced to the disk first; every one must exist."""
     folder = Path(folder)
-    return {name: file_entry(folder / name) for name in names}
+    return {name: synced_entry(folder / name) for name in names}
 
 
 def problem(path: Path, entry: dict) -> str | None:

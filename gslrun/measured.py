@@ -34,6 +34,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import numbers, units
+from .characters import unsafe_character
 from .errors import ConfigError
 from .yamlio import read_input_bytes
 
@@ -48,8 +49,12 @@ COLUMNS: dict[str, tuple[str, tuple[str, ...], str]] = {
 }
 OUTPUTS = ("V", "s", "h", "P", "T")
 MIN_ROWS = 2
-#: a measured test is a time series of a few thousand rows; a larger file is not one
-MAX_CSV_BYTES = 64 * 1024 * 1024
+#: a measured test is a time series of a few thousand rows (a logger at 1 kHz for 200 s
+#: writes 200,000); a larger file is not one, and would cost minutes to read
+MAX_CSV_BYTES = 16 * 1024 * 1024
+MAX_ROWS = 200_000
+#: the line breaks of every CSV reader; a line holding another (U+2028, a form feed) is refused
+_LINE_BREAK = re.compile(r"\r\n|\r|\n")
 _HEADER_CELL = re.compile(r"^(?P<name>[^\[\]]*?)\s*(?:\[(?P<unit>[^\[\]]*)\])?$")
 _BY_LONG_NAME = {alias: name for name, (_, aliases, _) in COLUMNS.items() for alias in aliases}
 
@@ -92,7 +97,18 @@ def parse_measured(text: str, source: str = "<measured test>") -> MeasuredTest:
     """A measured test from the text of its CSV file (``source`` names it in errors)."""
     comments: list[str] = []
     rows: list[tuple[int, list[str]]] = []
-    for number, line in enumerate(text.splitlines(), start=1):
+    lines = _LINE_BREAK.split(text)
+    if lines and lines[-1] == "":
+        lines.pop()
+    if len(lines) > MAX_ROWS + 1000:  # a header and comments besides the rows
+        raise ConfigError(f"{source}: {len(lines):,} lines; a measured test has at most {MAX_ROWS:,} rows")
+    for number, line in enumerate(lines, start=1):
+        unsafe = unsafe_character(line, allowed="\t")
+        if unsafe:
+            raise ConfigError(
+                f"{source}: line {number}: holds {unsafe}, which some readers take as a line break "
+                "or do not show; save the file as plain comma-separated text"
+            )
         stripped = line.strip()
         if not stripped:
             continue

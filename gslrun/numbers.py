@@ -29,6 +29,14 @@ refused: it would be read as ...992). YAML spellings the rules refuse reach
 a field as :class:`RefusedNumber`, text that carries its reason, so a text
 field keeps what was written (a name ``017`` stays "017").
 
+A flag (a yes-or-no field) is ``true`` or ``false`` (``True``, ``FALSE``...):
+YAML 1.1 and 1.2 agree on those. ``yes``, ``no``, ``on`` and ``off`` are
+booleans to YAML 1.1 and text to YAML 1.2, so they reach a field as
+:class:`RefusedFlag`: a flag refuses them with the reason
+(:func:`flag_value`), a text field keeps the text (a partition ``on``), a
+number field refuses them as it refuses any text. A number is not a flag
+(``1``, ``0``).
+
 Values computed from inputs (scaled by the GSL, converted to SI, carried to
 another gravity) are checked with :func:`finite`: finite as written is not
 enough.
@@ -76,6 +84,33 @@ class RefusedNumber(str):
 
     def __reduce__(self):  # pickled (a study sent to a Slurm job) with its reason
         return (RefusedNumber, (str(self), self.reason))
+
+
+class RefusedFlag(str):
+    """A YAML value that YAML 1.1 reads as a boolean and YAML 1.2 as text (``yes``, ``no``,
+    ``on``, ``off``, in any of their cases): the text as written, and why a flag refuses it."""
+
+    reason: str
+
+    def __new__(cls, text: str) -> RefusedFlag:
+        made = super().__new__(cls, text)
+        made.reason = f"{text!r} is a boolean to YAML 1.1 and text to YAML 1.2; write true or false"
+        return made
+
+    def __reduce__(self):
+        return (RefusedFlag, (str(self),))
+
+
+def flag_value(value: Any) -> bool:
+    """A flag's value: true or false as YAML reads them in every version, nothing else."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, RefusedFlag):
+        raise NumberError(f"expected true or false: {value.reason}")
+    if value is None:
+        raise NumberError("expected true or false, got null")
+    text = repr(value)
+    raise NumberError(f"expected true or false, got {text if len(text) <= 40 else text[:37] + '...'}")
 
 
 def shown(text: str) -> str:
@@ -199,6 +234,11 @@ def _not_a_number(value: Any, kind: str) -> str | None:
     """Why ``value`` (as YAML typed it) is not a number of ``kind`` ("number", "integer"); None: it is one."""
     if isinstance(value, RefusedNumber):
         return value.reason
+    if isinstance(value, RefusedFlag):
+        return (
+            f"expected a valid {kind}, got {str(value)!r}, a boolean to YAML 1.1 and text to YAML 1.2; "
+            f"neither is a {kind}"
+        )
     if isinstance(value, bool):
         return (
             f"expected a valid {kind}, got {'true' if value else 'false'}, a boolean "

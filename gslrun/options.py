@@ -37,8 +37,14 @@ def real(
     return typer.Option(default, *param_decls, parser=numbers.real_option(gt=gt, ge=ge, lt=lt, le=le), **options)
 
 
-def integer(default: Any, *param_decls: str, ge: int | None = None, le: int | None = None, **options: Any) -> Any:
-    """An integer typer.Option read by gslrun's number rules: a whole number within the bounds."""
+#: The most runs, ranks or evaluations any integer option may ask for: a typo such as a
+#: budget of 10**23 is refused, not started.
+MAX_COUNT = 1_000_000
+
+
+def integer(default: Any, *param_decls: str, ge: int | None = None, le: int = MAX_COUNT, **options: Any) -> Any:
+    """An integer typer.Option read by gslrun's number rules: a whole number within the bounds
+    (every integer option has an upper one)."""
     options.setdefault("metavar", "INTEGER" + _range(ge=ge, le=le))
     return typer.Option(default, *param_decls, parser=numbers.count_option(ge=ge, le=le), **options)
 

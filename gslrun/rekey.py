@@ -29,6 +29,7 @@ from pathlib import Path
 
 from . import bedcache, keys
 from .bed import META as BED_META
+from .errors import ConfigError
 from .store import SPEC, CaseStore
 from .workspace import atomic_write_json, stable_hash
 
@@ -61,6 +62,9 @@ def rekey(folder: Path) -> RekeyReport:
     """Re-key what ``folder`` holds: a study's output folder (its ``runs/``), a bed cache
     (its ``bed-*`` folders), or both (an output folder with a ``beds/`` cache inside)."""
     folder = Path(folder)
+    caches = [cache for cache in (folder, folder / "beds") if cache.is_dir() and any(cache.glob("bed-*"))]
+    if not (folder / "runs").is_dir() and not caches:
+        raise ConfigError(f"{folder}: neither a study's output folder (no runs/) nor a bed cache (no bed-*)")
     report = RekeyReport()
     if (folder / "runs").is_dir():
         report.merge(rekey_runs(folder))

@@ -46,7 +46,15 @@ def count(*, ge: int = 0, le: int | None = None):
     return Annotated[int, pydantic.BeforeValidator(_count), pydantic.Strict(), pydantic.Field(ge=ge, le=le)]
 
 
-Flag = pydantic.StrictBool
+def _flag(value):
+    try:
+        return numbers.flag_value(value)
+    except numbers.NumberError as err:
+        raise ValueError(str(err)) from None
+
+
+#: A yes-or-no field: true or false only (``yes``/``on`` are text to YAML 1.2; 1 is a number).
+Flag = Annotated[bool, pydantic.BeforeValidator(_flag), pydantic.Strict()]
 Text = pydantic.StrictStr
 
 #: Seeds become LIGGGHTS' prime seeds (bed.seed_primes: about 10007 + 7919 * seed),

@@ -228,10 +228,37 @@ class RunOptions(_Strict):
     seed: Seed = 1
 
 
+class ConditionOptions(_Strict):
+    """A wheel condition's numbers given on a command line (``scale``, ``predict``), by the study
+    file's rules: the target's gravity (``target`` or ``gravity``) and the test's, the wheel,
+    omega, the slope and the GSL factors. Left out (None): the command's default."""
+
+    target: Gravity | None = None
+    gravity: Gravity | None = None
+    mass: WheelMass | None = None
+    diameter: real(gt=0, le=10) | None = None
+    width: real(gt=0, le=10) | None = None
+    grousers: count(ge=0, le=1000) | None = None
+    omega: Omega | None = None
+    theta: Slope | None = None
+    alpha: Factor | None = None
+    beta: Factor | None = None
+    gamma: Factor | None = None
+
+
+def check_condition_options(**options: Any) -> ConditionOptions:
+    """``options`` checked as :class:`ConditionOptions`; a bad one is a ConfigError naming its flag."""
+    return _checked_options(ConditionOptions, {k: v for k, v in options.items() if v is not None})
+
+
 def check_run_options(**options: Any) -> RunOptions:
     """``options`` checked as :class:`RunOptions`; a bad one is a ConfigError naming its flag."""
+    return _checked_options(RunOptions, options)
+
+
+def _checked_options(model: type[pydantic.BaseModel], options: dict[str, Any]):
     try:
-        return RunOptions.model_validate(options)
+        return model.model_validate(options)
     except pydantic.ValidationError as err:
         problems = []
         for item in err.errors():

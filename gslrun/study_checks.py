@@ -145,6 +145,18 @@ def check_deck_numbers(where: str, spec) -> None:
             f"{_DECK_INPUTS[-1][1]} ({about})"
         ) from None
     check_deck_values(where, "wheel", drive, about)
+    # a run prints once per output interval, at most once a step, and within its drive
+    if run.output_interval < drive["dt"]:
+        raise ConfigError(
+            f"{where}: the output interval (durations.output_interval, --interval) {run.output_interval:.6g} s "
+            f"is shorter than the run's time step ({drive['dt']:.3g} s): a run prints at most once a step "
+            f"({about})"
+        )
+    if run.output_interval > run.drive_time:
+        raise ConfigError(
+            f"{where}: the output interval (durations.output_interval, --interval) {run.output_interval:.6g} s "
+            f"is longer than the drive ({run.drive_time:.6g} s): the run would have no output"
+        )
 
 
 def _flat_surface(length: float, depth: float):
@@ -233,16 +245,43 @@ def slope_warnings(path: Path, thetas: Iterable[float], material, material_path:
 
 
 def check_output_dir(out: Path, field: str) -> None:
-    """Refuse an output folder that is a file, lies under a file, or cannot be written."""
+    """Refuse an output folder that is a file (or a device, a FIFO), lies under a file, is a
+    symbolic link to nothing, has a name the file system cannot hold, or cannot be written.
+
+    Every command's output folder goes through here before anything is written or run.
+    """
     out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"{field}: {out} exists and is not a folder")
-    parent = out
-    while not parent.exists():
-        if parent.parent == parent:
-            break
-        parent = parent.parent
+    try:
+        if out.is_symlink() and not out.exists():
+            raise ConfigError(f"{field}: {out} is a symbolic link to {os.readlink(out)}, which does not exist")
+        if out.exists() and not out.is_dir():
+            raise ConfigError(f"{field}: {out} exists and is not a folder")
+        parent = out
+        while not parent.exists():
+            if parent.is_symlink():
+                raise ConfigError(f"{field}: {out} lies under {parent}, a symbolic link to nothing")
+            if parent.parent == parent:
+                break
+            parent = parent.parent
+    except OSError as err:  # a name longer than the file system takes (ENAMETOOLONG), a loop of links
+        raise ConfigError(f"{field}: {str(out)[:80]}{'...' if len(str(out)) > 80 else ''}: {err.strerror}") from None
     if parent.exists() and not parent.is_dir():
         raise ConfigError(f"{field}: {out} lies under {parent}, which is a file, not a folder")
     if parent.exists() and not os.access(parent, os.W_OK | os.X_OK):
         raise ConfigError(f"{field}: cannot write in {parent}")
+    _check_name_lengths(out, field)
+
+
+def _check_name_lengths(out: Path, field: str) -> None:
+    """Each part of a folder still to be made must fit the file system (a name of at most 255 bytes)."""
+    for part in out.parts:
+        if len(os.fsencode(part)) > 255:
+            raise ConfigError(f"{field}: a folder name of {len(os.fsencode(part)):,} bytes is longer than 255")
+
+
+def check_output_file(path: Path, field: str) -> None:
+    """Refuse an output file that is a folder, or whose folder :func:`check_output_dir` refuses."""
+    path = Path(path)
+    if path.is_dir():
+        raise ConfigError(f"{field}: {path} is a folder, not a file")
+    check_output_dir(path.parent, field)

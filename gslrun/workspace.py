@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import enum
+import errno
 import functools
 import hashlib
 import json
@@ -159,19 +160,57 @@ def temp_dir(folder: Path, prefix: str, suffix: str = ".tmp") -> Path:
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` whole or not at all, and verified.
+
+    The bytes go to a temporary sibling, are flushed to the disk (fsync: a
+    full or failing disk reports here what a plain write may not), read
+    back and compared with ``data`` (size and SHA-256), and only then
+    renamed over ``path``; the folder is synced so the rename lasts. Any
+    failure removes the temporary file and raises an OSError that names
+    ``path`` (ENOSPC, EIO, or EIO for bytes that read back differently).
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = temp_file(path.parent, prefix=f".{path.name}.")
+    tmp: Path | None = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = temp_file(path.parent, prefix=f".{path.name}.")
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
+        _verify_written(tmp, data)
         os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
+        _sync_folder(path.parent)
+    except BaseException as exc:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        if isinstance(exc, OSError) and not isinstance(exc, (BlockingIOError, InterruptedError)):
+            raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from exc
         raise
+
+
+def _verify_written(tmp: Path, data: bytes) -> None:
+    """The bytes of ``tmp`` as the disk returns them must be ``data``: else EIO."""
+    with open(tmp, "rb") as handle:
+        back = handle.read(len(data) + 1)
+    if len(back) != len(data) or hashlib.sha256(back).digest() != hashlib.sha256(data).digest():
+        raise OSError(errno.EIO, f"{len(back)} bytes read back of {len(data)} written, or other bytes (not kept)")
+
+
+def _sync_folder(folder: Path) -> None:
+    """fsync a folder, so that a rename in it survives a crash (where the file system allows)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError as err:
+        if err.errno not in (errno.EINVAL, errno.EBADF, errno.ENOTSUP):  # folders some file systems cannot sync
+            raise
+    finally:
+        os.close(fd)
 
 
 def atomic_write_text(path: Path, text: str) -> None:

@@ -24,11 +24,15 @@ class _Loader(yaml.SafeLoader):
     ``-.5``) goes through :func:`gslrun.numbers.yaml_number`: a number when
     the rules read it one way, else the text as written, marked with the
     reason (:class:`gslrun.numbers.RefusedNumber`), which a number field
-    refuses and a text field keeps.
+    refuses and a text field keeps. Likewise ``yes``, ``no``, ``on`` and
+    ``off`` (booleans to YAML 1.1, text to 1.2) are
+    :class:`gslrun.numbers.RefusedFlag`: a flag refuses them, a text field
+    keeps them; only ``true`` and ``false`` are booleans.
     """
 
 
-_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_INT, _FLOAT, _BOOL = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool"
+_FLAG_WORD_TAG = "tag:gslrun,2026:flag-word"
 _NUMBER_TAG = "tag:gslrun,2026:number"
 # what YAML 1.1 reads as a number (PyYAML's patterns), and the rules' own forms (1e3, -.5, 1.5e3)
 _NUMBER_LIKE = re.compile(
@@ -45,10 +49,15 @@ _NUMBER_LIKE = re.compile(
     re.X,
 )
 _Loader.yaml_implicit_resolvers = {
-    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_INT, _FLOAT)]
+    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_INT, _FLOAT, _BOOL)]
     for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
 }
 _Loader.add_implicit_resolver(_NUMBER_TAG, _NUMBER_LIKE, list("-+0123456789."))
+# true and false are booleans to every YAML; yes, no, on and off only to YAML 1.1 (text to 1.2)
+_Loader.add_implicit_resolver(_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+_Loader.add_implicit_resolver(
+    _FLAG_WORD_TAG, re.compile(r"^(?:yes|Yes|YES|no|No|NO|on|On|ON|off|Off|OFF)$"), list("yYnNoO")
+)
 
 
 def _number(kind: str | None):
@@ -61,6 +70,8 @@ def _number(kind: str | None):
 # a refused number is the text written, and is written back as that text (quoted: '017'),
 # by every safe dumper (the output folder's study.yaml, a tuned material's provenance)
 yaml.SafeDumper.add_representer(numbers.RefusedNumber, lambda dumper, text: dumper.represent_str(str(text)))
+yaml.SafeDumper.add_representer(numbers.RefusedFlag, lambda dumper, text: dumper.represent_str(str(text)))
+_Loader.add_constructor(_FLAG_WORD_TAG, lambda loader, node: numbers.RefusedFlag(loader.construct_scalar(node)))
 _Loader.add_constructor(_NUMBER_TAG, _number(None))
 _Loader.add_constructor(_INT, _number("int"))  # an explicit !!int or !!float: the same rules
 _Loader.add_constructor(_FLOAT, _number("float"))
@@ -90,11 +101,32 @@ def _mapping_without_duplicates(loader: _Loader, node: yaml.MappingNode, deep: b
 _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
 
 
-#: An input file is a few kB; these bounds keep a hostile one (a huge file, an alias
-#: "billion laughs", deep nesting) from hanging or exhausting gslrun. The size of a
-#: file counts its aliases expanded, as every reader after the parser sees it.
-MAX_BYTES = 4 * 1024 * 1024
-MAX_NODES = 200_000
+class _TooManyValues(Exception):
+    """Raised while composing: the file holds more than MAX_NODES values, aliases not yet counted."""
+
+    def __init__(self, line: int) -> None:
+        self.line = line
+
+
+def _compose_counted(loader: _Loader, parent, index):
+    """PyYAML's compose_node, counting the values composed: a file of a million small
+    values is refused when its MAX_NODES-th is read, not after all of them."""
+    loader.composed = getattr(loader, "composed", 0) + 1
+    if loader.composed > MAX_NODES:
+        raise _TooManyValues(loader.peek_event().start_mark.line + 1)
+    return yaml.composer.Composer.compose_node(loader, parent, index)
+
+
+_Loader.compose_node = _compose_counted
+
+
+#: An input file is a few kB (the largest shipped one, a material, is 21 kB and 1,108
+#: values); these bounds keep a hostile one (a huge file, an alias "billion laughs",
+#: deep nesting) from hanging or exhausting gslrun: PyYAML is pure Python, about
+#: 10,000 values a second on a busy core. The size of a file counts its aliases
+#: expanded, as every reader after the parser sees it.
+MAX_BYTES = 1024 * 1024
+MAX_NODES = 50_000
 MAX_CHARS = 16 * 1024 * 1024  # of all scalars, aliases expanded: a long string repeated is a bomb too
 MAX_DEPTH = 64
 
@@ -209,7 +241,12 @@ def _load_checked(text: str, path: Path) -> Any:
     """yaml.load with :func:`_check_shape` between composing the nodes and building values."""
     loader = _Loader(text)
     try:
-        node = loader.get_single_node()
+        try:
+            node = loader.get_single_node()
+        except _TooManyValues as err:
+            raise ConfigError(
+                f"{path}: more than {MAX_NODES:,} values (near line {err.line}); an input file is not that large"
+            ) from None
         if node is None:
             return None
         _check_shape(node, path)

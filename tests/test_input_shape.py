@@ -135,3 +135,51 @@ def test_commands_refuse_special_files_by_name(tmp_path, args):
     outcome = invoke(args(tmp_path), tmp_path / "out")
     assert outcome.exit_code == 2 and not outcome.traceback, outcome.describe()
     assert "not a regular file" in outcome.output or "is a folder" in outcome.output, outcome.describe()
+
+
+# ---- fresh cases of the same classes (issue 36's kept-back check) ----------------------------
+
+
+def test_a_merge_key_bomb_is_refused_within_seconds(tmp_path):
+    """YAML's merge key (<<) repeats a mapping as an alias does: bounded the same way."""
+    lines = ["name: t", "m0: &m0 {k0: 1, k1: 2}"]
+    lines += [f"m{i}: &m{i} {{<<: [{', '.join([f'*m{i - 1}'] * 8)}], n{i}: {i}}}" for i in range(1, 12)]
+    path = tmp_path / "bomb.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    assert "aliases" in _quickly(lambda: load_yaml(path))
+
+
+def test_a_file_of_many_small_values_is_refused_while_it_is_read(tmp_path):
+    """Under the size limit, but more values than any input has: refused once the limit is passed,
+    not after composing all of them (150,000 keys took 16 s to refuse)."""
+    path = tmp_path / "many.yaml"
+    path.write_text("a: [" + ",".join(["1"] * 300_000) + "]\n")
+    assert path.stat().st_size < yamlio.MAX_BYTES
+    assert f"more than {yamlio.MAX_NODES:,} values" in _quickly(lambda: load_yaml(path), seconds=15)
+
+
+def test_the_limits_leave_every_shipped_input_far_inside():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    files = [p for p in root.rglob("*.yaml") if ".git" not in p.parts and "runs" not in p.parts]
+    assert files and max(p.stat().st_size for p in files) * 10 < yamlio.MAX_BYTES
+    for path in files:
+        load_yaml(path)  # none reaches a limit
+
+
+@pytest.mark.parametrize("char", ["\u2028", "\u2029", "\x85", "\x0c", "\x0b", "\x1e", "\u202e", "\x00"])
+def test_a_measured_line_holding_another_line_break_or_a_hidden_character_is_refused(tmp_path, char):
+    """Python's splitlines breaks at U+2028, U+0085, a form feed...; other CSV readers do not."""
+    path = tmp_path / "m.csv"
+    path.write_text(f"t,s\n0,0.1{char}0.5,0.2\n1,0.3\n", encoding="utf-8")
+    message = _quickly(lambda: read_measured(path))
+    assert "line 2" in message and f"U+{ord(char):04X}" in message
+
+
+def test_a_measured_file_of_more_rows_than_a_test_has_is_refused_before_its_cells_are_read(tmp_path):
+    from gslrun.measured import MAX_ROWS
+
+    path = tmp_path / "m.csv"
+    path.write_text("t,s\n" + "0,1\n" * (MAX_ROWS + 2000))
+    assert "rows" in _quickly(lambda: read_measured(path), seconds=5)

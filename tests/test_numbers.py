@@ -165,7 +165,8 @@ def test_a_count_is_an_integer_written_as_one(value, words):
         ("3", 3),
         ("-0.0", 0.0),
         ("!!float 3", 3.0),
-        ("yes", True),
+        ("true", True),
+        ("yes", numbers.RefusedFlag("yes")),
         ("~", None),
         ("2026-12-15", __import__("datetime").date(2026, 12, 15)),
         ("'017'", "017"),
@@ -725,3 +726,85 @@ def test_the_progress_interval_is_read_by_the_rules(write_study, tmp_path, monke
     monkeypatch.setenv("GSLRUN_PROGRESS_S", text)
     out = tmp_path / "out"
     assert_refused(invoke(["sweep", write_study(), "--output", out], out), "GSLRUN_PROGRESS_S", *words)
+
+
+# ---- flags: true or false, nothing a reader could take two ways ------------------------------
+
+FLAG_WORDS = ["yes", "no", "on", "off", "Yes", "NO", "On", "OFF"]
+
+
+@pytest.mark.parametrize("word", FLAG_WORDS)
+def test_a_yaml_1_1_boolean_word_is_text_with_its_reason(word):
+    """yes/no/on/off are booleans to YAML 1.1 and text to YAML 1.2: neither reading is taken."""
+    value = parse_scalar(word)
+    assert isinstance(value, numbers.RefusedFlag) and value == word
+    with pytest.raises(numbers.NumberError, match="YAML 1.1"):
+        numbers.flag_value(value)
+
+
+@pytest.mark.parametrize(
+    "text, value", [("true", True), ("True", True), ("TRUE", True), ("false", False), ("FALSE", False)]
+)
+def test_true_and_false_are_flags_in_every_case_yaml_reads_them(text, value):
+    assert numbers.flag_value(parse_scalar(text)) is value
+
+
+@pytest.mark.parametrize("word", [*FLAG_WORDS, "1", "0", "'true'", "y", "null"])
+def test_a_study_flag_takes_true_or_false_only(study_text, tmp_path, word):
+    path = study_text()
+    path.write_text(path.read_text() + f"cohesion:\n  scales_with_gravity: {word}\n")
+    out = tmp_path / "out"
+    assert_refused(
+        invoke(["sweep", path, "--dry-run", "--output", out], out), "cohesion.scales_with_gravity", "true or false"
+    )
+
+
+@pytest.mark.parametrize("word", ["yes", "off"])
+def test_a_material_flag_takes_true_or_false_only(tmp_path, word):
+    text = FJS1.read_text()
+    assert "scales_with_gravity: true" in text
+    path = tmp_path / "m.yaml"
+    path.write_text(text.replace("scales_with_gravity: true", f"scales_with_gravity: {word}", 1))
+    with pytest.raises(ConfigError, match=r"scales_with_gravity: expected true or false: .*YAML 1\.1"):
+        load_material(path)
+
+
+@pytest.mark.parametrize("word", ["on", "No"])
+def test_a_fidelity_flag_in_a_study_or_a_set_takes_true_or_false_only(study_text, tmp_path, no_solver, word):
+    path = study_text()
+    path.write_text(path.read_text().replace("fidelity: tiny", f"fidelity:\n  preset: tiny\n  park_far_field: {word}"))
+    out = tmp_path / "out"
+    assert_refused(invoke(["sweep", path, "--dry-run", "--output", out], out), "park_far_field", "YAML 1.1")
+    case = tmp_path / "case"
+    outcome = invoke(
+        [
+            "wheel-run",
+            "--case",
+            case,
+            "--beds",
+            tmp_path / "beds",
+            "--fidelity",
+            "tiny",
+            "--set",
+            f"park_far_field={word}",
+        ],
+        case,
+    )
+    assert_refused(outcome, "--set", "park_far_field", "YAML 1.1")
+
+
+def test_a_boolean_word_in_a_text_field_is_the_text_written(tmp_path):
+    """A Slurm partition named 'on' is the partition "on" (YAML 1.1 made it True, and a text field refused it)."""
+    profile = tmp_path / "p.yaml"
+    profile.write_text("partition: on\naccount: yes\n")
+    settings = load_settings(profile)
+    assert (settings.partition, settings.account) == ("on", "yes")
+
+
+def test_a_boolean_word_is_written_back_and_pickled_as_its_text():
+    import pickle
+
+    value = parse_scalar("off")
+    assert yaml.safe_dump({"partition": value}) == "partition: 'off'\n"
+    again = pickle.loads(pickle.dumps(value))
+    assert isinstance(again, numbers.RefusedFlag) and again == "off"

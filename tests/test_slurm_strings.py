@@ -137,3 +137,48 @@ def test_the_sweep_command_refuses_them_before_planning(write_study, tmp_path, a
     assert result.exit_code == 2, result.output
     assert named in result.output and "Traceback" not in result.output
     assert not out.exists()
+
+
+# Fresh cases of the same classes (issue 36's kept-back check): characters that break or hide a
+# line to some reader, a leading dash, a very long name. One rule (cluster.unsafe_character, the
+# name patterns, MAX_STRING) refuses each wherever a profile string goes.
+INVISIBLE_OR_BREAKING = ["a\u2028b", "a\u2029b", "a\u0085b", "a\u202eb", "a\u200bb", "a\x1b[31mb", "a\x7fb", "a\x0bb"]
+
+
+@pytest.mark.parametrize("value", INVISIBLE_OR_BREAKING, ids=range(len(INVISIBLE_OR_BREAKING)))
+@pytest.mark.parametrize("field", ["setup", "python"])
+def test_a_shell_line_with_an_invisible_or_line_breaking_character_is_refused(tmp_path, field, value):
+    profile = tmp_path / "site.yaml"
+    profile.write_text(yaml.safe_dump({field: [f"echo {value}"] if field == "setup" else f"python3{value}"}))
+    with pytest.raises(ConfigError, match=rf"{field}.*U\+"):
+        load_settings(profile)
+
+
+@pytest.mark.parametrize("value", INVISIBLE_OR_BREAKING, ids=range(len(INVISIBLE_OR_BREAKING)))
+def test_a_job_folder_with_an_invisible_or_line_breaking_character_is_refused(value):
+    with pytest.raises(ConfigError, match=r"^output: .*U\+"):
+        check_job_folder(Path(f"/tmp/{value}/slurm"), "output")
+
+
+@pytest.mark.parametrize("field", ["partition", "account"])
+@pytest.mark.parametrize("value", ["-x", "--wrap=id", "x" * 5000])
+def test_a_name_that_reads_as_an_option_or_is_very_long_is_refused(tmp_path, field, value):
+    profile = tmp_path / "site.yaml"
+    profile.write_text(yaml.safe_dump({field: value}))
+    with pytest.raises(ConfigError, match=f"{field}:"):
+        load_settings(profile)
+    with pytest.raises(ConfigError, match=f"^--{field}: "):
+        load_settings(None, **{field: value})
+
+
+@pytest.mark.parametrize("value", ["--qos=--wrap=id", "--qos=-x", "--qos=" + "x" * 5000])
+def test_an_sbatch_value_that_reads_as_an_option_or_is_very_long_is_refused(value):
+    with pytest.raises(ConfigError, match="^--sbatch: "):
+        load_settings(None, sbatch=(value,))
+
+
+def test_the_sweep_command_refuses_a_hidden_character_in_its_job_folder(write_study, tmp_path):
+    out = tmp_path / "out\u2028x"
+    result = runner.invoke(app, ["sweep", str(write_study()), "--executor", "slurm", "--dry-run", "--output", str(out)])
+    assert result.exit_code == 2 and "U+2028" in result.output and "Traceback" not in result.output, result.output
+    assert not out.exists()

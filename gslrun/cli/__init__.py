@@ -7,6 +7,7 @@ used, without a traceback.
 
 from __future__ import annotations
 
+import errno
 import functools
 import json
 import math
@@ -26,6 +27,8 @@ from .. import __version__, engine, gsl, procs, provenance, shipped
 from ..errors import ConfigError, GslrunError
 from ..geometry import WheelGeometry
 from ..options import integer, positive_seconds, real
+from ..schema_types import SEED_MAX
+from ..store import StoreError
 
 app = typer.Typer(
     name="gslrun",
@@ -58,8 +61,19 @@ def reports_errors(func: Callable) -> Callable:
         except KeyboardInterrupt:
             err.print("interrupted; finished cases are kept and a rerun resumes")
             raise typer.Exit(130) from None
+        except OSError as exc:  # the file system refused (a full disk, a name too long, a folder gone)
+            store_error = StoreError(os_error_text(exc), disk_full=exc.errno in (errno.ENOSPC, errno.EDQUOT))
+            err.print(f"[bold red]error:[/] {escape(str(store_error))}", markup=True, highlight=False, soft_wrap=True)
+            raise typer.Exit(store_error.exit_code if store_error.disk_full else 1) from None
 
     return wrapper
+
+
+def os_error_text(exc: OSError) -> str:
+    """An OSError as one line naming the path (and the second path of a rename)."""
+    where = " -> ".join(str(name) for name in (exc.filename, exc.filename2) if name)
+    reason = "the disk is full" if exc.errno in (errno.ENOSPC, errno.EDQUOT) else (exc.strerror or str(exc))
+    return f"{where}: {reason}" if where else reason
 
 
 def command(*args, **kwargs):
@@ -100,11 +114,25 @@ def scale(
     as_json: bool = typer.Option(False, "--json", help="Print JSON for scripts."),
 ) -> None:
     """Print the test condition that predicts a target, by the scaling law (Eq. 4)."""
-    g = gsl.parse_gravity(gravity)
-    target = gsl.WheelCondition(g, mass, diameter, width, _omega_option(omega), math.radians(theta))
-    factors = (
-        gsl.ScalingFactors(alpha, beta, gamma) if alpha is not None else gsl.ScalingFactors.earth_test(g, beta, gamma)
+    from ..study import check_condition_options
+
+    g = _gravity_option(gravity, "--gravity")
+    omega_value = _omega_option(omega)
+    check_condition_options(  # the study file's rules, each option named
+        gravity=g,
+        mass=mass,
+        diameter=diameter,
+        width=width,
+        omega=omega_value,
+        theta=theta,
+        alpha=alpha,
+        beta=beta,
+        gamma=gamma,
     )
+    if alpha is None:  # an Earth test: its alpha follows from --gravity, and is a factor like any other
+        alpha = _factor("--gravity (an Earth test's alpha = 9.81 m/s2 / g)", gsl.EARTH_GRAVITY / g)
+    target = gsl.WheelCondition(g, mass, diameter, width, omega_value, math.radians(theta))
+    factors = gsl.ScalingFactors(alpha, beta, gamma)
     test = gsl.predicting_test(target, factors).condition
     rows = [
         ("gravity g", "m/s2", target.gravity, test.gravity),
@@ -143,6 +171,21 @@ def scale(
     for name, factor in back.items():
         outputs.add_row(name, f"{factor:.6g}")
     out.print(outputs)
+
+
+def _gravity_option(text: str, flag: str) -> float:
+    """A gravity option (a name or m/s2) as a number, or a ConfigError naming ``flag``."""
+    try:
+        return gsl.parse_gravity(text)
+    except (ValueError, gsl.ScalingError) as exc:
+        raise ConfigError(f"{flag}: {exc}") from None
+
+
+def _factor(name: str, value: float) -> float:
+    try:
+        return gsl.check_factor(name, value)
+    except gsl.ScalingError as exc:
+        raise ConfigError(str(exc)) from None
 
 
 def _omega_option(text: str, flag: str = "--omega") -> float:
@@ -233,7 +276,9 @@ def init_cmd(
     Existing files are never overwritten. Edit FOLDER/study.yaml, then sweep it.
     """
     from ..starter import init_study
+    from ..study_checks import check_output_dir
 
+    check_output_dir(folder, "FOLDER")
     study, material = init_study(folder, example, name)
     out.print(
         f"study: {study}\nmaterial: {material}\nnext: gslrun sweep {study} --dry-run", highlight=False, markup=False
@@ -991,7 +1036,24 @@ def predict_cmd(
         "--grousers": grousers,
     }
     from ..measured import read_measured
+    from ..study import check_condition_options
+    from ..study_checks import check_output_dir
 
+    check_output_dir(folder or Path("runs/predict") / measured_file.stem, "--out")
+
+    check_condition_options(  # the study file's rules, each option named, before the file is read
+        target=None if target is None else _gravity_option(target, "--target"),
+        gravity=None if gravity is None else _gravity_option(gravity, "--gravity"),
+        omega=None if omega is None else _omega_option(omega),
+        theta=theta,
+        mass=mass,
+        diameter=diameter,
+        width=width,
+        grousers=grousers,
+        alpha=alpha,
+        beta=beta,
+        gamma=gamma,
+    )
     # the condition an exported file states: taken where not given, and checked against what is
     stated = predict.stated_condition(read_measured(measured_file))
     if study_file is not None:
@@ -1079,8 +1141,11 @@ def export_cmd(
     Only a run whose results verify against their checksums is written.
     """
     from ..predict import export_run
+    from ..study_checks import check_output_file
     from ..workspace import atomic_write_text
 
+    if output_file is not None:
+        check_output_file(output_file, "-o")
     text = export_run(_load_study_or_folder(target, output), run)
     if output_file is None:
         sys.stdout.write(text)
@@ -1139,7 +1204,9 @@ def bench_cmd(
     """
     from .. import bench
     from ..materials import load_material
+    from ..study_checks import check_output_dir
 
+    check_output_dir(folder, "--out")
     sections = tuple(section) if section else bench.SECTIONS
     unknown = sorted(set(sections) - set(bench.SECTIONS))
     if unknown:
@@ -1181,7 +1248,7 @@ def wheel_run_cmd(
     sink: float = real(0.4, help="Sink-in time, s."),
     drive: float = real(1.5, help="Driving time, s."),
     interval: Optional[float] = real(None, help="Output interval, s; default: the preset's."),
-    seed: int = integer(1, help="Bed seed."),
+    seed: int = integer(1, ge=0, le=SEED_MAX, help="Bed seed."),
     launch_slip: float = real(
         1.0, "--launch-slip", ge=0.0, le=1.0, help="Slip the drive starts at: V = (1 - s) omega D/2 (1: from rest)."
     ),
@@ -1203,9 +1270,12 @@ def wheel_run_cmd(
     from ..presets import get_fidelity
     from ..run_spec import RunSpec
     from ..study import check_run_options
+    from ..study_checks import check_output_dir
     from ..wheel_run import WheelRunSpec, run_summary, run_wheel
 
     # the study file's rules, before any bed settles
+    check_output_dir(case, "--case")
+    check_output_dir(beds, "--beds")
     omega_value = _omega_option(omega)
     check_run_options(
         gravity=gravity, theta=theta, omega=omega_value, mass=mass, sink=sink, drive=drive, interval=interval, seed=seed
@@ -1280,8 +1350,9 @@ def store_rekey(
     for folder in folders:
         if not folder.is_dir():
             raise ConfigError(f"{folder}: not a folder")
+        report = rekey(folder)
         out.print(f"{folder}:")
-        for line in rekey(folder).lines():
+        for line in report.lines():
             out.print(line, markup=False, highlight=False)
 
 
@@ -1295,7 +1366,9 @@ def golden_cmd(
 ) -> None:
     """Rerun the golden study and compare it with its record (the result regression guard)."""
     from .. import golden
+    from ..study_checks import check_output_dir
 
+    check_output_dir(output, "--output")
     if record is not None:
         golden.record(output, record, jobs)
         out.print(f"recorded {golden.record_path()}")

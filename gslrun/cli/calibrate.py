@@ -44,6 +44,9 @@ from ..presets import PRESETS, get_fidelity
 from ..study_checks import check_output_dir
 from ..workspace import stable_hash
 
+#: Most evaluations --search may be given (each is minutes of solver time).
+MAX_BUDGET = 10_000
+
 log = logging.getLogger(__name__)
 
 MAX_GRAIN_DIAMETER = 0.1  # m: twice the largest radius a preset accepts (gslrun/fidelity.py RANGES)
@@ -152,6 +155,7 @@ def calibrate_command(
         "--jobs",
         "-j",
         ge=1,
+        le=256,
         help="LIGGGHTS runs at once (the tests of one evaluation, and the first design of a search, run in parallel).",
     ),
     out: Optional[Path] = typer.Option(
@@ -172,6 +176,7 @@ def calibrate_command(
         DEFAULT_BUDGET,
         "--budget",
         ge=5,
+        le=MAX_BUDGET,
         help="Most evaluations --search may spend (one evaluation = bulk density + every shear test).",
     ),
     packings: Optional[int] = integer(
@@ -198,6 +203,7 @@ def calibrate_command(
         1,
         "--ranks",
         ge=1,
+        le=256,
         help="MPI ranks per LIGGGHTS run: 1 (cases run side by side "
         "with --jobs; more ranks are refused, see docs/reference/calibration-tests.md).",
     ),
