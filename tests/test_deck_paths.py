@@ -40,6 +40,23 @@ HOSTILE = [
 ]
 
 
+#: Fresh names of the same classes (issue 36's kept-back check): other line breaks to other
+#: readers, a command substitution, leading dashes, invisible characters, a long name.
+FRESH = [
+    "vertical\vtab\fform feed",
+    "u2028\u2028shell touch PWNED",
+    "nel\u0085shell touch PWNED",
+    "para\u2029graph",
+    "back`touch PWNED`tick",
+    "-leading-dash",
+    "--wrap=x",
+    "bidi\u202eevil",
+    "zero\u200bwidth",
+    "esc\x1b[31mred",
+    "x" * 250,
+]
+
+
 class _StandInBed(Bed):
     """A bed with a flat surface, so that run_wheel gets as far as the deck without a solver."""
 
@@ -94,7 +111,7 @@ def _deck_run_wheel(tmp_path: Path, name: str, monkeypatch) -> tuple[str, Path]:
     return seen["deck"], root
 
 
-@pytest.mark.parametrize("name", HOSTILE, ids=range(len(HOSTILE)))
+@pytest.mark.parametrize("name", HOSTILE + FRESH, ids=range(len(HOSTILE + FRESH)))
 def test_a_hostile_folder_adds_no_command_and_no_path_to_the_wheel_deck(tmp_path, monkeypatch, name):
     plain, plain_root = _deck_run_wheel(tmp_path, "plain", monkeypatch)
     deck, root = _deck_run_wheel(tmp_path, name, monkeypatch)
@@ -170,3 +187,32 @@ def test_a_real_sweep_from_a_folder_with_a_space_and_non_ascii_runs(write_study,
         assert len(pd.read_csv(path)) > 0
     for deck in out.glob("runs/*/wheel_drive.in"):
         assert str(hostile) not in deck.read_text()
+
+
+@pytest.mark.solver
+def test_a_real_sweep_into_a_symlinked_output_under_a_hostile_path_runs(write_study, tmp_path, monkeypatch):
+    """Fresh names on the real binary: the study under a folder whose name holds a tab, U+2028,
+    quotes, a backtick and a leading dash; its output folder a symbolic link to another such folder."""
+    hostile = tmp_path / "-x\tq'\"`id` \u2028 \u00fcber"
+    elsewhere = tmp_path / "target ; $(id) \u6e2c"
+    hostile.mkdir()
+    elsewhere.mkdir()
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(hostile / "beds"))
+    shutil.copytree(tmp_path / "materials", hostile / "materials", dirs_exist_ok=True)
+    study = write_study(
+        {
+            "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
+            "durations": {"sink": 0.1, "drive": 0.1},
+            "methods": {"reduced_weight": {}},
+        }
+    )
+    study = Path(shutil.copy(study, hostile / "study.yaml"))
+    out = hostile / "out"
+    out.symlink_to(elsewhere, target_is_directory=True)
+    result = CliRunner().invoke(app, ["sweep", str(study), "--output", str(out), "--jobs", "2"])
+    assert result.exit_code == 0 and "0 failed" in result.output, result.output
+    series = list(elsewhere.glob("runs/*/series.csv"))
+    assert len(series) == 2 and all(len(pd.read_csv(path)) > 0 for path in series)
+    for deck in elsewhere.glob("runs/*/wheel_drive.in"):
+        text = deck.read_text()
+        assert str(hostile) not in text and str(elsewhere) not in text and "id" not in text.split()
