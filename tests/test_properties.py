@@ -482,3 +482,114 @@ def test_a_command_line_number_is_read_as_the_grammar_says_or_refused_by_name(te
         return
     assert written is not None, f"--mass {text!r} taken, the grammar refuses it"
     assert json.loads(outcome.output)["target"]["mass"] == written
+
+
+# ---- flags, job-script strings and measured lines (issue 36's kept-back check) -----------------
+# The oracles are written here apart from gslrun: YAML 1.2's core booleans are the only flags;
+# a character some reader takes as a line break or does not show is never let into a job script
+# or a measured row; a measured file has one row per newline.
+
+_FLAG_TRUE, _FLAG_FALSE = {"true", "True", "TRUE"}, {"false", "False", "FALSE"}
+_YAML11_WORDS = ["yes", "no", "on", "off", "y", "n"]
+FLAG_SPELLINGS = st.one_of(
+    st.sampled_from(sorted(_FLAG_TRUE | _FLAG_FALSE)),
+    st.sampled_from(_YAML11_WORDS).flatmap(lambda w: st.sampled_from([w, w.title(), w.upper()])),
+    st.sampled_from(["1", "0", "~", "null", "'true'", '"false"', "tRUE", "[true]", "{}", "1.0", "!!bool yes"]),
+    st.text(alphabet="tfyesnoTFYESNO", min_size=1, max_size=5),
+)
+FLAG_FIELDS = {
+    "study": "cohesion.scales_with_gravity",
+    "fidelity": "fidelity.park_far_field",
+    "material": "cohesion.scales_with_gravity",
+}
+
+
+def _flag_taken(kind: str, folder: Path, text: str) -> bool:
+    """Write the flag as typed into a study, its fidelity or its material; the value planned."""
+    (folder / "materials").mkdir(exist_ok=True)
+    material = FJS1.read_text()
+    if kind == "material":
+        assert "scales_with_gravity: true" in material
+        material = material.replace("scales_with_gravity: true", f"scales_with_gravity: {text}", 1)
+    (folder / "materials" / "fjs1.yaml").write_text(material)
+    study = yaml.safe_dump(BASE_STUDY)
+    if kind == "study":
+        study += f"cohesion:\n  scales_with_gravity: {text}\n"
+    if kind == "fidelity":
+        study = study.replace("fidelity: tiny", f"fidelity:\n  preset: tiny\n  park_far_field: {text}")
+    (folder / "study.yaml").write_text(study)
+    loaded = load_study(folder / "study.yaml", folder / "out")
+    if kind == "fidelity":
+        return loaded.fidelity.park_far_field
+    if kind == "study":
+        return loaded.material.cohesion_scales_with_gravity
+    return load_material(folder / "materials" / "fjs1.yaml").cohesion_scales_with_gravity
+
+
+@given(kind=st.sampled_from(sorted(FLAG_FIELDS)), text=FLAG_SPELLINGS)
+@example(kind="material", text="yes")
+@example(kind="fidelity", text="Off")
+@example(kind="study", text="on")
+def test_a_flag_is_true_or_false_as_every_yaml_reads_it_or_refused_by_name(tmp_path_factory, kind, text):
+    folder = tmp_path_factory.mktemp("flag")
+    try:
+        taken = _flag_taken(kind, folder, text)
+    except ConfigError as err:
+        assert FLAG_FIELDS[kind] in str(err), str(err)
+        assert text not in _FLAG_TRUE | _FLAG_FALSE, f"{text!r} refused: {err}"
+        return
+    if kind == "material" and text in _FLAG_FALSE:  # the material's own flag
+        assert taken is False
+        return
+    assert text in _FLAG_TRUE | _FLAG_FALSE, f"{text!r} taken as {taken!r}"
+    assert taken is (text in _FLAG_TRUE)
+
+
+#: what no job-script line and no measured row may hold (unicodedata categories)
+_HIDDEN_OR_BREAKING = ("Cc", "Cf", "Zl", "Zp", "Cs", "Co", "Cn")
+
+
+def _bad_character(text: str, allowed: str = "") -> bool:
+    import unicodedata
+
+    return any(c not in allowed and unicodedata.category(c) in _HIDDEN_OR_BREAKING for c in text)
+
+
+@given(field=st.sampled_from(["setup", "python", "job folder"]), text=st.text(min_size=1, max_size=16))
+@example(field="setup", text="echo a\u2028b")
+@example(field="job folder", text="a\x85b")
+@example(field="python", text="python3\u202e")
+def test_a_job_script_string_is_refused_by_name_or_holds_no_hidden_or_breaking_character(tmp_path_factory, field, text):
+    from gslrun.cluster import check_job_folder
+
+    try:
+        if field == "job folder":
+            check_job_folder(Path("/tmp") / text.replace("/", "_").replace("\x00", "_"), "output")
+            written = text
+        else:
+            profile = tmp_path_factory.mktemp("p") / "site.yaml"
+            profile.write_text(yaml.safe_dump({field: [text] if field == "setup" else text}))
+            taken = load_settings(profile)
+            written = taken.setup[0] if field == "setup" else taken.python
+            assert written == text
+    except ConfigError as err:
+        assert ("output" if field == "job folder" else field) in str(err), str(err)
+        return
+    assert not _bad_character(written.replace("/", "_").replace("\x00", "_")), f"{field}: {text!r} taken"
+
+
+@given(char=st.characters(blacklist_characters="\n\r"), at=st.integers(min_value=0, max_value=7))
+@example(char="\u2028", at=3)
+@example(char="\x0c", at=3)
+@example(char="\x85", at=3)
+def test_a_measured_file_has_one_row_per_line_or_is_refused_by_line(tmp_path_factory, char, at):
+    row = "0.5,0.2"
+    path = tmp_path_factory.mktemp("m") / "m.csv"
+    path.write_text("t,s\n0,0.1\n" + row[:at] + char + row[at:] + "\n1,0.3\n", encoding="utf-8")
+    try:
+        measured = read_measured(path)
+    except ConfigError as err:
+        assert "line 3" in str(err), str(err)
+        return
+    assert len(measured.series) == 3, f"{char!r}: {len(measured.series)} rows from 3 lines"
+    assert not _bad_character(char, allowed="\t"), f"{char!r} taken in a row"
