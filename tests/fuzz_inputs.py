@@ -490,8 +490,101 @@ def cli_cases() -> list[Case]:
     return cases
 
 
+def fresh_cases() -> list[Case]:
+    """Issue 36's kept-back check: fresh inputs of the same classes (flags spelled as YAML 1.1
+    booleans, output folders a link to nothing or a name too long, options beyond the study's
+    ranges, an integer option no one means)."""
+    cases = []
+    for word in ("yes", "no", "on", "Off", "1"):
+        cases.append(
+            study_case(
+                f"cohesion.scales_with_gravity: {word}",
+                "refuse",
+                ("cohesion.scales_with_gravity", "true or false"),
+                text=lambda b, w=word: b + f"cohesion:\n  scales_with_gravity: {w}\n".encode(),
+            )
+        )
+        cases.append(
+            study_case(
+                f"fidelity.park_far_field: {word}",
+                "refuse",
+                ("park_far_field", "true or false"),
+                text=lambda b, w=word: b.replace(
+                    b"fidelity: tiny", f"fidelity:\n  preset: tiny\n  park_far_field: {w}".encode()
+                ),
+            )
+        )
+        cases.append(
+            material_case(
+                f"material scales_with_gravity: {word}",
+                "refuse",
+                ("scales_with_gravity", "true or false"),
+                text=lambda b, w=word: b.replace(b"scales_with_gravity: true", f"scales_with_gravity: {w}".encode(), 1),
+            )
+        )
+    for word in ("true", "False"):
+        cases.append(
+            study_case(
+                f"fidelity.park_far_field: {word} (valid)",
+                "valid",
+                (),
+                text=lambda b, w=word: b.replace(
+                    b"fidelity: tiny", f"fidelity:\n  preset: tiny\n  park_far_field: {w}".encode()
+                ),
+            )
+        )
+
+    def dangling(folder: Path) -> list[str]:
+        (folder / "link").symlink_to(folder / "nowhere")
+        return _sweep(folder, "--output", str(folder / "link"))
+
+    refuse = [
+        ("--output a link to nothing", dangling, ("--output", "does not exist")),
+        ("--output a 300-character name", lambda f: _sweep(f, "--output", str(f / ("o" * 300))), ("--output",)),
+        ("--output /dev/null", lambda f: _sweep(f, "--output", "/dev/null"), ("--output",)),
+        ("scale --gamma 1e-320", lambda f: ["scale", "--gamma", "1e-320"], ("--gamma",)),
+        ("scale --gravity 1e-320", lambda f: ["scale", "--gravity", "1e-320"], ("--gravity",)),
+        ("scale --omega '1e300 pi'", lambda f: ["scale", "--omega", "1e300 pi"], ("--omega",)),
+        ("scale --mass 1e308 --beta 100", lambda f: ["scale", "--mass", "1e308", "--beta", "100"], ("--mass",)),
+        ("predict --out a file", lambda f: ["predict", str(f / STUDY), "--out", str(f / "taken.txt")], ("--out",)),
+    ]
+    cases += [cli_case(id, "refuse", words, argv) for id, argv, words in refuse]
+
+    def wheel_run(*extra: str):
+        return lambda f: [
+            "wheel-run",
+            "--case",
+            str(f / "case"),
+            "--beds",
+            str(f / "beds"),
+            "--fidelity",
+            "tiny",
+            *extra,
+        ]
+
+    cases += [
+        cli_case(id, "refuse", words, argv, no_solver=True)
+        for id, argv, words in [
+            ("wheel-run --interval 1e-300", wheel_run("--interval", "1e-300"), ("--interval", "time step")),
+            ("wheel-run --interval 10", wheel_run("--interval", "10"), ("--interval", "longer than the drive")),
+            (
+                "wheel-run --case a file",
+                lambda f: wheel_run()(f)[:1] + ["--case", str(f / "taken.txt")] + wheel_run()(f)[3:],
+                ("--case",),
+            ),
+            ("wheel-run --set park_far_field=on", wheel_run("--set", "park_far_field=on"), ("park_far_field",)),
+            (
+                "calibrate --budget 10**23",
+                lambda f: ["calibrate", "--budget", "1" + "0" * 23, "--out", str(f / "cal")],
+                ("--budget",),
+            ),
+        ]
+    ]
+    return cases
+
+
 def all_cases() -> list[Case]:
-    return study_cases() + material_cases() + cli_cases()
+    return study_cases() + material_cases() + cli_cases() + fresh_cases()
 
 
 # ---- running and judging ------------------------------------------------------------

@@ -6,7 +6,10 @@
   (tests/fuzz_inputs.py, no solver);
 - silent drops, damaged results believed, orphans: the fault tests, each
   of which runs the real thing (sweeps, kills, damaged files) and fails if
-  the tool drops a run, believes a damaged file or leaves a solver behind.
+  the tool drops a run, believes a damaged file or leaves a solver behind;
+- issue 36's hostile inputs: strings into decks and job scripts, numbers
+  and flags, input size and shape, verified store writes, every command's
+  arguments (one test file or two each, as listed).
   A failing test counts as one.
 
 Exit 0 only when every count is 0.
@@ -33,6 +36,12 @@ FAULT_TESTS = {
     "two sweeps in one folder": ["test_lock.py"],
     "faults (segfault, disk full) not handled": ["test_faults.py"],
     "bench and calibration stores": ["test_case_stores.py"],
+    # issue 36: hostile and unusual input
+    "strings into a deck or a job script": ["test_deck_paths.py", "test_slurm_strings.py"],
+    "numbers and flags read two ways": ["test_numbers.py", "test_same_value_twice.py"],
+    "size and shape (bombs, special files)": ["test_input_shape.py"],
+    "store writes not verified": ["test_verified_writes.py", "test_full_disk_records.py"],
+    "command arguments": ["test_command_arguments.py"],
 }
 
 
