@@ -72,6 +72,19 @@ def _number(kind: str | None):
 yaml.SafeDumper.add_representer(numbers.RefusedNumber, lambda dumper, text: dumper.represent_str(str(text)))
 yaml.SafeDumper.add_representer(numbers.RefusedFlag, lambda dumper, text: dumper.represent_str(str(text)))
 _Loader.add_constructor(_FLAG_WORD_TAG, lambda loader, node: numbers.RefusedFlag(loader.construct_scalar(node)))
+
+
+def _explicit_bool(loader: _Loader, node: yaml.ScalarNode):
+    """``!!bool x``: true and false as every YAML reads them; YAML 1.1's words stay refused."""
+    text = loader.construct_scalar(node)
+    if text in ("true", "True", "TRUE"):
+        return True
+    if text in ("false", "False", "FALSE"):
+        return False
+    return numbers.RefusedFlag(text)
+
+
+_Loader.add_constructor(_BOOL, _explicit_bool)
 _Loader.add_constructor(_NUMBER_TAG, _number(None))
 _Loader.add_constructor(_INT, _number("int"))  # an explicit !!int or !!float: the same rules
 _Loader.add_constructor(_FLOAT, _number("float"))

@@ -808,3 +808,13 @@ def test_a_boolean_word_is_written_back_and_pickled_as_its_text():
     assert yaml.safe_dump({"partition": value}) == "partition: 'off'\n"
     again = pickle.loads(pickle.dumps(value))
     assert isinstance(again, numbers.RefusedFlag) and again == "off"
+
+
+@pytest.mark.parametrize("text", ["!!bool yes", "!!bool off", "!!bool On"])
+def test_an_explicit_bool_tag_does_not_make_a_yaml_1_1_word_a_flag(text):
+    """Found by Hypothesis (test_properties): ``!!bool yes`` went to PyYAML's bool constructor."""
+    value = parse_scalar(text)
+    assert isinstance(value, numbers.RefusedFlag)
+    with pytest.raises(numbers.NumberError, match="YAML 1.1"):
+        numbers.flag_value(value)
+    assert parse_scalar("!!bool true") is True and parse_scalar("!!bool FALSE") is False

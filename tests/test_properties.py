@@ -470,15 +470,20 @@ def test_a_measured_cell_is_read_as_the_grammar_says_or_refused_by_line(cell):
     assert got == written * 1e-3 and (got != 0 or math.copysign(1.0, got) == 1.0), (cell, got)
 
 
+#: the study file's wheel mass range (kg), which scale's --mass follows (issue 36 item 5)
+MASS_RANGE = (0.0, 1e5)
+
+
 @given(text=SPELLINGS)
 @example(text="nan")
 @example(text="1_000")
+@example(text="1000000")  # beyond the study's 1e5 kg: refused since scale takes the study's ranges
 def test_a_command_line_number_is_read_as_the_grammar_says_or_refused_by_name(text):
     outcome = invoke(["scale", "--json", f"--mass={text}"])
     written = _as_written(text)
     if outcome.exit_code != 0:
         assert not outcome.traceback and "mass" in outcome.output, outcome.describe()
-        assert written is None or written <= 0, outcome.describe()
+        assert written is None or not MASS_RANGE[0] < written <= MASS_RANGE[1], outcome.describe()
         return
     assert written is not None, f"--mass {text!r} taken, the grammar refuses it"
     assert json.loads(outcome.output)["target"]["mass"] == written
@@ -530,6 +535,8 @@ def _flag_taken(kind: str, folder: Path, text: str) -> bool:
 @example(kind="material", text="yes")
 @example(kind="fidelity", text="Off")
 @example(kind="study", text="on")
+@example(kind="fidelity", text="!!bool yes")  # found by Hypothesis: the explicit tag took YAML 1.1's words
+@example(kind="material", text="!!bool off")
 def test_a_flag_is_true_or_false_as_every_yaml_reads_it_or_refused_by_name(tmp_path_factory, kind, text):
     folder = tmp_path_factory.mktemp("flag")
     try:
@@ -578,7 +585,10 @@ def test_a_job_script_string_is_refused_by_name_or_holds_no_hidden_or_breaking_c
     assert not _bad_character(written.replace("/", "_").replace("\x00", "_")), f"{field}: {text!r} taken"
 
 
-@given(char=st.characters(blacklist_characters="\n\r"), at=st.integers(min_value=0, max_value=7))
+@given(
+    char=st.characters(blacklist_characters="\n\r", blacklist_categories=("Cs",)),  # a surrogate is no UTF-8
+    at=st.integers(min_value=0, max_value=7),
+)
 @example(char="\u2028", at=3)
 @example(char="\x0c", at=3)
 @example(char="\x85", at=3)
