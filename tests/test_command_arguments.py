@@ -254,3 +254,15 @@ def test_store_rekey_refuses_a_folder_that_holds_neither_runs_nor_beds(tmp_path)
     (tmp_path / "x.yaml").write_text("a: 1\n")
     outcome = invoke(["store", "rekey", tmp_path])
     assert_refused(outcome, str(tmp_path), "neither")
+
+
+@pytest.mark.parametrize("args", [["--interval", "10"], ["--set", "park_far_field=on"]])
+def test_a_refused_wheel_run_leaves_the_process_logging_as_it_was(tmp_path, no_solver, args):
+    """It set up logging before its last checks: in one process (the reliability report) later
+    commands' messages then went to a closed stream and three fault tests failed."""
+    import logging
+
+    before = list(logging.getLogger().handlers)
+    outcome = invoke(["wheel-run", "--case", tmp_path / "c", "--beds", tmp_path / "b", "--fidelity", "tiny", *args])
+    assert outcome.exit_code == 2, outcome.describe()
+    assert logging.getLogger().handlers == before

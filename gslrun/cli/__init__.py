@@ -1280,7 +1280,6 @@ def wheel_run_cmd(
     check_run_options(
         gravity=gravity, theta=theta, omega=omega_value, mass=mass, sink=sink, drive=drive, interval=interval, seed=seed
     )
-    logging.basicConfig(level=logging.INFO, format="%(message)s")
     from ..options import fidelity_with_settings
 
     fid = fidelity_with_settings(get_fidelity(fidelity), assignments or [])
@@ -1301,6 +1300,8 @@ def wheel_run_cmd(
     from ..study_checks import check_deck_numbers
 
     check_deck_numbers("wheel-run", spec)  # every number of its decks LIGGGHTS can read, before a bed settles
+    # progress on stderr from here on only: a refused run leaves the process's logging as it was
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
     result = run_wheel(spec, case, beds, engine.LaunchProfile(ranks=ranks))
     steady = result.metadata["steady_state"]
     reached = {
