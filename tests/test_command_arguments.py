@@ -257,12 +257,13 @@ def test_store_rekey_refuses_a_folder_that_holds_neither_runs_nor_beds(tmp_path)
 
 
 @pytest.mark.parametrize("args", [["--interval", "10"], ["--set", "park_far_field=on"]])
-def test_a_refused_wheel_run_leaves_the_process_logging_as_it_was(tmp_path, no_solver, args):
+def test_a_refused_wheel_run_leaves_the_process_logging_as_it_was(tmp_path, no_solver, monkeypatch, args):
     """It set up logging before its last checks: in one process (the reliability report) later
     commands' messages then went to a closed stream and three fault tests failed."""
     import logging
 
-    before = list(logging.getLogger().handlers)
+    root = logging.getLogger()
+    monkeypatch.setattr(root, "handlers", [])  # as in a plain process (pytest's own are put back after)
     outcome = invoke(["wheel-run", "--case", tmp_path / "c", "--beds", tmp_path / "b", "--fidelity", "tiny", *args])
     assert outcome.exit_code == 2, outcome.describe()
-    assert logging.getLogger().handlers == before
+    assert root.handlers == []
