@@ -68,9 +68,10 @@ _SBATCH_ARG = re.compile(r"--([a-z][a-z0-9-]*)(?:=([A-Za-z0-9_.,:=+@%/&|!*\[\]][
 _TIME = re.compile(r"(?:([0-9]+)-)?([0-9]+)(?::([0-9]+))?(?::([0-9]+))?")
 _MEM = re.compile(r"[0-9]+[KMGT]?")
 #: Slurm names (partition, account): letters, digits, '_', '.', '-', not starting with '-'
-#: (it would read as an option); partitions may be a comma list
-_NAME = re.compile(r"[A-Za-z0-9_.][A-Za-z0-9_.-]*")
-_NAMES = re.compile(r"[A-Za-z0-9_.][A-Za-z0-9_.-]*(?:,[A-Za-z0-9_.][A-Za-z0-9_.-]*)*")
+#: (it would read as an option) or '.' (`.inf`, `.nan`: numbers to every YAML, not names);
+#: partitions may be a comma list
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
+_NAMES = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*(?:,[A-Za-z0-9_][A-Za-z0-9_.-]*)*")
 #: one argument of the launcher: no blanks (two arguments are two items) and no quotes
 _ARG = re.compile(r"[A-Za-z0-9_.,:=+@%/-]+")
 #: No string of a profile is longer: a job script line is short, and sbatch's own limits are lower.

@@ -226,7 +226,7 @@ def test_a_drive_map_holds_one_time_per_omega_or_is_refused(a, b):
 
 # ---- Slurm profiles ---------------------------------------------------------------
 
-SLURM_NAME = re.compile(r"[A-Za-z0-9_.-]+")
+SLURM_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
 
 
 @given(
@@ -236,6 +236,8 @@ SLURM_NAME = re.compile(r"[A-Za-z0-9_.-]+")
 @example(field="partition", value="a\n#SBATCH --account=x")
 @example(field="account", value="")
 @example(field="account", value=None)
+@example(field="partition", value=float("inf"))  # found by Hypothesis: `.inf` was taken as the partition ".inf"
+@example(field="account", value=float("nan"))
 def test_a_slurm_name_is_refused_by_name_or_reaches_sbatch_unchanged(tmp_path_factory, field, value):
     profile = tmp_path_factory.mktemp("p") / "site.yaml"
     profile.write_text(yaml.safe_dump({field: value}))

@@ -161,7 +161,7 @@ def test_a_job_folder_with_an_invisible_or_line_breaking_character_is_refused(va
 
 
 @pytest.mark.parametrize("field", ["partition", "account"])
-@pytest.mark.parametrize("value", ["-x", "--wrap=id", "x" * 5000])
+@pytest.mark.parametrize("value", ["-x", "--wrap=id", "x" * 5000, ".inf", ".nan"])
 def test_a_name_that_reads_as_an_option_or_is_very_long_is_refused(tmp_path, field, value):
     profile = tmp_path / "site.yaml"
     profile.write_text(yaml.safe_dump({field: value}))
