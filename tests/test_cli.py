@@ -38,7 +38,7 @@ def test_scale_table_is_readable():
 def test_bad_input_is_a_message_and_exit_code_not_a_traceback():
     result = runner.invoke(app, ["scale", "--mass", "-2"])
     assert result.exit_code == 2
-    assert "mass must be a positive" in result.output
+    assert "--mass: Input should be greater than 0" in result.output  # the option named, the study's rule
     assert "Traceback" not in result.output
 
 
