@@ -628,11 +628,15 @@ def _methods(parsed: StudyFile, path: Path) -> list[Method]:
     section = parsed.methods
     if section.gsl is not None:
         m = section.gsl
-        factors = (
-            gsl.ScalingFactors(m.alpha, m.beta, m.gamma)
-            if m.alpha is not None
-            else gsl.ScalingFactors.earth_test(g, m.beta, m.gamma)
-        )
+        alpha = m.alpha
+        if alpha is None:  # an Earth test: its alpha follows from the target's gravity, a factor like any other
+            try:
+                alpha = gsl.check_factor(
+                    "methods.gsl: the test's alpha (9.81 m/s2 over target.gravity)", gsl.EARTH_GRAVITY / g
+                )
+            except gsl.ScalingError as err:
+                raise ConfigError(f"{path}: {err}") from None
+        factors = gsl.ScalingFactors(alpha, m.beta, m.gamma)
         methods.append(Method("gsl", factors, "gsl"))
     if section.reduced_weight is not None:
         methods.append(Method("reduced_weight", gsl.ScalingFactors(), "reduced_weight"))

@@ -72,7 +72,7 @@ def check_runs(path: Path, runs: Iterable[tuple[str, str, object]], fidelity, ma
         deck = (bed, spec.gravity, spec.sink_time, spec.output_interval, spec.launch_slip)
         if material is not None and deck not in decks:
             decks.add(deck)
-            where = f"{path}: " + ("" if role == "target" else f"methods.{role}: ")
+            where = f"{path}: " + ("" if role == "target" else f"methods.{role}: the test's run ")
             check_deck_numbers(where + label, WheelRunSpec(spec, material, fidelity))
 
 

@@ -162,6 +162,8 @@ def _load_study(data: dict, field: str | None = None):
 @example(field="conditions.cases.0.omega", value="\u0663")
 @example(field="wheel.mass", value="1e3")
 @example(field="conditions.cases.0.omega", value=409)
+@example(field="target.gravity", value=2.225073858507e-311)  # found by Hypothesis: the Earth test's alpha was inf
+@example(field="target.gravity", value=0.001953125)  # found by Hypothesis: the test's interval below a step
 def test_a_study_number_is_refused_by_name_or_planned_as_written(field, value):
     try:
         study, value = _load_study(_set(BASE_STUDY, field, value), field)
