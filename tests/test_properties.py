@@ -596,6 +596,7 @@ def test_a_job_script_string_is_refused_by_name_or_holds_no_hidden_or_breaking_c
 @example(char="\u2028", at=3)
 @example(char="\x0c", at=3)
 @example(char="\x85", at=3)
+@example(char="#", at=0)  # a line that starts with '#' is a comment (the format says so): one row less
 def test_a_measured_file_has_one_row_per_line_or_is_refused_by_line(tmp_path_factory, char, at):
     row = "0.5,0.2"
     path = tmp_path_factory.mktemp("m") / "m.csv"
@@ -605,5 +606,6 @@ def test_a_measured_file_has_one_row_per_line_or_is_refused_by_line(tmp_path_fac
     except ConfigError as err:
         assert "line 3" in str(err), str(err)
         return
-    assert len(measured.series) == 3, f"{char!r}: {len(measured.series)} rows from 3 lines"
+    comment = (row[:at] + char + row[at:]).strip().startswith("#")
+    assert len(measured.series) == (2 if comment else 3), f"{char!r}: {len(measured.series)} rows from 3 lines"
     assert not _bad_character(char, allowed="\t"), f"{char!r} taken in a row"
