@@ -148,9 +148,12 @@ def parse_measured(text: str, source: str = "<measured test>") -> MeasuredTest:
             )
         for name, (index, factor) in known.items():
             label = f"{source}: line {number}, column {index + 1} ({header[index]})"
-            value = _number(cells[index], label) * factor
+            written = _number(cells[index], label)
+            value = written * factor + 0.0  # -0.0 is 0.0
             if not math.isfinite(value):  # finite as written, but not in SI (1e306 kW)
                 raise ConfigError(f"{label}: {cells[index]!r} overflows once converted to SI")
+            if value == 0 and written != 0:  # nonzero as written, 0 in SI (-1e-321 mm)
+                raise ConfigError(f"{label}: {cells[index]!r} is not zero, but below the smallest float once in SI")
             values[name].append(value)
         t_cell, t = cells[known["t"][0]], values["t"][-1]
         t_label = f"{source}: line {number}, column {known['t'][0] + 1} ({header[known['t'][0]]})"

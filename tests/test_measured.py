@@ -185,3 +185,12 @@ def test_mangled_files_parse_or_are_refused_never_crash():
     assert outcomes["parsed"] > 10 and outcomes["refused"] > 10, outcomes
     with pytest.raises(ConfigError, match="line 2: not a line of comma-separated cells"):
         measured.parse_measured("t,s\n0," + "1" * 200_000 + "\n", "m.csv")
+
+
+def test_a_cell_nonzero_as_written_but_zero_in_si_is_refused():
+    """Found by Hypothesis (test_properties): -1E-321 mm is -0.0 m; a value must not vanish in conversion."""
+    from gslrun.errors import ConfigError
+    from gslrun.measured import parse_measured
+
+    with pytest.raises(ConfigError, match=r"line 3, column 2 \(h \[mm\]\).*below the smallest float once in SI"):
+        parse_measured("t [s],h [mm]\n0,1\n0.1,-1E-321\n0.2,1\n", "test.csv")

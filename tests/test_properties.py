@@ -453,6 +453,7 @@ def test_a_number_as_typed_is_read_as_the_grammar_says_or_refused_by_name(field,
 
 
 @given(cell=SPELLINGS)
+@example(cell="-1E-321")  # found by Hypothesis: nonzero in mm, -0.0 once in m
 @example(cell="1,5")
 @example(cell="-0.0")
 def test_a_measured_cell_is_read_as_the_grammar_says_or_refused_by_line(cell):
@@ -463,6 +464,8 @@ def test_a_measured_cell_is_read_as_the_grammar_says_or_refused_by_line(cell):
     except csv.Error:
         cells = []
     written = _as_written(cells[1].strip()) if len(cells) == 2 else None
+    if written is not None and written != 0 and written * 1e-3 == 0:  # nonzero as written, 0 in SI: refused
+        written = None
     try:
         test = parse_measured(text, "test.csv")
     except ConfigError as err:
