@@ -1,15 +1,19 @@
 # The paper's study (Omura & Ishigami, Table 3): 10 lunar conditions, each
-# predicted by an Earth-gravity test with alpha = 6, beta = gamma = 1.
+# predicted by an Earth-gravity test with alpha = 6, beta = gamma = 1, at a wheel
+# that sinks and slips, as the paper's does. The light 3 kg wheel's study, with
+# which the light-wheel results were made, is studies/omura2025-light-wheel.yaml.
 name: omura2025
 material: materials/fjs1.yaml
-wheel:            # the paper's wheel (Sec. 3.3); its mass is not given: assumed
+wheel:            # the paper's wheel (Sec. 3.3); its mass is not given: inferred
   diameter: 0.150
   width: 0.080
   n_grousers: 24
   grouser_height: 0.0085
   grouser_thickness: 0.002
-  mass: 3.0       # assumed: not in the paper's text; the one lead (10 kg, a press report on
-                  # Kobayashi et al.'s 2007 flights) may be the whole rig (docs/reference/material-file.md)
+  mass: 10.0      # inferred, not measured: the paper's text gives none. The one lead is a press
+                  # article on Kobayashi et al.'s 2007 parabolic-flight rig, whose 150 mm wheel the
+                  # paper reuses: "a wheel 15 cm in diameter, weighing 10 kg", taken as the wheel's
+                  # load. Why 10 kg and not heavier: docs/results/paper-regime.md#the-studys-wheel
 target:
   gravity: moon   # 9.81 / 6 m/s2, as in the paper
 conditions:
