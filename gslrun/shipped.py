@@ -87,14 +87,21 @@ USER_EXAMPLES = (
     Example(
         "omura2025",
         "omura2025.yaml",
-        "the paper's study: 10 lunar conditions (omega pi and 2 pi, slopes -10 to +10 deg) with their "
-        "GSL Earth tests, 3 seeds, standard preset: 60 runs",
+        "the paper's study at its 10 kg wheel (mass inferred), which sinks and slips: 10 lunar conditions "
+        "(omega pi and 2 pi, slopes -10 to +10 deg) with their GSL Earth tests, 3 seeds, standard preset: "
+        "60 runs",
+    ),
+    Example(
+        "omura2025-light-wheel",
+        "omura2025-light-wheel.yaml",
+        "the paper's study at an assumed 3 kg wheel, which rides on the grain tops: the light-wheel "
+        "results were made with it; 60 runs",
     ),
     Example(
         "omura2025-fixed-cohesion",
         "omura2025-fixed-cohesion.yaml",
-        "omura2025 with a cohesion that does not scale with gravity (a physical bond): its lunar runs; "
-        "the Earth tests are omura2025's, adopted when that study ran beside it",
+        "omura2025-light-wheel (3 kg wheel) with a cohesion that does not scale with gravity (a physical "
+        "bond): its lunar runs; the Earth tests are the light-wheel study's, adopted when it ran beside it",
     ),
     Example(
         "scaled-wheel",

@@ -155,7 +155,8 @@ def test_run_keys_carry_the_acting_k_c(tmp_path):
 def test_a_study_may_fix_the_cohesion_and_shares_its_earth_tests(tmp_path):
     from gslrun.study import load_study
 
-    paper = load_study(ROOT / "studies" / "omura2025.yaml", tmp_path / "a")
+    # the fixed-cohesion study is the light-wheel one's variant (both at the 3 kg wheel)
+    paper = load_study(ROOT / "studies" / "omura2025-light-wheel.yaml", tmp_path / "a")
     fixed = load_study(ROOT / "studies" / "omura2025-fixed-cohesion.yaml", tmp_path / "b")
     assert paper.material.cohesion_scales_with_gravity and not fixed.material.cohesion_scales_with_gravity
     for a, b in zip(paper.cases, fixed.cases):

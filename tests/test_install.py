@@ -176,7 +176,14 @@ def _python(venv: Path, cwd: Path, code: str) -> str:
 def test_init_offers_the_user_examples_and_a_copy_runs_from_its_folder(venv, tmp_path):
     listed = _run(venv, tmp_path, "init", "--list")
     assert listed.returncode == 0, listed.stderr
-    users = ["quick", "omura2025", "omura2025-fixed-cohesion", "scaled-wheel", "predict-example"]
+    users = [
+        "quick",
+        "omura2025",
+        "omura2025-light-wheel",
+        "omura2025-fixed-cohesion",
+        "scaled-wheel",
+        "predict-example",
+    ]
     assert all(n in listed.stdout for n in users)
     assert not any(n in listed.stdout for n in ("omura2025-seeds", "moonshot", "golden", "mass-12", "grain-5mm"))
     refused = _run(venv, tmp_path, "init", "b", "--from", "moonshot")

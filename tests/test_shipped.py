@@ -65,6 +65,7 @@ def test_init_from_another_example_and_name(elsewhere):
     assert result.exit_code == 0, result.output
     raw = yaml.safe_load((elsewhere / "paper" / "study.yaml").read_text())
     assert raw["name"] == "moon-2026" and raw["conditions"]["grid"]["theta_deg"] == [-10, -5, 0, 5, 10]
+    assert raw["wheel"]["mass"] == 10.0  # the paper's study is at the inferred 10 kg wheel (issue 35)
     dry = runner.invoke(app, ["sweep", "paper/study.yaml", "--dry-run"])
     assert dry.exit_code == 0 and "60 runs" in dry.output, dry.output  # 10 conditions x 2 runs x 3 seeds
 
@@ -73,7 +74,14 @@ def test_init_offers_the_user_examples_only(elsewhere):
     listed = runner.invoke(app, ["init", "--list"])
     assert listed.exit_code == 0, listed.output
     names = [e.name for e in shipped.USER_EXAMPLES]
-    assert names == ["quick", "omura2025", "omura2025-fixed-cohesion", "scaled-wheel", "predict-example"]
+    assert names == [
+        "quick",
+        "omura2025",
+        "omura2025-light-wheel",
+        "omura2025-fixed-cohesion",
+        "scaled-wheel",
+        "predict-example",
+    ]
     assert all(n in listed.output for n in names)
     internal = set(shipped.examples()) - set(names)
     assert {"omura2025-seeds", "golden", "mass-12", "grain-5mm", "mass-3kg-fixed"} <= internal

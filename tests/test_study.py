@@ -136,11 +136,21 @@ def test_shipped_studies_load():
 
     paper = load_study(STUDIES / "omura2025.yaml")
     assert len(paper.cases) == 30 and len(paper.runs()) == 60  # 10 conditions x 3 seeds
+    # the paper's study at the inferred 10 kg wheel; the light 3 kg one is kept as its own study,
+    # the same in every other line (issue 35)
+    light = load_study(STUDIES / "omura2025-light-wheel.yaml")
+    assert paper.raw["wheel"]["mass"] == 10.0 and light.raw["wheel"]["mass"] == 3.0
+    assert {k: v for k, v in paper.raw.items() if k not in ("name", "wheel")} == {
+        k: v for k, v in light.raw.items() if k not in ("name", "wheel")
+    }
+    assert {k: v for k, v in paper.raw["wheel"].items() if k != "mass"} == {
+        k: v for k, v in light.raw["wheel"].items() if k != "mass"
+    }
     quick = load_study(STUDIES / "quick.yaml")
     assert quick.fidelity.name == "quick" and len(quick.runs()) >= 2
     before = load_study(STUDIES / "benchmarks" / "omura2025-before.yaml")
     assert before.fidelity.freeze_beyond is None and not before.fidelity.stiffness_scales_with_gravity
-    assert sorted({c.condition for c in before.cases}, key=repr) == sorted({c.condition for c in paper.cases}, key=repr)
+    assert sorted({c.condition for c in before.cases}, key=repr) == sorted({c.condition for c in light.cases}, key=repr)
 
 
 def test_every_shipped_study_file_loads():

@@ -1,4 +1,4 @@
-# studies/omura2025.yaml with three bed seeds per condition: the GSL slip
+# studies/omura2025-light-wheel.yaml with three bed seeds per condition: the GSL slip
 # RMSE of the seeds' mean prediction against their mean target, per
 # condition (the dated notebook, `git show 713b5a0:docs/study-omura2025.md`, "Seeds in every condition").
 name: omura2025-3seeds

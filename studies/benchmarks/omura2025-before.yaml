@@ -1,4 +1,4 @@
-# For the before/after timing in the dated notebook, `git show 713b5a0:docs/study-omura2025.md`, "Cost: before and after the lean-scene changes": studies/omura2025.yaml
+# For the before/after timing in the dated notebook, `git show 713b5a0:docs/study-omura2025.md`, "Cost: before and after the lean-scene changes": studies/omura2025-light-wheel.yaml
 # with the standard preset as it was before the lean-scene changes.
 # The paper's study (Omura & Ishigami, Table 3): 10 lunar conditions, each
 # predicted by an Earth-gravity test with alpha = 6, beta = gamma = 1.

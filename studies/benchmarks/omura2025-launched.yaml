@@ -1,4 +1,4 @@
-# Issue #13 item 3: the paper study (studies/omura2025.yaml, the same in every
+# Issue #13 item 3: the light-wheel paper study (studies/omura2025-light-wheel.yaml, the same in every
 # other line) with the wheel launched at slip 0.05 (V = 0.95 omega r) instead of
 # from rest, so that the drive spends less of its 1.5 s accelerating. 0.05 lies
 # mid-way in the steady slips of the study (-0.2 .. 0.3); each GSL test starts at
@@ -23,7 +23,7 @@ durations:        # in the target's time; every test time follows the scaling la
   sink: 0.4       # s at most: the wheel sinks under its weight, not turning, until settled
   drive: 1.5      # s of driving
 fidelity: standard
-seeds: [1]         # one of omura2025.yaml's three (its from-rest runs on the same bed are the baseline)
+seeds: [1]         # one of omura2025-light-wheel.yaml's three (its from-rest runs on the same bed are the baseline)
 methods:
   gsl: {alpha: 6, beta: 1, gamma: 1}
 launch:

@@ -1,5 +1,5 @@
 # How long each paper condition needs to reach steady state (issue #13 item 3):
-# the paper study (studies/omura2025.yaml) with a 3 s drive, one seed.
+# the light-wheel paper study (studies/omura2025-light-wheel.yaml) with a 3 s drive, one seed.
 name: omura2025-long
 material: ../materials/fjs1.yaml
 wheel:            # the paper's wheel (Sec. 3.3); its mass is not given: assumed

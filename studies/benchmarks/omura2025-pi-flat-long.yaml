@@ -6,7 +6,7 @@
 name: omura2025-pi-flat-long
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
-        grouser_thickness: 0.002, mass: 3.0}   # mass assumed, as in studies/omura2025.yaml
+        grouser_thickness: 0.002, mass: 3.0}   # mass assumed, as in studies/omura2025-light-wheel.yaml
 target: {gravity: moon}
 conditions:
   cases:

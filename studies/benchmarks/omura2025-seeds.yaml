@@ -1,4 +1,4 @@
-# One condition of studies/omura2025.yaml (omega = 2 pi, flat) with three
+# One condition of studies/omura2025-light-wheel.yaml (omega = 2 pi, flat) with three
 # seeds: how far averaging over seeds lowers the GSL error (the dated notebook, `git show 713b5a0:docs/study-omura2025.md`).
 name: omura2025-seeds
 material: ../materials/fjs1.yaml

@@ -16,7 +16,7 @@ wheel:            # the paper's wheel (Sec. 3.3); its mass is not given: assumed
   n_grousers: 24
   grouser_height: 0.0085
   grouser_thickness: 0.002
-  mass: 3.0       # assumed, as in omura2025.yaml
+  mass: 3.0       # assumed, as in omura2025-light-wheel.yaml
 target:
   gravity: moon
 conditions:
@@ -24,7 +24,7 @@ conditions:
     - {omega: pi, theta_deg: 0}
     - {omega: pi, theta_deg: 10}
     - {omega: 2 pi, theta_deg: 0}
-durations:        # as omura2025.yaml, in the target's time
+durations:        # as omura2025-light-wheel.yaml, in the target's time
   sink: 0.4
   drive: 1.5
 fidelity: standard

@@ -1,6 +1,6 @@
 # The off arm of the common-random-numbers measurement for a GSL pair (issue 13
 # item 5): each run pours its own bed, as every run does. Three conditions of
-# studies/omura2025.yaml, six seeds each. The on arm started each Earth test's
+# studies/omura2025-light-wheel.yaml, six seeds each. The on arm started each Earth test's
 # bed from its target's settled packing; it did not narrow the seed-to-seed
 # spread of the steady GSL differences, so that option (beds.shared_packing) was
 # removed after commit 9ead953: docs/results/shared-packing.md, "Common random numbers".

@@ -1,7 +1,7 @@
 # Issue 16 item 2: how much GSL error a cohesion that does not scale adds,
 # against cohesion over ground pressure c / p (p = M g / (B D); the wheel's
 # mass sets it). The paper's wheel with mass 1.5 kg (the paper gives none;
-# studies/omura2025.yaml assumes 3 kg) in three paper conditions, with the
+# studies/omura2025-light-wheel.yaml assumes 3 kg) in three paper conditions, with the
 # soil's cohesion fixed (scales_with_gravity: false): the lunar soil has the
 # c measured at 9.81 m/s2, as a real soil would.
 # E ~ g (stiffness_scales_with_gravity): with it, and a cohesion that

@@ -1,6 +1,6 @@
 # Issue 16 item 2: how much GSL error a cohesion that does not scale adds,
 # against cohesion over ground pressure. The paper's wheel with mass 1.5 kg
-# (the 3 kg of studies/omura2025.yaml is assumed too; the mass sets the
+# (the 3 kg of studies/omura2025-light-wheel.yaml is assumed too; the mass sets the
 # ground pressure M g / (B D), so c / p) in three paper conditions, cohesion
 # similar (scales_with_gravity: true). The similar and the fixed study of one
 # mass share their Earth tests (the soil at 9.81 m/s2 is one soil).

@@ -1,7 +1,7 @@
 # Issue 16 item 2: how much GSL error a cohesion that does not scale adds,
 # against cohesion over ground pressure c / p (p = M g / (B D); the wheel's
 # mass sets it). The paper's wheel with mass 3 kg (the paper gives none;
-# studies/omura2025.yaml assumes 3 kg) in three paper conditions, with the
+# studies/omura2025-light-wheel.yaml assumes 3 kg) in three paper conditions, with the
 # soil's cohesion fixed (scales_with_gravity: false): the lunar soil has the
 # c measured at 9.81 m/s2, as a real soil would.
 # E ~ g (stiffness_scales_with_gravity): with it, and a cohesion that
@@ -24,7 +24,7 @@
 name: mass-3kg-fixed-eg
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
-        grouser_thickness: 0.002, mass: 3.0}   # assumed, as in studies/omura2025.yaml
+        grouser_thickness: 0.002, mass: 3.0}   # assumed, as in studies/omura2025-light-wheel.yaml
 target: {gravity: moon}
 conditions:
   cases:

@@ -1,13 +1,13 @@
 # Issue 16 item 2: how much GSL error a cohesion that does not scale adds,
 # against cohesion over ground pressure. The paper's wheel with mass 3 kg
-# (the 3 kg of studies/omura2025.yaml is assumed too; the mass sets the
+# (the 3 kg of studies/omura2025-light-wheel.yaml is assumed too; the mass sets the
 # ground pressure M g / (B D), so c / p) in three paper conditions, cohesion
 # fixed (scales_with_gravity: false). The similar and the fixed study of one
 # mass share their Earth tests (the soil at 9.81 m/s2 is one soil).
 name: mass-3kg-fixed
 material: ../materials/fjs1.yaml
 wheel: {diameter: 0.150, width: 0.080, n_grousers: 24, grouser_height: 0.0085,
-        grouser_thickness: 0.002, mass: 3.0}   # assumed, as in studies/omura2025.yaml
+        grouser_thickness: 0.002, mass: 3.0}   # assumed, as in studies/omura2025-light-wheel.yaml
 target: {gravity: moon}
 conditions:
   cases:
