@@ -1,11 +1,11 @@
 """Two studies' target runs, seed by seed: what changing the target soil alone does (a script, not a test).
 
-    .venv/bin/python scripts/paired_targets.py runs/omura2025-fixed-cohesion runs/omura2025
+    .venv/bin/python scripts/paired_targets.py runs/omura2025-fixed-cohesion runs/omura2025-light-wheel
 
 For each condition, the steady means (gslrun.metrics.steady_mean) of slip,
 sinkage and power of the target runs of A minus those of B, paired by seed:
 the mean over the seeds and 2 SE of the paired differences. Two studies
-that share their tests (omura2025 and omura2025-fixed-cohesion do) differ
+that share their tests (omura2025-light-wheel and omura2025-fixed-cohesion do) differ
 in their GSL error by exactly minus this, and a pair of target runs of one
 seed starts from the same bed, so pairing removes the packing's share of
 the noise. Quoted in docs/results/physical-cohesion.md.
