@@ -159,10 +159,13 @@ def test_a_file_of_many_small_values_is_refused_while_it_is_read(tmp_path):
 
 
 def test_the_limits_leave_every_shipped_input_far_inside():
+    import subprocess
     from pathlib import Path
 
     root = Path(__file__).resolve().parent.parent
-    files = [p for p in root.rglob("*.yaml") if ".git" not in p.parts and "runs" not in p.parts]
+    # the repository's own YAML (a checkout also holds .venv/ and runs/, whose files are not ours)
+    listed = subprocess.run(["git", "ls-files", "*.yaml"], cwd=root, capture_output=True, text=True, check=True)
+    files = [root / name for name in listed.stdout.split()]
     assert files and max(p.stat().st_size for p in files) * 10 < yamlio.MAX_BYTES
     for path in files:
         load_yaml(path)  # none reaches a limit

@@ -79,7 +79,9 @@ def test_the_wheel_carries_every_module_template_study_and_material(wheel):
         "gslrun/studies/quick.yaml",
         "gslrun/studies/examples/predict-example-earth.csv",
     } <= expected
-    expected |= {f"gslrun/docs/{p.relative_to(ROOT / 'docs')}" for p in (ROOT / "docs").rglob("*.md")}
+    # every tracked page (a checkout may also hold ignored, generated reports under docs/)
+    tracked = subprocess.run(["git", "ls-files", "docs/*.md"], cwd=ROOT, capture_output=True, text=True, check=True)
+    expected |= {f"gslrun/{name}" for name in tracked.stdout.split()}
     assert {
         "gslrun/studies/slurm/site.yaml",
         "gslrun/docs/how-to/run-on-slurm.md",
