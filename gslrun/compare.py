@@ -209,11 +209,9 @@ def unsettled_lines(unsettled: list[str]) -> list[str]:
         return []
     return [
         "",
-        f"{len(unsettled)} run(s) began driving before the wheel settled: the sink-in reached its cap "
-        "(`sink.settled: false` in meta.json; `target_settled`, `predicted_settled` in errors.csv), so "
-        "their drive starts from a wheel still sinking and a test and its target may start from different "
-        "states: " + ", ".join(f"`{label}`" for label in unsettled) + ". A longer sink-in "
-        "(`durations.sink`) lets them settle.",
+        f"{len(unsettled)} run(s) began driving before the wheel settled. {verdict.UNSETTLED_WHY} The runs: "
+        + ", ".join(f"`{label}`" for label in unsettled)
+        + ".",
     ]
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import html
 import math
+import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -235,6 +236,11 @@ def _bias_section(bias_table: pd.DataFrame | None) -> str:
     )
 
 
+def _code_spans(markdown: str) -> str:
+    """Plain text with Markdown `code` spans, as HTML."""
+    return re.sub(r"`([^`]*)`", r"<code>\1</code>", html.escape(markdown))
+
+
 def _unsettled_section(labels: Sequence[str]) -> str:
     """The runs whose sink-in reached its cap: their drive began from a wheel still moving."""
     if not labels:
@@ -242,9 +248,7 @@ def _unsettled_section(labels: Sequence[str]) -> str:
     items = "".join(f"<li>{html.escape(label)}</li>" for label in labels)
     return (
         f'<h2 id="unsettled">Runs that began driving before the wheel settled ({len(labels)})</h2>'
-        "<p>The sink-in reached its cap (<code>sink.settled: false</code> in meta.json), so a test and its "
-        "target may start driving from different states. A longer sink-in (<code>durations.sink</code>) "
-        f"lets them settle.</p><ul>{items}</ul>"
+        f"<p>{_code_spans(verdict.UNSETTLED_WHY)}</p><ul>{items}</ul>"
     )
 
 

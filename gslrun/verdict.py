@@ -25,6 +25,12 @@ __all__ = ["METRICS", "SCORE_COLUMNS", "method_name", "reference_method", "score
 METRICS = ("s", "h", "P")
 QUANTITY = {"s": "slip", "h": "sinkage", "P": "power"}
 #: How each metric's differences are printed: scale and unit (sinkage in mm, as the figures).
+# why a run that began driving before its wheel settled matters (errors.md and index.html; Markdown code spans)
+UNSETTLED_WHY = (
+    "The sink-in reached its cap (`sink.settled: false` in meta.json; `target_settled`, `predicted_settled` "
+    "in errors.csv), so their drive starts from a wheel still sinking and a test and its target may start "
+    "from different states. A longer sink-in (`durations.sink`) lets them settle."
+)
 DISPLAY = {"s": (1.0, ""), "h": (1e3, " mm"), "P": (1.0, " W")}
 
 HALF = f"steady_diff_{PRECISION_SE:g}se"
