@@ -161,14 +161,10 @@ def test_every_template_refuses_a_context_string_that_is_not_a_plain_word(contex
         decks.render_text("wheel_drive.j2", context)
 
 
-@pytest.mark.solver
-def test_a_real_sweep_from_a_folder_with_a_space_and_non_ascii_runs(write_study, tmp_path, monkeypatch):
-    """The issue's space-in-path failure (`Illegal read_restart command`), on the real binary:
-    the output folder, the bed cache and the study all under such a path."""
-    hostile = tmp_path / "my runs caf\u00e9 \u6e2c\u8a66 & $HOME #1"
-    hostile.mkdir()
-    monkeypatch.setenv("GSLRUN_BED_CACHE", str(hostile / "beds"))
-    shutil.copytree(tmp_path / "materials", hostile / "materials", dirs_exist_ok=True)
+def _tiny_study_under(folder: Path, write_study, tmp_path: Path, monkeypatch) -> Path:
+    """A one-condition tiny study (2 runs) with its material and bed cache, all under ``folder``."""
+    monkeypatch.setenv("GSLRUN_BED_CACHE", str(folder / "beds"))
+    shutil.copytree(tmp_path / "materials", folder / "materials", dirs_exist_ok=True)
     study = write_study(
         {
             "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
@@ -176,7 +172,16 @@ def test_a_real_sweep_from_a_folder_with_a_space_and_non_ascii_runs(write_study,
             "methods": {"reduced_weight": {}},
         }
     )
-    study = Path(shutil.copy(study, hostile / "study.yaml"))
+    return Path(shutil.copy(study, folder / "study.yaml"))
+
+
+@pytest.mark.solver
+def test_a_real_sweep_from_a_folder_with_a_space_and_non_ascii_runs(write_study, tmp_path, monkeypatch):
+    """The issue's space-in-path failure (`Illegal read_restart command`), on the real binary:
+    the output folder, the bed cache and the study all under such a path."""
+    hostile = tmp_path / "my runs caf\u00e9 \u6e2c\u8a66 & $HOME #1"
+    hostile.mkdir()
+    study = _tiny_study_under(hostile, write_study, tmp_path, monkeypatch)
     out = hostile / "out"
     result = CliRunner().invoke(app, ["sweep", str(study), "--output", str(out), "--jobs", "2"])
     assert result.exit_code == 0, result.output
@@ -197,16 +202,7 @@ def test_a_real_sweep_into_a_symlinked_output_under_a_hostile_path_runs(write_st
     elsewhere = tmp_path / "target ; $(id) \u6e2c"
     hostile.mkdir()
     elsewhere.mkdir()
-    monkeypatch.setenv("GSLRUN_BED_CACHE", str(hostile / "beds"))
-    shutil.copytree(tmp_path / "materials", hostile / "materials", dirs_exist_ok=True)
-    study = write_study(
-        {
-            "conditions": {"cases": [{"omega": "pi", "theta_deg": 0}]},
-            "durations": {"sink": 0.1, "drive": 0.1},
-            "methods": {"reduced_weight": {}},
-        }
-    )
-    study = Path(shutil.copy(study, hostile / "study.yaml"))
+    study = _tiny_study_under(hostile, write_study, tmp_path, monkeypatch)
     out = hostile / "out"
     out.symlink_to(elsewhere, target_is_directory=True)
     result = CliRunner().invoke(app, ["sweep", str(study), "--output", str(out), "--jobs", "2"])
