@@ -15,7 +15,7 @@ target: {gravity: moon}
 conditions:
   cases:
     - {omega: 2 pi, theta_deg: 10}
-durations: {sink: 0.4, drive: {pi: 1.5, 2 pi: 3.0}}
+durations: {sink: 0.4, drive: {2 pi: 3.0}}
 fidelity: {preset: standard, youngs_modulus: 2.4e8}
 seeds: [1, 2, 3]
 methods:
