@@ -38,8 +38,8 @@ PAPER_BOX = PaperBox()
 #: The paper's wheel (Sec. 3.3: D = 150 mm, B = 80 mm): gslrun's default wheel.
 _WHEEL = WheelGeometry()
 
-#: The paper's scene for clusters: its grain and its box, the whole bed
-#: integrated. The box is written in the preset's wheel units (bed width / B,
+#: The paper's scene for clusters: its grain and its box, the far field parked
+#: as the studies' presets park it. The box is written in the preset's wheel units (bed width / B,
 #: depth / D, a minimum length in D), so the paper's wheel gets exactly
 #: 2.4 x 0.2 x 0.3 m; a GSL test with gamma != 1 gets the box scaled with its
 #: wheel. Values not from the paper are marked assumed.
@@ -59,11 +59,21 @@ PAPER = Fidelity(
     # (free fall time goes as the square root of the fill height); the deck
     # settles until the bed is quiet, for up to 3 times this
     settle_time=0.8,
-    freeze_beyond=None,
+    # assumed: the `standard` preset's window (soil beyond 0.5 D of the rim frozen and
+    # parked; docs/results/presets.md, "Repeated runs": within the noise of the whole bed
+    # integrated at the 10 mm grain); not shown at the paper's grain, whose runs are too
+    # big for this machine (docs/results/speed-and-cost.md, "The paper-size scene")
+    freeze_beyond=0.5,
 )
 
 
-def segment(length: float, depth: float, width: float | None = None, settle_time: float | None = None) -> Fidelity:
+def segment(
+    length: float,
+    depth: float,
+    width: float | None = None,
+    settle_time: float | None = None,
+    freeze_beyond: float | None = None,
+) -> Fidelity:
     """A piece of the paper scene: its grain, stiffness and time step on a shorter, shallower bed.
 
     For smoke tests and throughput measurements, never for results. The bed
@@ -72,6 +82,9 @@ def segment(length: float, depth: float, width: float | None = None, settle_time
     ``depth`` deep and ``width`` wide (default: the paper's 0.2 m; at least
     the wheel plus four grains, as every preset). The settling time scales
     as the square root of the depth, as the preset's does, unless given.
+    The whole segment is integrated unless ``freeze_beyond`` is given (the
+    preset's is ``PAPER.freeze_beyond``): a short bed is mostly window, and
+    the 2-rank tests cut it along x, as a bed without a window is cut.
     """
     wheel = _WHEEL
     changes = {
@@ -81,5 +94,6 @@ def segment(length: float, depth: float, width: float | None = None, settle_time
         "bed_depth_factor": depth / wheel.diameter,
         "bed_width_factor": (PAPER_BOX.width if width is None else width) / wheel.width,
         "settle_time": settle_time if settle_time is not None else PAPER.settle_time * (depth / PAPER_BOX.depth) ** 0.5,
+        "freeze_beyond": freeze_beyond,
     }
     return PAPER.with_named_changes(changes, where="paper segment").with_changes(name="paper-segment")

@@ -248,8 +248,9 @@ def test_the_dry_run_shows_the_time_limits_from_the_estimate(write_study, tmp_pa
     assert "time limits (no --time given): 3 x each job's estimated wall time at 64 rank(s)" in text
     common = text.split("sbatch options of every job:")[1].split("time limits")[0]
     assert "--time" not in common
-    # the lunar target run of the paper scene: 46.8 core-hours at 64 ranks -> 0.73 h -> 3 x, up to 15 min
-    assert text.count("--time=02:15:00") == 2, text
+    # the lunar target run of the paper scene, its far field parked: 26.4 core-hours at 64 ranks
+    # -> 0.41 h -> 3 x, up to 15 min
+    assert text.count("--time=01:15:00") == 2, text
 
 
 def _paper_study(write_study, tmp_path, monkeypatch):
@@ -260,7 +261,7 @@ def _paper_study(write_study, tmp_path, monkeypatch):
 def test_limits_below_the_estimate_are_named_in_the_dry_run_and_refused_at_submission(
     write_study, tmp_path, monkeypatch
 ):
-    """Issue 38 item 3: docs/cluster.md's profile (4 ranks, 04:00:00) on the paper preset: jobs of 5-37 h."""
+    """Issue 38 item 3: the Slurm how-to's profile (4 ranks, 04:00:00) on the paper preset: beds of 15-37 h, runs over 1G."""
     study = _paper_study(write_study, tmp_path, monkeypatch)
     profile = tmp_path / "site.yaml"
     profile.write_text(yaml.safe_dump({"partition": "compute", "ranks": 4, "time": "04:00:00", "mem": "1G"}))
@@ -272,11 +273,16 @@ def test_limits_below_the_estimate_are_named_in_the_dry_run_and_refused_at_submi
     assert (
         "t.bed.g=1.635_s1_" in text and "time limit 04:00:00 (4 h) is below its estimated wall time of 36.8 h" in text
     )
-    assert "t.run.target_w=1pi_th=+0_s1: time limit 04:00:00 (4 h) is below its estimated wall time of 11.7 h" in text
-    assert "--mem=1G (1,024 MB per node) is below its 4 rank(s) per node x 1,053 MB per rank = 4,213 MB" in text
+    # a run, its far field parked, fits the time (26.4 core-hours at 64 ranks, 1.8 h at 4) but
+    # not the memory: it reads the whole bed before it parks the far field
+    assert "t.run.target_w=1pi_th=+0_s1: time limit" not in text
+    assert (
+        "t.run.target_w=1pi_th=+0_s1: --mem=1G (1,024 MB per node) is below its 4 rank(s) per node x 1,053 MB per rank = 4,213 MB"
+        in text
+    )
     # submitting: refused before anything reaches sbatch
     result = runner.invoke(app, ["sweep", str(study), *where])
-    assert result.exit_code == 2 and "nothing submitted: 12 job limit(s) below the estimate" in " ".join(
+    assert result.exit_code == 2 and "nothing submitted: 8 job limit(s) below the estimate" in " ".join(
         result.output.split()
     )
     assert "--accept-limits" in result.output

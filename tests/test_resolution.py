@@ -107,7 +107,9 @@ def test_dry_run_estimate_counts_grains_and_steps_of_the_runs(write_study, tmp_p
     from gslrun.study import load_study
     from gslrun.sweep import plan
 
-    study = load_study(write_study({"fidelity": "paper"}), output_dir=tmp_path / "o")
+    # the paper scene with its whole bed integrated: every grain of the bed counts
+    whole = {"preset": "paper", "freeze_beyond": None}
+    study = load_study(write_study({"fidelity": whole}), output_dir=tmp_path / "o")
     states = plan(study)
     costs = estimate.estimate_runs(study, [(s.label, s.spec) for s in states], ranks=2)
     fid, mat = study.fidelity, study.material
@@ -117,6 +119,14 @@ def test_dry_run_estimate_counts_grains_and_steps_of_the_runs(write_study, tmp_p
         assert cost.grains == estimate.grains_in(fid, BedDims(2.4, 0.2, 0.3)) > 2_500_000
         assert cost.wall_hours == pytest.approx(cost.core_hours / 2)
     assert len({c.bed.key for c in costs}) == 2  # one bed per gravity
+    # the preset parks its far field: the same beds, a tenth to a quarter of their grains in the scene
+    parked = load_study(write_study({"fidelity": "paper"}, name="parked.yaml"), output_dir=tmp_path / "p")
+    parked_states = plan(parked)
+    parked_costs = estimate.estimate_runs(parked, [(s.label, s.spec) for s in parked_states], ranks=2)
+    assert [c.bed.key for c in parked_costs] == [c.bed.key for c in costs]
+    for cost, full in zip(parked_costs, costs):
+        assert cost.steps == full.steps and 0.1 * full.grains < cost.grains < 0.25 * full.grains
+        assert cost.core_hours < 0.25 * full.core_hours
 
 
 def test_dry_run_on_slurm_estimates_at_the_profiles_ranks(write_study, tmp_path, monkeypatch):
@@ -146,12 +156,14 @@ def test_dry_run_on_slurm_estimates_at_the_profiles_ranks(write_study, tmp_path,
 def test_a_windowed_run_on_more_x_slabs_than_it_spans_costs_its_waiting_ranks(write_study, tmp_path):
     """The standard scene parks its far field: on 2 or 4 ranks its box is cut across the
     width only (every rank busy); on 64 most x slabs hold no grain at a time, and their
-    ranks' core-hours count. The paper scene integrates its whole bed: every rank busy."""
+    ranks' core-hours count. The paper scene's window spans up to 14 slabs across its
+    0.2 m width; with its whole bed integrated every rank is busy."""
     from gslrun.study import load_study
     from gslrun.sweep import plan
 
     def first(fidelity, ranks):
-        study = load_study(write_study({"fidelity": fidelity}), output_dir=tmp_path / fidelity)
+        name = fidelity if isinstance(fidelity, str) else "whole"
+        study = load_study(write_study({"fidelity": fidelity}, name=f"{name}.yaml"), output_dir=tmp_path / name)
         state = plan(study)[0]
         cost = estimate.estimate_runs(study, [(state.label, state.spec)], ranks=ranks)[0]
         return cost, estimate.busy_share(study.fidelity, state.spec, cost.bed, ranks)
@@ -163,4 +175,5 @@ def test_a_windowed_run_on_more_x_slabs_than_it_spans_costs_its_waiting_ranks(wr
     assert 0.2 < share < 0.9
     # the same work, divided by the efficiency at 2 or more ranks and by the busy share
     assert many.core_hours == pytest.approx(one.core_hours / estimate.MEASURED.efficiency_2 / share)
-    assert first("paper", 64)[1] == 1.0
+    assert first("paper", 8)[1] == 1.0 and first("paper", 64)[1] < 0.5
+    assert first({"preset": "paper", "freeze_beyond": None}, 64)[1] == 1.0
