@@ -254,7 +254,9 @@ def settle_context(spec: BedSpec) -> dict:
     chunk_steps = 100 * max(1, int(round(0.05 / dt / 100)))
     thermo_every = chunk_steps  # thermo and the time-step check once per chunk
     max_chunks = max(4, int(math.ceil(3.0 * settle_time / (chunk_steps * dt))))
-    min_chunks = max(2, int(math.ceil(settle_time / (chunk_steps * dt))))
+    # at least settle_time, unless the preset ends the settle on its threshold alone
+    # (then the pour's chunk and one more: the falling grains' KE is far above it)
+    min_chunks = 2 if fid.settle_until_quiet else max(2, int(math.ceil(settle_time / (chunk_steps * dt))))
     mass = mat.grain_density * 4.0 / 3.0 * math.pi * r**3
     return {
         "contact": decks.scene_contact(mat, fid, spec.gravity),

@@ -66,6 +66,13 @@ class Fidelity:
     skin_factor: float = 0.4  # neighbour skin / mean radius
     settle_time: float = 0.4  # settling time at 9.81 m/s2 [s]; scaled by sqrt(9.81/g)
     settle_ke_per_grain: float = 1e-5  # settled when KE per grain < this * m g r
+    # True: the settle ends at the first chunk after the pour (the second chunk at the
+    # earliest) whose KE per grain is below the threshold; settle_time then only sets
+    # the cap (3 settle_time). False: the bed settles for at least settle_time. Beds
+    # meet the threshold about 20 % of their steps before settle_time
+    # (docs/results/speed-and-cost.md, "Where a bed's steps go"); whether a bed ended
+    # there gives the same steady answers is not yet shown, so it is off.
+    settle_until_quiet: bool = False
     # insert/pack volume fraction (0.45 is not reached: LIGGGHTS inserts large grains first and drops the small ones)
     fill_fraction: float = 0.30
     # Softened grains are not scaled by the GSL: E/(rho g d) differs by alpha
@@ -183,11 +190,17 @@ class Fidelity:
         return BedDims(length=round(length, 9), width=round(width, 9), depth=round(depth, 9))
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """The preset's values, as every key holds them; a field added after runs were keyed
+        is left out at its default (:data:`KEYED_ONLY_WHEN_SET`), so those runs keep their keys."""
+        values = asdict(self)
+        for name, default in KEYED_ONLY_WHEN_SET.items():
+            if values[name] == default:
+                del values[name]
+        return values
 
     def settling_dict(self) -> dict:
         """The fields a bed's settling can depend on (drive-only knobs left out, so they reuse beds)."""
-        return {k: v for k, v in asdict(self).items() if k not in DRIVE_ONLY_FIELDS}
+        return {k: v for k, v in self.to_dict().items() if k not in DRIVE_ONLY_FIELDS}
 
     def with_changes(self, **changes) -> Fidelity:
         return replace(self, **changes)
@@ -255,7 +268,7 @@ def field_problems(values: dict) -> list[tuple[str, str]]:
             problems.append((name, f"must be a finite number, got {value!r}"))
         elif not within(value, interval):
             problems.append((name, f"must lie in {interval}, got {value!r}"))
-    for flag in ("stiffness_scales_with_gravity", "park_far_field"):
+    for flag in ("stiffness_scales_with_gravity", "park_far_field", "settle_until_quiet"):
         try:
             numbers.flag_value(values.get(flag))
         except numbers.NumberError as err:
@@ -286,6 +299,10 @@ def _field_value(name: str, value, annotation: str):
         kind = "a number or null" if "None" in annotation else "a number"
         raise ConfigError(f"{name}: expected {kind}: {err}") from None
 
+
+#: Fields added after runs and beds were keyed, with their defaults: a key holds one only
+#: when it is set to another value (Fidelity.to_dict), so the runs keyed before keep their keys.
+KEYED_ONLY_WHEN_SET: dict[str, object] = {"settle_until_quiet": False}
 
 # Read by the wheel deck only; changing them must not settle a new bed.
 DRIVE_ONLY_FIELDS = frozenset(
