@@ -70,8 +70,8 @@ class Fidelity:
     # earliest) whose KE per grain is below the threshold; settle_time then only sets
     # the cap (3 settle_time). False: the bed settles for at least settle_time. Beds
     # meet the threshold about 20 % of their steps before settle_time
-    # (docs/results/speed-and-cost.md, "Where a bed's steps go"); whether a bed ended
-    # there gives the same steady answers is not yet shown, so it is off.
+    # (docs/results/speed-and-cost.md, "Where a bed's steps go"); on a 7-seed check its
+    # steady means stayed within their noise, but all moved one way at +10 deg: off.
     settle_until_quiet: bool = False
     # insert/pack volume fraction (0.45 is not reached: LIGGGHTS inserts large grains first and drops the small ones)
     fill_fraction: float = 0.30
