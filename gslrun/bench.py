@@ -43,7 +43,7 @@ from .benchplan import (  # noqa: F401 (re-exported)
     with_candidates,
 )
 from .engine import LaunchProfile
-from .errors import SolverBlowUp
+from .errors import ConfigError, SolverBlowUp
 from .fidelity import Fidelity
 from .geometry import WheelGeometry
 from .materials import Material
@@ -264,6 +264,26 @@ def write_table(rows: list[dict], path_stem: Path, title: str, notes: list[str])
 # ---- the benchmark as a whole ----------------------------------------------------
 
 SECTIONS = ("knobs", "presets", "gsl", "stability", "spread", "frozen")
+
+
+def sections_named(names: Iterable[str] | None) -> tuple[str, ...]:
+    """The sections --section names (all when none), each one known."""
+    sections = tuple(names) if names else SECTIONS
+    unknown = sorted(set(sections) - set(SECTIONS))
+    if unknown:
+        raise ConfigError(f"--section: unknown {', '.join(unknown)}; choose from {', '.join(SECTIONS)}")
+    return sections
+
+
+def plan_from_options(quick: bool, plan_file: Path | None, candidates: Iterable[str] | None) -> BenchPlan:
+    """The plan --quick or --plan names (default: the shipped full plan), with the --try candidates added."""
+    if quick and plan_file is not None:
+        raise ConfigError("--quick and --plan: give one of them")
+    plan = load_plan(plan_file) if plan_file is not None else (quick_plan() if quick else full_plan())
+    if candidates:
+        base = get_fidelity(plan.base)
+        plan = with_candidates(plan, [parse_candidate(c, base) for c in candidates])
+    return plan
 
 
 def run_bench(

@@ -197,6 +197,11 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     )
 
 
+def rmse_summary(table: pd.DataFrame) -> pd.DataFrame:
+    """Mean and largest RMSE (raw, pitch-averaged) over conditions, per method and metric."""
+    return table.groupby(["method", "metric"])[["rmse_raw", "rmse_pitch_avg"]].agg(["mean", "max"])
+
+
 def unsettled_runs(study: Study, done: dict, sinks: dict[RunSpec, dict]) -> list[str]:
     """The compared runs whose sink-in reached its cap before the wheel settled (``sink.settled`` false)."""
     labels = {spec: label for label, spec in study.runs()}

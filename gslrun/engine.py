@@ -418,3 +418,8 @@ class PeakRssSampler(SolverSampler):
 
     def _merge(self, old: float, new: float) -> float:
         return max(old, new)
+
+
+def check_installed(ranks: int = 1) -> None:
+    """Refuse, naming what is missing, when the solver (or MPI for ``ranks`` > 1, or stdbuf) is not installed."""
+    LaunchProfile(ranks=ranks).command(Path("deck.in"))

@@ -40,6 +40,8 @@ def real(
 #: The most runs, ranks or evaluations any integer option may ask for: a typo such as a
 #: budget of 10**23 is refused, not started.
 MAX_COUNT = 1_000_000
+#: Most runs (or MPI ranks) at once a command accepts.
+MAX_JOBS = 256
 
 
 def integer(default: Any, *param_decls: str, ge: int | None = None, le: int = MAX_COUNT, **options: Any) -> Any:

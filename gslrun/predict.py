@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -399,6 +400,92 @@ def predict_file(
     except OSError as err:
         raise ConfigError(f"--out {folder}: cannot write the report: {err.strerror or err}") from None
     return PredictionReport(folder, setup, prediction, table, figures, test)
+
+
+def predict_from_options(
+    measured_file: Path,
+    folder: Path | None,
+    *,
+    study_file: Path | None = None,
+    target: str | None = None,
+    gravity: str | None = None,
+    alpha: float | None = None,
+    beta: float | None = None,
+    gamma: float | None = None,
+    mass: float | None = None,
+    diameter: float | None = None,
+    width: float | None = None,
+    grousers: int | None = None,
+    omega: str | None = None,
+    theta: float | None = None,
+    against: Path | None = None,
+    plots: bool = True,
+    on_study: Callable | None = None,
+) -> PredictionReport:
+    """``gslrun predict``: every option checked by the study file's rules (each named) before the file is
+    read, the condition taken from MEASURED's header where not given, then :func:`predict_file`.
+
+    ``folder`` None: runs/predict/<MEASURED's name>. ``on_study`` sees the study of ``study_file`` once loaded.
+    """
+    from .study import check_condition_options, gravity_option, load_study_or_folder, omega_option
+    from .study_checks import check_output_dir
+
+    test_options = {
+        "--target": target,
+        "--gravity": gravity,
+        "--alpha": alpha,
+        "--beta": beta,
+        "--gamma": gamma,
+        "--mass": mass,
+        "--diameter": diameter,
+        "--width": width,
+        "--grousers": grousers,
+    }
+    folder = folder or Path("runs/predict") / Path(measured_file).stem
+    check_output_dir(folder, "--out")
+    check_condition_options(  # the study file's rules, each option named, before the file is read
+        target=None if target is None else gravity_option(target, "--target"),
+        gravity=None if gravity is None else gravity_option(gravity, "--gravity"),
+        omega=None if omega is None else omega_option(omega),
+        theta=theta,
+        mass=mass,
+        diameter=diameter,
+        width=width,
+        grousers=grousers,
+        alpha=alpha,
+        beta=beta,
+        gamma=gamma,
+    )
+    # the condition an exported file states: taken where not given, and checked against what is
+    stated = stated_condition(measured.read_measured(measured_file))
+    if study_file is not None:
+        given = [name for name, value in test_options.items() if value is not None]
+        if given:
+            raise ConfigError(f"{', '.join(given)}: --study {study_file} sets them; give one or the other")
+        study = load_study_or_folder(study_file)
+        if on_study is not None:
+            on_study(study)
+        several = len({case.condition for case in study.cases}) > 1
+        options, origin = fill_from_header(
+            stated if several else None, {"omega": omega, "theta_deg": theta}, str(study_file)
+        )
+        setup = setup_from_study(study, omega=options["omega"], theta_deg=options["theta_deg"])
+    else:
+        options, origin = fill_from_header(
+            stated,
+            {
+                "gravity": gravity,
+                "alpha": alpha,
+                "mass": mass,
+                "diameter": diameter,
+                "width": width,
+                "n_grousers": grousers,
+                "omega": omega,
+                "theta_deg": theta,
+            },
+        )
+        setup = setup_from_options(target=target, beta=beta, gamma=gamma, **options)
+    return predict_file(measured_file, setup, folder, against=against, plots=plots, origin=origin)
 
 
 def _provenance(test: measured.MeasuredTest, setup: Setup) -> list[str]:

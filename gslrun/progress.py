@@ -14,6 +14,8 @@ system as well, on a shared filesystem.
 
 from __future__ import annotations
 
+import math
+import os
 import re
 import threading
 import time
@@ -21,13 +23,27 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from . import numbers
 from .engine import STDOUT_NAME
+from .errors import ConfigError
 
 _DT = re.compile(r"GSLRUN_RAYLEIGH .*\bdt=(\S+)")
 _PHASE = re.compile(r"^GSLRUN_PHASE (sink|drive) step=(\d+)")
 _THERMO = re.compile(r"^\s*(\d+)\s+\d+\s+\S")
 #: Seconds between two progress lines (GSLRUN_PROGRESS_S sets another).
 EVERY_S = 30.0
+
+
+def every_s(verbose: bool) -> float:
+    """Seconds between two progress lines of a run under way: GSLRUN_PROGRESS_S, else 10 (--verbose) or 30."""
+    text = os.environ.get("GSLRUN_PROGRESS_S", "").strip()
+    try:  # by the rules of every number gslrun reads (docs/reference/numbers.md)
+        value = numbers.real_value(numbers.parse_number(text)) if text else (10.0 if verbose else EVERY_S)
+    except numbers.NumberError as err:
+        raise ConfigError(f"GSLRUN_PROGRESS_S: not a number of seconds: {err}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise ConfigError(f"GSLRUN_PROGRESS_S: {text!r} must be a positive number of seconds")
+    return value
 
 
 @dataclass

@@ -12,12 +12,15 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import yaml
 
-from . import estimate, provenance, seeding, sibling_runs, sweep, vtk_render
+from . import engine, estimate, procs, provenance, seeding, sibling_runs, sweep, vtk_render
+from .errors import ConfigError
 from .study import Study
 from .workspace import atomic_write_text
 
@@ -224,3 +227,71 @@ def run_study(
             return StudyRun(one_round(study, planned(study)), vtk=vtk)
         precise = seeding.sweep_to_precision(study, lambda s: one_round(s, planned(s)), on_round)
         return StudyRun(precise.summary, precise, vtk)
+
+
+# ---- how a sweep runs: its executor, runs at once and ranks, from the command's options ----------
+
+
+@dataclass
+class SweepSetup:
+    """Where a sweep's runs go (``executor`` None: this machine), how many at once, at how many ranks."""
+
+    executor: sweep.Executor | None
+    jobs: int | None  # None: a batch system decides
+    ranks: int
+
+    @property
+    def batch(self) -> bool:
+        return self.executor is not None
+
+
+def batch_executor(name: str, profile: Path | None, timeout: float | None, **options):
+    """The executor named by --executor (None: the local one), with its settings checked."""
+    given = sorted(f"--{k.replace('_', '-')}" for k, v in options.items() if v is not None and k != "ranks")
+    if name == "local":
+        if profile is not None or given:
+            raise ConfigError(f"{', '.join(['--cluster'] * (profile is not None) + given)}: only with --executor slurm")
+        return None
+    if name != "slurm":
+        raise ConfigError(f"--executor: unknown executor {name!r}; choose local or slurm")
+    from .cluster import load_settings
+    from .slurm_sweep import SlurmExecutor
+
+    return SlurmExecutor(load_settings(profile, **options), timeout_s=timeout)
+
+
+def sweep_setup(
+    executor: str,
+    cluster: Path | None,
+    timeout: float | None,
+    *,
+    jobs: int = 0,
+    ranks: int | None = None,
+    accept_limits: bool = False,
+    accept_build: bool = False,
+    **slurm_options,
+) -> SweepSetup:
+    """The sweep's executor, runs at once and ranks per run from ``gslrun sweep``'s options, each checked."""
+    if accept_build:  # the bed cache, and the Slurm jobs, read it too
+        os.environ[provenance.ACCEPT_ENV] = "1"
+    batch = batch_executor(executor, cluster, timeout, ranks=ranks, **slurm_options)
+    if accept_limits and not batch:
+        raise ConfigError("--accept-limits: only with --executor slurm")
+    if batch:
+        batch.accept_limits = accept_limits
+    if batch and jobs:
+        raise ConfigError("--jobs: with --executor slurm, Slurm decides how many runs go at once")
+    ranks = ranks or 1
+    return SweepSetup(batch, None if batch else (jobs or procs.default_jobs(ranks)), ranks)
+
+
+def dry_run_ranks(setup: SweepSetup) -> int:
+    """Ranks per run as a dry run estimates them: a Slurm profile's ranks per job count too."""
+    settings = getattr(setup.executor, "settings", None)  # a batch executor's cluster settings
+    return settings.ranks if settings is not None else setup.ranks
+
+
+def check_solver(study: Study, setup: SweepSetup) -> None:
+    """Refuse once, before any folder is made, when runs are to go here and the solver (or MPI) is missing."""
+    if setup.executor is None and has_pending(study):
+        engine.check_installed(setup.ranks)

@@ -251,6 +251,30 @@ def check_condition_options(**options: Any) -> ConditionOptions:
     return _checked_options(ConditionOptions, {k: v for k, v in options.items() if v is not None})
 
 
+def gravity_option(text: str, flag: str) -> float:
+    """A gravity option (a name or m/s2) as a number, or a ConfigError naming ``flag``."""
+    try:
+        return gsl.parse_gravity(text)
+    except (ValueError, gsl.ScalingError) as exc:
+        raise ConfigError(f"{flag}: {exc}") from None
+
+
+def omega_option(text: str, flag: str = "--omega") -> float:
+    """An angular velocity option as predict and the study files read it: rad/s or a multiple of pi."""
+    try:
+        return parse_angular_velocity(text, text=True)
+    except ValueError as exc:
+        raise ConfigError(f"{flag}: {exc}") from None
+
+
+def factor_option(name: str, value: float) -> float:
+    """A scaling factor ``name`` checked as the law needs it, or a ConfigError."""
+    try:
+        return gsl.check_factor(name, value)
+    except gsl.ScalingError as exc:
+        raise ConfigError(str(exc)) from None
+
+
 def check_run_options(**options: Any) -> RunOptions:
     """``options`` checked as :class:`RunOptions`; a bad one is a ConfigError naming its flag."""
     return _checked_options(RunOptions, options)
@@ -461,6 +485,17 @@ class Study:
             for role, spec in [("target", case.target), *case.tests.items()]:
                 seen.setdefault(spec, f"{role} {case.condition.label} s{case.seed}")
         return [(label, spec) for spec, label in seen.items()]
+
+
+def load_study_or_folder(path: Path, output: Path | None = None) -> Study:
+    """A study from its file, or from a sweep's output folder (the study.yaml the sweep kept there)."""
+    path = Path(path)
+    if path.is_dir():
+        saved = path / "study.yaml"
+        if not saved.is_file():
+            raise ConfigError(f"{path}: not a study output folder (no study.yaml inside)")
+        return load_study(saved, output_dir=output or path)
+    return load_study(path, output_dir=output)
 
 
 def load_study(path: Path, output_dir: Path | None = None) -> Study:

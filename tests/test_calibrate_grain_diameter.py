@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 from cli_checks import assert_refused, invoke
 
+from gslrun.calibration.options import default_folder, preset_grain
 from gslrun.calibration.settings import settings_for
-from gslrun.cli.calibrate import default_folder, preset_grain
 from gslrun.errors import ConfigError
 from gslrun.presets import get_fidelity
 from gslrun.study import load_study

@@ -224,7 +224,7 @@ def test_init_into_a_file_is_refused(elsewhere):
 
 def test_calibrate_and_bench_default_to_the_shipped_material_from_any_folder(elsewhere, monkeypatch):
     from gslrun import materials
-    from gslrun.cli import calibrate as command
+    from gslrun.calibration import options as calibrate_options
 
     seen = []
 
@@ -232,7 +232,7 @@ def test_calibrate_and_bench_default_to_the_shipped_material_from_any_folder(els
         seen.append(Path(path))
         raise ConfigError("stop here")
 
-    monkeypatch.setattr(command, "load_material", stop)
+    monkeypatch.setattr(calibrate_options, "load_material", stop)
     monkeypatch.setattr(materials, "load_material", stop)
     assert runner.invoke(app, ["calibrate"]).exit_code == 2
     assert runner.invoke(app, ["bench", "--report-only"]).exit_code == 2

@@ -9,7 +9,8 @@ import pandas as pd
 from typer.testing import CliRunner
 
 from gslrun import sweep
-from gslrun.cli import _status_caption, app
+from gslrun.cli import app
+from gslrun.cli.views import status_caption
 from gslrun.study import load_study
 
 runner = CliRunner()
@@ -49,9 +50,9 @@ def test_a_fully_reused_sweep_has_nothing_left(write_study, tmp_path, monkeypatc
 def test_under_way_it_says_what_is_left(write_study, tmp_path):
     states = sweep.plan(load_study(write_study(), output_dir=tmp_path / "out"))
     states[0].status = sweep.Status.RUNNING
-    assert _status_caption(states, 2) == "0/4 finished, 4 left; time left estimated once a run has finished"
+    assert status_caption(states, 2) == "0/4 finished, 4 left; time left estimated once a run has finished"
     states[0].status, states[0].wall_s = sweep.Status.DONE, 10.0
-    assert _status_caption(states, 1).startswith("1/4 finished, 3 left; about ")
+    assert status_caption(states, 1).startswith("1/4 finished, 3 left; about ")
     for s in states:
         s.status = sweep.Status.FAILED
-    assert _status_caption(states, 1) == "4/4 finished (0 run, 0 reused, 4 failed); nothing left to run"
+    assert status_caption(states, 1) == "4/4 finished (0 run, 0 reused, 4 failed); nothing left to run"

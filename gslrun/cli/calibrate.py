@@ -8,7 +8,6 @@ short summary and the report's path. It catches nothing: the CLI layer turns
 from __future__ import annotations
 
 import logging
-import math
 import shlex
 import sys
 from pathlib import Path
@@ -16,8 +15,7 @@ from typing import Optional
 
 import typer
 
-from .. import decks, shipped
-from ..calibration import session
+from ..calibration import options, session
 from ..calibration.search import (
     DEFAULT_BUDGET,
     DEFAULT_METHOD,
@@ -28,22 +26,13 @@ from ..calibration.search import (
     fmt_params,
 )
 from ..calibration.session import PLAIN_PACKINGS
-from ..calibration.settings import parse_stresses, settings_for
-from ..engine import LaunchProfile
-from ..errors import ConfigError
-from ..fidelity import Fidelity
-from ..materials import Material, load_material
-from ..options import fidelity_with_settings, integer, positive_seconds, real
-from ..presets import PRESETS, get_fidelity
-from ..study_checks import check_output_dir
-from ..workspace import stable_hash
+from ..options import integer, positive_seconds, real
+from ..presets import PRESETS
 
 #: Most evaluations --search may be given (each is minutes of solver time).
 MAX_BUDGET = 10_000
 
 log = logging.getLogger(__name__)
-
-MAX_GRAIN_DIAMETER = 0.1  # m: twice the largest radius a preset accepts (gslrun/fidelity.py RANGES)
 
 
 def _command_line() -> str:
@@ -58,53 +47,6 @@ def _default_jobs() -> int:
     from ..procs import default_jobs
 
     return default_jobs(1)  # a calibration case runs on 1 rank
-
-
-def preset_grain(preset: str, grain_diameter: float | None) -> Fidelity:
-    """The preset, with its grain changed to ``grain_diameter`` [m] if one is given."""
-    fid = get_fidelity(preset)
-    if grain_diameter is None:
-        return fid
-    if not (math.isfinite(grain_diameter) and 0.0 < grain_diameter <= MAX_GRAIN_DIAMETER):
-        raise ConfigError(
-            f"--grain-diameter {grain_diameter:g}: a diameter in metres in (0, {MAX_GRAIN_DIAMETER:g}], "
-            "e.g. 0.007 for 7 mm"
-        )
-    return fid.with_changes(particle_radius=grain_diameter / 2.0)
-
-
-def default_folder(material: Path, settings, grain_diameter: float | None, assignments: list[str] = ()) -> str:
-    """<material>-<preset>, with -d<mm>mm when the grain is not the preset's and -set<hash>
-    when --set changed other fields (so two scenes never share a folder)."""
-    name = f"{material.stem}-{settings.fidelity.name}"
-    if grain_diameter is not None:
-        name += f"-d{2e3 * settings.radius:g}mm"
-    return name + (f"-set{stable_hash(sorted(assignments))[:8]}" if assignments else "")
-
-
-def _check_deck_numbers(path: Path, material: Material, settings, search: bool) -> None:
-    """The numbers every calibration deck shares (contact tables, time step, output and settle
-    steps) finite and within LIGGGHTS' integers, for the material and, with --search, at the
-    upper end of each search bound, before any case starts."""
-    from ..study_checks import check_deck_values
-
-    variants = [("", material)]
-    if search:
-        variants += [
-            (f" with search_bounds.{name} at {high:g}", material.with_contact(**{name: high}))
-            for name, (_, high) in material.search_bounds.items()
-        ]
-    about = f"g = {settings.gravity:g} m/s2, E = {settings.youngs_modulus:g} Pa, grain radius {settings.radius:g} m"
-    for label, mat in variants:
-        try:
-            contact = decks.contact_context(mat, settings.youngs_modulus, settings.gravity, settings.youngs_ratio(mat))
-            shared = settings.deck_context(mat, 1)
-        except (OverflowError, ZeroDivisionError, ValueError) as err:
-            raise ConfigError(
-                f"{path}{label}: the calibration decks' numbers overflow ({type(err).__name__}: {err}); "
-                f"they follow from the material's values and cohesion carried to {about}"
-            ) from None
-        check_deck_values(f"{path}{label}", "calibration", {"contact": contact, **shared}, about)
 
 
 def calibrate_command(
@@ -220,41 +162,43 @@ def calibrate_command(
     contact parameters within the file's bounds and writes a new material
     file next to the report.
     """
-    if method not in METHODS:
-        raise ConfigError(f"--method {method!r}: one of {', '.join(METHODS)}")
-    if ranks > 1:
-        # the specimens are poured by insert/pack inside the test decks, and insert/pack places
-        # no grain across a boundary between ranks: a wheel bed so placed kept a loose band there
-        raise ConfigError(
-            f"--ranks {ranks}: calibration runs each case on 1 rank. LIGGGHTS' insert/pack "
-            "places no grain across a boundary between ranks, and a bed placed so on 2 ranks "
-            'kept a loose band there (docs/results/grain-size.md, "Beds settled on several ranks"); the '
-            "specimens' would bias the bulk density and the shear. Run cases side by side with --jobs."
-        )
-    material = Path(material) if material is not None else shipped.material_path()
-    mat = load_material(material)
-    assignments = list(assignments or [])
-    settings = settings_for(
-        fidelity_with_settings(preset_grain(fidelity, grain_diameter), assignments), parse_stresses(stresses)
+    setup = options.prepare(
+        material,
+        fidelity,
+        grain_diameter,
+        stresses,
+        out,
+        list(assignments or []),
+        method=method,
+        ranks=ranks,
+        timeout=timeout,
+        search=search,
     )
-    grain = mat.calibrated_grain(settings.radius, settings.youngs_modulus_at(mat.reference_gravity))
-    if grain is not None:
-        # this preset's grain has contact values of its own in the file
-        typer.echo(
-            f"{material}: the contact values of its grains entry for d = {2e3 * grain.particle_radius:g} mm, "
-            f"E = {grain.youngs_modulus:g} Pa (mu {grain.sliding_friction:g}, mu_r {grain.rolling_friction:g}, "
-            f"k_c {grain.cohesion_energy_density:g} J/m3)"
-        )
-        mat = mat.for_grain(grain.particle_radius, grain.youngs_modulus)
-    out = (
-        Path(out)
-        if out is not None
-        else Path("runs/calibration") / default_folder(material, settings, grain_diameter, assignments)
+    if setup.grain_note is not None:
+        typer.echo(setup.grain_note)
+    mat, settings, out = setup.material, setup.settings, setup.out
+
+    done = session.calibrate(
+        mat,
+        setup.material_file,
+        settings,
+        out,
+        jobs,
+        setup.profile,
+        _command_line(),
+        search=search,
+        packings=packings,
+        budget=budget,
+        method=method,
+        stop_at_tolerance=stop_at_tolerance,
+        on_start=_start_line(mat, settings, search, budget, method, jobs),
+        on_point=_print_point,
     )
-    check_output_dir(out, "--out")
-    _check_deck_numbers(material, mat, settings, search)
-    profile = LaunchProfile(ranks=ranks, timeout_s=timeout)
-    profile.command(Path("deck.in"))  # a missing solver is one message, before any case starts
+    _print_outcome(done, out, search)
+
+
+def _start_line(mat, settings, search: bool, budget: int, method: str, jobs: int):
+    """What a calibration says as it starts, once its packings are known."""
 
     def started(packings: int) -> None:
         if search:
@@ -270,22 +214,11 @@ def calibrate_command(
                 f"{jobs} LIGGGHTS runs at a time"
             )
 
-    done = session.calibrate(
-        mat,
-        material,
-        settings,
-        out,
-        jobs,
-        profile,
-        _command_line(),
-        search=search,
-        packings=packings,
-        budget=budget,
-        method=method,
-        stop_at_tolerance=stop_at_tolerance,
-        on_start=started,
-        on_point=_print_point,
-    )
+    return started
+
+
+def _print_outcome(done, out: Path, search: bool) -> None:
+    """The comparison with the targets, where the report is and (after a search) the tuned file."""
     if search:
         typer.echo(f"  stopped: {done.stopped_because}; best #{done.best_index}")
         if done.tuned_was_there:
