@@ -71,6 +71,16 @@ def get_bed(spec: BedSpec, cache: Path, profile: LaunchProfile = LaunchProfile()
     return Bed(folder=final, spec_key=key, restart=final / RESTART, surface=surface, meta=meta, reused=reused)
 
 
+def bed_of_run(spec, cache: Path, profile: LaunchProfile = LaunchProfile()) -> tuple[Bed, float]:
+    """The bed a wheel run (``spec``: a :class:`gslrun.wheel_run.WheelRunSpec`) drives on, from
+    ``cache`` or settled there now, and the seconds getting it took (waiting for another run's settle too)."""
+    from .wheel_run import bed_spec_for
+
+    started = time.perf_counter()
+    bed = get_bed(bed_spec_for(spec), Path(cache).resolve(), profile)  # absolute: decks run in their folders
+    return bed, time.perf_counter() - started
+
+
 def settle_once(
     spec: BedSpec, store: CaseStore, profile: LaunchProfile, optional_lock: bool = False
 ) -> tuple[Check, bool]:

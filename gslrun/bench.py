@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import frozen_cost, gsl, integrity, keys, provenance, scoring, study_checks, sweep, tables, wheel_run
+from . import bedcache, frozen_cost, gsl, integrity, keys, provenance, scoring, study_checks, sweep, tables, wheel_run
 from .benchplan import (  # noqa: F401 (re-exported)
     REPLICA_SHIFT,
     BenchPlan,
@@ -131,8 +131,10 @@ def point_cases(bed_cache: Path, specs: dict[str, wheel_run.WheelRunSpec]) -> sw
     """The benchmark's points as a kind of case for the sweep's executor; ``specs``: each one's wheel run, by key."""
 
     def run(state: sweep.RunState, profile: LaunchProfile) -> dict:
-        try:
-            result = wheel_run.run_wheel(specs[state.key], state.folder.resolve(), bed_cache, profile)
+        spec = specs[state.key]
+        try:  # a bed that blows up settling is a blow-up of the point, as its run's would be
+            bed, waited = bedcache.bed_of_run(spec, bed_cache, profile)
+            result = wheel_run.run_wheel(spec, state.folder.resolve(), bed, profile, bed_wall_s=waited)
         except SolverBlowUp as exc:  # what the stability section looks for: a result, kept
             atomic_write_json(
                 state.folder / OUTCOME, {"status": f"blow-up: {exc.kind}", "message": str(exc).splitlines()[0]}

@@ -10,6 +10,7 @@ import logging
 from pathlib import Path
 
 from . import engine, shipped
+from .bedcache import bed_of_run
 from .geometry import WheelGeometry
 from .materials import load_material
 from .presets import get_fidelity
@@ -69,7 +70,9 @@ def run_one(spec: WheelRunSpec, case: Path, beds: Path, ranks: int) -> dict:
     """Run ``spec`` in ``case`` on its bed from ``beds``; the summary (grains, wall times, steady values)."""
     # progress on stderr from here on only: a refused run leaves the process's logging as it was
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    result = run_wheel(spec, case, beds, engine.LaunchProfile(ranks=ranks))
+    profile = engine.LaunchProfile(ranks=ranks)
+    bed, waited = bed_of_run(spec, beds, profile)
+    result = run_wheel(spec, case, bed, profile, bed_wall_s=waited)
     steady = result.metadata["steady_state"]
     reached = {
         m: {"steady": steady[m]["steady"], "t_steady": steady[m]["t_steady"]} for m in ("s", "h", "P") if m in steady

@@ -60,7 +60,8 @@ def execute_run(study: Study, state: RunState, profile: engine.LaunchProfile, wr
     from . import wheel_run
 
     spec = wheel_spec(study, state, write_vtk)
-    result = wheel_run.run_wheel(spec, state.folder.resolve(), bed_cache_dir(study), profile)
+    bed, waited = bedcache.bed_of_run(spec, bed_cache_dir(study), profile)
+    result = wheel_run.run_wheel(spec, state.folder.resolve(), bed, profile, bed_wall_s=waited)
     metadata = result.metadata
     walls = metadata.get("wall_time_s", {})
     # time in LIGGGHTS (and waiting for a bed another run settles): the rest is ours

@@ -1,9 +1,10 @@
 """One wheel run on a settled bed: render, run, parse, check, write.
 
-Steps, in the order of ASE's FileIOCalculator: get (or settle) the bed,
-write the wheel STL and the deck, run LIGGGHTS, read its series and log,
-check for blow-ups, write ``series.csv`` and ``meta.json`` (once, with the
-steady-state reading) atomically.
+Steps, in the order of ASE's FileIOCalculator, on the bed the caller hands in
+(:func:`gslrun.bedcache.bed_of_run`): write the wheel STL and the deck
+(:func:`write_inputs`), run LIGGGHTS (:func:`execute`), read its series and
+log, check for blow-ups, write ``series.csv`` and ``meta.json`` (once, with
+the steady-state reading) atomically (:func:`read_results`).
 
 Physics of the scene (frame: x along the bed, y the axle, z up):
 gravity g (-sin theta, 0, -cos theta), so theta > 0 climbs.  The wheel's
@@ -28,7 +29,6 @@ import pandas as pd
 
 from . import decks
 from .bed import Bed, BedSpec
-from .bedcache import get_bed
 from .decomposition import wheel_grid_for
 from .engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck, tail
 from .errors import ConfigError, ParseError, SolverBlowUp, SolverError, SolverTimeout
@@ -50,7 +50,6 @@ __all__ = [
     "WheelRunSpec",
     "WheelResult",
     "run_wheel",
-    "run_on_bed",
     "write_inputs",
     "execute",
     "read_results",
@@ -308,26 +307,18 @@ class Written:
 
 
 def run_wheel(
-    spec: WheelRunSpec, case_dir: Path, bed_cache: Path, profile: LaunchProfile = LaunchProfile()
+    spec: WheelRunSpec, case_dir: Path, bed: Bed, profile: LaunchProfile = LaunchProfile(), bed_wall_s: float = 0.0
 ) -> WheelResult:
-    """Run one wheel case in ``case_dir`` on its bed from ``bed_cache`` (settled there if missing).
+    """One wheel case in ``case_dir`` on the bed handed in, in three steps: write the inputs, execute,
+    read the results (``bed_wall_s``: what getting the bed took, for the record).
 
-    Raises :class:`SolverBlowUp` (with the log tail) when grains are lost, the
+    The caller gets the bed (:func:`gslrun.bedcache.bed_of_run`: from the cache, settled there if
+    missing). Raises :class:`SolverBlowUp` (with the log tail) when grains are lost, the
     soil's kinetic energy explodes, the wheel leaves the bed or NaN appears
     (also when LIGGGHTS itself aborts on one of these between the deck's
     checks, see :func:`gslrun.series.abort_kind`); :class:`SolverError` when
     LIGGGHTS fails otherwise.
     """
-    t0 = time.perf_counter()
-    # absolute: the decks run inside their own folders
-    bed = get_bed(bed_spec_for(spec), Path(bed_cache).resolve(), profile)
-    return run_on_bed(spec, case_dir, bed, profile, bed_wall_s=time.perf_counter() - t0)
-
-
-def run_on_bed(
-    spec: WheelRunSpec, case_dir: Path, bed: Bed, profile: LaunchProfile = LaunchProfile(), bed_wall_s: float = 0.0
-) -> WheelResult:
-    """One wheel case on the bed handed in, in three steps: write the inputs, execute, read the results."""
     case_dir = Path(case_dir)
     case_dir.mkdir(parents=True, exist_ok=True)
     written = write_inputs(spec, case_dir, bed, profile.ranks)

@@ -34,6 +34,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
+from gslrun.bedcache import bed_of_run  # noqa: E402
 from gslrun.engine import LaunchProfile, PeakRssSampler  # noqa: E402
 from gslrun.geometry import WheelGeometry  # noqa: E402
 from gslrun.materials import load_material  # noqa: E402
@@ -60,7 +61,9 @@ def one_run(fid, out: Path, ranks: int, label: str, sink: float, drive: float) -
     case = out / label
     load0 = os.getloadavg()[0]
     with PeakRssSampler(case, interval=0.5) as rss:
-        result = run_wheel(spec, case, out / "beds", LaunchProfile(ranks=ranks, timeout_s=6 * 3600))
+        profile = LaunchProfile(ranks=ranks, timeout_s=6 * 3600)
+        bed, waited = bed_of_run(spec, out / "beds", profile)
+        result = run_wheel(spec, case, bed, profile, bed_wall_s=waited)
     meta = result.metadata
     log_text = (case / "log.liggghts").read_text(errors="replace")
     cpu = meta["solver_cpu_time_s"]

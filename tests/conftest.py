@@ -4,7 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from gslrun import gsl
+from gslrun import bedcache, gsl, wheel_run
+from gslrun.engine import LaunchProfile
 from gslrun.geometry import WheelGeometry
 from gslrun.run_spec import RunSpec
 
@@ -202,3 +203,9 @@ def no_solver(monkeypatch):
     monkeypatch.setattr(engine, "run_deck", refuse)
     monkeypatch.setattr("gslrun.wheel_run.run_deck", refuse)
     monkeypatch.setattr("gslrun.bed.run_deck", refuse)
+
+
+def run_on_cached_bed(spec, case_dir, bed_cache, profile=LaunchProfile()):
+    """A wheel run on its bed from ``bed_cache`` (settled there if missing), as the sweep runs one."""
+    bed, waited = bedcache.bed_of_run(spec, bed_cache, profile)
+    return wheel_run.run_wheel(spec, case_dir, bed, profile, bed_wall_s=waited)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import EARTH_OMEGA
+from conftest import EARTH_OMEGA, run_on_cached_bed
 
 from gslrun import bedcache
 from gslrun.bed import _settle_figures
@@ -28,7 +28,7 @@ from gslrun.materials import load_material
 from gslrun.presets import get_fidelity
 from gslrun.run_spec import RunSpec
 from gslrun.series import RAW_COLUMNS, abort_kind
-from gslrun.wheel_run import WheelRunSpec, run_wheel
+from gslrun.wheel_run import WheelRunSpec
 
 ROOT = Path(__file__).resolve().parent.parent
 G = 9.81
@@ -60,7 +60,7 @@ def bed_cache(tmp_path_factory):
 
 def _blow_up(spec, case_dir, bed_cache) -> SolverBlowUp:
     with pytest.raises(SolverBlowUp) as err:
-        run_wheel(spec, case_dir, bed_cache, PROFILE)
+        run_on_cached_bed(spec, case_dir, bed_cache, PROFILE)
     e = err.value
     assert e.folder == case_dir
     assert e.log_tail.strip()
@@ -134,7 +134,7 @@ def test_absurd_time_step_blows_the_bed_up_while_settling(tmp_path):
     fid = get_fidelity("tiny").with_changes(rayleigh_fraction=5.0)
     beds = tmp_path / "beds"
     with pytest.raises(SolverBlowUp) as err:
-        run_wheel(_spec(fidelity=fid), tmp_path / "dt5", beds, PROFILE)
+        run_on_cached_bed(_spec(fidelity=fid), tmp_path / "dt5", beds, PROFILE)
     assert err.value.kind == "lost_grains"
     assert "while the bed settled" in err.value.message
     assert "GSLRUN_SETTLED" in err.value.log_tail

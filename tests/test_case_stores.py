@@ -21,7 +21,7 @@ from conftest import FJS1
 from test_integrity import damage
 from typer.testing import CliRunner
 
-from gslrun import bench, folderlock, wheel_run
+from gslrun import bedcache, bench, folderlock, wheel_run
 from gslrun.calibration import runner as calib
 from gslrun.errors import ParseError, SolverBlowUp, SolverError
 from gslrun.materials import load_material
@@ -34,9 +34,10 @@ HOWS = ["deleted", "emptied", "halved", "torn"]
 
 
 def fake_run_wheel(calls, fail=()):
-    """Stands in for wheel_run.run_wheel: a time step of 3 t_R blows up, as the real one does."""
+    """Stands in for wheel_run.run_wheel (and for the bed it is handed): a time step of 3 t_R blows up,
+    as the real one does."""
 
-    def run(spec, folder, bed_cache, profile):
+    def run(spec, folder, bed, profile, bed_wall_s=0.0):
         label = f"dt={spec.fidelity.rayleigh_fraction:g} g={spec.run.gravity:.4g} shift={spec.start_shift:g}"
         calls.append(label)
         if spec.fidelity.rayleigh_fraction in fail:
@@ -84,6 +85,7 @@ def _bench(tmp_path, sections=("stability",), run=True):
 def benched(tmp_path, monkeypatch):
     calls = []
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     out, table = _bench(tmp_path)
     assert sorted(calls) == ["dt=0.25 g=1.635 shift=0", "dt=3 g=1.635 shift=0"]
     calls.clear()
@@ -138,10 +140,12 @@ def test_report_only_never_reads_a_damaged_point(benched):
 def test_a_failed_bench_point_is_recorded_and_runs_again(tmp_path, monkeypatch):
     calls = []
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls, fail=(0.25,)))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     out, table = _bench(tmp_path)
     row = table[table["rayleigh_fraction"] == 0.25].iloc[0]
     assert row["status"] == "failed" and "deliberately broken" in row["message"]
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     calls.clear()
     _, again = _bench(tmp_path)
     assert calls == ["dt=0.25 g=1.635 shift=0"], "the failure reruns; the blow-up is a result and does not"
@@ -179,6 +183,7 @@ def held(tmp_path):
 def test_a_second_benchmark_in_a_busy_folder_is_refused(tmp_path, monkeypatch, held):
     calls = []
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     first = held(tmp_path / "bench", "benchmark")
     with pytest.raises(folderlock.FolderBusy, match=f"another benchmark .*pid {first.pid}"):
         _bench(tmp_path)

@@ -83,7 +83,6 @@ def _deck_run_wheel(tmp_path: Path, name: str, monkeypatch) -> tuple[str, Path]:
         "settle_wall_time_s": 0.0,
     }
     bed = _StandInBed(bed_folder, "key", bed_folder / "bed.restart", pd.DataFrame(), meta, True)
-    monkeypatch.setattr(wheel_run, "get_bed", lambda *a, **k: bed)
     seen = {}
 
     def fake_run_deck(deck, cwd, profile):
@@ -105,7 +104,7 @@ def _deck_run_wheel(tmp_path: Path, name: str, monkeypatch) -> tuple[str, Path]:
     spec = wheel_run.WheelRunSpec(run, load_material(FJS1), fid)
     case = root / "runs" / "case"
     with pytest.raises(_Stop):
-        wheel_run.run_wheel(spec, case, root / "beds")
+        wheel_run.run_wheel(spec, case, bed)
     assert seen["restart"] == b"restart bytes", "the deck's restart is the bed's"
     assert not (case / wheel_run.RESTART).exists(), "the linked restart is scratch"
     return seen["deck"], root

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import FJS1, tiny_drive_context
+from conftest import FJS1, run_on_cached_bed, tiny_drive_context
 
 from gslrun import decks, wheel_run
 from gslrun.errors import ConfigError
@@ -105,7 +105,7 @@ def test_a_launched_wheel_starts_the_drive_at_that_speed(tmp_path):
             launch_slip=slip,
         )
         spec = wheel_run.WheelRunSpec(run, load_material(FJS1), get_fidelity("tiny"))
-        res = wheel_run.run_wheel(spec, tmp_path / f"s{slip}", tmp_path / "beds")
+        res = run_on_cached_bed(spec, tmp_path / f"s{slip}", tmp_path / "beds")
         first[slip] = float(pd.DataFrame(res.series)["s"].iloc[0])
     assert first[0.2] == pytest.approx(0.2, abs=0.1), first
     assert first[1.0] > 0.6, first

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import FJS1, earth_test_of_moon
+from conftest import FJS1, earth_test_of_moon, run_on_cached_bed
 
 from gslrun.engine import LaunchProfile
 from gslrun.geometry import WheelGeometry
@@ -66,7 +66,7 @@ def test_a_slice_of_the_paper_scene_runs_on_two_ranks_split_along_x(tmp_path):
     must match one rank's (a rank that lost the wheel's contacts would not).
     """
     from gslrun.run_spec import RunSpec
-    from gslrun.wheel_run import WheelRunSpec, run_wheel
+    from gslrun.wheel_run import WheelRunSpec
 
     # a shallow bed needs no quiet settling to show that the ranks work together
     fid = segment(0.26, 0.0105, width=0.08, settle_time=0.05).with_changes(settle_ke_per_grain=1e-3)
@@ -81,8 +81,8 @@ def test_a_slice_of_the_paper_scene_runs_on_two_ranks_split_along_x(tmp_path):
     )
     spec = WheelRunSpec(run, load_material(FJS1), fid)
     beds = tmp_path / "beds"
-    two = run_wheel(spec, tmp_path / "two", beds, LaunchProfile(ranks=2, timeout_s=240))
-    one = run_wheel(spec, tmp_path / "one", beds, LaunchProfile(ranks=1, timeout_s=240))
+    two = run_on_cached_bed(spec, tmp_path / "two", beds, LaunchProfile(ranks=2, timeout_s=240))
+    one = run_on_cached_bed(spec, tmp_path / "one", beds, LaunchProfile(ranks=1, timeout_s=240))
 
     # the decomposition: 2 slabs along x, in the bed deck and the wheel deck
     assert _grid(Path(two.metadata["bed"]["folder"]) / "log.liggghts") == (2, 1, 1)

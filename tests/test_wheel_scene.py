@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import EARTH_OMEGA
+from conftest import EARTH_OMEGA, run_on_cached_bed
 
 from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverBlowUp
@@ -20,7 +20,7 @@ from gslrun.materials import load_material
 from gslrun.presets import get_fidelity
 from gslrun.run_spec import RunSpec
 from gslrun.series import SERIES_COLUMNS
-from gslrun.wheel_run import WheelRunSpec, run_wheel
+from gslrun.wheel_run import WheelRunSpec
 
 pytestmark = pytest.mark.solver
 
@@ -60,7 +60,7 @@ def cases(tmp_path_factory, bed_cache):
 
     def get(theta):
         if theta not in done:
-            done[theta] = run_wheel(_spec(theta), root / f"theta{theta:+g}", bed_cache, PROFILE)
+            done[theta] = run_on_cached_bed(_spec(theta), root / f"theta{theta:+g}", bed_cache, PROFILE)
         return done[theta]
 
     return get
@@ -122,7 +122,7 @@ def test_second_case_reuses_the_cached_bed(cases, bed_cache):
 def test_energy_blow_up_is_typed_and_carries_the_log_tail(tmp_path, bed_cache, cases):
     cases(0)  # make sure the bed exists, so this stays quick
     with pytest.raises(SolverBlowUp) as err:
-        run_wheel(_spec(0, ke_blowup_factor=1e-12), tmp_path / "blowup", bed_cache, PROFILE)
+        run_on_cached_bed(_spec(0, ke_blowup_factor=1e-12), tmp_path / "blowup", bed_cache, PROFILE)
     assert err.value.kind == "energy"
     assert "GSLRUN_BLOWUP=energy" in err.value.log_tail
     assert err.value.folder == tmp_path / "blowup"
@@ -134,7 +134,7 @@ def test_vtk_output_only_when_asked(tmp_path, bed_cache, cases):
     assert not (plain / "post").exists()
     same_bed = cases(0).metadata["bed"]["dims"]["length"]
     spec = _spec(0, drive_time=0.1, write_vtk=True, bed_length=same_bed)
-    res = run_wheel(spec, tmp_path / "vtk", bed_cache, PROFILE)
+    res = run_on_cached_bed(spec, tmp_path / "vtk", bed_cache, PROFILE)
     post = res.case_dir / "post"
     assert any(post.glob("soil_*.vtk")) and any(post.glob("wheel_*.stl"))
     assert res.metadata["bed"]["reused"]
@@ -144,7 +144,7 @@ def test_two_mpi_ranks_agree_with_one_within_noise(tmp_path, bed_cache, cases):
     one = cases(0)
     # a shorter drive on the same bed keeps this quick; compare the same window
     spec = _spec(0, drive_time=0.3, bed_length=one.metadata["bed"]["dims"]["length"])
-    two = run_wheel(spec, tmp_path / "np2", bed_cache, LaunchProfile(ranks=2, timeout_s=300))
+    two = run_on_cached_bed(spec, tmp_path / "np2", bed_cache, LaunchProfile(ranks=2, timeout_s=300))
     assert two.metadata["ranks"] == 2 and two.metadata["bed"]["reused"]
 
     def window(series):
@@ -167,7 +167,7 @@ def test_lost_grains_blow_up_is_typed(tmp_path, bed_cache, cases):
     cases(0)
     # a limit below zero trips on the first check: the counting and the typed error are real
     with pytest.raises(SolverBlowUp) as err:
-        run_wheel(_spec(0, max_lost_grains=-1), tmp_path / "lost", bed_cache, PROFILE)
+        run_on_cached_bed(_spec(0, max_lost_grains=-1), tmp_path / "lost", bed_cache, PROFILE)
     assert err.value.kind == "lost_grains"
     assert "GSLRUN_BLOWUP=lost_grains" in err.value.log_tail
 
@@ -212,7 +212,7 @@ def test_frozen_far_field_follows_the_wheel_and_keeps_the_weight_balance(tmp_pat
     flat = cases(0)
     fid = dataclasses.replace(get_fidelity("tiny"), freeze_beyond=0.3)
     spec = _spec(0, fidelity=fid, bed_length=flat.metadata["bed"]["dims"]["length"])
-    res = run_wheel(spec, tmp_path / "frozen", bed_cache, PROFILE)
+    res = run_on_cached_bed(spec, tmp_path / "frozen", bed_cache, PROFILE)
     meta = res.metadata
     assert meta["bed"]["reused"], "a drive-only knob must not settle a new bed"
     window = meta["frozen_far_field"]
@@ -249,7 +249,7 @@ def test_a_frozen_far_field_on_two_ranks_is_cut_across_the_width_and_both_ranks_
     flat = cases(0)
     fid = dataclasses.replace(get_fidelity("tiny"), freeze_beyond=0.3)
     spec = _spec(0, fidelity=fid, drive_time=0.3, bed_length=flat.metadata["bed"]["dims"]["length"])
-    res = run_wheel(spec, tmp_path / "frozen-np2", bed_cache, LaunchProfile(ranks=2, timeout_s=300))
+    res = run_on_cached_bed(spec, tmp_path / "frozen-np2", bed_cache, LaunchProfile(ranks=2, timeout_s=300))
     log = (res.case_dir / "log.liggghts").read_text()
     assert "1 by 2 by 1 MPI processor grid" in log
     shares = [
@@ -273,7 +273,7 @@ def test_the_sink_in_ends_at_the_cap_or_when_settled(cases, tmp_path, bed_cache)
     assert sink["settled"] or sink["end_time"] >= SINK - 1e-3  # unsettled: it ran to the cap
 
     loose = get_fidelity("tiny").with_changes(sink_settle_speed=0.05, sink_settle_force=0.2)
-    res = run_wheel(_spec(0, fidelity=loose, sink_time=1.0), tmp_path / "loose", bed_cache, PROFILE)
+    res = run_on_cached_bed(_spec(0, fidelity=loose, sink_time=1.0), tmp_path / "loose", bed_cache, PROFILE)
     sink = res.metadata["sink"]
     assert sink["settled"] and sink["end_time"] < 0.6  # settles in about 0.2 s at Earth gravity
     assert sink["end_time_scaled"] == pytest.approx(sink["end_time"] / math.sqrt(0.15 / G))

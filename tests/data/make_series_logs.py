@@ -37,6 +37,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 sys.path.insert(0, str(ROOT))
 
+from gslrun.bedcache import bed_of_run  # noqa: E402
 from gslrun.engine import STDOUT_NAME, LaunchProfile  # noqa: E402
 from gslrun.errors import SolverBlowUp  # noqa: E402
 from gslrun.geometry import WheelGeometry  # noqa: E402
@@ -72,10 +73,11 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="gslrun-series-logs-") as tmp:
         tmp = Path(tmp)
         start = time.perf_counter()
-        result = run_wheel(spec(), tmp / "run", tmp / "beds", profile)
+        bed, _ = bed_of_run(spec(), tmp / "beds", profile)  # both runs drive on this bed
+        result = run_wheel(spec(), tmp / "run", bed, profile)
         run = tmp / "run"
         try:
-            run_wheel(spec(ke_blowup_factor=1e-9), tmp / "blowup", tmp / "beds", profile)
+            run_wheel(spec(ke_blowup_factor=1e-9), tmp / "blowup", bed, profile)
         except SolverBlowUp as err:
             blowup = err.kind
         else:
