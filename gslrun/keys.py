@@ -28,6 +28,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import gslrun
+
 from .decks import templates_dir
 from .workspace import canonical, code_only, stable_hash
 
@@ -91,7 +93,8 @@ LEGACY_BED_CODES: dict[str, tuple[int, str]] = {
     "02e169b87c01375d": (1, "main at 1260aca, where the key policy began"),
 }
 
-_PACKAGE = Path(__file__).resolve().parent
+#: The package's folder: CODE_GROUPS names modules relative to it, wherever keys.py sits.
+_PACKAGE = Path(gslrun.__file__).resolve().parent
 
 
 def template_texts(patterns: tuple[str, ...]) -> dict[str, str]:

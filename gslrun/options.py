@@ -56,12 +56,3 @@ def positive_seconds(value: Optional[float]) -> Optional[float]:
     if value is not None and not (math.isfinite(value) and value > 0):
         raise typer.BadParameter(f"must be a positive, finite number of seconds, got {value:g}")
     return value
-
-
-def fidelity_with_settings(fid, assignments: list[str]):
-    """``fid`` with --set FIELD=VALUE changes (values read as in a study file: 2e7, true, null)."""
-    from .yamlio import parse_assignments
-
-    if not assignments:
-        return fid
-    return fid.with_named_changes(parse_assignments(assignments, where="--set"), where="--set fidelity")

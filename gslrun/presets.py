@@ -14,7 +14,7 @@ from .errors import ConfigError
 from .fidelity import Fidelity
 from .paper_scene import PAPER
 
-__all__ = ["STANDARD", "PRESETS", "get_fidelity"]
+__all__ = ["STANDARD", "PRESETS", "get_fidelity", "fidelity_with_settings"]
 
 # Studies (d = 10 mm, 2.9 times the paper's parcel).  The 7 mm scene's bed cross-section (2.5 B x 0.5 D): the
 # narrower 2 B x 0.4 D bed slipped 0.09 more than that scene (mean of 4
@@ -87,3 +87,12 @@ def get_fidelity(name: str) -> Fidelity:
         return PRESETS[name]
     except KeyError:
         raise ConfigError(f"unknown fidelity preset {name!r}; choose one of {', '.join(PRESETS)}") from None
+
+
+def fidelity_with_settings(fid, assignments: list[str]):
+    """``fid`` with --set FIELD=VALUE changes (values read as in a study file: 2e7, true, null)."""
+    from .yamlio import parse_assignments
+
+    if not assignments:
+        return fid
+    return fid.with_named_changes(parse_assignments(assignments, where="--set"), where="--set fidelity")

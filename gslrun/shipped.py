@@ -14,9 +14,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import gslrun
+
 from .errors import ConfigError
 
-_PACKAGE = Path(__file__).resolve().parent
+#: The package's folder (a wheel holds templates/, studies/ and docs/ in it; a checkout beside it).
+_PACKAGE = Path(gslrun.__file__).resolve().parent
 KINDS = ("templates", "studies", "docs")
 #: The material `gslrun calibrate` and `gslrun bench` use unless given one.
 DEFAULT_MATERIAL = "fjs1"

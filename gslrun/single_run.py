@@ -13,7 +13,7 @@ from . import engine, shipped
 from .bedcache import bed_of_run
 from .geometry import WheelGeometry
 from .materials import load_material
-from .presets import get_fidelity
+from .presets import fidelity_with_settings, get_fidelity
 from .run_spec import RunSpec
 from .study import check_run_options, omega_option
 from .study_checks import check_deck_numbers, check_output_dir
@@ -39,8 +39,6 @@ def spec_from_options(
     assignments: list[str],
 ) -> WheelRunSpec:
     """The run's spec from ``gslrun wheel-run``'s options, each checked (and its folders) before anything runs."""
-    from .options import fidelity_with_settings
-
     check_output_dir(case, "--case")
     check_output_dir(beds, "--beds")
     omega_value = omega_option(omega)

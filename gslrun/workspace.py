@@ -17,7 +17,6 @@ import contextlib
 import dataclasses
 import enum
 import errno
-import functools
 import hashlib
 import json
 import math
@@ -25,7 +24,6 @@ import numbers
 import os
 import secrets
 import shutil
-import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -95,23 +93,6 @@ def canonical_json(obj: Any) -> str:
 def stable_hash(obj: Any, length: int = HASH_LENGTH) -> str:
     """Hex digest of the canonical JSON of ``obj``."""
     return hashlib.sha256(canonical_json(obj).encode()).hexdigest()[:length]
-
-
-_CODE_LOCK = threading.Lock()
-
-
-def code_fingerprint(*module_names: str) -> dict[str, str]:
-    """The code of ``gslrun`` modules without comments, docstrings or layout, by file
-    name: part of a cached result's key, so that edited code reruns what it may change.
-    Computed once per process (the files do not change under a run), under a lock:
-    CPython 3.11's ast module is not safe to use from threads."""
-    with _CODE_LOCK:
-        return {name: _code_only(name) for name in module_names}
-
-
-@functools.cache
-def _code_only(name: str) -> str:
-    return code_only((Path(__file__).resolve().parent / name).read_text())
 
 
 def code_only(source: str) -> str:

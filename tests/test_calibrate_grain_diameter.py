@@ -50,7 +50,7 @@ def test_the_command_refuses_a_diameter_in_millimetres(tmp_path):
 
 def test_set_reproduces_a_scene_of_another_day():
     # the reference preset until 2026-12-23 (docs/results/soil-calibration.md, "At another stiffness")
-    from gslrun.options import fidelity_with_settings as with_settings
+    from gslrun.presets import fidelity_with_settings as with_settings
 
     old = ["particle_radius=0.0035", "youngs_modulus=2e7", "rayleigh_fraction=0.15"]
     scene = with_settings(get_fidelity("standard"), old)

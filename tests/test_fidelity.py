@@ -89,7 +89,7 @@ def test_named_changes_are_checked_by_name_and_type():
 
 
 def test_wheel_run_set_reads_values_as_a_study_file_does():
-    from gslrun.options import fidelity_with_settings as _with_overrides
+    from gslrun.presets import fidelity_with_settings as _with_overrides
 
     fid = _with_overrides(get_fidelity("standard"), ["youngs_modulus=2e7", "freeze_beyond=null"])
     assert fid.youngs_modulus == 2e7 and fid.freeze_beyond is None

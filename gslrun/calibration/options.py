@@ -14,8 +14,7 @@ from ..engine import LaunchProfile
 from ..errors import ConfigError
 from ..fidelity import Fidelity
 from ..materials import Material, load_material
-from ..options import fidelity_with_settings
-from ..presets import get_fidelity
+from ..presets import fidelity_with_settings, get_fidelity
 from ..study_checks import check_output_dir
 from ..workspace import stable_hash
 from .search import METHODS
