@@ -67,7 +67,7 @@ reliability: install
 	HYPOTHESIS_PROFILE=reliability $(BIN)/python -m pytest -q tests/test_properties.py
 
 # Solver throughput, memory and 1 against 2 MPI ranks on the paper's grain
-# (docs/results/speed-and-cost.md, gslrun/estimate.py); tens of minutes, best on a quiet machine.
+# (docs/results/speed-and-cost.md, gslrun/batch/estimate.py); tens of minutes, best on a quiet machine.
 scaling: install
 	nice -n 19 $(BIN)/python scripts/mpi_scaling.py
 
@@ -79,9 +79,9 @@ golden-record: install
 	rm -rf runs/golden && GSLRUN_BED_CACHE=runs/golden/beds $(BIN)/gslrun golden --output runs/golden --record "$(REASON)"
 
 # Re-record the scene code's hash for the guard test (tests/test_scene_version.py),
-# after bumping SCENE_VERSION in gslrun/keys.py or after a refactor that changes no result.
+# after bumping SCENE_VERSION in gslrun/store/keys.py or after a refactor that changes no result.
 scene-code: venv
-	$(BIN)/python -m gslrun.keys > tests/data/scene_code.json
+	$(BIN)/python -m gslrun.store.keys > tests/data/scene_code.json
 
 clean:
 	rm -rf $(VENV) runs

@@ -2,5 +2,5 @@
 
 # The one place the version is written: pyproject.toml reads it from here
 # ([tool.setuptools.dynamic]), so the wheel's metadata, `gslrun --version` and
-# every provenance record (gslrun/provenance.py) carry the same string.
+# every provenance record (gslrun/store/provenance.py) carry the same string.
 __version__ = "0.1.0"

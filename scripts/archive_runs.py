@@ -2,7 +2,7 @@
 
     .venv/bin/python scripts/archive_runs.py runs/moonshot docs/results/data/moonshot-runs.tar.xz
 
-Keeps, of each run that verifies (gslrun.results), what a resume and
+Keeps, of each run that verifies (gslrun.batch.results), what a resume and
 `gslrun compare` need: spec.json, done.json and the files done.json vouches
 for (series.csv, meta.json, surface.csv). Unpack into an output folder
 (`tar -xJf ARCHIVE -C OUT`) and `gslrun compare STUDY --output OUT`, or
@@ -13,7 +13,7 @@ import sys
 import tarfile
 from pathlib import Path
 
-from gslrun import results
+from gslrun.batch import results
 
 
 def main(out: Path, archive: Path) -> None:

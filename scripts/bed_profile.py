@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from gslrun import bedcache
-from gslrun.bed import DATA, read_data_atoms
+from gslrun.batch import bedcache
+from gslrun.run.bed import DATA, read_data_atoms
 
 
 def solid_fraction(folder: Path, bins: int) -> np.ndarray:

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from gslrun.calibration.runner import Slots, run_bulk_density
 from gslrun.calibration.settings import settings_for
-from gslrun.engine import LaunchProfile
-from gslrun.materials import load_material
+from gslrun.model.materials import load_material
+from gslrun.run.engine import LaunchProfile
 
 material_file, out = sys.argv[1:3]
 kw = dict(a.split("=", 1) for a in sys.argv[3:])

@@ -5,7 +5,7 @@
 Reads the per-size points (scripts/convergence_table.py --csv) and draws, per
 quantity of the lunar target (steady slip, sinkage, power) and for the GSL
 slip difference: the points with 2 SE over their seeds, the weighted line
-of gslrun.convergence (dashed) and the converged value with its 2 SE (the
+of gslrun.law.convergence (dashed) and the converged value with its 2 SE (the
 band), i.e. the fit of scripts/convergence_fit.py and the points it rests on.
 The last panel is the cost: the median solver CPU seconds of a lunar run.
 """
@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 from convergence_fit import gsl_points, quantity_points
 
-from gslrun.convergence import converged_value
+from gslrun.law.convergence import converged_value
 
 GROUSER_MM = 8.5  # the paper's wheel (Sec. 3.3), the wheel of studies/convergence/*.yaml
 

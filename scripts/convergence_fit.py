@@ -3,7 +3,7 @@
     .venv/bin/python scripts/convergence_fit.py docs/resolution/convergence-points.csv [--without D_MM ...]
 
 Reads the per-size points (scripts/convergence_table.py --csv), fits each of
-the lunar target's steady slip, sinkage and power with gslrun.convergence
+the lunar target's steady slip, sinkage and power with gslrun.law.convergence
 (a weighted line in d, SE = sd / sqrt(seeds)), and prints, per quantity, the
 points, the fit, the converged value and each size's offset from it with
 2 SE; then whether the GSL slip difference (Earth test against lunar run)
@@ -16,7 +16,7 @@ import sys
 
 import pandas as pd
 
-from gslrun.convergence import Point, converged_value
+from gslrun.law.convergence import Point, converged_value
 
 QUANTITIES = {  # column stem, label, unit, relative offsets
     "slip": ("slip", "", False),

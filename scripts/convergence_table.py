@@ -22,7 +22,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from gslrun import results
+from gslrun.batch import results
 
 GROUSER_HEIGHT = 0.0085  # m, the paper's wheel (studies/convergence/*.yaml)
 

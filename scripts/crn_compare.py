@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from gslrun import bedcache, results
-from gslrun.integrity import DamagedFile
+from gslrun.batch import bedcache, results
+from gslrun.store.integrity import DamagedFile
 
 METRICS = {"s": ("slip", 1.0, "{:+.3f}"), "h": ("sinkage mm", 1e3, "{:+.2f}"), "P": ("power W", 1.0, "{:+.3f}")}
 

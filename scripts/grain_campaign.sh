@@ -5,7 +5,7 @@
 #   bash scripts/grain_campaign.sh [SEED ...]     # default: 1 2 3 4, then the whole study and its figures
 #   bash scripts/grain_campaign.sh compare SEED ...   # compare the finished seeds named, print their point
 #
-# It runs main's code (the campaign ran on f62c163, whose runs gslrun.keys
+# It runs main's code (the campaign ran on f62c163, whose runs gslrun.store.keys
 # vouches for as SCENE_VERSION 1: docs/explanation/keys.md); each seed's
 # sweep writes into docs/resolution/grain-3.5mm, which keeps its finished
 # runs (its .gitignore). A seed's sweep writes its own

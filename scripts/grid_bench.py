@@ -4,7 +4,7 @@
 
 Per seed (default 3; preset default standard; the lunar, flat, omega = pi
 run of the convergence studies): `gslrun wheel-run --ranks 2` renders the
-deck with the grid gslrun chooses (gslrun/decomposition.py) and runs it; the
+deck with the grid gslrun chooses (gslrun/scene/decomposition.py) and runs it; the
 deck is then run again twice from copies of its folder, once with the grid
 line LIGGGHTS chose before (`processors * 1 1`: slabs along x) and once as
 rendered, in that order, so the two grids alternate. Prints each run's wall
@@ -21,7 +21,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from gslrun.engine import CpuSampler, LaunchProfile, run_deck
+from gslrun.run.engine import CpuSampler, LaunchProfile, run_deck
 
 ROOT = Path(__file__).resolve().parent.parent
 OLD_GRID = "processors * 1 1"

@@ -25,10 +25,10 @@ from pathlib import Path
 
 from gslrun.calibration.runner import Slots, evaluate
 from gslrun.calibration.settings import DEFAULT_NORMAL_STRESSES, EARTH_G, settings_for
-from gslrun.engine import LaunchProfile
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.yamlio import parse_assignments
+from gslrun.io.yamlio import parse_assignments
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.run.engine import LaunchProfile
 
 material_file, out, gravity = sys.argv[1], sys.argv[2], float(sys.argv[3])
 preset = sys.argv[4] if len(sys.argv) > 4 else "standard"

@@ -11,7 +11,7 @@ load on the machine shows as spread. Per run it prints grains, steps,
 particle-steps, solver CPU seconds (all ranks), wall seconds, particle-steps
 per CPU second and per wall second, the peak resident memory of one rank and
 LIGGGHTS' own memory figure, with the machine's load average. The figures
-of docs/results/speed-and-cost.md and gslrun/estimate.py come from this script.
+of docs/results/speed-and-cost.md and gslrun/batch/estimate.py come from this script.
 
 On a machine where other work holds the cores, CPU seconds of 2 ranks are
 inflated (an MPI rank spins while it waits for a descheduled peer) and wall
@@ -34,13 +34,13 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
-from gslrun.bedcache import bed_of_run  # noqa: E402
-from gslrun.engine import LaunchProfile, PeakRssSampler  # noqa: E402
-from gslrun.geometry import WheelGeometry  # noqa: E402
-from gslrun.materials import load_material  # noqa: E402
-from gslrun.paper_scene import segment  # noqa: E402
-from gslrun.run_spec import RunSpec  # noqa: E402
-from gslrun.wheel_run import WheelRunSpec, run_wheel  # noqa: E402
+from gslrun.batch.bedcache import bed_of_run  # noqa: E402
+from gslrun.model.geometry import WheelGeometry  # noqa: E402
+from gslrun.model.materials import load_material  # noqa: E402
+from gslrun.model.paper_scene import segment  # noqa: E402
+from gslrun.model.run_spec import RunSpec  # noqa: E402
+from gslrun.run.engine import LaunchProfile, PeakRssSampler  # noqa: E402
+from gslrun.run.wheel_run import WheelRunSpec, run_wheel  # noqa: E402
 
 FJS1 = ROOT / "studies" / "materials" / "fjs1.yaml"
 _MEMORY = re.compile(r"Memory usage per processor = ([\d.]+) Mbytes")

@@ -2,7 +2,7 @@
 
     .venv/bin/python scripts/paired_targets.py runs/omura2025-fixed-cohesion runs/omura2025-light-wheel
 
-For each condition, the steady means (gslrun.metrics.steady_mean) of slip,
+For each condition, the steady means (gslrun.law.metrics.steady_mean) of slip,
 sinkage and power of the target runs of A minus those of B, paired by seed:
 the mean over the seeds and 2 SE of the paired differences. Two studies
 that share their tests (omura2025-light-wheel and omura2025-fixed-cohesion do) differ
@@ -18,7 +18,7 @@ from pathlib import Path
 import pandas as pd
 from steady_counts import finished_runs
 
-from gslrun.metrics import steady_mean
+from gslrun.law.metrics import steady_mean
 
 METRICS = {"s": ("slip", 1.0, "{:+.3f}"), "h": ("sinkage mm", 1e3, "{:+.2f}"), "P": ("power W", 1.0, "{:+.3f}")}
 

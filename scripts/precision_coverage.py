@@ -8,13 +8,13 @@ known: every condition's seed j gives y_ij = delta_i + b_j + e_ij, b_j a bed
 effect shared by all conditions of seed j (SD ``seed_sd``), e_ij normal noise
 (SD ``sd_i``), and a batch-means SE of each pair of ``within_frac`` times the
 per-seed SD (a lower bound of the true SE, as in the runs). The rule of
-:mod:`gslrun.seeding` (``judge``, ``next_seeds``: rounds until each
+:mod:`gslrun.batch.seeding` (``judge``, ``next_seeds``: rounds until each
 condition's 95 % t half-width is at most the precision, or ``max`` seeds)
 decides the seeds; at the end the script counts how often each condition's
 final 95 % t interval holds its delta, and how often the common-bias
-interval of :func:`gslrun.gsl_stats.common_bias` holds the mean delta. The
+interval of :func:`gslrun.law.gsl_stats.common_bias` holds the mean delta. The
 rule before issue 39 (2 SE <= precision, 2 SE intervals) is run on the same
-draws for comparison. Quoted in gslrun/seeding.py and docs/explanation/gsl-statistics.md.
+draws for comparison. Quoted in gslrun/batch/seeding.py and docs/explanation/gsl-statistics.md.
 """
 
 from __future__ import annotations
@@ -25,8 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gslrun import gsl_stats, seeding
-from gslrun.study import Condition, SeedPrecision
+from gslrun.batch import seeding
+from gslrun.law import gsl_stats
+from gslrun.plan.study import Condition, SeedPrecision
 
 
 @dataclass(frozen=True)

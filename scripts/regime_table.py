@@ -3,7 +3,7 @@
     .venv/bin/gslrun compare studies/regime/mass-12.yaml --output runs/regime/mass-12   # per study
     .venv/bin/python scripts/regime_table.py OUT.csv runs/regime/mass-*
 
-Reads each study output folder's verified finished runs (gslrun.results) and,
+Reads each study output folder's verified finished runs (gslrun.batch.results) and,
 when `gslrun compare` has run, its report/steady_differences.csv. Per study
 (wheel mass, material), condition and role (lunar target, Earth GSL test):
 the steady slip, sinkage and power as mean and sd over the seeds, the force
@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from gslrun.results import finished_runs
+from gslrun.batch.results import finished_runs
 
 
 def _sd(values: list[float]) -> float:

@@ -4,7 +4,7 @@
 
 Each run's series is cut at a fraction of its drive (DRIVE / the study's
 drive, in the run's own time, so an Earth test is cut where its mapped
-target time is DRIVE) and gslrun.steady.ensemble_steady judges slip,
+target time is DRIVE) and gslrun.law.steady.ensemble_steady judges slip,
 sinkage and power over the seeds of each condition and kind, as `compare`
 does at the full drive. A cut run is a statistically equal stand-in for a
 run with the shorter drive (the same scene on a longer bed). Prints, per
@@ -18,7 +18,7 @@ from pathlib import Path
 
 from steady_counts import finished_runs
 
-from gslrun import steady
+from gslrun.law import steady
 
 
 def load(out: Path) -> dict:

@@ -2,7 +2,7 @@
 
     .venv/bin/python scripts/steady_counts.py runs/omura2025-long
 
-For each run folder under STUDY_OUT/runs: gslrun.steady's verdict on slip,
+For each run folder under STUDY_OUT/runs: gslrun.law.steady's verdict on slip,
 sinkage and power from its series.csv, per condition and kind (target or
 test), the number of runs steady in all three, and the median solver CPU
 seconds of each kind (meta.json). Quoted in docs/results/steady-state.md.
@@ -14,8 +14,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from gslrun import results, steady
-from gslrun.metrics import grouser_pitch_time
+from gslrun.batch import results
+from gslrun.law import steady
+from gslrun.law.metrics import grouser_pitch_time
 
 
 def finished_runs(out: Path):

@@ -16,7 +16,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-from gslrun import bedcache, results
+from gslrun.batch import bedcache, results
 
 
 def main(out: Path, beds: Path) -> None:

@@ -4,10 +4,12 @@ from pathlib import Path
 
 import pytest
 
-from gslrun import bedcache, gsl, wheel_run
-from gslrun.engine import LaunchProfile
-from gslrun.geometry import WheelGeometry
-from gslrun.run_spec import RunSpec
+from gslrun.batch import bedcache
+from gslrun.law import gsl
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.run_spec import RunSpec
+from gslrun.run import wheel_run
+from gslrun.run.engine import LaunchProfile
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDIES = ROOT / "studies"
@@ -15,7 +17,7 @@ FJS1 = STUDIES / "materials" / "fjs1.yaml"
 
 
 def earth_test_of_moon(omega: float = math.pi, wheel: WheelGeometry = WheelGeometry(), **times: float):
-    """The Earth-gravity test (gslrun.gsl, alpha = 6) that predicts a lunar run at ``omega``."""
+    """The Earth-gravity test (gslrun.law.gsl, alpha = 6) that predicts a lunar run at ``omega``."""
     target = gsl.WheelCondition(gsl.GRAVITY_BY_NAME["moon"], wheel.mass, wheel.diameter, wheel.width, omega)
     return gsl.predicting_test(target, gsl.ScalingFactors.earth_test(target.gravity), times=times)
 
@@ -31,9 +33,9 @@ def tiny_drive_context(
     import numpy as np
     import pandas as pd
 
-    from gslrun import wheel_run
-    from gslrun.bed import Bed
-    from gslrun.materials import load_material
+    from gslrun.model.materials import load_material
+    from gslrun.run import wheel_run
+    from gslrun.run.bed import Bed
 
     run = RunSpec(
         gravity=gravity,
@@ -58,9 +60,9 @@ def tiny_drive_context(
 
 def tiny_wheel_spec(theta_deg: float = 0.0, seed: int = 1):
     """A lunar wheel run at the tiny preset (no solver): for tests of keys, beds and stores."""
-    from gslrun.materials import load_material
-    from gslrun.presets import get_fidelity
-    from gslrun.wheel_run import WheelRunSpec
+    from gslrun.model.materials import load_material
+    from gslrun.model.presets import get_fidelity
+    from gslrun.run.wheel_run import WheelRunSpec
 
     run = RunSpec(
         gravity=1.62,
@@ -195,14 +197,14 @@ def write_study(tmp_path):
 @pytest.fixture
 def no_solver(monkeypatch):
     """Fail the test if anything tries to start LIGGGHTS (a wheel deck, a bed settle, any deck)."""
-    from gslrun import engine
+    from gslrun.run import engine
 
     def refuse(*args, **kwargs):
         raise AssertionError("a solver was started")
 
     monkeypatch.setattr(engine, "run_deck", refuse)
-    monkeypatch.setattr("gslrun.wheel_run.run_deck", refuse)
-    monkeypatch.setattr("gslrun.bed.run_deck", refuse)
+    monkeypatch.setattr("gslrun.run.wheel_run.run_deck", refuse)
+    monkeypatch.setattr("gslrun.run.bed.run_deck", refuse)
 
 
 def run_on_cached_bed(spec, case_dir, bed_cache, profile=LaunchProfile()):

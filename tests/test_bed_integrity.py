@@ -14,15 +14,15 @@ from pathlib import Path
 import pytest
 from conftest import EARTH_OMEGA
 
-from gslrun import bedcache
-from gslrun.bed import DATA, META, RESTART, SURFACE, read_data_atoms
-from gslrun.engine import LaunchProfile
+from gslrun.batch import bedcache
 from gslrun.errors import ParseError, SolverError
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
-from gslrun.wheel_run import WheelRunSpec, bed_spec_for
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.run.bed import DATA, META, RESTART, SURFACE, read_data_atoms
+from gslrun.run.engine import LaunchProfile
+from gslrun.run.wheel_run import WheelRunSpec, bed_spec_for
 
 ROOT = Path(__file__).resolve().parent.parent
 PROFILE = LaunchProfile(ranks=1, timeout_s=300)
@@ -190,9 +190,7 @@ def test_stale_temp_folders_are_removed_and_live_ones_kept(tmp_path):
         import sys
 
         # another process looks: the lock is held by us, so live stays
-        code = (
-            "import sys; from gslrun import bedcache; print([p.name for p in bedcache.remove_stale_temps(sys.argv[1])])"
-        )
+        code = "import sys; from gslrun.batch import bedcache; print([p.name for p in bedcache.remove_stale_temps(sys.argv[1])])"
         out = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "['.bed-aaaa.1234.xyz.tmp']"
     assert not stale.exists() and live.is_dir()
@@ -231,7 +229,7 @@ def test_a_damaged_real_bed_is_settled_again_to_the_same_bed(settled, tmp_path, 
 
 def test_a_bed_settled_by_an_earlier_gslrun_is_reused_as_it_is(fake_settle, tmp_path):
     """A bed folder of the cache before the store (bed.json with its checksums, no spec.json) is read as it is."""
-    from gslrun.integrity import manifest
+    from gslrun.store.integrity import manifest
 
     spec = _bed_spec()
     folder = tmp_path / f"bed-{spec.key()}"
@@ -291,7 +289,7 @@ def test_threads_that_need_one_bed_settle_it_once(monkeypatch, tmp_path):
 
 
 def test_open_bed_names_a_damaged_bed(fake_settle, tmp_path):
-    from gslrun.integrity import DamagedFile
+    from gslrun.store.integrity import DamagedFile
 
     bed = bedcache.get_bed(_bed_spec(), tmp_path)
     assert bedcache.open_bed(bed.folder).read(DATA) == DATA_TEXT.encode()

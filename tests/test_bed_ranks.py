@@ -13,9 +13,9 @@ import re
 import pytest
 from test_bed_integrity import _bed_spec
 
-from gslrun import bedcache
-from gslrun.bed import DATA, read_data_atoms
-from gslrun.engine import LaunchProfile
+from gslrun.batch import bedcache
+from gslrun.run.bed import DATA, read_data_atoms
+from gslrun.run.engine import LaunchProfile
 
 pytestmark = pytest.mark.solver
 

@@ -1,13 +1,13 @@
-"""Benchmark: the Pareto front and the scores (pure, gslrun.scoring) and the quick benchmark on the real binary."""
+"""Benchmark: the Pareto front and the scores (pure, gslrun.analysis.scoring) and the quick benchmark on the real binary."""
 
 import dataclasses
 import math
 
 import pytest
 
-from gslrun import bench, scoring
+from gslrun.analysis import bench, scoring
 from gslrun.errors import ConfigError
-from gslrun.presets import get_fidelity
+from gslrun.model.presets import get_fidelity
 
 
 def test_pareto_front_keeps_only_undominated_points():
@@ -34,8 +34,8 @@ def test_combined_error_weighs_slip_against_the_targets():
 def test_knob_variants_move_one_knob_at_a_time():
     from conftest import FJS1
 
-    from gslrun.materials import load_material
-    from gslrun.presets import get_fidelity
+    from gslrun.model.materials import load_material
+    from gslrun.model.presets import get_fidelity
 
     base = get_fidelity("standard")
     material = load_material(FJS1)
@@ -52,7 +52,7 @@ def test_knob_variants_move_one_knob_at_a_time():
 def test_quick_benchmark_writes_tables_and_a_pareto_plot(tmp_path):
     from conftest import FJS1
 
-    from gslrun.materials import load_material
+    from gslrun.model.materials import load_material
 
     written = bench.run_bench(
         load_material(FJS1), tmp_path, bench.quick_plan(), sections=("knobs", "gsl", "stability", "spread", "frozen")
@@ -90,7 +90,7 @@ def test_report_only_runs_nothing_and_marks_missing_points(tmp_path):
     import pandas as pd
     from conftest import FJS1
 
-    from gslrun.materials import load_material
+    from gslrun.model.materials import load_material
 
     written = bench.run_bench(
         load_material(FJS1), tmp_path, bench.quick_plan(), sections=("knobs", "stability"), run=False
@@ -176,7 +176,8 @@ def test_a_candidate_from_the_command_line_is_checked_and_joins_the_spread_secti
 
 
 def test_the_shipped_plans_are_data_and_load():
-    from gslrun import benchplan, shipped
+    from gslrun.io import shipped
+    from gslrun.plan import benchplan
 
     full, quick = bench.full_plan(), bench.quick_plan()
     assert full.base == "standard" and full.reference.name == "reference-7mm"
@@ -241,7 +242,7 @@ def test_the_shipped_plans_are_data_and_load():
 def test_a_bad_plan_is_refused_naming_the_file_and_the_field(tmp_path, change, says):
     import yaml
 
-    from gslrun import benchplan
+    from gslrun.plan import benchplan
 
     data = yaml.safe_load(benchplan.plan_path("quick").read_text())
     data.update(change)

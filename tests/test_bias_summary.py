@@ -4,7 +4,7 @@ import math
 
 import pandas as pd
 
-from gslrun.compare import bias_summary
+from gslrun.analysis.compare import bias_summary
 
 
 def _table(conditions: int, scatter: float) -> pd.DataFrame:

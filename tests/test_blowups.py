@@ -19,16 +19,16 @@ import pandas as pd
 import pytest
 from conftest import EARTH_OMEGA, run_on_cached_bed
 
-from gslrun import bedcache
-from gslrun.bed import _settle_figures
-from gslrun.engine import LaunchProfile
+from gslrun.batch import bedcache
 from gslrun.errors import SolverBlowUp
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
-from gslrun.series import RAW_COLUMNS, abort_kind
-from gslrun.wheel_run import WheelRunSpec
+from gslrun.io.series import RAW_COLUMNS, abort_kind
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.run.bed import _settle_figures
+from gslrun.run.engine import LaunchProfile
+from gslrun.run.wheel_run import WheelRunSpec
 
 ROOT = Path(__file__).resolve().parent.parent
 G = 9.81

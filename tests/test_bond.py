@@ -2,8 +2,8 @@ import math
 
 import pytest
 
-from gslrun import bond
 from gslrun.errors import ConfigError
+from gslrun.law import bond
 
 
 def test_contact_length_is_the_leading_chord():

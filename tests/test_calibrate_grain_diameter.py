@@ -9,8 +9,8 @@ from cli_checks import assert_refused, invoke
 from gslrun.calibration.options import default_folder, preset_grain
 from gslrun.calibration.settings import settings_for
 from gslrun.errors import ConfigError
-from gslrun.presets import get_fidelity
-from gslrun.study import load_study
+from gslrun.model.presets import get_fidelity
+from gslrun.plan.study import load_study
 
 
 def test_the_grain_changes_and_the_rest_of_the_preset_stays():
@@ -50,7 +50,7 @@ def test_the_command_refuses_a_diameter_in_millimetres(tmp_path):
 
 def test_set_reproduces_a_scene_of_another_day():
     # the reference preset until 2026-12-23 (docs/results/soil-calibration.md, "At another stiffness")
-    from gslrun.presets import fidelity_with_settings as with_settings
+    from gslrun.model.presets import fidelity_with_settings as with_settings
 
     old = ["particle_radius=0.0035", "youngs_modulus=2e7", "rayleigh_fraction=0.15"]
     scene = with_settings(get_fidelity("standard"), old)

@@ -15,7 +15,7 @@ from gslrun.calibration.mohr_coulomb import fit
 from gslrun.calibration.runner import Evaluation
 from gslrun.calibration.settings import parse_stresses, settings_for
 from gslrun.errors import ConfigError, ParseError
-from gslrun.materials import load_material
+from gslrun.model.materials import load_material
 
 ROOT = Path(__file__).resolve().parent.parent
 MATERIAL = ROOT / "studies" / "materials" / "fjs1.yaml"
@@ -273,7 +273,7 @@ def test_command_refuses_too_few_stresses_before_running_anything(tmp_path):
 def test_tuned_material_is_a_new_file_with_its_record(tmp_path):
     import yaml
 
-    from gslrun.materials import dump_material
+    from gslrun.model.materials import dump_material
 
     ev = _fake_evaluation(tmp_path)
     m = load_material(MATERIAL)
@@ -417,7 +417,7 @@ def test_an_archived_case_of_an_older_gslrun_is_reused_only_with_the_files_later
     """docs/calibration/standard-search/cases holds case folders of the code before
     the store (params.json and result.json, no specimens): a search resumes from them."""
     from gslrun.calibration import runner
-    from gslrun.workspace import atomic_write_json, stable_hash
+    from gslrun.io.workspace import atomic_write_json, stable_hash
 
     identity = {"test": "shear_fill", "x": 1}
     full = {**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()}
@@ -467,8 +467,8 @@ def test_a_packing_that_stalls_far_above_its_threshold_is_agitated(tmp_path):
 
 def test_a_refused_but_finished_case_is_read_again_without_running(tmp_path):
     from gslrun.calibration import runner
-    from gslrun.engine import LaunchProfile
-    from gslrun.workspace import atomic_write_json, stable_hash
+    from gslrun.io.workspace import atomic_write_json, stable_hash
+    from gslrun.run.engine import LaunchProfile
 
     identity = {"test": "x"}
     key = stable_hash({**identity, "case_version": runner.CASE_VERSION, "templates": runner.deck_fingerprint()})

@@ -12,7 +12,7 @@ from gslrun.calibration import search, search_benchmark
 from gslrun.calibration.runner import Slots
 from gslrun.calibration.settings import settings_for
 from gslrun.errors import ConfigError
-from gslrun.materials import Target, load_material
+from gslrun.model.materials import Target, load_material
 
 ROOT = Path(__file__).resolve().parent.parent
 MATERIAL = ROOT / "studies" / "materials" / "fjs1.yaml"

@@ -28,8 +28,8 @@ from gslrun.calibration.bulk_density import RANDOM_CLOSE_PACKING, RANDOM_LOOSE_P
 from gslrun.calibration.mohr_coulomb import fit
 from gslrun.calibration.runner import Slots, run_bulk_density, run_fill, run_shear
 from gslrun.calibration.settings import settings_for
-from gslrun.engine import LaunchProfile
-from gslrun.materials import load_material
+from gslrun.model.materials import load_material
+from gslrun.run.engine import LaunchProfile
 
 ROOT = Path(__file__).resolve().parent.parent
 MATERIAL = ROOT / "studies" / "materials" / "fjs1.yaml"
@@ -146,7 +146,7 @@ def test_a_softened_soil_below_the_si_floor_is_poured_and_weighed(tmp_path):
     packing like any other, and a stiff soil's deck does not carry the switch."""
     from dataclasses import replace
 
-    from gslrun.presets import get_fidelity
+    from gslrun.model.presets import get_fidelity
 
     tiny = get_fidelity("tiny")
     soft = settings_for(replace(tiny, youngs_modulus=2.0e6))
@@ -157,8 +157,8 @@ def test_a_softened_soil_below_the_si_floor_is_poured_and_weighed(tmp_path):
     decks = {p.parent.parent.name: p.read_text() for p in tmp_path.glob("*/*/bulk_density.in")}
     assert "soft_particles yes" in decks["soft"]
 
-    from gslrun import decks as deckio
     from gslrun.calibration import bulk_density, runner
+    from gslrun.scene import decks as deckio
 
     stiff = settings_for(tiny)
     ctx = bulk_density.context(material.as_poured(), stiff, tmp_path)

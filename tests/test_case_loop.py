@@ -1,4 +1,4 @@
-"""One run loop (gslrun.caseloop) for sweeps, benchmarks and calibrations: one failure rule.
+"""One run loop (gslrun.batch.caseloop) for sweeps, benchmarks and calibrations: one failure rule.
 
 A failed LIGGGHTS run is recorded in its folder with the tail of its log, the
 other cases of the batch go on and finish, and the failure is raised once
@@ -10,10 +10,10 @@ import json
 
 import pytest
 
-from gslrun import decks
 from gslrun.calibration import runner
-from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverError
+from gslrun.run.engine import LaunchProfile
+from gslrun.scene import decks
 
 
 def probe_case(name: str, atom_type: int, ran: list) -> runner.Case:

@@ -1,5 +1,5 @@
 """The benchmark's points and the calibration's cases live in the case store
-(gslrun.store) like a sweep's runs: a damaged result is rerun and named,
+(gslrun.store.cases) like a sweep's runs: a damaged result is rerun and named,
 never believed; a failed or killed case runs again; one writer per folder.
 
 The solver is a stand-in here (these tests check the bookkeeping, not
@@ -21,11 +21,14 @@ from conftest import FJS1
 from test_integrity import damage
 from typer.testing import CliRunner
 
-from gslrun import bedcache, bench, folderlock, wheel_run
+from gslrun.analysis import bench
+from gslrun.batch import bedcache
 from gslrun.calibration import runner as calib
 from gslrun.errors import ParseError, SolverBlowUp, SolverError
-from gslrun.materials import load_material
-from gslrun.store import CaseState
+from gslrun.model.materials import load_material
+from gslrun.run import wheel_run
+from gslrun.store import folderlock
+from gslrun.store.cases import CaseState
 
 HOWS = ["deleted", "emptied", "halved", "torn"]
 
@@ -154,7 +157,7 @@ def test_a_failed_bench_point_is_recorded_and_runs_again(tmp_path, monkeypatch):
 
 HOLD = textwrap.dedent("""
     import sys, time
-    from gslrun import folderlock
+    from gslrun.store import folderlock
     with folderlock.hold(sys.argv[1], what=sys.argv[2]):
         print("held", flush=True)
         time.sleep(60)
@@ -234,7 +237,7 @@ def test_a_calibration_case_records_checksums_and_is_reused(tmp_path, fake_solve
 
 def test_calibration_keys_are_the_ones_of_before_the_store(tmp_path, fake_solver):
     """Case folders of the running search keep their names: the key is unchanged."""
-    from gslrun.workspace import stable_hash
+    from gslrun.io.workspace import stable_hash
 
     got = _case(tmp_path)
     full = {"test": "fill", "x": 1, "case_version": calib.CASE_VERSION, "templates": calib.deck_fingerprint()}
@@ -332,7 +335,7 @@ def test_the_archived_search_cases_hash_to_their_names():
     """The cases a search resumes from (docs/explanation/guarantees.md) would be adopted."""
     from conftest import ROOT
 
-    from gslrun.workspace import stable_hash
+    from gslrun.io.workspace import stable_hash
 
     folders = sorted((ROOT / "docs" / "calibration" / "standard-search" / "cases").glob("*-*"))
     assert folders

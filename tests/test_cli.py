@@ -84,7 +84,7 @@ def test_doctor_leaves_no_solver_log_where_it_is_run(tmp_path, monkeypatch):
 
 
 def test_doctor_names_what_is_missing_and_how_to_install_it(monkeypatch):
-    from gslrun import engine
+    from gslrun.run import engine
 
     monkeypatch.setattr(engine, "versions", lambda: {"liggghts": None, "mpirun": "4.1", "stdbuf": "9.1"})
     result = runner.invoke(app, ["doctor"])

@@ -10,10 +10,10 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from gslrun import engine
+from gslrun.batch.cluster import load_settings, time_minutes, time_text
 from gslrun.cli import app
-from gslrun.cluster import load_settings, time_minutes, time_text
 from gslrun.errors import ConfigError
+from gslrun.run import engine
 
 runner = CliRunner()
 
@@ -146,9 +146,9 @@ def test_the_dry_run_lists_the_jobs_and_their_sbatch_options(write_study, tmp_pa
 
 
 def test_a_bed_in_the_cache_needs_no_job(write_study, tmp_path, monkeypatch):
-    from gslrun import sweep
-    from gslrun.slurm_sweep import SlurmExecutor
-    from gslrun.study import load_study
+    from gslrun.batch import sweep
+    from gslrun.batch.slurm_sweep import SlurmExecutor
+    from gslrun.plan.study import load_study
 
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
     study = load_study(write_study(), output_dir=tmp_path / "out")
@@ -178,7 +178,7 @@ def test_the_profile_in_the_slurm_how_to_is_valid(tmp_path):
     assert settings.ranks == 4 and settings.time_min == 240 and settings.partition == "compute"
     assert settings.sbatch_options()["constraint"] == "skylake"
     # the profile `gslrun init --slurm-profile` writes is this one, under a header of comments
-    from gslrun import shipped
+    from gslrun.io import shipped
 
     written = shipped.slurm_profile_path().read_text()
     header, body = written.split("partition: compute ", 1)
@@ -190,24 +190,24 @@ def test_the_profile_in_the_slurm_how_to_is_valid(tmp_path):
     "hours, minutes", [(0.0, 30), (0.1, 30), (1 / 6, 30), (0.2, 45), (0.3, 60), (0.7313, 135), (2.0, 360), (46.8, 8430)]
 )
 def test_a_time_limit_from_an_estimate_is_three_times_it_rounded_up_with_a_floor(hours, minutes):
-    from gslrun.cluster import time_for_estimate
+    from gslrun.batch.cluster import time_for_estimate
 
     assert time_for_estimate(hours) == minutes
 
 
 @pytest.mark.parametrize("hours", [-1.0, float("nan"), float("inf")])
 def test_a_time_limit_needs_a_sensible_estimate(hours):
-    from gslrun.cluster import time_for_estimate
+    from gslrun.batch.cluster import time_for_estimate
 
     with pytest.raises(ValueError):
         time_for_estimate(hours)
 
 
 def test_with_no_time_given_each_job_asks_for_its_estimate_with_a_margin(write_study, tmp_path, monkeypatch):
-    from gslrun import estimate, sweep
-    from gslrun.cluster import TIME_SAFETY, TIME_STEP_MIN
-    from gslrun.slurm_sweep import SlurmExecutor
-    from gslrun.study import load_study
+    from gslrun.batch import estimate, sweep
+    from gslrun.batch.cluster import TIME_SAFETY, TIME_STEP_MIN
+    from gslrun.batch.slurm_sweep import SlurmExecutor
+    from gslrun.plan.study import load_study
 
     monkeypatch.setenv("GSLRUN_BED_CACHE", str(tmp_path / "beds"))
     # the paper scene (3.1 M grains): at 64 ranks a lunar run is estimated at about 0.7 h
@@ -285,9 +285,9 @@ def test_limits_below_the_estimate_are_named_in_the_dry_run_and_refused_at_submi
 
 
 def test_limits_at_or_above_the_estimate_pass(write_study, tmp_path, monkeypatch):
-    from gslrun import sweep
-    from gslrun.slurm_sweep import SlurmExecutor, mem_megabytes
-    from gslrun.study import load_study
+    from gslrun.batch import sweep
+    from gslrun.batch.slurm_sweep import SlurmExecutor, mem_megabytes
+    from gslrun.plan.study import load_study
 
     study = load_study(_paper_study(write_study, tmp_path, monkeypatch), output_dir=tmp_path / "out")
     states = sweep.plan(study)

@@ -6,13 +6,14 @@ from pathlib import Path
 import pytest
 from conftest import tiny_drive_context
 
-from gslrun import decks, wheel_run
 from gslrun.calibration import runner
 from gslrun.calibration.settings import settings_for
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import dump_material, load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import dump_material, load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.run import wheel_run
+from gslrun.scene import decks
 
 ROOT = Path(__file__).resolve().parents[1]
 AFTER_POUR = ROOT / "studies" / "materials" / "fjs1-search-after-pour.yaml"
@@ -78,7 +79,7 @@ def test_the_wheel_bed_is_poured_without_it_and_the_drive_deck_switches_it_on(so
     bed = wheel_run.bed_spec_for(spec)
     assert bed.material.cohesion_energy_density == 0
     assert bed.key() == wheel_run.bed_spec_for(weaker).key()  # one bed for any cohesion
-    from gslrun import bed as bed_module
+    from gslrun.run import bed as bed_module
 
     bed_deck = decks.render_text("bed_settle.j2", bed_module.settle_context(bed))
     assert "cohesion sjkr" not in bed_deck and "cohesionEnergyDensity" not in bed_deck
@@ -94,8 +95,8 @@ def test_the_wheel_bed_is_poured_without_it_and_the_drive_deck_switches_it_on(so
 
 def test_fixed_and_scaled_cohesion_share_the_runs_at_the_reference_gravity(tmp_path):
     """A study on the soil with cohesion fixed reruns only its low-gravity targets."""
-    from gslrun import sweep
-    from gslrun.study import load_study
+    from gslrun.batch import sweep
+    from gslrun.plan.study import load_study
 
     fixed_file = tmp_path / "fixed.yaml"
     fixed_file.write_text(AFTER_POUR.read_text().replace("scales_with_gravity: true", "scales_with_gravity: false"))

@@ -10,10 +10,11 @@ from pathlib import Path
 
 import pytest
 
-from gslrun import decks, sweep
+from gslrun.batch import sweep
 from gslrun.errors import ConfigError
-from gslrun.materials import dump_material, load_material
-from gslrun.presets import get_fidelity
+from gslrun.model.materials import dump_material, load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.scene import decks
 
 ROOT = Path(__file__).resolve().parents[1]
 FJS1 = ROOT / "studies" / "materials" / "fjs1.yaml"
@@ -142,7 +143,7 @@ def test_a_prescribed_exponent_is_read_written_and_keyed(tmp_path, soil):
 
 
 def test_run_keys_carry_the_acting_k_c(tmp_path):
-    from gslrun.study import load_study
+    from gslrun.plan.study import load_study
 
     study = load_study(ROOT / "studies" / "quick.yaml", tmp_path / "q")
     case = study.cases[0]
@@ -153,7 +154,7 @@ def test_run_keys_carry_the_acting_k_c(tmp_path):
 
 
 def test_a_study_may_fix_the_cohesion_and_shares_its_earth_tests(tmp_path):
-    from gslrun.study import load_study
+    from gslrun.plan.study import load_study
 
     # the fixed-cohesion study is the light-wheel one's variant (both at the 3 kg wheel)
     paper = load_study(ROOT / "studies" / "omura2025-light-wheel.yaml", tmp_path / "a")

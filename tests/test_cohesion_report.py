@@ -4,8 +4,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gslrun import bond, cohesion_report
-from gslrun.study import load_study
+from gslrun.analysis import cohesion_report
+from gslrun.law import bond
+from gslrun.plan.study import load_study
 
 
 def _series(h):

@@ -13,9 +13,10 @@ import numpy as np
 import pandas as pd
 from typer.testing import CliRunner
 
-from gslrun import compare, run_study, sweep
+from gslrun.analysis import compare
+from gslrun.batch import run_study, sweep
 from gslrun.cli import app
-from gslrun.study import load_study
+from gslrun.plan.study import load_study
 
 runner = CliRunner()
 

@@ -1,11 +1,11 @@
-"""The converged value of a grain-size study (gslrun/convergence.py)."""
+"""The converged value of a grain-size study (gslrun/law/convergence.py)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from gslrun.convergence import Point, converged_value
+from gslrun.law.convergence import Point, converged_value
 
 SIZES = (0.010, 0.007, 0.005, 0.0035)
 

@@ -12,12 +12,12 @@ import jinja2
 import pytest
 from conftest import EARTH_OMEGA, FJS1, tiny_drive_context
 
-from gslrun import decks
 from gslrun.calibration import direct_shear, runner
 from gslrun.calibration.settings import settings_for
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.series import RAW_COLUMNS
+from gslrun.io.series import RAW_COLUMNS
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.scene import decks
 
 
 def _series_line(deck: str) -> tuple[list[str], list[str]]:

@@ -13,14 +13,15 @@ import pytest
 from conftest import FJS1, tiny_drive_context
 from typer.testing import CliRunner
 
-from gslrun import decks, wheel_run
-from gslrun.bed import Bed
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.run import wheel_run
+from gslrun.run.bed import Bed
+from gslrun.scene import decks
 
 #: Folder names an adversary (or an unlucky user) may pick: each would split,
 #: comment out, expand or extend a LIGGGHTS command if it reached a deck.

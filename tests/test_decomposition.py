@@ -1,8 +1,8 @@
-"""The processor grid of a wheel deck (gslrun/decomposition.py): pure logic."""
+"""The processor grid of a wheel deck (gslrun/scene/decomposition.py): pure logic."""
 
 import pytest
 
-from gslrun.decomposition import MIN_SLAB_CUTOFFS, wheel_grid
+from gslrun.scene.decomposition import MIN_SLAB_CUTOFFS, wheel_grid
 
 
 def test_one_rank_is_one_box():

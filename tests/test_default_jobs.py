@@ -8,8 +8,9 @@ import os
 
 from typer.testing import CliRunner
 
-from gslrun import procs, run_study, sweep
+from gslrun.batch import run_study, sweep
 from gslrun.cli import app
+from gslrun.io import procs
 
 
 def test_the_default_is_the_affinity_over_the_ranks(monkeypatch):
@@ -41,8 +42,8 @@ def test_sweep_without_j_runs_affinity_over_ranks_at_once(write_study, tmp_path,
 
 
 def test_the_run_loop_takes_the_same_default(write_study, tmp_path, monkeypatch):
-    from gslrun import caseloop
-    from gslrun.study import load_study
+    from gslrun.batch import caseloop
+    from gslrun.plan.study import load_study
 
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(4)))
     pools = []

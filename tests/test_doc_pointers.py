@@ -9,9 +9,9 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import doc_pages
 from gslrun.cli import app
 from gslrun.errors import ConfigError
+from gslrun.io import doc_pages
 
 ROOT = Path(__file__).resolve().parent.parent
 runner = CliRunner()

@@ -2,8 +2,9 @@
 
 import pytest
 
-from gslrun import decks, engine
 from gslrun.errors import LaunchError, SolverError, SolverTimeout
+from gslrun.run import engine
+from gslrun.scene import decks
 
 
 def probe(tmp_path, **context):

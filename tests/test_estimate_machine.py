@@ -2,9 +2,9 @@
 
 import pytest
 
-from gslrun import estimate
+from gslrun.batch import estimate
 from gslrun.errors import ConfigError
-from gslrun.shipped import shipped_dir
+from gslrun.io.shipped import shipped_dir
 
 
 def test_the_shipped_machine_file_is_what_the_estimate_uses():

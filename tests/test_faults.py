@@ -13,11 +13,14 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import bedcache, decks, engine, sweep, workspace
+from gslrun.batch import bedcache, sweep
 from gslrun.cli import app
 from gslrun.errors import SolverError
-from gslrun.store import CaseState
-from gslrun.study import load_study
+from gslrun.io import workspace
+from gslrun.plan.study import load_study
+from gslrun.run import engine
+from gslrun.scene import decks
+from gslrun.store.cases import CaseState
 
 runner = CliRunner()
 

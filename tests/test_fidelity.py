@@ -6,9 +6,9 @@ import pytest
 from conftest import earth_test_of_moon
 
 from gslrun.errors import ConfigError
-from gslrun.fidelity import rayleigh_time
-from gslrun.geometry import WheelGeometry
-from gslrun.presets import PRESETS, get_fidelity
+from gslrun.model.fidelity import rayleigh_time
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.presets import PRESETS, get_fidelity
 
 
 def test_rayleigh_time_formula():
@@ -76,7 +76,7 @@ def test_stiffness_scaling_with_gravity_matches_dimensionless_time_step():
 
 def test_named_changes_are_checked_by_name_and_type():
     from gslrun.errors import ConfigError
-    from gslrun.presets import get_fidelity
+    from gslrun.model.presets import get_fidelity
 
     tiny = get_fidelity("tiny")
     changed = tiny.with_named_changes({"freeze_beyond": 1, "stiffness_scales_with_gravity": True})
@@ -89,7 +89,7 @@ def test_named_changes_are_checked_by_name_and_type():
 
 
 def test_wheel_run_set_reads_values_as_a_study_file_does():
-    from gslrun.presets import fidelity_with_settings as _with_overrides
+    from gslrun.model.presets import fidelity_with_settings as _with_overrides
 
     fid = _with_overrides(get_fidelity("standard"), ["youngs_modulus=2e7", "freeze_beyond=null"])
     assert fid.youngs_modulus == 2e7 and fid.freeze_beyond is None
@@ -100,7 +100,7 @@ def test_wheel_run_set_reads_values_as_a_study_file_does():
 def test_parked_far_field_slabs_tile_the_bed_ahead_of_the_window():
     import dataclasses
 
-    from gslrun.wheel_run import freeze_window
+    from gslrun.run.wheel_run import freeze_window
 
     fid = get_fidelity("standard")
     wheel = WheelGeometry()

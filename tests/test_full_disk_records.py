@@ -5,8 +5,9 @@ from collections import namedtuple
 
 import pytest
 
-from gslrun import bedcache, integrity
-from gslrun.store import CaseStore, StoreError
+from gslrun.batch import bedcache
+from gslrun.store import integrity
+from gslrun.store.cases import CaseStore, StoreError
 
 Stat = namedtuple("Stat", "f_bavail f_frsize")
 
@@ -30,7 +31,7 @@ def test_a_run_on_a_full_disk_is_not_recorded_done_and_the_error_names_its_file(
 def test_a_bed_settled_onto_a_full_disk_is_not_cached(tmp_path, full_disk, monkeypatch):
     from conftest import tiny_wheel_spec
 
-    from gslrun.wheel_run import bed_spec_for
+    from gslrun.run.wheel_run import bed_spec_for
 
     spec = bed_spec_for(tiny_wheel_spec())
 
@@ -54,7 +55,7 @@ def test_an_interrupted_figure_leaves_nothing_behind(tmp_path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gslrun.workspace import atomic_savefig
+    from gslrun.io.workspace import atomic_savefig
 
     fig, ax = plt.subplots()
     ax.plot([0, 1], [0, 1])

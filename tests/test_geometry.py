@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gslrun.errors import ConfigError
-from gslrun.geometry import WheelGeometry, mesh_report, wheel_stl_text, wheel_triangles
+from gslrun.model.geometry import WheelGeometry, mesh_report, wheel_stl_text, wheel_triangles
 
 
 def test_default_wheel_is_the_papers():

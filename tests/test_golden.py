@@ -1,10 +1,11 @@
-"""The result regression guard (gslrun/golden.py): the golden study reruns to its record."""
+"""The result regression guard (gslrun/batch/golden.py): the golden study reruns to its record."""
 
 import json
 
 import pytest
 
-from gslrun import golden, keys
+from gslrun.batch import golden
+from gslrun.store import keys
 
 
 def _record(**runs):

@@ -9,8 +9,8 @@ import pytest
 import yaml
 
 from gslrun.errors import ConfigError
-from gslrun.materials import load_material, material_to_dict
-from gslrun.shipped import material_path
+from gslrun.io.shipped import material_path
+from gslrun.model.materials import load_material, material_to_dict
 
 FINE = {
     "particle_radius": {"value": 3.5, "unit": "mm", "source": "test grain"},
@@ -94,9 +94,9 @@ def test_an_entry_without_a_source_is_refused(tmp_path):
 
 
 def test_a_study_runs_on_the_entry_of_its_grain_only(write_study, tmp_path):
-    from gslrun.presets import get_fidelity
-    from gslrun.study import load_study
-    from gslrun.sweep import run_key
+    from gslrun.batch.sweep import run_key
+    from gslrun.model.presets import get_fidelity
+    from gslrun.plan.study import load_study
 
     material_file = tmp_path / "materials" / "fjs1.yaml"
     tiny = get_fidelity("tiny")
@@ -122,7 +122,7 @@ def test_a_study_runs_on_the_entry_of_its_grain_only(write_study, tmp_path):
 
 def test_the_fine_preset_runs_on_the_shipped_7mm_entry():
     # the `fine` preset is chosen for its absolute figures, which rest on its own calibrated soil
-    from gslrun.presets import get_fidelity
+    from gslrun.model.presets import get_fidelity
 
     shipped = load_material(material_path())
     fine = shipped.for_fidelity(get_fidelity("fine"))

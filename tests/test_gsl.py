@@ -1,12 +1,12 @@
-"""The scaling law (gslrun.gsl): Table 3 of the paper, invariance, round trips."""
+"""The scaling law (gslrun.law.gsl): Table 3 of the paper, invariance, round trips."""
 
 import math
 import random
 
 import pytest
 
-from gslrun import gsl
-from gslrun.gsl import ScalingError, ScalingFactors, WheelCondition
+from gslrun.law import gsl
+from gslrun.law.gsl import ScalingError, ScalingFactors, WheelCondition
 
 
 def moon_target(omega=math.pi, theta_deg=5.0):

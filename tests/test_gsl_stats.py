@@ -1,11 +1,11 @@
-"""The statistics of a GSL verdict (gslrun.gsl_stats): t quantiles, per-condition intervals, the common bias."""
+"""The statistics of a GSL verdict (gslrun.law.gsl_stats): t quantiles, per-condition intervals, the common bias."""
 
 import math
 
 import numpy as np
 import pytest
 
-from gslrun import gsl_stats as gs
+from gslrun.law import gsl_stats as gs
 
 # Student t quantiles t_p(dof) to 10+ digits (scipy.stats.t.ppf; the 3-decimal values agree
 # with the NIST/SEMATECH e-Handbook table 1.3.6.7.2)

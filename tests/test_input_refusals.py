@@ -14,8 +14,8 @@ from cli_checks import assert_clean_dry_run, assert_refused, invoke
 from conftest import FJS1
 
 from gslrun.errors import ConfigError
-from gslrun.materials import load_material
-from gslrun.study import load_study
+from gslrun.model.materials import load_material
+from gslrun.plan.study import load_study
 
 
 @pytest.fixture
@@ -123,7 +123,7 @@ def test_geometry_is_checked_while_the_study_loads(write_study, out, wheel, fiel
 
 
 def test_geometry_raises_config_error():
-    from gslrun.geometry import WheelGeometry
+    from gslrun.model.geometry import WheelGeometry
 
     with pytest.raises(ConfigError, match="n_grousers"):
         WheelGeometry(n_grousers=300)

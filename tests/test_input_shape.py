@@ -11,10 +11,10 @@ import time
 import pytest
 from cli_checks import assert_refused, invoke
 
-from gslrun import yamlio
 from gslrun.errors import ConfigError
-from gslrun.measured import read_measured
-from gslrun.yamlio import load_yaml
+from gslrun.io import yamlio
+from gslrun.io.measured import read_measured
+from gslrun.io.yamlio import load_yaml
 
 
 def _bomb(levels: int = 12, width: int = 10, leaf: str = "x") -> str:
@@ -181,7 +181,7 @@ def test_a_measured_line_holding_another_line_break_or_a_hidden_character_is_ref
 
 
 def test_a_measured_file_of_more_rows_than_a_test_has_is_refused_before_its_cells_are_read(tmp_path):
-    from gslrun.measured import MAX_ROWS
+    from gslrun.io.measured import MAX_ROWS
 
     path = tmp_path / "m.csv"
     path.write_text("t,s\n" + "0,1\n" * (MAX_ROWS + 2000))

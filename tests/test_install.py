@@ -140,7 +140,7 @@ def test_the_installed_package_is_the_wheel_not_the_checkout(venv, tmp_path):
         [
             str(venv / "bin" / "python"),
             "-c",
-            "import gslrun, gslrun.shipped as s; print(gslrun.__file__); "
+            "import gslrun, gslrun.io.shipped as s; print(gslrun.__file__); "
             "print(s.shipped_dir('templates')); print(s.material_path())",
         ],
         cwd=tmp_path,
@@ -158,7 +158,7 @@ def test_the_installed_version_is_the_one_source(venv, tmp_path):
     recorded = _python(
         venv,
         tmp_path,
-        "import importlib.metadata as m, gslrun.provenance as p; "
+        "import importlib.metadata as m, gslrun.store.provenance as p; "
         "print(m.version('gslrun')); print(p.record()['gslrun'])",
     ).split()
     assert recorded == [VERSION, VERSION]
@@ -231,7 +231,7 @@ def test_every_page_a_command_points_to_is_reachable_from_the_installed_package(
     from test_doc_pointers import KNOWN_STALE, pointers
 
     pages = sorted({page for _, page in pointers() - KNOWN_STALE})
-    found = _python(venv, tmp_path, f"import gslrun.doc_pages as d\nfor p in {pages!r}: print(d.find(p))").split()
+    found = _python(venv, tmp_path, f"import gslrun.io.doc_pages as d\nfor p in {pages!r}: print(d.find(p))").split()
     assert len(found) == len(pages) >= 25
     assert all(Path(p).is_relative_to(venv) and Path(p).is_file() for p in found), found
     printed = _run(venv, tmp_path, "docs", "docs/how-to/run-on-slurm.md")

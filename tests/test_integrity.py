@@ -13,10 +13,12 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import compare, integrity, sweep
+from gslrun.analysis import compare
+from gslrun.batch import sweep
 from gslrun.cli import app
-from gslrun.store import CaseState, CaseStore
-from gslrun.study import load_study
+from gslrun.plan.study import load_study
+from gslrun.store import integrity
+from gslrun.store.cases import CaseState, CaseStore
 
 runner = CliRunner()
 

@@ -8,13 +8,14 @@ import pandas as pd
 import pytest
 from conftest import FJS1, run_on_cached_bed, tiny_drive_context
 
-from gslrun import decks, wheel_run
 from gslrun.errors import ConfigError
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
-from gslrun.study import load_study
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.plan.study import load_study
+from gslrun.run import wheel_run
+from gslrun.scene import decks
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -14,17 +14,19 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import folderlock, procs, sweep
+from gslrun.batch import sweep
 from gslrun.cli import app
-from gslrun.study import load_study
+from gslrun.io import procs
+from gslrun.plan.study import load_study
+from gslrun.store import folderlock
 
 runner = CliRunner()
 
 FIRST = textwrap.dedent("""
     import sys, time
     import pandas as pd
-    from gslrun import sweep
-    from gslrun.study import load_study
+    from gslrun.batch import sweep
+    from gslrun.plan.study import load_study
 
     def slow(study, state, profile, write_vtk=False):
         time.sleep(float(sys.argv[3]))
@@ -152,7 +154,7 @@ def test_the_lock_is_reentrant_within_a_process_and_released_after(tmp_path):
             pass
         # still ours: another process cannot take it
         code = (
-            "import sys; from gslrun import folderlock\n"
+            "import sys; from gslrun.store import folderlock\n"
             "try:\n    folderlock.hold(sys.argv[1]).__enter__()\nexcept folderlock.FolderBusy:\n"
             "    sys.exit(6)\n"
         )

@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 from gslrun.calibration import search
-from gslrun.materials import load_material
-from gslrun.yamlio import load_yaml
+from gslrun.io.yamlio import load_yaml
+from gslrun.model.materials import load_material
 
 SHIPPED = Path(__file__).resolve().parents[1] / "studies" / "materials" / "fjs1.yaml"
 

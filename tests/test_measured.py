@@ -1,4 +1,4 @@
-"""The measured-test CSV format (gslrun.measured): what it reads, what it refuses, where."""
+"""The measured-test CSV format (gslrun.io.measured): what it reads, what it refuses, where."""
 
 import random
 
@@ -6,10 +6,10 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import measured
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.units import QUANTITIES
+from gslrun.io import measured
+from gslrun.io.units import QUANTITIES
 
 GOOD = "t [s],s [-],h [m]\n0,0.5,0.01\n0.1,0.4,0.011\n0.2,0.3,0.012\n"
 
@@ -190,7 +190,7 @@ def test_mangled_files_parse_or_are_refused_never_crash():
 def test_a_cell_nonzero_as_written_but_zero_in_si_is_refused():
     """Found by Hypothesis (test_properties): -1E-321 mm is -0.0 m; a value must not vanish in conversion."""
     from gslrun.errors import ConfigError
-    from gslrun.measured import parse_measured
+    from gslrun.io.measured import parse_measured
 
     with pytest.raises(ConfigError, match=r"line 3, column 2 \(h \[mm\]\).*below the smallest float once in SI"):
         parse_measured("t [s],h [mm]\n0,1\n0.1,-1E-321\n0.2,1\n", "test.csv")

@@ -1,4 +1,4 @@
-"""Comparison arithmetic (gslrun.metrics) on synthetic series whose answers are known."""
+"""Comparison arithmetic (gslrun.law.metrics) on synthetic series whose answers are known."""
 
 import math
 
@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gslrun import gsl, metrics
-from gslrun import series as series_mod
+from gslrun.io import series as series_mod
+from gslrun.law import gsl, metrics
 
 
 def series(t, s=None, h=None, P=None, V=None):

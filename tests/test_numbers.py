@@ -1,4 +1,4 @@
-"""Issue 36 item 2: every number of every input is read by one set of rules (gslrun/numbers.py,
+"""Issue 36 item 2: every number of every input is read by one set of rules (gslrun/io/numbers.py,
 docs/reference/numbers.md): each rule for each kind of input, as a person would write it (the
 YAML text as typed, not as a dumper would quote it). No solver.
 """
@@ -15,14 +15,16 @@ import yaml
 from cli_checks import assert_refused, invoke
 from conftest import FJS1
 
-from gslrun import benchplan, numbers, sweep
-from gslrun.cluster import load_settings
+from gslrun.batch import sweep
+from gslrun.batch.cluster import load_settings
+from gslrun.batch.estimate import load_measured
 from gslrun.errors import ConfigError
-from gslrun.estimate import load_measured
-from gslrun.materials import load_material
-from gslrun.measured import parse_measured
-from gslrun.study import load_study
-from gslrun.yamlio import load_yaml, parse_scalar
+from gslrun.io import numbers
+from gslrun.io.measured import parse_measured
+from gslrun.io.yamlio import load_yaml, parse_scalar
+from gslrun.model.materials import load_material
+from gslrun.plan import benchplan
+from gslrun.plan.study import load_study
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -648,7 +650,8 @@ def test_a_wheel_run_whose_steps_overflow_is_refused_before_a_bed_settles(tmp_pa
 
 
 def test_a_benchmark_point_whose_steps_overflow_is_refused_before_its_folder(tmp_path, no_solver):
-    from gslrun import bench, shipped
+    from gslrun.analysis import bench
+    from gslrun.io import shipped
 
     data = yaml.safe_load(benchplan.plan_path("quick").read_text())
     data["stability"]["dt_fractions"] = [1e-300]
@@ -687,7 +690,7 @@ def test_a_refused_number_in_a_text_field_is_written_back_and_pickled_as_its_tex
     """The output folder's study.yaml is dumped from the file as read; a Slurm job gets it pickled."""
     import pickle
 
-    from gslrun import run_study
+    from gslrun.batch import run_study
 
     path = study_text()
     path.write_text(path.read_text().replace("name: t", "name: 017"))
@@ -708,8 +711,8 @@ def test_a_refused_number_in_a_text_field_is_written_back_and_pickled_as_its_tex
     ],
 )
 def test_a_measured_files_stated_condition_is_read_by_the_rules(tmp_path, old, new, words):
-    from gslrun import predict
-    from gslrun.measured import read_measured
+    from gslrun.analysis import predict
+    from gslrun.io.measured import read_measured
 
     text = (ROOT / "studies" / "examples" / "predict-example-earth.csv").read_text()
     assert old in text, old

@@ -17,9 +17,9 @@ from pathlib import Path
 
 import pytest
 
-from gslrun import bedcache, sweep
-from gslrun.store import CaseState
-from gslrun.study import load_study
+from gslrun.batch import bedcache, sweep
+from gslrun.plan.study import load_study
+from gslrun.store.cases import CaseState
 
 pytestmark = pytest.mark.solver
 

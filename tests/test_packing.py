@@ -1,4 +1,4 @@
-"""Bulk density from grain positions (gslrun/packing.py)."""
+"""Bulk density from grain positions (gslrun/law/packing.py)."""
 
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gslrun.packing import core_bulk_density
+from gslrun.law.packing import core_bulk_density
 
 
 def _simple_cubic(n: int, d: float, rho: float) -> pd.DataFrame:

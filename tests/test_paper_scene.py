@@ -9,11 +9,11 @@ import pandas as pd
 import pytest
 from conftest import FJS1, earth_test_of_moon, run_on_cached_bed
 
-from gslrun.engine import LaunchProfile
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.paper_scene import PAPER_BOX, PAPER_GRAIN_DIAMETER, segment
-from gslrun.presets import PRESETS, get_fidelity
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.paper_scene import PAPER_BOX, PAPER_GRAIN_DIAMETER, segment
+from gslrun.model.presets import PRESETS, get_fidelity
+from gslrun.run.engine import LaunchProfile
 
 
 def test_paper_preset_has_the_papers_grain_diameter_and_box():
@@ -65,8 +65,8 @@ def test_a_slice_of_the_paper_scene_runs_on_two_ranks_split_along_x(tmp_path):
     again on 1 rank from the same bed: the mesh forces summed over two ranks
     must match one rank's (a rank that lost the wheel's contacts would not).
     """
-    from gslrun.run_spec import RunSpec
-    from gslrun.wheel_run import WheelRunSpec
+    from gslrun.model.run_spec import RunSpec
+    from gslrun.run.wheel_run import WheelRunSpec
 
     # a shallow bed needs no quiet settling to show that the ranks work together
     fid = segment(0.26, 0.0105, width=0.08, settle_time=0.05).with_changes(settle_ke_per_grain=1e-3)

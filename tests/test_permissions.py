@@ -15,17 +15,18 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
 from conftest import tiny_wheel_spec  # noqa: E402
 
-from gslrun import bedcache, folderlock  # noqa: E402
-from gslrun.bed import DATA, META, RESTART, SURFACE  # noqa: E402
-from gslrun.store import CaseStore  # noqa: E402
-from gslrun.wheel_run import bed_spec_for  # noqa: E402
-from gslrun.workspace import (  # noqa: E402
+from gslrun.batch import bedcache  # noqa: E402
+from gslrun.io.workspace import (  # noqa: E402
     atomic_dir,
     atomic_savefig,
     atomic_write_json,
     atomic_write_text,
     temp_dir,
 )
+from gslrun.run.bed import DATA, META, RESTART, SURFACE  # noqa: E402
+from gslrun.run.wheel_run import bed_spec_for  # noqa: E402
+from gslrun.store import folderlock
+from gslrun.store.cases import CaseStore  # noqa: E402
 
 
 @pytest.fixture(params=[0o022, 0o027, 0o002])

@@ -12,11 +12,14 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import compare, measured, metrics, predict, results, sweep
+from gslrun.analysis import compare, predict
+from gslrun.batch import results, sweep
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.gsl import EARTH_GRAVITY
-from gslrun.study import load_study
+from gslrun.io import measured
+from gslrun.law import metrics
+from gslrun.law.gsl import EARTH_GRAVITY
+from gslrun.plan.study import load_study
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "studies" / "examples"

@@ -11,8 +11,9 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import measured, predict
+from gslrun.analysis import predict
 from gslrun.cli import app
+from gslrun.io import measured
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "studies" / "examples"
 EARTH = EXAMPLES / "predict-example-earth.csv"

@@ -12,9 +12,9 @@ import time
 import pandas as pd
 from typer.testing import CliRunner
 
-from gslrun import progress, sweep
+from gslrun.batch import progress, sweep
 from gslrun.cli import app
-from gslrun.study import load_study
+from gslrun.plan.study import load_study
 
 HEAD = "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)\nGSLRUN_RAYLEIGH t_R=0.0008 dt=0.0002 fraction=0.25\n"
 SINK = "GSLRUN_PHASE sink step=1000\n    Step    Atoms   ke_soil\n    1000     1094   0.1\n    1500     1094   0.1\nLoop time of 0.1 on 1 procs\n"
@@ -78,7 +78,7 @@ def slow_fake(study, state, profile, write_vtk=False):
     with open(log, "a") as handle:
         handle.write(DRIVE)
     time.sleep(0.4)
-    logging.getLogger("gslrun.sweep").info("a step only --verbose shows")
+    logging.getLogger("gslrun.batch.sweep").info("a step only --verbose shows")
     frame = {"t": [0.0, 1.0], "s": [0.1, 0.2], "h": [0.01, 0.01], "P": [1.0, 1.0], "V": [0.1, 0.1]}
     pd.DataFrame(frame).to_csv(state.folder / "series.csv", index=False)
     return {"solver_wall_s": 0.0}
@@ -117,8 +117,8 @@ def test_verbose_says_every_step_logged(write_study, tmp_path, monkeypatch):
 
 
 def test_a_bed_settle_is_announced(write_study, tmp_path, monkeypatch):
-    from gslrun import bedcache
-    from gslrun.bed import DATA, RESTART, SURFACE
+    from gslrun.batch import bedcache
+    from gslrun.run.bed import DATA, RESTART, SURFACE
 
     def settle(bspec, folder, profile):
         for name in (RESTART, DATA):
@@ -127,7 +127,7 @@ def test_a_bed_settle_is_announced(write_study, tmp_path, monkeypatch):
         return {"key": bspec.key(), "n_grains": 10, "settle_wall_time_s": 0.0}
 
     def on_bed(study, state, profile, write_vtk=False):
-        from gslrun.wheel_run import bed_spec_for
+        from gslrun.run.wheel_run import bed_spec_for
 
         bedcache.get_bed(bed_spec_for(sweep.wheel_spec(study, state)), sweep.bed_cache_dir(study))
         return slow_fake(study, state, profile)

@@ -7,7 +7,7 @@ refused with a ConfigError that names the field, or it is taken and the plan
 holds exactly what the input says. No solver. The last three properties type a
 number's spelling into the file, the CSV cell or the option as a person would
 (not as a YAML dumper would quote it) and hold gslrun to the grammar of
-docs/reference/numbers.md, written here apart from gslrun/numbers.py.
+docs/reference/numbers.md, written here apart from gslrun/io/numbers.py.
 
 Examples per property: ``HYPOTHESIS_PROFILE=test`` (the default, for `make
 test`) or ``reliability`` (`make reliability`, a larger budget). A failure
@@ -35,13 +35,13 @@ from conftest import FJS1  # noqa: E402
 from hypothesis import HealthCheck, example, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from gslrun import units  # noqa: E402
-from gslrun.cluster import load_settings, time_minutes  # noqa: E402
+from gslrun.batch.cluster import load_settings, time_minutes  # noqa: E402
 from gslrun.errors import ConfigError  # noqa: E402
-from gslrun.materials import load_material  # noqa: E402
-from gslrun.measured import parse_measured, read_measured  # noqa: E402
-from gslrun.study import load_study  # noqa: E402
-from gslrun.yamlio import load_yaml  # noqa: E402
+from gslrun.io import units  # noqa: E402
+from gslrun.io.measured import parse_measured, read_measured  # noqa: E402
+from gslrun.io.yamlio import load_yaml  # noqa: E402
+from gslrun.model.materials import load_material  # noqa: E402
+from gslrun.plan.study import load_study  # noqa: E402
 
 settings.register_profile(
     "test", max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
@@ -357,7 +357,7 @@ def test_a_material_number_is_refused_by_name_or_taken_as_written(tmp_path_facto
 
 # ---- numbers as typed: the spelling itself, not a dumper's quoting of it ---------------------
 
-#: The documented grammar (docs/reference/numbers.md), written here apart from gslrun.numbers:
+#: The documented grammar (docs/reference/numbers.md), written here apart from gslrun.io.numbers:
 #: ASCII decimal, no leading zero, an optional point and exponent.
 _GRAMMAR = re.compile(r"[-+]?(?:(?:0|[1-9][0-9]*)(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
 
@@ -574,7 +574,7 @@ def _bad_character(text: str, allowed: str = "") -> bool:
 @example(field="job folder", text="a\x85b")
 @example(field="python", text="python3\u202e")
 def test_a_job_script_string_is_refused_by_name_or_holds_no_hidden_or_breaking_character(tmp_path_factory, field, text):
-    from gslrun.cluster import check_job_folder
+    from gslrun.batch.cluster import check_job_folder
 
     try:
         if field == "job folder":

@@ -15,11 +15,14 @@ import pytest
 from conftest import tiny_wheel_spec
 from typer.testing import CliRunner
 
-from gslrun import __version__, bedcache, compare, provenance, run_study, sweep
-from gslrun.bed import DATA, META, RESTART, SURFACE
+from gslrun import __version__
+from gslrun.analysis import compare
+from gslrun.batch import bedcache, run_study, sweep
 from gslrun.cli import app
-from gslrun.study import load_study
-from gslrun.wheel_run import bed_spec_for
+from gslrun.plan.study import load_study
+from gslrun.run.bed import DATA, META, RESTART, SURFACE
+from gslrun.run.wheel_run import bed_spec_for
+from gslrun.store import provenance
 
 HERE = {"version": "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, compiled 2022-01-26 by buildd)", "package": None}
 OTHER = {"version": "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.7.0, compiled 2019-05-01 by me)", "package": None}

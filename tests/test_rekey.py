@@ -6,13 +6,14 @@ import pytest
 from conftest import tiny_wheel_spec
 from typer.testing import CliRunner
 
-from gslrun import bedcache, keys, rekey
-from gslrun.bed import BedSpec
+from gslrun.batch import bedcache, rekey
 from gslrun.cli import app
-from gslrun.integrity import manifest
-from gslrun.store import CaseStore
-from gslrun.wheel_run import bed_spec_for
-from gslrun.workspace import atomic_write_json, stable_hash
+from gslrun.io.workspace import atomic_write_json, stable_hash
+from gslrun.run.bed import BedSpec
+from gslrun.run.wheel_run import bed_spec_for
+from gslrun.store import keys
+from gslrun.store.cases import CaseStore
+from gslrun.store.integrity import manifest
 
 OLD_SCENE = "0123456789abcdef"
 OLD_BED_CODE = "fedcba9876543210"
@@ -20,7 +21,7 @@ OLD_BED_CODE = "fedcba9876543210"
 
 @pytest.fixture
 def legacy(monkeypatch):
-    """A former scene and bed code that gslrun.keys vouches for (as 1260aca's are)."""
+    """A former scene and bed code that gslrun.store.keys vouches for (as 1260aca's are)."""
     monkeypatch.setitem(keys.LEGACY_WHEEL_SCENES, OLD_SCENE, (keys.SCENE_VERSION, "test"))
     monkeypatch.setitem(keys.LEGACY_BED_CODES, OLD_BED_CODE, (keys.SCENE_VERSION, "test"))
 
@@ -125,7 +126,7 @@ def test_the_command_reports_and_refuses_a_missing_folder(tmp_path, legacy):
 
 
 def test_a_sweep_run_and_a_bench_point_of_one_case_share_a_key():
-    from gslrun import bench
+    from gslrun.analysis import bench
 
     spec = _spec()
     scene = keys.wheel_scene()

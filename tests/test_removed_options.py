@@ -9,7 +9,7 @@ import pytest
 from cli_checks import assert_refused, invoke
 
 from gslrun.errors import ConfigError
-from gslrun.study import load_study
+from gslrun.plan.study import load_study
 
 
 @pytest.mark.parametrize("value", [True, False])

@@ -23,9 +23,10 @@ import yaml
 from conftest import FJS1
 from typer.testing import CliRunner
 
-from gslrun import report_html, sweep, verdict
+from gslrun.analysis import report_html, verdict
+from gslrun.batch import sweep
 from gslrun.cli import app
-from gslrun.geometry import WheelGeometry
+from gslrun.model.geometry import WheelGeometry
 
 #: What each method's test adds to the target's steady slip (the GSL test: nothing).
 SLIP_OFFSET = {"target": 0.0, "gsl": 0.0, "reduced_weight": 0.15, "equal_mass": -0.1}
@@ -160,7 +161,7 @@ def test_the_page_names_only_files_of_its_folder_and_holds_the_verdict(report):
 
 
 def test_steady_levels_count_each_target_once_and_bar_2_se():
-    from gslrun import plots
+    from gslrun.analysis import plots
 
     rows = [
         {
@@ -185,7 +186,7 @@ def test_steady_levels_count_each_target_once_and_bar_2_se():
 
 
 def test_a_figure_legend_takes_only_the_columns_its_width_holds():
-    from gslrun.plots import legend_columns
+    from gslrun.analysis.plots import legend_columns
 
     long = ["target (direct run, g = 1.64 m/s$^2$), mean $\\pm$ 1 SD over seeds"] * 3
     assert legend_columns(long, 5.5) == 1 and legend_columns(long, 12.0) == 2

@@ -6,14 +6,14 @@ import math
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import estimate
+from gslrun.batch import estimate
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.fidelity import BedDims
-from gslrun.geometry import WheelGeometry
-from gslrun.paper_scene import PAPER_GRAIN_DIAMETER
-from gslrun.presets import get_fidelity
-from gslrun.resolution import PATCH_SINKAGE, contact_length, preset_row, preset_table
+from gslrun.model.fidelity import BedDims
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.paper_scene import PAPER_GRAIN_DIAMETER
+from gslrun.model.presets import get_fidelity
+from gslrun.scene.resolution import PATCH_SINKAGE, contact_length, preset_row, preset_table
 
 runner = CliRunner()
 WHEEL = WheelGeometry()  # the paper's: D 150 mm, B 80 mm, grousers 8.5 mm
@@ -68,7 +68,7 @@ def test_grain_count_estimate_matches_measured_beds():
     # beds settled on this machine: the standard's 0.65 m bed (docs/reference/presets.md) and the
     # 2-rank smoke slice of tests/test_paper_scene.py
     assert estimate.grains_in(get_fidelity("standard"), BedDims(0.65, 0.2, 0.075)) == pytest.approx(8926, rel=0.03)
-    from gslrun.paper_scene import segment
+    from gslrun.model.paper_scene import segment
 
     assert estimate.grains_in(segment(0.26, 0.0105, width=0.08), BedDims(0.26, 0.094, 0.0105)) == pytest.approx(
         5453, rel=0.03
@@ -104,8 +104,8 @@ def test_dry_run_prints_grains_steps_memory_and_core_hours(write_study, tmp_path
 
 
 def test_dry_run_estimate_counts_grains_and_steps_of_the_runs(write_study, tmp_path):
-    from gslrun.study import load_study
-    from gslrun.sweep import plan
+    from gslrun.batch.sweep import plan
+    from gslrun.plan.study import load_study
 
     study = load_study(write_study({"fidelity": "paper"}), output_dir=tmp_path / "o")
     states = plan(study)
@@ -147,8 +147,8 @@ def test_a_windowed_run_on_more_x_slabs_than_it_spans_costs_its_waiting_ranks(wr
     """The standard scene parks its far field: on 2 or 4 ranks its box is cut across the
     width only (every rank busy); on 64 most x slabs hold no grain at a time, and their
     ranks' core-hours count. The paper scene integrates its whole bed: every rank busy."""
-    from gslrun.study import load_study
-    from gslrun.sweep import plan
+    from gslrun.batch.sweep import plan
+    from gslrun.plan.study import load_study
 
     def first(fidelity, ranks):
         study = load_study(write_study({"fidelity": fidelity}), output_dir=tmp_path / fidelity)

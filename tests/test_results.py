@@ -1,11 +1,11 @@
-"""gslrun.results: the one read path for finished runs, every file verified."""
+"""gslrun.batch.results: the one read path for finished runs, every file verified."""
 
 import pytest
 
-from gslrun import results
-from gslrun.integrity import DamagedFile
-from gslrun.store import CaseStore
-from gslrun.workspace import stable_hash
+from gslrun.batch import results
+from gslrun.io.workspace import stable_hash
+from gslrun.store.cases import CaseStore
+from gslrun.store.integrity import DamagedFile
 
 
 def _run(store: CaseStore, label: str) -> str:

@@ -7,8 +7,9 @@ grid 18,600 of 180,000.
 
 import pandas as pd
 
-from gslrun import compare, sweep
-from gslrun.study import load_study
+from gslrun.analysis import compare
+from gslrun.batch import sweep
+from gslrun.plan.study import load_study
 
 
 def test_close_omegas_are_all_planned(write_study, tmp_path):

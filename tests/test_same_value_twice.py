@@ -9,9 +9,9 @@ import pytest
 import yaml
 from cli_checks import assert_refused, invoke
 
-from gslrun import benchplan
 from gslrun.errors import ConfigError
-from gslrun.study import load_study
+from gslrun.plan import benchplan
+from gslrun.plan.study import load_study
 
 
 @pytest.mark.parametrize(

@@ -5,9 +5,9 @@ import math
 
 from typer.testing import CliRunner
 
-from gslrun import predict
+from gslrun.analysis import predict
 from gslrun.cli import app
-from gslrun.geometry import WheelGeometry
+from gslrun.model.geometry import WheelGeometry
 
 runner = CliRunner()
 

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from gslrun.errors import ConfigError
-from gslrun.study import load_study
+from gslrun.plan.study import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "studies" / "scaled-wheel.yaml"

@@ -1,6 +1,6 @@
 """The key policy's guard: scene code that changes must say whether results may change.
 
-Keys hash inputs, templates and a version (gslrun/keys.py), not code. This
+Keys hash inputs, templates and a version (gslrun/store/keys.py), not code. This
 test keeps the protection hashing code gave: the code of each group is
 compared with the hash recorded for its version in tests/data/scene_code.json.
 """
@@ -8,11 +8,11 @@ compared with the hash recorded for its version in tests/data/scene_code.json.
 import json
 from pathlib import Path
 
-from gslrun import keys
+from gslrun.store import keys
 
 RECORD = Path(__file__).parent / "data" / "scene_code.json"
 HOW = (
-    "If results may change, bump {var} in gslrun/keys.py (every stored {what} then reruns); "
+    "If results may change, bump {var} in gslrun/store/keys.py (every stored {what} then reruns); "
     "if it is a refactor only, keep the version. Then re-record the hash: `make scene-code`."
 )
 WHAT = {"scene": "wheel run and bed", "calibration": "calibration case"}
@@ -55,7 +55,7 @@ def test_a_key_holds_no_code_only_templates_and_the_version(monkeypatch):
 def test_an_edited_template_changes_the_wheel_and_bed_keys(tmp_path, monkeypatch):
     import shutil
 
-    from gslrun.decks import templates_dir
+    from gslrun.scene.decks import templates_dir
 
     copy = tmp_path / "templates"
     shutil.copytree(templates_dir(), copy)

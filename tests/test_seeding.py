@@ -1,4 +1,4 @@
-"""Seeds where the noise is (gslrun.seeding): the planner, and the loop above the sweep.
+"""Seeds where the noise is (gslrun.batch.seeding): the planner, and the loop above the sweep.
 
 The solver is replaced by a stand-in that writes a series whose steady slip
 is set by the seed, so the answers are known; tests/test_seeding_solver.py
@@ -13,11 +13,12 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import gsl_stats, seeding, sweep
+from gslrun.batch import seeding, sweep
+from gslrun.batch.results import read_series
 from gslrun.cli import app
 from gslrun.errors import ConfigError, SolverError
-from gslrun.results import read_series
-from gslrun.study import Condition, load_study
+from gslrun.law import gsl_stats
+from gslrun.plan.study import Condition, load_study
 
 #: Seed-to-seed scatter of the steady slip, per slope: the steep condition is the noisy one.
 SCATTER = {0.0: 0.002, 10.0: 0.03}

@@ -1,7 +1,7 @@
-"""The precision rule of gslrun.seeding on synthetic studies whose truth is known (issue 39 item 2).
+"""The precision rule of gslrun.batch.seeding on synthetic studies whose truth is known (issue 39 item 2).
 
 Seeded, so deterministic; the figures for many more studies come from
-``scripts/precision_coverage.py`` (quoted in gslrun/seeding.py).
+``scripts/precision_coverage.py`` (quoted in gslrun/batch/seeding.py).
 """
 
 import math
@@ -11,8 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gslrun import gsl_stats, seeding
-from gslrun.study import Condition, SeedPrecision
+from gslrun.batch import seeding
+from gslrun.law import gsl_stats
+from gslrun.plan.study import Condition, SeedPrecision
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))  # the study scripts
 from precision_coverage import NORMAL, SHARED, run  # noqa: E402

@@ -8,8 +8,8 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from gslrun import steady
 from gslrun.cli import app
+from gslrun.law import steady
 
 pytestmark = pytest.mark.solver
 runner = CliRunner()

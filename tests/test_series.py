@@ -7,9 +7,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gslrun.bed import read_data_atoms, seed_primes, surface_profile
 from gslrun.errors import ParseError
-from gslrun.series import RAW_COLUMNS, SERIES_COLUMNS, parse_log, parse_raw_series, steady_summary, tidy_series
+from gslrun.io.series import RAW_COLUMNS, SERIES_COLUMNS, parse_log, parse_raw_series, steady_summary, tidy_series
+from gslrun.run.bed import read_data_atoms, seed_primes, surface_profile
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 #: Output of a real tiny-preset wheel run and of one the deck stopped as a blow-up,
@@ -214,7 +214,7 @@ def test_bed_lock_serialises_threads(tmp_path):
     import threading
     import time as _time
 
-    from gslrun.bedcache import key_lock
+    from gslrun.batch.bedcache import key_lock
 
     inside, overlaps = [], []
 

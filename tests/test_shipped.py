@@ -6,9 +6,10 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from gslrun import decks, shipped
 from gslrun.cli import app
 from gslrun.errors import ConfigError
+from gslrun.io import shipped
+from gslrun.scene import decks
 
 ROOT = Path(__file__).resolve().parent.parent
 runner = CliRunner()
@@ -130,9 +131,9 @@ def test_init_copies_the_files_an_example_needs_and_it_runs_from_there(elsewhere
 @pytest.mark.parametrize("example", [e.name for e in shipped.USER_EXAMPLES])
 def test_an_initialised_study_has_the_shipped_examples_runs(elsewhere, example):
     """The short material simulates as the shipped one: the copy's runs have the example's keys."""
-    from gslrun import sweep
-    from gslrun.study import load_study
-    from gslrun.wheel_run import bed_spec_for
+    from gslrun.batch import sweep
+    from gslrun.plan.study import load_study
+    from gslrun.run.wheel_run import bed_spec_for
 
     assert runner.invoke(app, ["init", "s", "--from", example]).exit_code == 0
     _, source = shipped.user_example(example)
@@ -147,9 +148,9 @@ def test_an_initialised_study_has_the_shipped_examples_runs(elsewhere, example):
 
 
 def test_the_short_material_keeps_every_value_at_every_preset(tmp_path):
-    from gslrun.materials import load_material
-    from gslrun.presets import PRESETS
-    from gslrun.short_material import short_material
+    from gslrun.model.materials import load_material
+    from gslrun.model.presets import PRESETS
+    from gslrun.plan.short_material import short_material
 
     copy = tmp_path / "fjs1.yaml"
     copy.write_text(short_material(shipped.material_path()))
@@ -167,7 +168,7 @@ def test_the_short_material_keeps_every_value_at_every_preset(tmp_path):
 
 
 def test_init_writes_the_example_slurm_profile(elsewhere):
-    from gslrun.cluster import load_settings
+    from gslrun.batch.cluster import load_settings
 
     alone = runner.invoke(app, ["init", "--slurm-profile", "site.yaml"])
     assert alone.exit_code == 0, alone.output
@@ -223,8 +224,8 @@ def test_init_into_a_file_is_refused(elsewhere):
 
 
 def test_calibrate_and_bench_default_to_the_shipped_material_from_any_folder(elsewhere, monkeypatch):
-    from gslrun import materials
     from gslrun.calibration import options as calibrate_options
+    from gslrun.model import materials
 
     seen = []
 

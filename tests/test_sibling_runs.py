@@ -3,9 +3,9 @@
 import json
 from pathlib import Path
 
-from gslrun import sibling_runs
-from gslrun.store import CaseState, CaseStore
-from gslrun.sweep import RunState, Status
+from gslrun.batch import sibling_runs
+from gslrun.batch.sweep import RunState, Status
+from gslrun.store.cases import CaseState, CaseStore
 
 
 def _finished(root: Path, key: str, text: str = "t,s\n0,0.1\n") -> CaseStore:

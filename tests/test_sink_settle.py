@@ -6,10 +6,12 @@ import math
 import pytest
 from conftest import earth_test_of_moon, tiny_drive_context
 
-from gslrun import decks, gsl, wheel_run
 from gslrun.errors import ConfigError
-from gslrun.geometry import WheelGeometry
-from gslrun.presets import get_fidelity
+from gslrun.law import gsl
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.presets import get_fidelity
+from gslrun.run import wheel_run
+from gslrun.scene import decks
 
 
 def test_a_gsl_pair_is_held_to_one_dimensionless_criterion():

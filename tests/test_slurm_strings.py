@@ -10,8 +10,8 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
+from gslrun.batch.cluster import check_job_folder, load_settings, time_minutes
 from gslrun.cli import app
-from gslrun.cluster import check_job_folder, load_settings, time_minutes
 from gslrun.errors import ConfigError
 
 runner = CliRunner()

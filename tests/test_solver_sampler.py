@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from gslrun.engine import CpuSampler, PeakRssSampler
+from gslrun.run.engine import CpuSampler, PeakRssSampler
 
 pytestmark = pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc (Linux)")
 

@@ -8,10 +8,10 @@ estimating time left ..." above "0 run, 6 reused".
 import pandas as pd
 from typer.testing import CliRunner
 
-from gslrun import sweep
+from gslrun.batch import sweep
 from gslrun.cli import app
 from gslrun.cli.views import status_caption
-from gslrun.study import load_study
+from gslrun.plan.study import load_study
 
 runner = CliRunner()
 

@@ -1,4 +1,4 @@
-"""Steady state, measured (gslrun.steady), on synthetic series whose answer is known."""
+"""Steady state, measured (gslrun.law.steady), on synthetic series whose answer is known."""
 
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gslrun import steady
+from gslrun.law import steady
 
 DT = 0.005
 T = np.arange(2, 301) * DT  # a 1.5 s drive sampled like the standard preset, first line dropped
@@ -195,7 +195,7 @@ def test_one_run_is_not_judged_over_runs():
 
 
 def test_the_report_counts_the_failed_verdicts_against_chance():
-    from gslrun.compare import over_seeds_summary
+    from gslrun.analysis.compare import over_seeds_summary
 
     table = pd.DataFrame(
         {

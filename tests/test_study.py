@@ -5,7 +5,7 @@ import math
 import pytest
 
 from gslrun.errors import ConfigError
-from gslrun.study import load_study, parse_angular_velocity
+from gslrun.plan.study import load_study, parse_angular_velocity
 
 
 def test_grid_expands_to_every_omega_theta_pair(write_study):

@@ -14,11 +14,11 @@ import time
 
 import pandas as pd
 
-from gslrun import sweep
+from gslrun.batch import sweep
 from gslrun.errors import SolverError
-from gslrun.materials import dump_material, load_material
-from gslrun.study import load_study
-from gslrun.workspace import code_only
+from gslrun.io.workspace import code_only
+from gslrun.model.materials import dump_material, load_material
+from gslrun.plan.study import load_study
 
 
 def fake_execute(calls):
@@ -109,9 +109,10 @@ def test_folder_without_marker_is_not_taken_for_a_result(write_study, tmp_path, 
 KILLABLE = textwrap.dedent("""
     import subprocess, sys, time
     import pandas as pd
-    from gslrun import engine, sweep
+    from gslrun.run import engine
+    from gslrun.batch import sweep
     from gslrun.errors import SolverError
-    from gslrun.study import load_study
+    from gslrun.plan.study import load_study
 
     def slow(study, state, profile, write_vtk=False):
         # a child process standing in for the solver, registered like one
@@ -170,7 +171,7 @@ def test_fingerprint_ignores_comments_and_docstrings_but_not_code():
 
 def test_the_latest_marker_of_a_case_is_the_one_that_counts(tmp_path):
     # a batch job records an interruption; its sweep then calls it a failure
-    from gslrun.store import CaseState, CaseStore
+    from gslrun.store.cases import CaseState, CaseStore
 
     store = CaseStore(tmp_path)
     store.begin("k", {})

@@ -20,8 +20,10 @@ from pathlib import Path
 
 import pytest
 
-from gslrun import bedcache, integrity, workspace
-from gslrun.store import CaseStore, StoreError
+from gslrun.batch import bedcache
+from gslrun.io import workspace
+from gslrun.store import integrity
+from gslrun.store.cases import CaseStore, StoreError
 
 
 def _raise(code: int):
@@ -129,7 +131,7 @@ def test_a_solver_file_the_disk_did_not_take_is_not_checksummed(tmp_path, monkey
 def test_a_bed_whose_record_cannot_be_written_is_not_cached(tmp_path, monkeypatch):
     from conftest import tiny_wheel_spec
 
-    from gslrun.wheel_run import bed_spec_for
+    from gslrun.run.wheel_run import bed_spec_for
 
     spec = bed_spec_for(tiny_wheel_spec())
 

@@ -10,9 +10,9 @@ import json
 import pandas as pd
 from typer.testing import CliRunner
 
-from gslrun import run_study, sweep, vtk_render
+from gslrun.batch import run_study, sweep, vtk_render
 from gslrun.cli import app
-from gslrun.study import load_study
+from gslrun.plan.study import load_study
 
 
 def fake_execute(calls):

@@ -13,14 +13,14 @@ import pandas as pd
 import pytest
 from conftest import EARTH_OMEGA, run_on_cached_bed
 
-from gslrun.engine import LaunchProfile
 from gslrun.errors import SolverBlowUp
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
-from gslrun.series import SERIES_COLUMNS
-from gslrun.wheel_run import WheelRunSpec
+from gslrun.io.series import SERIES_COLUMNS
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.run.engine import LaunchProfile
+from gslrun.run.wheel_run import WheelRunSpec
 
 pytestmark = pytest.mark.solver
 
@@ -175,8 +175,8 @@ def test_lost_grains_blow_up_is_typed(tmp_path, bed_cache, cases):
 def test_concurrent_cases_settle_a_bed_once(tmp_path):
     import threading
 
-    from gslrun.bedcache import get_bed
-    from gslrun.wheel_run import bed_spec_for
+    from gslrun.batch.bedcache import get_bed
+    from gslrun.run.wheel_run import bed_spec_for
 
     bspec = bed_spec_for(_spec(0, seed=7))
     cache = tmp_path / "beds"

@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from gslrun.workspace import atomic_dir, atomic_write_text, canonical_json, stable_hash
+from gslrun.io.workspace import atomic_dir, atomic_write_text, canonical_json, stable_hash
 
 
 def test_hash_is_pinned_and_ignores_key_order_and_int_float():
@@ -49,7 +49,7 @@ def test_atomic_dir_is_all_or_nothing(tmp_path):
 def test_plain_keeps_values_and_writes_non_finite_numbers_as_null():
     import numpy as np
 
-    from gslrun.workspace import plain
+    from gslrun.io.workspace import plain
 
     data = {"n": np.int64(3), "x": np.float64(0.1), "bad": [float("nan"), np.float64("inf")], 2: 1}
     assert plain(data) == {"n": 3, "x": 0.1, "bad": [None, None], "2": 1}

@@ -2,7 +2,7 @@
 
 import yaml
 
-from gslrun.yamlio import load_yaml, parse_scalar
+from gslrun.io.yamlio import load_yaml, parse_scalar
 
 
 def test_exponent_without_a_dot_is_a_number(tmp_path):

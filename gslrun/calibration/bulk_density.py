@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ParseError
-from ..materials import Material
+from ..model.materials import Material
 from .meshes import polygon_area, write_mould
 from .settings import CalibrationSettings
 

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ParseError
-from ..materials import Material
+from ..model.materials import Material
 from .meshes import ShearBoxGeometry, write_shear_box
 from .settings import CalibrationSettings
 

@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..stl import stl_text
+from ..io.stl import stl_text
 
 Vec = tuple[float, float, float]
 Tri = tuple[Vec, Vec, Vec]

@@ -9,18 +9,19 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import decks, shipped
-from ..engine import LaunchProfile
 from ..errors import ConfigError
-from ..fidelity import Fidelity
-from ..materials import Material, load_material
-from ..presets import fidelity_with_settings, get_fidelity
-from ..study_checks import check_output_dir
-from ..workspace import stable_hash
+from ..io import shipped
+from ..io.workspace import stable_hash
+from ..model.fidelity import Fidelity
+from ..model.materials import Material, load_material
+from ..model.presets import fidelity_with_settings, get_fidelity
+from ..plan.study_checks import check_output_dir
+from ..run.engine import LaunchProfile
+from ..scene import decks
 from .search import METHODS
 from .settings import CalibrationSettings, parse_stresses, settings_for
 
-MAX_GRAIN_DIAMETER = 0.1  # m: twice the largest radius a preset accepts (gslrun/fidelity.py RANGES)
+MAX_GRAIN_DIAMETER = 0.1  # m: twice the largest radius a preset accepts (gslrun/model/fidelity.py RANGES)
 
 
 @dataclass
@@ -112,7 +113,7 @@ def check_deck_numbers(path: Path, material: Material, settings, search: bool) -
     """The numbers every calibration deck shares (contact tables, time step, output and settle
     steps) finite and within LIGGGHTS' integers, for the material and, with --search, at the
     upper end of each search bound, before any case starts."""
-    from ..study_checks import check_deck_values
+    from ..plan.study_checks import check_deck_values
 
     variants = [("", material)]
     if search:

@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from .. import provenance
-from ..workspace import atomic_savefig, atomic_write_json, atomic_write_text
+from ..io.workspace import atomic_savefig, atomic_write_json, atomic_write_text
+from ..store import provenance
 from . import direct_shear
 from .bulk_density import RANDOM_CLOSE_PACKING, RANDOM_LOOSE_PACKING, RANDOM_LOOSE_PACKING_FRICTIONAL, mould_geometry
 from .runner import Evaluation

@@ -1,6 +1,6 @@
 """Run the calibration tests for one material: cases in the case store, in parallel.
 
-Each test run is a case of :mod:`gslrun.store` in ``<out>/cases/``, named
+Each test run is a case of :mod:`gslrun.store.cases` in ``<out>/cases/``, named
 ``<kind>-<hash>`` where the hash covers everything that determines its
 result (material physics, settings, the test's own parameters, the
 calibration templates and :data:`CASE_VERSION`). The store's rules hold:
@@ -16,7 +16,7 @@ name, whose ``result.json`` reads and which has its log and the files later
 cases need is adopted once (its ``done.json`` written from the files as
 they are) and reused from then on; any other is run again.
 
-The cases run through gslrun's one run loop (:func:`gslrun.caseloop.execute`:
+The cases run through gslrun's one run loop (:func:`gslrun.batch.caseloop.execute`:
 the store's markers, the failure rule, Ctrl-C); at most ``jobs`` LIGGGHTS
 processes run at once (one semaphore shared by all evaluations of a
 search), each on ``profile.ranks`` MPI ranks. One calibration at a time
@@ -37,13 +37,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .. import caseloop, decks, keys
-from ..caseloop import RunState, Status
-from ..engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck
+from ..batch import caseloop
+from ..batch.caseloop import RunState, Status
 from ..errors import GslrunError, ParseError, SolverBlowUp, SolverError
-from ..materials import Material
-from ..store import SPEC, CaseState, CaseStore, StoreError
-from ..workspace import atomic_write_json, read_json, stable_hash
+from ..io.workspace import atomic_write_json, read_json, stable_hash
+from ..model.materials import Material
+from ..run.engine import STDOUT_NAME, CpuSampler, LaunchProfile, run_deck
+from ..scene import decks
+from ..store import keys
+from ..store.cases import SPEC, CaseState, CaseStore, StoreError
 from . import bulk_density, direct_shear
 from .mohr_coulomb import MohrCoulombFit, fit
 from .settings import CalibrationSettings
@@ -55,7 +57,7 @@ RESULT = "result.json"
 LEGACY_PARAMS = "params.json"
 PARAMS = LEGACY_PARAMS
 LOST_GRAIN_LIMIT = 0.01  # a test that loses more than 1 % of its grains is a blow-up
-#: gslrun.keys.CALIBRATION_VERSION (bumped there, with the other versions)
+#: gslrun.store.keys.CALIBRATION_VERSION (bumped there, with the other versions)
 CASE_VERSION = keys.CALIBRATION_VERSION
 
 
@@ -79,7 +81,7 @@ def material_identity(material: Material) -> dict[str, Any]:
 
 
 def deck_fingerprint() -> str:
-    """Hash of the templates the calibration decks are made of (:func:`gslrun.keys.calibration_templates`)."""
+    """Hash of the templates the calibration decks are made of (:func:`gslrun.store.keys.calibration_templates`)."""
     return keys.calibration_templates()
 
 
@@ -104,7 +106,7 @@ def _key_lock(folder: Path) -> threading.Lock:
 
 
 def case_key(kind: str, identity: dict[str, Any]) -> tuple[str, dict[str, Any]]:
-    """The key of a case (its folder's name) and the inputs it hashes (:mod:`gslrun.keys`)."""
+    """The key of a case (its folder's name) and the inputs it hashes (:mod:`gslrun.store.keys`)."""
     return keys.calibration_case_key(kind, identity)
 
 
@@ -148,7 +150,7 @@ def run_cases(root: Path, cases: list[Case], slots: Slots, profile: LaunchProfil
     results) runs again. With ``reread``, a case whose deck ran to its end but
     whose output the reader refused (a reader since made wiser) is read again
     rather than run again: ``reread`` raises unless the deck's final line is
-    there. The others run in :func:`gslrun.caseloop.execute`, at most
+    there. The others run in :func:`gslrun.batch.caseloop.execute`, at most
     ``slots.jobs`` solvers at once across every caller; a case that fails is
     recorded as failed (and runs again next time), the others go on, and the
     first failure is raised once they are done.

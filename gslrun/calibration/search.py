@@ -61,7 +61,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..errors import ConfigError, GslrunError, SolverError
-from ..materials import Material
+from ..model.materials import Material
 from .runner import Evaluation, Slots, evaluate
 from .settings import CalibrationSettings
 
@@ -332,7 +332,7 @@ def liggghts_evaluator(
 ) -> PointEvaluator:
     """The real evaluator: bulk density + direct shear of ``material`` with the
     point's contact parameters; packing k uses seed_offset = settings.seed_offset + k."""
-    from ..engine import LaunchProfile
+    from ..run.engine import LaunchProfile
 
     profile = profile or LaunchProfile()
 

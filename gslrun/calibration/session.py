@@ -19,10 +19,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..engine import LaunchProfile
 from ..errors import ConfigError
-from ..materials import Material, dump_material
-from ..workspace import stable_hash
+from ..io.workspace import stable_hash
+from ..model.materials import Material, dump_material
+from ..run.engine import LaunchProfile
 from . import report
 from .runner import Evaluation, Slots, evaluate, lock
 from .search import DEFAULT_PACKINGS, Point, tuned_material, tuned_provenance

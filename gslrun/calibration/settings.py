@@ -1,7 +1,7 @@
 """What a calibration run is: grain, sizes, stresses, rates. No I/O.
 
 The grain (radius, polydispersity, Young's modulus, time step) comes from the
-wheel runs' fidelity preset (:mod:`gslrun.fidelity`), so the soil is
+wheel runs' fidelity preset (:mod:`gslrun.model.fidelity`), so the soil is
 calibrated at the particle size and stiffness it is used at. Sizes of the
 shear box and the mould are given in mean grain diameters; the report states
 those ratios.
@@ -14,10 +14,10 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .. import numbers
 from ..errors import ConfigError
-from ..fidelity import Fidelity
-from ..presets import get_fidelity
+from ..io import numbers
+from ..model.fidelity import Fidelity
+from ..model.presets import get_fidelity
 
 EARTH_G = 9.81
 
@@ -165,7 +165,7 @@ class CalibrationSettings:
         specimen kept vibrating (KE per grain stuck near 1e-5 J, tiny preset,
         5 kPa), at 0.11 t_R it came to rest.
         """
-        from ..fidelity import rayleigh_time
+        from ..model.fidelity import rayleigh_time
 
         t_r = rayleigh_time(self.fidelity.min_radius, grain_density, self.youngs_modulus, poisson_ratio)
         return min(self.fidelity.rayleigh_fraction, self.max_rayleigh_fraction) * t_r
@@ -261,7 +261,7 @@ def settings_for(
 
 
 def parse_stresses(text: str) -> tuple[float, ...]:
-    """'2,5,10' (kPa) -> (2000.0, 5000.0, 10000.0); each number by gslrun.numbers' rules, finite in Pa."""
+    """'2,5,10' (kPa) -> (2000.0, 5000.0, 10000.0); each number by gslrun.io.numbers' rules, finite in Pa."""
     values = []
     for part in (p for p in text.split(",") if p.strip()):
         try:

@@ -19,7 +19,7 @@ from rich.markup import escape
 
 from .. import __version__
 from ..errors import GslrunError
-from ..store import StoreError
+from ..store.cases import StoreError
 from . import calibrate, study_commands, tools
 from .views import err, out
 

@@ -26,8 +26,8 @@ from ..calibration.search import (
     fmt_params,
 )
 from ..calibration.session import PLAIN_PACKINGS
-from ..options import integer, positive_seconds, real
-from ..presets import PRESETS
+from ..model.presets import PRESETS
+from .options import integer, positive_seconds, real
 
 #: Most evaluations --search may be given (each is minutes of solver time).
 MAX_BUDGET = 10_000
@@ -44,7 +44,7 @@ def _command_line() -> str:
 
 
 def _default_jobs() -> int:
-    from ..procs import default_jobs
+    from ..io.procs import default_jobs
 
     return default_jobs(1)  # a calibration case runs on 1 rank
 

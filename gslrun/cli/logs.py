@@ -6,7 +6,7 @@ import logging
 import sys
 
 #: Loggers whose INFO records are progress a person wants by default (a bed settle begins and ends).
-PROGRESS_LOGGERS = ("gslrun.bedcache",)
+PROGRESS_LOGGERS = ("gslrun.batch.bedcache",)
 
 
 def log_warnings(verbosity: int = 0) -> None:

@@ -10,16 +10,16 @@ from typing import Optional
 import typer
 
 from ..errors import ConfigError
-from ..geometry import WheelGeometry
-from ..options import MAX_JOBS, integer, positive_seconds, real
+from ..model.geometry import WheelGeometry
 from . import views
 from .logs import log_warnings
+from .options import MAX_JOBS, integer, positive_seconds, real
 from .views import out
 
 
 def _study(path: Path, output: Path | None = None):
     """The study of a file or a sweep's output folder, its warnings printed."""
-    from ..study import load_study_or_folder
+    from ..plan.study import load_study_or_folder
 
     study = load_study_or_folder(path, output)
     views.warn(study)
@@ -122,9 +122,9 @@ def sweep_cmd(
     each run and each bed to settle is a Slurm job; the results land in
     the same folders, so either executor resumes the other's sweep.
     """
-    from .. import run_study
-    from ..progress import every_s
-    from ..study import load_study
+    from ..batch import run_study
+    from ..batch.progress import every_s
+    from ..plan.study import load_study
 
     if quiet and verbose:
         raise ConfigError("--quiet and --verbose: give one of them")
@@ -187,7 +187,7 @@ def compare_cmd(
     verdict opens errors.md and ends the console's report; report/index.html
     holds the verdict, the tables and the figures on one page.
     """
-    from ..compare import compare_study
+    from ..analysis.compare import compare_study
 
     study = _study(target, output)
     views.print_compare(study, compare_study(study, plots=plots))
@@ -251,7 +251,7 @@ def predict_cmd(
     errors.md and timeseries_gsl_omega<k>pi.png; with --against also the
     errors against the direct run and rmse_gsl.png.
     """
-    from ..predict import predict_from_options
+    from ..analysis.predict import predict_from_options
 
     report = predict_from_options(
         measured_file,
@@ -289,9 +289,9 @@ def export_cmd(
 
     Only a run whose results verify against their checksums is written.
     """
-    from ..predict import export_run
-    from ..study_checks import check_output_file
-    from ..workspace import atomic_write_text
+    from ..analysis.predict import export_run
+    from ..io.workspace import atomic_write_text
+    from ..plan.study_checks import check_output_file
 
     if output_file is not None:
         check_output_file(output_file, "-o")
@@ -314,8 +314,8 @@ def golden_cmd(
     jobs: int = integer(2, "--jobs", "-j", ge=1, le=MAX_JOBS, help="Runs at once."),
 ) -> None:
     """Rerun the golden study and compare it with its record (the result regression guard)."""
-    from .. import golden
-    from ..study_checks import check_output_dir
+    from ..batch import golden
+    from ..plan.study_checks import check_output_dir
 
     check_output_dir(output, "--output")
     if record is not None:
@@ -331,7 +331,7 @@ def store_rekey(
     folders: list[Path] = typer.Argument(..., help="Study output folders (with runs/) or bed caches (bed-*)."),
 ) -> None:
     """Move verified runs and beds to the keys today's code gives them (after a change of key formula)."""
-    from ..rekey import rekey
+    from ..batch.rekey import rekey
 
     for folder in folders:
         if not folder.is_dir():

@@ -9,12 +9,12 @@ from typing import Optional
 
 import typer
 
-from .. import shipped
 from ..errors import ConfigError
-from ..geometry import WheelGeometry
-from ..options import MAX_JOBS, integer, real
-from ..schema_types import SEED_MAX
+from ..io import shipped
+from ..io.schema_types import SEED_MAX
+from ..model.geometry import WheelGeometry
 from . import views
+from .options import MAX_JOBS, integer, real
 from .views import err, out
 
 
@@ -31,7 +31,7 @@ def scale(
     as_json: bool = typer.Option(False, "--json", help="Print JSON for scripts."),
 ) -> None:
     """Print the test condition that predicts a target, by the scaling law (Eq. 4)."""
-    from ..scale import scaled_test
+    from ..analysis.scale import scaled_test
 
     scaled = scaled_test(gravity, mass, diameter, width, omega, theta, alpha, beta, gamma)
     if as_json:
@@ -42,7 +42,7 @@ def scale(
 
 def doctor() -> None:
     """Check that LIGGGHTS, MPI and stdbuf are installed, with their versions."""
-    from .. import doctor as checks
+    from ..run import doctor as checks
 
     found = checks.diagnose()
     views.print_doctor(found, checks.HINTS)
@@ -61,7 +61,7 @@ def presets_cmd(
 ) -> None:
     """List the fidelity presets: grain DIAMETER, stiffness, time step, bed, and how fine each is
     against the paper's wheel (grouser height and width in grains, grains under the contact patch)."""
-    from ..resolution import PATCH_SINKAGE, markdown_lines, patch_note, preset_table
+    from ..scene.resolution import PATCH_SINKAGE, markdown_lines, patch_note, preset_table
 
     h = PATCH_SINKAGE if sinkage is None else sinkage
     lines = markdown_lines(preset_table(sinkage=h))
@@ -99,8 +99,8 @@ def init_cmd(
 
     Existing files are never overwritten. Edit FOLDER/study.yaml, then sweep it.
     """
-    from ..starter import init_study, write_slurm_profile
-    from ..study_checks import check_output_dir
+    from ..plan.starter import init_study, write_slurm_profile
+    from ..plan.study_checks import check_output_dir
 
     if list_examples:
         views.print_examples(shipped.USER_EXAMPLES, shipped.DEFAULT_EXAMPLE)
@@ -128,7 +128,7 @@ def docs_cmd(
     path: bool = typer.Option(False, "--path", help="Print where the page's file is instead of its text."),
 ) -> None:
     """Print a page of the documentation (Markdown), shipped with gslrun; without PAGE, list them."""
-    from .. import doc_pages
+    from ..io import doc_pages
 
     if page is None:
         if path:
@@ -184,9 +184,10 @@ def bench_cmd(
     rerun; one benchmark at a time per folder). Prints where the tables
     (Markdown and CSV) and the Pareto plot went.
     """
-    from .. import bench, engine
-    from ..materials import load_material
-    from ..study_checks import check_output_dir
+    from ..analysis import bench
+    from ..model.materials import load_material
+    from ..plan.study_checks import check_output_dir
+    from ..run import engine
 
     check_output_dir(folder, "--out")
     sections = bench.sections_named(section)
@@ -233,7 +234,7 @@ def wheel_run_cmd(
     Its progress goes to stderr, the summary (grains, wall times, steady
     values) to stdout as JSON.
     """
-    from ..single_run import run_one, spec_from_options
+    from ..batch.single_run import run_one, spec_from_options
 
     spec = spec_from_options(
         case,

@@ -14,7 +14,8 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
-from .. import procs, provenance
+from ..io import procs
+from ..store import provenance
 
 out = Console(width=None if sys.stdout.isatty() else 160)
 err = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
@@ -33,8 +34,8 @@ def warn(study) -> None:
 
 # ---- a sweep's runs ---------------------------------------------------------------
 def status_table(states, jobs: int | None, estimates=None) -> Table:
-    """The runs and their states; with ``estimates`` (gslrun.estimate), their cost instead of wall times."""
-    from ..sweep import Status
+    """The runs and their states; with ``estimates`` (gslrun.batch.estimate), their cost instead of wall times."""
+    from ..batch.sweep import Status
 
     colours = {
         Status.PENDING: "dim",
@@ -87,7 +88,7 @@ def status_table(states, jobs: int | None, estimates=None) -> Table:
 
 def status_caption(states, jobs: int | None, dry_run: bool = False) -> str:
     """The table's last line: what is done and what is left, as it is (a dry run runs nothing)."""
-    from ..sweep import Status, eta_seconds
+    from ..batch.sweep import Status, eta_seconds
 
     count = {status: sum(s.status == status for s in states) for status in Status}
     if dry_run:
@@ -111,7 +112,7 @@ def status_caption(states, jobs: int | None, dry_run: bool = False) -> str:
 
 def estimate_summary(states, costs, ranks: int, measured) -> str:
     """Total cost of the runs still to do, and of settling their beds, at ``ranks`` ranks per run."""
-    from ..estimate import source_line
+    from ..batch.estimate import source_line
 
     todo = [c for s, c in zip(states, costs) if s.status.value != "reused"]
     beds = {c.bed.key: c.bed for c in todo}
@@ -137,7 +138,7 @@ def estimate_summary(states, costs, ranks: int, measured) -> str:
 
 
 def progress_line(state, states, jobs: int) -> str:
-    from ..sweep import eta_seconds
+    from ..batch.sweep import eta_seconds
 
     finished = sum(s.status.value in ("done", "reused", "failed") for s in states)
     eta = eta_seconds(states, at_once(states, jobs))
@@ -217,7 +218,7 @@ def print_round(number: int, statuses, extra: dict) -> None:
 
 def print_seeds(precise) -> None:
     """The seeds each condition got and whether its precision was reached."""
-    from ..seeding import several_tests
+    from ..batch.seeding import several_tests
 
     policy = precise.study.seed_precision
     table = Table(
@@ -268,7 +269,7 @@ def print_jobs(executor, study, states) -> None:
         soft_wrap=True,
     )
     if executor.settings.time_min is None:
-        from ..cluster import TIME_FLOOR_MIN, TIME_SAFETY, TIME_STEP_MIN
+        from ..batch.cluster import TIME_FLOOR_MIN, TIME_SAFETY, TIME_STEP_MIN
 
         out.print(
             f"time limits (no --time given): {TIME_SAFETY:g} x each job's estimated wall time at "
@@ -286,7 +287,7 @@ def print_jobs(executor, study, states) -> None:
     )
     problems = executor.limit_problems(jobs)
     if problems:
-        from ..slurm_sweep import limits_message
+        from ..batch.slurm_sweep import limits_message
 
         accepted = executor.accept_limits
         text = limits_message(problems, accepted=accepted).replace("Submitted anyway", "They would be submitted anyway")
@@ -307,8 +308,8 @@ def sweep_watcher(study, jobs: int | None, quiet: bool, every: float | None):
     change) and where each run and bed settle is every so often; the table at the end on stdout. --quiet: none."""
     from rich.live import Live
 
-    from .. import progress
-    from ..study_runs import bed_cache_dir
+    from ..batch import progress
+    from ..batch.study_runs import bed_cache_dir
 
     def watch(states, run):
         if quiet:
@@ -347,7 +348,7 @@ def sweep_callbacks(study, quiet: bool) -> dict:
 
 def print_sweep_result(study, done) -> None:
     """After a sweep: the seeds per condition, each failure, the counts and where the output is."""
-    from ..caseloop import Status
+    from ..batch.caseloop import Status
 
     summary = done.summary
     if done.precise is not None:
@@ -376,7 +377,7 @@ def print_sweep_result(study, done) -> None:
 
 def print_compare(study, report) -> None:
     """compare's console report: the RMSE table, the steady slip differences, what was left out, the verdict."""
-    from ..compare import bias_summary, rmse_summary
+    from ..analysis.compare import bias_summary, rmse_summary
 
     summary = rmse_summary(report.table)
     table = Table(title=f"{study.name}: RMSE over conditions, in target units (s: -, h: m, P: W, V: m/s)")
@@ -448,7 +449,7 @@ def print_compare(study, report) -> None:
 
 
 def print_verdict(report) -> None:
-    """The report's one-paragraph verdict (gslrun.verdict), as errors.md and index.html open with it."""
+    """The report's one-paragraph verdict (gslrun.analysis.verdict), as errors.md and index.html open with it."""
     if report.verdict:
         out.print(report.verdict, highlight=False, markup=False, soft_wrap=True)
 
@@ -528,8 +529,8 @@ def print_doctor(found, hints: dict) -> None:
 
 
 def print_presets(lines: list[str]) -> None:
-    """The presets' Markdown table (gslrun.resolution) as a rich table."""
-    view = Table(title="Fidelity presets (gslrun/fidelity.py, gslrun/paper_scene.py)")
+    """The presets' Markdown table (gslrun.scene.resolution) as a rich table."""
+    view = Table(title="Fidelity presets (gslrun/model/fidelity.py, gslrun/model/paper_scene.py)")
     header = [c.strip() for c in lines[0].strip("|").split("|")]
     for col in header:
         view.add_column(col, justify="left" if col in ("preset", "use") else "right")

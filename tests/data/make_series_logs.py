@@ -12,10 +12,10 @@ It writes next to itself:
 
 - ``wheel_series.txt``: the deck's ``fix print`` table (``series.txt``) as the solver wrote it;
 - ``wheel_log.txt``: the run's whole log (``stdout.txt``: LIGGGHTS' own lines, thermo blocks
-  and the deck's ``GSLRUN_*`` markers), which :func:`gslrun.series.parse_log` reads;
+  and the deck's ``GSLRUN_*`` markers), which :func:`gslrun.io.series.parse_log` reads;
 - ``wheel_blowup_log.txt``: the stopped run's whole log;
 - ``wheel_surface.csv``: the settled surface under the wheel's track the run used;
-- ``wheel_series.csv``: the tidy series :func:`gslrun.wheel_run.run_wheel` made of them;
+- ``wheel_series.csv``: the tidy series :func:`gslrun.run.wheel_run.run_wheel` made of them;
 - ``wheel_run.json``: the numbers the parsers need (time step, omega, D, grains) and how the files were made.
 
 The files are small (a run of half a second); regenerate them whenever the deck's output changes
@@ -37,14 +37,14 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 sys.path.insert(0, str(ROOT))
 
-from gslrun.bedcache import bed_of_run  # noqa: E402
-from gslrun.engine import STDOUT_NAME, LaunchProfile  # noqa: E402
+from gslrun.batch.bedcache import bed_of_run  # noqa: E402
 from gslrun.errors import SolverBlowUp  # noqa: E402
-from gslrun.geometry import WheelGeometry  # noqa: E402
-from gslrun.materials import load_material  # noqa: E402
-from gslrun.presets import get_fidelity  # noqa: E402
-from gslrun.run_spec import RunSpec  # noqa: E402
-from gslrun.wheel_run import WheelRunSpec, run_wheel  # noqa: E402
+from gslrun.model.geometry import WheelGeometry  # noqa: E402
+from gslrun.model.materials import load_material  # noqa: E402
+from gslrun.model.presets import get_fidelity  # noqa: E402
+from gslrun.model.run_spec import RunSpec  # noqa: E402
+from gslrun.run.engine import STDOUT_NAME, LaunchProfile  # noqa: E402
+from gslrun.run.wheel_run import WheelRunSpec, run_wheel  # noqa: E402
 
 GRAVITY = 9.81
 OMEGA = math.pi * math.sqrt(6)  # rad/s: the paper's slow lunar case (pi) as its Earth test (alpha = 6)
