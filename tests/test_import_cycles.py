@@ -1,4 +1,4 @@
-"""The package's imports run one way: no module imports, through others, one that imports it.
+"""The package's imports run one way: no cycles, and no module imports from a layer above its own.
 
 Every import counts (module level, inside functions, under TYPE_CHECKING): a
 cycle of any of them is a layer that leans on the one above it. Issue 34
@@ -82,4 +82,41 @@ def test_the_package_has_no_import_cycle():
     found = cycles(graph)
     assert found == [], "import cycles (break them by moving what both need one layer down): " + "; ".join(
         " <-> ".join(c) for c in found
+    )
+
+
+#: gslrun's layers, bottom to top (docs/reference/layout.md). gslrun/errors.py and
+#: gslrun/__init__.py sit below them all.
+LAYERS = ("io", "law", "model", "scene", "store", "run", "plan", "batch", "calibration", "analysis", "cli")
+BASE = {"gslrun", "gslrun.errors"}
+
+
+def _layer(module: str) -> int:
+    parts = module.split(".")
+    if module in BASE:
+        return -1
+    assert len(parts) > 1 and parts[1] in LAYERS, f"{module}: in no layer (docs/reference/layout.md lists them)"
+    return LAYERS.index(parts[1])
+
+
+def upward(graph: dict[str, set[str]]) -> list[str]:
+    """Every import that reaches a layer above the importer's, or that the base makes of a layer."""
+    return sorted(f"{m} -> {d}" for m, deps in graph.items() for d in deps if _layer(d) > _layer(m))
+
+
+def test_the_layer_check_finds_an_upward_import():
+    assert upward({"gslrun.io.numbers": {"gslrun.law.gsl"}, "gslrun.law.gsl": {"gslrun.io.numbers"}}) == [
+        "gslrun.io.numbers -> gslrun.law.gsl"
+    ]
+    assert upward({"gslrun.errors": {"gslrun.io.numbers"}}) == ["gslrun.errors -> gslrun.io.numbers"]
+    assert upward({"gslrun.cli.tools": {"gslrun.io.numbers", "gslrun.errors"}}) == []
+
+
+def test_every_module_is_in_a_layer_and_imports_run_down_the_layers():
+    modules = _modules()
+    graph = {name: _imports(name, path, modules) for name, path in modules.items()}
+    found = upward(graph)
+    assert found == [], (
+        "imports that run up the layers (move what both need down, or the importer up; "
+        "docs/reference/layout.md): " + "; ".join(found)
     )
