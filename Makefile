@@ -12,7 +12,7 @@ APT_PACKAGES += libpmix-dev
 APT_PACKAGES += chromium
 JOBS   ?= $(shell nproc)
 
-.PHONY: install apt venv test test-fast demo bench reliability scaling scene-code golden golden-record lint format clean
+.PHONY: install apt venv test test-fast test-solver test-slurm demo bench reliability scaling scene-code golden golden-record lint format clean
 
 install: apt venv
 
@@ -49,8 +49,13 @@ format: install
 	$(BIN)/ruff check --fix gslrun tests scripts
 	$(BIN)/ruff format gslrun tests scripts
 
+# the three kinds of test, each on its own (`make test` runs them all)
 test-fast: install
-	$(BIN)/python -m pytest -q -m "not solver"
+	$(BIN)/python -m pytest -q -m "not solver and not slurm and not browser"
+test-solver: install
+	$(BIN)/python -m pytest -q -m "solver and not slurm"
+test-slurm: install
+	$(BIN)/python -m pytest -q -m slurm
 
 demo: install
 	$(BIN)/gslrun sweep studies/quick.yaml --jobs $(JOBS)
@@ -63,7 +68,7 @@ bench: install
 # silent drops, damaged results believed, orphans (all must be 0); then the
 # generated-input properties with 10 times `make test`'s examples.
 reliability: install
-	$(BIN)/python tests/reliability_report.py
+	$(BIN)/python scripts/reliability_report.py
 	HYPOTHESIS_PROFILE=reliability $(BIN)/python -m pytest -q tests/test_properties.py
 
 # Solver throughput, memory and 1 against 2 MPI ranks on the paper's grain

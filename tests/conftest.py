@@ -1,5 +1,6 @@
 import math
 import shutil
+import sys
 from pathlib import Path
 
 import pytest
@@ -12,6 +13,9 @@ from gslrun.run import wheel_run
 from gslrun.run.engine import LaunchProfile
 
 ROOT = Path(__file__).resolve().parent.parent
+# scripts/ holds the input fuzz suite (fuzz_inputs.py) and the in-process command checks the
+# refusal tests share (cli_checks.py): tests import them by name
+sys.path.insert(0, str(ROOT / "scripts"))
 STUDIES = ROOT / "studies"
 FJS1 = STUDIES / "materials" / "fjs1.yaml"
 

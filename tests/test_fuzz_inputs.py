@@ -4,7 +4,7 @@ command-line arguments, each generated from a valid base by one mutation.
 One assertion per case: a clean refusal (non-zero exit, a message naming the
 file and the field, no traceback, nothing written) or, where the mutated
 input is still valid, a clean dry run. No solver runs. The counts:
-``python tests/fuzz_report.py``.
+``python scripts/fuzz_report.py``.
 """
 
 import pytest

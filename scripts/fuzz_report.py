@@ -1,7 +1,7 @@
 """Print the counts of the input fuzz suite: tracebacks, wrong acceptances, ...
 
-    .venv/bin/python tests/fuzz_report.py            # counts by family and verdict
-    .venv/bin/python tests/fuzz_report.py --list     # and every case that is not ok
+    .venv/bin/python scripts/fuzz_report.py            # counts by family and verdict
+    .venv/bin/python scripts/fuzz_report.py --list     # and every case that is not ok
 
 No solver runs; every case is a `gslrun sweep --dry-run` (or another command
 that stops before any solver) in a fresh temporary folder.

@@ -1,9 +1,9 @@
 """Print the five trust counts of issue 12 in one table (make reliability).
 
-    .venv/bin/python tests/reliability_report.py
+    .venv/bin/python scripts/reliability_report.py
 
 - tracebacks and wrong acceptances: every case of the input fuzz suite
-  (tests/fuzz_inputs.py, no solver);
+  (scripts/fuzz_inputs.py, no solver);
 - silent drops, damaged results believed, orphans: the fault tests, each
   of which runs the real thing (sweeps, kills, damaged files) and fails if
   the tool drops a run, believes a damaged file or leaves a solver behind;
@@ -23,6 +23,7 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+TESTS = HERE.parent / "tests"
 sys.path.insert(0, str(HERE))
 
 import pytest  # noqa: E402
@@ -75,7 +76,7 @@ def fuzz_counts() -> tuple[int, int, int]:
 
 def fault_counts(files: list[str]) -> _Outcomes:
     plugin = _Outcomes()
-    pytest.main(["-q", "-p", "no:cacheprovider", *[str(HERE / f) for f in files]], plugins=[plugin])
+    pytest.main(["-q", "-p", "no:cacheprovider", *[str(TESTS / f) for f in files]], plugins=[plugin])
     return plugin
 
 

@@ -10,7 +10,7 @@ expectation is written down here, independently of the code under test:
 - ``valid``: a clean dry run (exit 0, no traceback, nothing written).
 
 :func:`judge` says which of those held; ``tests/test_fuzz_inputs.py`` asserts
-it for each case and ``tests/fuzz_report.py`` prints the counts.
+it for each case and ``scripts/fuzz_report.py`` prints the counts.
 """
 
 from __future__ import annotations
