@@ -1,6 +1,6 @@
 # Solver figures measured on the machine gslrun was developed on: what
 # `gslrun sweep --dry-run` estimates from until a study has finished runs of
-# its own (then it uses their throughput: gslrun/estimate.py).
+# its own (then it uses their throughput: gslrun/batch/estimate.py).
 # Measured 2026-12-15 03:11-03:27 UTC with scripts/mpi_scaling.py (`make
 # scaling`) on this project's 2-core machine, nearly quiet by then (load
 # average 1.6-2.8, mostly these runs): the paper grain on a 0.9 x 0.2 x

@@ -2,7 +2,7 @@
 # about an hour. One reference run (the finest scene, at the first
 # condition), every knob of the base scene moved alone there, the presets
 # and their GSL error at every condition, the stability sweeps at Earth
-# gravity, and the spread of repeated runs. Read by gslrun/benchplan.py;
+# gravity, and the spread of repeated runs. Read by gslrun/plan/benchplan.py;
 # the results are in docs/results/presets.md.
 base: standard            # the scene the knobs move away from
 reference:                # errors are taken against this scene's runs

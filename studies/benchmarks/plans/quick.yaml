@@ -1,5 +1,5 @@
 # The quick benchmark (`gslrun bench --quick`): tiny scenes and short runs,
-# the whole pipeline in about a minute. Read by gslrun/benchplan.py.
+# the whole pipeline in about a minute. Read by gslrun/plan/benchplan.py.
 base: tiny
 reference:                # the tiny scene at a smaller time step
   preset: tiny
