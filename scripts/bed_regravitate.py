@@ -9,7 +9,7 @@ For each seed (default 1 2 3), the `standard` Earth bed and lunar bed of the
 grain is below the lunar bed's threshold (from the second chunk on). Prints,
 per seed, the steps that took against the lunar bed's own settle (its steps
 and its first quiet chunk, scripts/bed_steps.py), and the three beds' bulk
-solid fraction and mean surface height, measured as gslrun/bed.py measures
+solid fraction and mean surface height, measured as gslrun/run/bed.py measures
 a settled bed. The packing is the Earth bed's: whether runs on it give a
 lunar bed's answers is a separate question this probe does not answer.
 """
@@ -20,10 +20,11 @@ from pathlib import Path
 
 import bed_steps
 
-from gslrun import bedcache, decks
-from gslrun.bed import DATA, RESTART, read_data_atoms, settle_context, surface_profile
-from gslrun.fidelity import BedDims
-from gslrun.packing import core_bulk_density
+from gslrun.batch import bedcache
+from gslrun.law.packing import core_bulk_density
+from gslrun.model.fidelity import BedDims
+from gslrun.run.bed import DATA, RESTART, read_data_atoms, settle_context, surface_profile
+from gslrun.scene import decks
 
 
 def packing(data_text: str, dims: BedDims, radius: float, max_radius: float) -> dict:
@@ -86,12 +87,12 @@ def main(cache: Path, out: Path, seeds: list[int]) -> None:
 
 def _spec(inputs: dict, gravity: float):
     """The bed of today's standard preset and shipped soil, for the default wheel's 0.8 m bed."""
-    from gslrun import shipped
-    from gslrun.bed import BedSpec
-    from gslrun.geometry import WheelGeometry
-    from gslrun.materials import load_material
-    from gslrun.presets import get_fidelity
-    from gslrun.wheel_run import box_top_for
+    from gslrun.io import shipped
+    from gslrun.model.geometry import WheelGeometry
+    from gslrun.model.materials import load_material
+    from gslrun.model.presets import get_fidelity
+    from gslrun.run.bed import BedSpec
+    from gslrun.run.wheel_run import box_top_for
 
     fid = get_fidelity("standard")
     material = load_material(shipped.material_path()).for_fidelity(fid).as_poured()

@@ -20,7 +20,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-from gslrun import bedcache
+from gslrun.batch import bedcache
 
 #: a thermo line of bed_settle.j2: step atoms c_ke_soil f_ts[1] f_ts[2] f_ts[3]
 THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+\S+\s+\S+\s+\S+\s*$", re.M)

@@ -3,7 +3,7 @@
     .venv/bin/python scripts/paired_runs.py BEFORE_OUT AFTER_OUT [--seeds N]
 
 For every run label (kind, omega, slope, seed) finished in both output
-folders (read through gslrun.results, verified): the steady slip, sinkage
+folders (read through gslrun.batch.results, verified): the steady slip, sinkage
 and power of each, per condition and kind the mean of each over the shared
 seeds (at most N, default all) and its 2 SE, the mean of the paired
 differences (after - before) with its 2 SE, and the seed-to-seed sd of
@@ -19,7 +19,7 @@ import statistics
 from collections import defaultdict
 from pathlib import Path
 
-from gslrun import results
+from gslrun.batch import results
 
 METRICS = (
     ("s_mean", "slip", 1.0, "{:+.3f}"),

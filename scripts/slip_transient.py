@@ -3,7 +3,7 @@
     .venv/bin/python scripts/slip_transient.py runs/regime/mass-10-e1.6e8
 
 Quoted in docs/results/paper-regime.md. Reads the study output folder's verified finished runs
-(gslrun.results) and prints, per run, the pitch-averaged slip at fixed times after the drive
+(gslrun.batch.results) and prints, per run, the pitch-averaged slip at fixed times after the drive
 starts, both in the run's own time and, for an Earth test, in the lunar run's time (the GSL's
 time scale: t_lunar = t * sqrt(g / g_moon)), so that a lunar run and its Earth test can be read
 at the same scaled time.
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gslrun.results import finished_runs
+from gslrun.batch.results import finished_runs
 
 MOON = 9.81 / 6
 #: Times after the start of the drive, in the lunar run's time [s].

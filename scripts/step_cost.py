@@ -41,13 +41,14 @@ import subprocess
 import sys
 from pathlib import Path
 
-from gslrun import decks, shipped
-from gslrun.bedcache import get_bed
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
-from gslrun.wheel_run import DECK, RESTART, STL, WheelRunSpec, bed_spec_for, write_inputs
+from gslrun.batch.bedcache import get_bed
+from gslrun.io import shipped
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.run.wheel_run import DECK, RESTART, STL, WheelRunSpec, bed_spec_for, write_inputs
+from gslrun.scene import decks
 
 #: name: (context changes for the contact model, fidelity changes, probe settings)
 VARIANTS: dict[str, dict] = {

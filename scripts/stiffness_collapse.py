@@ -9,7 +9,7 @@ If that mismatch is the whole of the GSL's error, every run (lunar or Earth) lie
 group, and the rigid-grain answer is the curve's stiff end. The group is printed as the lunar-equivalent
 modulus E * g_moon / g: the E a lunar run needs to be as stiff against its load as this run.
 
-Reads each folder's verified finished runs (gslrun.results); one row per (condition, role, study):
+Reads each folder's verified finished runs (gslrun.batch.results); one row per (condition, role, study):
 the steady slip and sinkage, mean and SD over the seeds, sorted by the lunar-equivalent modulus.
 An Earth test is listed under its lunar condition (its omega divided by the GSL's sqrt(g / g_moon)).
 """
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from gslrun.results import finished_runs
+from gslrun.batch.results import finished_runs
 
 MOON = 9.81 / 6
 

@@ -1,5 +1,5 @@
 """The benchmark's points and the calibration's cases live in the case store
-(gslrun.store) like a sweep's runs: a damaged result is rerun and named,
+(gslrun.store.cases) like a sweep's runs: a damaged result is rerun and named,
 never believed; a failed or killed case runs again; one writer per folder.
 
 The solver is a stand-in here (these tests check the bookkeeping, not
@@ -21,11 +21,14 @@ from conftest import FJS1
 from test_integrity import damage
 from typer.testing import CliRunner
 
-from gslrun import bench, folderlock, wheel_run
+from gslrun.analysis import bench
+from gslrun.batch import bedcache
 from gslrun.calibration import runner as calib
 from gslrun.errors import ParseError, SolverBlowUp, SolverError
-from gslrun.materials import load_material
-from gslrun.store import CaseState
+from gslrun.model.materials import load_material
+from gslrun.run import wheel_run
+from gslrun.store import folderlock
+from gslrun.store.cases import CaseState
 
 HOWS = ["deleted", "emptied", "halved", "torn"]
 
@@ -34,9 +37,10 @@ HOWS = ["deleted", "emptied", "halved", "torn"]
 
 
 def fake_run_wheel(calls, fail=()):
-    """Stands in for wheel_run.run_wheel: a time step of 3 t_R blows up, as the real one does."""
+    """Stands in for wheel_run.run_wheel (and for the bed it is handed): a time step of 3 t_R blows up,
+    as the real one does."""
 
-    def run(spec, folder, bed_cache, profile):
+    def run(spec, folder, bed, profile, bed_wall_s=0.0):
         label = f"dt={spec.fidelity.rayleigh_fraction:g} g={spec.run.gravity:.4g} shift={spec.start_shift:g}"
         calls.append(label)
         if spec.fidelity.rayleigh_fraction in fail:
@@ -84,6 +88,7 @@ def _bench(tmp_path, sections=("stability",), run=True):
 def benched(tmp_path, monkeypatch):
     calls = []
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     out, table = _bench(tmp_path)
     assert sorted(calls) == ["dt=0.25 g=1.635 shift=0", "dt=3 g=1.635 shift=0"]
     calls.clear()
@@ -138,10 +143,12 @@ def test_report_only_never_reads_a_damaged_point(benched):
 def test_a_failed_bench_point_is_recorded_and_runs_again(tmp_path, monkeypatch):
     calls = []
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls, fail=(0.25,)))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     out, table = _bench(tmp_path)
     row = table[table["rayleigh_fraction"] == 0.25].iloc[0]
     assert row["status"] == "failed" and "deliberately broken" in row["message"]
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     calls.clear()
     _, again = _bench(tmp_path)
     assert calls == ["dt=0.25 g=1.635 shift=0"], "the failure reruns; the blow-up is a result and does not"
@@ -150,7 +157,7 @@ def test_a_failed_bench_point_is_recorded_and_runs_again(tmp_path, monkeypatch):
 
 HOLD = textwrap.dedent("""
     import sys, time
-    from gslrun import folderlock
+    from gslrun.store import folderlock
     with folderlock.hold(sys.argv[1], what=sys.argv[2]):
         print("held", flush=True)
         time.sleep(60)
@@ -179,6 +186,7 @@ def held(tmp_path):
 def test_a_second_benchmark_in_a_busy_folder_is_refused(tmp_path, monkeypatch, held):
     calls = []
     monkeypatch.setattr(wheel_run, "run_wheel", fake_run_wheel(calls))
+    monkeypatch.setattr(bedcache, "bed_of_run", lambda *a: (None, 0.0))
     first = held(tmp_path / "bench", "benchmark")
     with pytest.raises(folderlock.FolderBusy, match=f"another benchmark .*pid {first.pid}"):
         _bench(tmp_path)
@@ -229,7 +237,7 @@ def test_a_calibration_case_records_checksums_and_is_reused(tmp_path, fake_solve
 
 def test_calibration_keys_are_the_ones_of_before_the_store(tmp_path, fake_solver):
     """Case folders of the running search keep their names: the key is unchanged."""
-    from gslrun.workspace import stable_hash
+    from gslrun.io.workspace import stable_hash
 
     got = _case(tmp_path)
     full = {"test": "fill", "x": 1, "case_version": calib.CASE_VERSION, "templates": calib.deck_fingerprint()}
@@ -327,7 +335,7 @@ def test_the_archived_search_cases_hash_to_their_names():
     """The cases a search resumes from (docs/explanation/guarantees.md) would be adopted."""
     from conftest import ROOT
 
-    from gslrun.workspace import stable_hash
+    from gslrun.io.workspace import stable_hash
 
     folders = sorted((ROOT / "docs" / "calibration" / "standard-search" / "cases").glob("*-*"))
     assert folders

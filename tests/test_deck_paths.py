@@ -13,14 +13,15 @@ import pytest
 from conftest import FJS1, tiny_drive_context
 from typer.testing import CliRunner
 
-from gslrun import decks, wheel_run
-from gslrun.bed import Bed
 from gslrun.cli import app
 from gslrun.errors import ConfigError
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.run import wheel_run
+from gslrun.run.bed import Bed
+from gslrun.scene import decks
 
 #: Folder names an adversary (or an unlucky user) may pick: each would split,
 #: comment out, expand or extend a LIGGGHTS command if it reached a deck.
@@ -83,7 +84,6 @@ def _deck_run_wheel(tmp_path: Path, name: str, monkeypatch) -> tuple[str, Path]:
         "settle_wall_time_s": 0.0,
     }
     bed = _StandInBed(bed_folder, "key", bed_folder / "bed.restart", pd.DataFrame(), meta, True)
-    monkeypatch.setattr(wheel_run, "get_bed", lambda *a, **k: bed)
     seen = {}
 
     def fake_run_deck(deck, cwd, profile):
@@ -105,7 +105,7 @@ def _deck_run_wheel(tmp_path: Path, name: str, monkeypatch) -> tuple[str, Path]:
     spec = wheel_run.WheelRunSpec(run, load_material(FJS1), fid)
     case = root / "runs" / "case"
     with pytest.raises(_Stop):
-        wheel_run.run_wheel(spec, case, root / "beds")
+        wheel_run.run_wheel(spec, case, bed)
     assert seen["restart"] == b"restart bytes", "the deck's restart is the bed's"
     assert not (case / wheel_run.RESTART).exists(), "the linked restart is scratch"
     return seen["deck"], root

@@ -6,15 +6,16 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import FJS1, tiny_drive_context
+from conftest import FJS1, run_on_cached_bed, tiny_drive_context
 
-from gslrun import decks, wheel_run
 from gslrun.errors import ConfigError
-from gslrun.geometry import WheelGeometry
-from gslrun.materials import load_material
-from gslrun.presets import get_fidelity
-from gslrun.run_spec import RunSpec
-from gslrun.study import load_study
+from gslrun.model.geometry import WheelGeometry
+from gslrun.model.materials import load_material
+from gslrun.model.presets import get_fidelity
+from gslrun.model.run_spec import RunSpec
+from gslrun.plan.study import load_study
+from gslrun.run import wheel_run
+from gslrun.scene import decks
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -105,7 +106,7 @@ def test_a_launched_wheel_starts_the_drive_at_that_speed(tmp_path):
             launch_slip=slip,
         )
         spec = wheel_run.WheelRunSpec(run, load_material(FJS1), get_fidelity("tiny"))
-        res = wheel_run.run_wheel(spec, tmp_path / f"s{slip}", tmp_path / "beds")
+        res = run_on_cached_bed(spec, tmp_path / f"s{slip}", tmp_path / "beds")
         first[slip] = float(pd.DataFrame(res.series)["s"].iloc[0])
     assert first[0.2] == pytest.approx(0.2, abs=0.1), first
     assert first[1.0] > 0.6, first

@@ -11,12 +11,13 @@ import math
 import pytest
 from test_bed_integrity import _bed_spec
 
-from gslrun import bedcache, keys
-from gslrun.bed import settle_context
-from gslrun.engine import LaunchProfile
+from gslrun.batch import bedcache
 from gslrun.errors import ConfigError
-from gslrun.fidelity import KEYED_ONLY_WHEN_SET
-from gslrun.presets import PRESETS, get_fidelity
+from gslrun.model.fidelity import KEYED_ONLY_WHEN_SET
+from gslrun.model.presets import PRESETS, get_fidelity
+from gslrun.run.bed import settle_context
+from gslrun.run.engine import LaunchProfile
+from gslrun.store import keys
 
 
 def _quiet(spec):
