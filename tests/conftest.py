@@ -211,6 +211,33 @@ def no_solver(monkeypatch):
     monkeypatch.setattr("gslrun.run.bed.run_deck", refuse)
 
 
+#: Where :func:`solver_looks_installed` says LIGGGHTS is: no such file, so a deck that did get started fails at once.
+STAND_IN_LIGGGHTS = "/nonexistent/gslrun-tests/liggghts"
+
+
+def stand_in_for_the_install_check(patch: pytest.MonkeyPatch) -> None:
+    """Have the lookup of the LIGGGHTS binary answer :data:`STAND_IN_LIGGGHTS`, found or not (the other tools' stays).
+
+    The sweep, ``gslrun bench`` and ``gslrun calibrate`` refuse before any run
+    when the solver is missing; a test whose runs are stand-ins (orchestration,
+    no physics) must pass that check without the solver installed.
+    """
+    from gslrun.run import engine
+
+    real = engine.find_executable
+
+    def find(name: str, what: str) -> str:
+        return STAND_IN_LIGGGHTS if name == "liggghts" else real(name, what)
+
+    patch.setattr(engine, "find_executable", find)
+
+
+@pytest.fixture
+def solver_looks_installed(monkeypatch):
+    """For tests of stand-in runs only: the install check passes whether or not LIGGGHTS is on PATH."""
+    stand_in_for_the_install_check(monkeypatch)
+
+
 def run_on_cached_bed(spec, case_dir, bed_cache, profile=LaunchProfile()):
     """A wheel run on its bed from ``bed_cache`` (settled there if missing), as the sweep runs one."""
     bed, waited = bedcache.bed_of_run(spec, bed_cache, profile)

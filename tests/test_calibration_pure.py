@@ -373,7 +373,7 @@ def _fake_evaluate_factory(tmp_path):
     return fake
 
 
-def test_calibrate_command_plain_and_search_write_reports(monkeypatch, tmp_path):
+def test_calibrate_command_plain_and_search_write_reports(monkeypatch, tmp_path, solver_looks_installed):
     import typer
     from typer.testing import CliRunner
 

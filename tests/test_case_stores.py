@@ -345,7 +345,7 @@ def test_the_archived_search_cases_hash_to_their_names():
         assert (folder / "stdout.txt").is_file() and json.loads((folder / "result.json").read_text())
 
 
-def test_a_second_calibration_into_a_busy_folder_is_refused(tmp_path, monkeypatch, held):
+def test_a_second_calibration_into_a_busy_folder_is_refused(tmp_path, monkeypatch, held, solver_looks_installed):
     from gslrun.calibration import session
     from gslrun.cli import app
 

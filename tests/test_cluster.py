@@ -161,7 +161,7 @@ def test_a_bed_in_the_cache_needs_no_job(write_study, tmp_path, monkeypatch):
 
 
 @pytest.mark.skipif(not shutil.which("srun"), reason="srun not installed")
-def test_srun_launches_the_ranks_inside_an_allocation():
+def test_srun_launches_the_ranks_inside_an_allocation(solver_looks_installed):
     profile = engine.LaunchProfile(ranks=4, launcher="srun", launcher_args=("--mpi=pmix",))
     cmd = profile.command(Path("deck.in"))
     assert cmd[2].endswith("srun") and cmd[3:7] == ["--ntasks", "4", "--kill-on-bad-exit=1", "--mpi=pmix"]

@@ -83,7 +83,7 @@ def test_predict_refuses_a_direct_run_on_another_time_range(measured_csv, tmp_pa
     ids=["folder", "symlink", "fifo"],
 )
 def test_a_lock_file_that_is_not_a_file_is_refused_and_nothing_it_points_to_is_touched(
-    write_study, tmp_path, no_solver, make
+    write_study, tmp_path, no_solver, make, solver_looks_installed
 ):
     victim = tmp_path / "victim"
     victim.write_text("keep me\n")

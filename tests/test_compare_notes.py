@@ -58,7 +58,9 @@ def test_all_settled_says_nothing(write_study, tmp_path, monkeypatch):
     assert report.unsettled == [] and "before the wheel settled" not in (report.folder / "errors.md").read_text()
 
 
-def test_from_another_folder_the_messages_give_absolute_paths(write_study, tmp_path, monkeypatch):
+def test_from_another_folder_the_messages_give_absolute_paths(
+    write_study, tmp_path, monkeypatch, solver_looks_installed
+):
     """`cd .. && gslrun compare work/my-study/study.yaml`: the runs are in work/runs/t, not ./runs/t."""
     monkeypatch.setattr(sweep, "execute_run", fake_execute)
     work = tmp_path  # the study and its runs: the sweep ran in work/
@@ -82,7 +84,7 @@ def test_from_another_folder_the_messages_give_absolute_paths(write_study, tmp_p
     assert result.exit_code == 0, result.output
 
 
-def test_the_sweep_names_its_output_folder_absolute(write_study, tmp_path, monkeypatch):
+def test_the_sweep_names_its_output_folder_absolute(write_study, tmp_path, monkeypatch, solver_looks_installed):
     monkeypatch.setattr(sweep, "execute_run", fake_execute)
     monkeypatch.chdir(tmp_path)
     result = runner.invoke(app, ["sweep", str(write_study()), "-j", "1"])

@@ -37,9 +37,8 @@ exec {real} "$@"
 def segfaulting_liggghts(tmp_path, monkeypatch):
     import shutil
 
-    real = shutil.which("liggghts")
-    if real is None:
-        pytest.skip("LIGGGHTS not installed")
+    # the wheel deck never reaches the real binary: only the bed settles of the solver test (skipped without it) do
+    real = shutil.which("liggghts") or "false"
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()
     wrapper = bin_dir / "liggghts"
@@ -102,7 +101,9 @@ def test_the_overhead_counts_finished_runs_only(write_study, tmp_path, monkeypat
     assert summary.overhead_fraction is not None and summary.overhead_fraction < 0.25
 
 
-def test_a_full_disk_stops_the_sweep_with_a_message_and_keeps_what_is_done(write_study, tmp_path, monkeypatch):
+def test_a_full_disk_stops_the_sweep_with_a_message_and_keeps_what_is_done(
+    write_study, tmp_path, monkeypatch, solver_looks_installed
+):
     monkeypatch.setattr(sweep, "execute_run", fake_execute())
     real_write = workspace.atomic_write_bytes
     written = []
@@ -131,7 +132,9 @@ def test_a_full_disk_stops_the_sweep_with_a_message_and_keeps_what_is_done(write
     assert again.exit_code == 0 and "2 run, 2 reused, 0 failed" in again.output
 
 
-def test_a_full_disk_while_the_run_writes_its_series_is_a_message(write_study, tmp_path, monkeypatch):
+def test_a_full_disk_while_the_run_writes_its_series_is_a_message(
+    write_study, tmp_path, monkeypatch, solver_looks_installed
+):
     def execute(study, state, profile, write_vtk=False):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(state.folder / "series.csv"))
 

@@ -126,7 +126,9 @@ def test_a_done_json_without_checksums_is_not_believed(finished):
     assert check.state == CaseState.DAMAGED and "no checksums" in check.detail
 
 
-def test_the_sweep_command_prints_a_warning_naming_the_damaged_run(finished, tmp_path, monkeypatch):
+def test_the_sweep_command_prints_a_warning_naming_the_damaged_run(
+    finished, tmp_path, monkeypatch, solver_looks_installed
+):
     study, summary, calls = finished
     victim = _victim(summary)
     damage(victim.folder / "series.csv", "halved")

@@ -67,7 +67,9 @@ def recording_execute(calls):
     return execute
 
 
-def test_a_second_sweep_says_who_holds_the_folder_and_touches_nothing(write_study, tmp_path, monkeypatch):
+def test_a_second_sweep_says_who_holds_the_folder_and_touches_nothing(
+    write_study, tmp_path, monkeypatch, solver_looks_installed
+):
     study, out = write_study(), tmp_path / "out"
     first = start_first(tmp_path, study, out, 0.4)
     calls = []
@@ -98,7 +100,9 @@ def test_the_library_sweep_refuses_too(write_study, tmp_path):
     assert first.returncode == 0
 
 
-def test_wait_starts_when_the_first_sweep_ends_and_reuses_its_runs(write_study, tmp_path, monkeypatch):
+def test_wait_starts_when_the_first_sweep_ends_and_reuses_its_runs(
+    write_study, tmp_path, monkeypatch, solver_looks_installed
+):
     study, out = write_study(), tmp_path / "out"
     first = start_first(tmp_path, study, out, 0.3)
     calls = []

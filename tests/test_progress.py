@@ -93,7 +93,7 @@ def sweep_with(write_study, tmp_path, monkeypatch, *flags):
     return result
 
 
-def test_progress_goes_to_stderr_and_the_tables_to_stdout(write_study, tmp_path, monkeypatch):
+def test_progress_goes_to_stderr_and_the_tables_to_stdout(write_study, tmp_path, monkeypatch, solver_looks_installed):
     result = sweep_with(write_study, tmp_path, monkeypatch)
     assert "sinking in, 0.1 s of at most" in result.stderr and "driving, 0.1 of" in result.stderr
     assert "[1/2] done" in result.stderr and "[1/2]" not in result.stdout
@@ -102,13 +102,13 @@ def test_progress_goes_to_stderr_and_the_tables_to_stdout(write_study, tmp_path,
     assert "a step only --verbose shows" not in result.stderr
 
 
-def test_quiet_says_only_the_summary(write_study, tmp_path, monkeypatch):
+def test_quiet_says_only_the_summary(write_study, tmp_path, monkeypatch, solver_looks_installed):
     result = sweep_with(write_study, tmp_path, monkeypatch, "--quiet")
     assert result.stderr.strip() == ""
     assert "runs: 2 run, 0 reused, 0 failed" in result.stdout
 
 
-def test_verbose_says_every_step_logged(write_study, tmp_path, monkeypatch):
+def test_verbose_says_every_step_logged(write_study, tmp_path, monkeypatch, solver_looks_installed):
     monkeypatch.delenv("GSLRUN_PROGRESS_S", raising=False)
     result = sweep_with(write_study, tmp_path, monkeypatch, "--verbose")
     assert "a step only --verbose shows" in result.stderr
@@ -116,7 +116,7 @@ def test_verbose_says_every_step_logged(write_study, tmp_path, monkeypatch):
     assert bad.exit_code == 2 and "give one of them" in bad.output
 
 
-def test_a_bed_settle_is_announced(write_study, tmp_path, monkeypatch):
+def test_a_bed_settle_is_announced(write_study, tmp_path, monkeypatch, solver_looks_installed):
     from gslrun.batch import bedcache
     from gslrun.run.bed import DATA, RESTART, SURFACE
 

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from conftest import FJS1
+from conftest import FJS1, stand_in_for_the_install_check
 from typer.testing import CliRunner
 
 from gslrun.analysis import report_html, verdict
@@ -80,6 +80,7 @@ def report(tmp_path_factory):
     out = folder / "out"
     patch = pytest.MonkeyPatch()
     patch.setattr(sweep, "execute_run", fake_execute)
+    stand_in_for_the_install_check(patch)
     try:
         done = CliRunner().invoke(app, ["sweep", str(path), "--output", str(out), "-j", "2"])
         assert done.exit_code == 0, done.output

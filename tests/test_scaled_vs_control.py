@@ -1,13 +1,8 @@
 """The pairing behind the "what the scaling adds" table of docs/results/scaled-wheels.md (scripts/scaled_vs_control.py)."""
 
-import sys
-from pathlib import Path
-
 import pandas as pd
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))  # the study scripts
-from scaled_vs_control import added_error  # noqa: E402
+from scaled_vs_control import added_error  # scripts/: tests/conftest.py puts it on the path
 
 
 def _errors(rows):

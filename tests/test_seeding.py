@@ -146,7 +146,7 @@ def test_with_seeds_changes_only_the_seed(write_study):
     assert len(more.cases) == len(study.cases) + 1  # the other condition kept its seed
 
 
-def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, monkeypatch):
+def test_sweep_and_compare_print_the_seeds_per_condition(write_study, tmp_path, monkeypatch, solver_looks_installed):
     monkeypatch.setattr(sweep, "execute_run", fake_execute([]))
     path = write_study({"seeds": {"precision": 0.02, "max": 4, "min": 2}, "durations": {"sink": 0.2, "drive": 1.5}})
     out = tmp_path / "out"

@@ -5,18 +5,14 @@ Seeded, so deterministic; the figures for many more studies come from
 """
 
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from precision_coverage import NORMAL, SHARED, run  # scripts/: tests/conftest.py puts it on the path
 
 from gslrun.batch import seeding
 from gslrun.law import gsl_stats
 from gslrun.plan.study import Condition, SeedPrecision
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scripts"))  # the study scripts
-from precision_coverage import NORMAL, SHARED, run  # noqa: E402
 
 POLICY = SeedPrecision(precision=0.02, min=3, max=12)
 

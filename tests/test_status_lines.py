@@ -35,7 +35,7 @@ def test_a_dry_run_says_it_runs_nothing(write_study, tmp_path):
     assert "estimating" not in text and "finished" not in text
 
 
-def test_a_fully_reused_sweep_has_nothing_left(write_study, tmp_path, monkeypatch):
+def test_a_fully_reused_sweep_has_nothing_left(write_study, tmp_path, monkeypatch, solver_looks_installed):
     monkeypatch.setattr(sweep, "execute_run", fake_execute)
     args = ["sweep", str(write_study()), "-j", "1", "--output", str(tmp_path / "out")]
     first = words(runner.invoke(app, args))

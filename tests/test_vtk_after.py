@@ -57,7 +57,7 @@ def test_vtk_after_the_runs_renders_the_reused_runs_and_keeps_their_results(writ
     assert run_study.run_study(study, jobs=1, write_vtk=True).vtk == [] and calls == []
 
 
-def test_the_cli_says_what_it_rendered(write_study, tmp_path, monkeypatch):
+def test_the_cli_says_what_it_rendered(write_study, tmp_path, monkeypatch, solver_looks_installed):
     monkeypatch.setattr(sweep, "execute_run", fake_execute([]))
     study = write_study()
     out = tmp_path / "out"
