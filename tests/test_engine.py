@@ -56,3 +56,22 @@ def test_error_line_is_found_in_solver_output():
     text = "step 0\nERROR on proc 0: Invalid atom type (create_atoms.cpp:123)\n"
     assert engine.solver_error_line(text).startswith("ERROR on proc 0: Invalid atom type")
     assert engine.solver_error_line("all fine\n") is None
+
+
+def test_the_stand_in_install_passes_the_check_without_liggghts_and_starts_no_solver(
+    tmp_path, monkeypatch, solver_looks_installed
+):
+    """What the stand-in-run tests rely on (conftest.solver_looks_installed): no LIGGGHTS on PATH, yet the check
+    passes; and a deck that did get started fails instead of running."""
+    import shutil
+
+    tools = tmp_path / "bin"
+    tools.mkdir()
+    (tools / "stdbuf").symlink_to(shutil.which("stdbuf"))
+    monkeypatch.setenv("PATH", str(tools))
+    engine.check_installed(ranks=1)
+    with pytest.raises(LaunchError, match="mpirun"):
+        engine.check_installed(ranks=2)  # only the solver stands in: a missing MPI is still refused
+    with pytest.raises(SolverError):
+        engine.run_deck(probe(tmp_path), tmp_path)
+    assert "Loop time" not in (tmp_path / engine.STDOUT_NAME).read_text()
