@@ -73,11 +73,8 @@ def test_doctor_reports_versions():
         assert result.exit_code == 3 and "missing" in result.output
 
 
+@pytest.mark.solver  # doctor runs `liggghts -h`
 def test_doctor_leaves_no_solver_log_where_it_is_run(tmp_path, monkeypatch):
-    import shutil
-
-    if not shutil.which("liggghts"):
-        pytest.skip("needs the solver")
     monkeypatch.chdir(tmp_path)
     runner.invoke(app, ["doctor"])
     assert list(tmp_path.iterdir()) == []  # `liggghts -h` writes log.liggghts where it runs
