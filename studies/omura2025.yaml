@@ -24,7 +24,13 @@ durations:        # in the target's time; every test time follows the scaling la
   sink: 0.4       # s at most: the wheel sinks under its weight, not turning, until settled
   drive: {pi: 1.5, 2 pi: 3.0}   # s of driving: what each omega needs to be steady over its seeds
                                 # (docs/results/steady-state.md, "The verdicts over seeds, by drive")
-fidelity: standard
+fidelity:
+  preset: standard      # 10 mm grains, the far field parked
+  youngs_modulus: 2.4e8 # Pa, the same under both gravities; a DEM choice (assumed), not FJS-1's: at
+                        # standard's 1e7 Pa this wheel's climbing slip is 0.12 low and the GSL pair's
+                        # error is the grains' softness; 2.4e8 is the softest E whose Earth test is as
+                        # stiff against its load as the lunar run at 4e7 Pa, where the slip stops moving
+                        # with E (docs/results/paper-regime.md#stiffness-at-the-studys-wheel)
 seeds: [1, 2, 3]   # independent packings and wheel drops; means over seeds carry their spread
 methods:
   gsl: {alpha: 6, beta: 1, gamma: 1}

@@ -140,9 +140,12 @@ def test_shipped_studies_load():
     # the same in every other line (issue 35)
     light = load_study(STUDIES / "omura2025-light-wheel.yaml")
     assert paper.raw["wheel"]["mass"] == 10.0 and light.raw["wheel"]["mass"] == 3.0
-    assert {k: v for k, v in paper.raw.items() if k not in ("name", "wheel")} == {
-        k: v for k, v in light.raw.items() if k not in ("name", "wheel")
+    assert {k: v for k, v in paper.raw.items() if k not in ("name", "wheel", "fidelity")} == {
+        k: v for k, v in light.raw.items() if k not in ("name", "wheel", "fidelity")
     }
+    # the heavy wheel needs stiffer grains than standard's (issue 35 item 5): same preset, E raised
+    assert paper.raw["fidelity"] == {"preset": "standard", "youngs_modulus": 2.4e8}
+    assert light.raw["fidelity"] == "standard" and paper.fidelity.youngs_modulus == 2.4e8
     assert {k: v for k, v in paper.raw["wheel"].items() if k != "mass"} == {
         k: v for k, v in light.raw["wheel"].items() if k != "mass"
     }
