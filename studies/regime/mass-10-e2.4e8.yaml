@@ -1,11 +1,12 @@
 # Issue 35: the 10 kg wheel, the study's candidate (its mass is the one lead: a press
 # article on Kobayashi et al.'s 2007 parabolic-flight rig, whose 150 mm wheel the paper
 # reuses, reports "a wheel 15 cm in diameter, weighing 10 kg"; taken as the wheel's load,
-# an inference, not a measurement: docs/results/paper-regime.md). At the
-# condition climbing 10 deg at 2 pi, seeds 1-3, each with its GSL Earth test.
-# Fixed-E pair at E = 2.4e8 Pa (item 5), climbing only: six times the E at which the lunar
-# climbing slip stops moving with E (4e7 Pa), so that the Earth test, whose grains are six
-# times softer against their load, is as stiff as that; the candidate for the shipped pair.
+# an inference, not a measurement: docs/results/paper-regime.md). At the two extreme
+# conditions, seeds 1-3, each with its GSL Earth test.
+# Fixed-E pair at E = 2.4e8 Pa (item 5), the shipped study's E: six times the E at which the
+# lunar climbing slip stops moving with E (4e7 Pa), so that the Earth test, whose grains are
+# six times softer against their load, is as stiff as that. The base of the scene checks at
+# that E (mass-10-e2.4e8-*.yaml).
 # Swept by scripts/regime_campaign.sh.
 name: regime-mass-10-e2.4e8
 material: ../materials/fjs1.yaml
@@ -15,7 +16,8 @@ target: {gravity: moon}
 conditions:
   cases:
     - {omega: 2 pi, theta_deg: 10}
-durations: {sink: 0.4, drive: {2 pi: 3.0}}
+    - {omega: pi, theta_deg: -10}
+durations: {sink: 0.4, drive: {pi: 1.5, 2 pi: 3.0}}
 fidelity: {preset: standard, youngs_modulus: 2.4e8}
 seeds: [1, 2, 3]
 methods:
