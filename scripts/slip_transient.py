@@ -18,21 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from gslrun.batch.results import finished_runs
+from gslrun.law.metrics import grouser_pitch_time, pitch_average
 
 MOON = 9.81 / 6
 #: Times after the start of the drive, in the lunar run's time [s].
 LUNAR_TIMES = (0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 2.9, 5.9)
-
-
-def pitch_averaged_slip(t: np.ndarray, s: np.ndarray, omega: float, n_grousers: int) -> np.ndarray:
-    """Slip averaged over the time one grouser pitch takes to pass (centred window)."""
-    step = float(np.median(np.diff(t)))
-    width = max(1, round(2 * math.pi / (n_grousers * omega) / step))
-    kernel = np.ones(width) / width
-    averaged = np.convolve(s, kernel, mode="same")
-    averaged[: width // 2] = np.nan  # the window is not full there
-    averaged[len(averaged) - width // 2 :] = np.nan
-    return averaged
 
 
 def main(folder: Path) -> None:
@@ -43,8 +33,9 @@ def main(folder: Path) -> None:
         series = run.series()
         start = run.meta["sink"]["end_time"]
         drive = series[series["t"] > start]
+        window = grouser_pitch_time(spec["n_grousers"], spec["omega"])
+        slip = pitch_average(drive, window, columns=("s",))["s"].to_numpy()
         t = drive["t"].to_numpy() - start
-        slip = pitch_averaged_slip(t, drive["s"].to_numpy(), spec["omega"], spec["n_grousers"])
         to_lunar = math.sqrt(spec["gravity"] / MOON)
         cells = []
         for lunar_t in LUNAR_TIMES:
