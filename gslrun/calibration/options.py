@@ -16,6 +16,7 @@ from ..model.fidelity import Fidelity
 from ..model.materials import Material, load_material
 from ..model.presets import fidelity_with_settings, get_fidelity
 from ..plan.study_checks import check_output_dir
+from ..run import engine
 from ..run.engine import LaunchProfile
 from ..scene import decks
 from .search import METHODS
@@ -83,7 +84,7 @@ def prepare(
     check_output_dir(out, "--out")
     check_deck_numbers(material_file, mat, settings, search)
     profile = LaunchProfile(ranks=ranks, timeout_s=timeout)
-    profile.command(Path("deck.in"))  # a missing solver is one message, before any case starts
+    engine.check_installed(ranks)  # a missing solver is one message, before any case starts, as for a sweep
     return Setup(mat, material_file, settings, out, profile, note)
 
 
