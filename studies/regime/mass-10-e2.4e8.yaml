@@ -22,3 +22,5 @@ fidelity: {preset: standard, youngs_modulus: 2.4e8}
 seeds: [1, 2, 3]
 methods:
   gsl: {alpha: 6, beta: 1, gamma: 1}
+  reduced_weight: {}   # the baselines the GSL is judged against (issue 35 item 4): M / 6 under
+  equal_mass: {}       # Earth gravity at the lunar omega, and the lunar wheel itself under Earth gravity
