@@ -34,6 +34,7 @@ import pandas as pd
 from ..errors import GslrunError, Interrupted, SolverError
 from ..run.bed import DATA, META, RESTART, SURFACE, Bed, BedSpec, settle_bed
 from ..run.engine import STDOUT_NAME, LaunchProfile, tail
+from ..run.tiled_bed import settle_tiled
 from ..store import provenance
 from ..store.cases import CaseState, CaseStore, Check, StoreError
 from ..store.folderlock import FolderBusy
@@ -175,7 +176,8 @@ def _settle(spec: BedSpec, store: CaseStore, profile: LaunchProfile) -> None:
     key = spec.key()
     tmp = store.begin(key, {"inputs": spec.key_dict()}, staged=True)
     try:
-        meta = settle_bed(spec, tmp, profile)
+        make = settle_tiled if spec.fidelity.bed_block_length is not None else settle_bed
+        meta = make(spec, tmp, profile)
         meta["provenance"] = provenance.record(profile.binary)
         store.finish(key, FILES, meta, staged=tmp)  # its record last: it vouches for the files
     except (Interrupted, StoreError):  # stopped, or a full disk: its files are worth nothing

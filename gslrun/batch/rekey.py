@@ -181,15 +181,16 @@ def _bed_verdict(store: CaseStore, key: str):
     inputs = meta.get("inputs")
     if not isinstance(inputs, dict) or stable_hash(inputs) != key:
         return f"{BED_META}'s inputs do not hash to the folder's name"
+    decks = keys.bed_templates(keys.bed_is_tiled(inputs.get("fidelity") or {}))
     if inputs.get("scene_version") == keys.SCENE_VERSION and "code" not in inputs:
-        return "current" if inputs.get("decks") == keys.bed_templates() else "made with other bed templates"
+        return "current" if inputs.get("decks") == decks else "made with other bed templates"
     legacy = keys.LEGACY_BED_CODES.get(str(inputs.get("code")))
     if legacy is None or legacy[0] != keys.SCENE_VERSION:
         return (
             f"made by bed code {inputs.get('code')}, which gslrun.store.keys does not list as giving "
             f"version {keys.SCENE_VERSION}'s beds"
         )
-    if inputs.get("decks") != keys.bed_templates() or inputs.get("schema") != keys.BED_SCHEMA:
+    if inputs.get("decks") != decks or inputs.get("schema") != keys.BED_SCHEMA:
         return "made with other bed templates or another bed layout"
     new_inputs = {k: v for k, v in inputs.items() if k != "code"}
     new_inputs["scene_version"] = keys.SCENE_VERSION

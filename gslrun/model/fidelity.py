@@ -73,6 +73,12 @@ class Fidelity:
     # (docs/results/speed-and-cost.md, "Where a bed's steps go"); on a 7-seed check its
     # steady means stayed within their noise, but all moved one way at +10 deg: off.
     settle_until_quiet: bool = False
+    # Tiled beds: a block this long [m], periodic along x, is poured and settled by the
+    # bed's own rule, copied end to end to the bed's length (a whole number of blocks)
+    # and settled briefly between the end walls (gslrun/run/tiled_bed.py). None pours
+    # the whole bed. Assumed, not yet shown to leave the steady means within their noise
+    # (docs/results/presets.md, "Tiled beds").
+    bed_block_length: float | None = None
     # insert/pack volume fraction (0.45 is not reached: LIGGGHTS inserts large grains first and drops the small ones)
     fill_fraction: float = 0.30
     # Softened grains are not scaled by the GSL: E/(rho g d) differs by alpha
@@ -247,6 +253,7 @@ RANGES: dict[str, str] = {
     "fill_fraction": "(0, 0.74]",  # densest sphere packing
     "stiffness_reference_gravity": "(0, 100]",  # m/s2
     "fill_height_ratio": "(0, 10]",
+    "bed_block_length": "(0, 20]",  # m; None: the bed is poured whole
     "freeze_beyond": "(0, 100]",  # wheel diameters; None: nothing frozen
     "sink_settle_speed": "(0, 1]",  # of sqrt(g D); None: a fixed sink-in
     "sink_settle_force": "(0, 1]",  # of M g
@@ -254,7 +261,7 @@ RANGES: dict[str, str] = {
     "sink_settle_checks": "[1, 1000]",
 }
 #: Fields that may be None (the feature is off).
-NULLABLE = frozenset({"freeze_beyond", "sink_settle_speed"})
+NULLABLE = frozenset({"freeze_beyond", "sink_settle_speed", "bed_block_length"})
 
 
 def field_problems(values: dict) -> list[tuple[str, str]]:
@@ -302,7 +309,7 @@ def _field_value(name: str, value, annotation: str):
 
 #: Fields added after runs and beds were keyed, with their defaults: a key holds one only
 #: when it is set to another value (Fidelity.to_dict), so the runs keyed before keep their keys.
-KEYED_ONLY_WHEN_SET: dict[str, object] = {"settle_until_quiet": False}
+KEYED_ONLY_WHEN_SET: dict[str, object] = {"settle_until_quiet": False, "bed_block_length": None}
 
 # Read by the wheel deck only; changing them must not settle a new bed.
 DRIVE_ONLY_FIELDS = frozenset(

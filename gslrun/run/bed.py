@@ -307,6 +307,7 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
 
     Writes ``bed.restart``, ``bed.data`` and ``surface.csv``; ``bed.json``
     is the cache's to write (gslrun.batch.bedcache), with the files' checksums.
+    A preset with ``bed_block_length`` makes its beds in gslrun.run.tiled_bed instead.
     """
     ctx = settle_context(spec)
     # the grains are placed on one rank (bed_insert.j2 says why), then poured on the profile's ranks
@@ -322,9 +323,43 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     text = placed_text + run.stdout_path.read_text(errors="replace")
     figs = _settle_figures(text)
     (folder / INSERTED).unlink(missing_ok=True)  # scratch: bed.restart holds the bed
+    n_lost = (figs["n_inserted"] or figs["n_grains"]) - figs["n_grains"]
+    check_lost(n_lost, figs["n_inserted"] or figs["n_grains"], ctx, folder, run.stdout_path)
+    return bed_record(
+        spec,
+        folder,
+        ctx,
+        figs,
+        run.stdout_path,
+        {
+            "n_lost_in_settling": int(n_lost),
+            "settle_wall_time_s": placed.wall_time_s + run.wall_time_s,
+            "settle_chunks": figs["settle_chunks"],
+            "settle_steps": figs["settle_chunks"] * ctx["chunk_steps"] + ctx["pour_steps"],
+        },
+    )
+
+
+def check_lost(n_lost: int, n_inserted: int, ctx: dict, folder: Path, stdout: Path) -> None:
+    """An unstable time step or stiffness throws grains out of the box while
+    settling: a blow-up, not a bed to drive on."""
+    allowed = max(5, int(0.001 * n_inserted))
+    if n_lost > allowed:
+        raise SolverBlowUp(
+            "lost_grains",
+            f"{n_lost} grains left the box while the bed settled "
+            f"(allowed {allowed}); time step {ctx['rayleigh_fraction']:g} t_R",
+            folder=folder,
+            log_tail=tail(stdout),
+        )
+
+
+def bed_record(spec: BedSpec, folder: Path, ctx: dict, figs: dict, stdout: Path, settling: dict) -> dict:
+    """Read the settled ``bed.data`` in ``folder``, write ``surface.csv``; the bed's figures for
+    ``bed.json``, with ``settling`` (how it was settled) after its grain count."""
     data_path = folder / DATA
     if not (folder / RESTART).is_file() or not data_path.is_file():
-        raise SolverError("settle run left no bed.restart/bed.data", folder=folder, log_tail=tail(run.stdout_path))
+        raise SolverError("settle run left no bed.restart/bed.data", folder=folder, log_tail=tail(stdout))
     atoms = read_data_atoms(data_path.read_text(errors="replace"), source=data_path)
     if not figs["quiet"]:
         log.warning(
@@ -334,18 +369,6 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
             figs["ke_per_grain"],
             ctx["ke_threshold"],
         )
-    n_lost = (figs["n_inserted"] or figs["n_grains"]) - figs["n_grains"]
-    # An unstable time step or stiffness throws grains out of the box while
-    # settling: a blow-up, not a bed to drive on.
-    allowed = max(5, int(0.001 * (figs["n_inserted"] or figs["n_grains"])))
-    if n_lost > allowed:
-        raise SolverBlowUp(
-            "lost_grains",
-            f"{n_lost} grains left the box while the bed settled "
-            f"(allowed {allowed}); time step {ctx['rayleigh_fraction']:g} t_R",
-            folder=folder,
-            log_tail=tail(run.stdout_path),
-        )
     fid = spec.fidelity
     # central band clear of the side walls; wheel runs recompute it for their track
     track = max(spec.dims.width / 2 - 2 * fid.max_radius, fid.max_radius)
@@ -353,9 +376,7 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
     atomic_write_text(folder / SURFACE, surf.to_csv(index=False, float_format="%.7g"))
     soil = atoms[atoms["type"] == 1]
     if (atoms["type"] == 3).sum() != 1:
-        raise SolverError(
-            "settled bed does not hold exactly one hub atom", folder=folder, log_tail=tail(run.stdout_path)
-        )
+        raise SolverError("settled bed does not hold exactly one hub atom", folder=folder, log_tail=tail(stdout))
     zt = soil["z"] + soil["diameter"] / 2
     dims = spec.dims
     # the bed's own bulk density, clear of walls, floor and surface by two grains
@@ -368,10 +389,7 @@ def settle_bed(spec: BedSpec, folder: Path, profile: LaunchProfile) -> dict:
         "key": spec.key(),
         "inputs": spec.key_dict(),
         "n_grains": int(len(soil)),
-        "n_lost_in_settling": int(n_lost),
-        "settle_wall_time_s": placed.wall_time_s + run.wall_time_s,
-        "settle_chunks": figs["settle_chunks"],
-        "settle_steps": figs["settle_chunks"] * ctx["chunk_steps"] + ctx["pour_steps"],
+        **settling,
         "ke_per_grain_final": figs["ke_per_grain"],
         "settled_quiet": figs["quiet"],
         "ke_threshold": ctx["ke_threshold"],

@@ -44,6 +44,9 @@ CALIBRATION_VERSION = 2
 WHEEL_TEMPLATES = ("contact_model.j2", "bed_*.j2", "wheel_*.j2")
 #: Templates whose text is part of every bed's key.
 BED_TEMPLATES = ("bed_grains.j2", "bed_insert.j2", "bed_settle.j2", "contact_model.j2")
+#: Templates of a tiled bed (a preset's bed_block_length), in its key and its runs' keys
+#: only when the preset sets it: no other bed or run is re-keyed by their text.
+TILED_BED_TEMPLATES = ("tile_*.j2",)
 #: Templates whose text is part of every calibration case's key.
 CALIBRATION_TEMPLATES = ("calib_*.j2", "contact_model.j2")
 #: A bed folder's layout (bed.json's fields, its files): not physics, but a reader's contract.
@@ -118,13 +121,14 @@ def wheel_scene() -> str:
 def shared_wheel_inputs(material, fidelity, scene: str | None = None) -> dict[str, Any]:
     """The inputs all runs of one material and fidelity share (canonical: computed once per plan)."""
     # the cohesion goes with each run, as it acts at the run's gravity (wheel_run_inputs)
-    return canonical(
-        {
-            "material": material.physics_besides_cohesion(),
-            "fidelity": fidelity.to_dict(),
-            "scene": scene or wheel_scene(),
-        }
-    )
+    shared = {
+        "material": material.physics_besides_cohesion(),
+        "fidelity": fidelity.to_dict(),
+        "scene": scene or wheel_scene(),
+    }
+    if fidelity.bed_block_length is not None:
+        shared["tiled_bed_decks"] = stable_hash(template_texts(TILED_BED_TEMPLATES))
+    return canonical(shared)
 
 
 #: Fields of a wheel run that only a benchmark sets, with their defaults. A run
@@ -178,16 +182,22 @@ def wheel_run_key(inputs: dict[str, Any]) -> str:
 # ---- beds ---------------------------------------------------------------------
 
 
-def bed_templates() -> str:
-    """Hash of the templates a bed is made with: an edited deck settles anew."""
-    return stable_hash(template_texts(BED_TEMPLATES))
+def bed_templates(tiled: bool = False) -> str:
+    """Hash of the templates a bed is made with: an edited deck settles anew.
+    A tiled bed's (``tiled``) hash holds the tiling decks too."""
+    return stable_hash(template_texts(BED_TEMPLATES + (TILED_BED_TEMPLATES if tiled else ())))
+
+
+def bed_is_tiled(fidelity_values: dict) -> bool:
+    """Whether a bed of these settling fields (a bed key's ``fidelity``) is tiled from a block."""
+    return isinstance(fidelity_values, dict) and fidelity_values.get("bed_block_length") is not None
 
 
 def bed_inputs(spec) -> dict[str, Any]:
     """What a bed's key hashes (``spec``: a :class:`gslrun.run.bed.BedSpec`); bed.json keeps it."""
     return {
         "schema": BED_SCHEMA,
-        "decks": bed_templates(),
+        "decks": bed_templates(spec.fidelity.bed_block_length is not None),
         "scene_version": SCENE_VERSION,
         "material": spec.material.physics(),
         "fidelity": spec.fidelity.settling_dict(),
