@@ -146,6 +146,19 @@ class BedEstimate:
     steps_max: int
     core_hours_min: float
     core_hours_max: float
+    # a tiled bed (the preset's bed_block_length): the block's grains and steps; the bed's
+    # grains then settle again for steps_min..steps_max (gslrun/run/tiled_bed.py)
+    block_grains: int = 0
+    block_steps_min: int = 0
+    block_steps_max: int = 0
+
+    @property
+    def grain_steps_min(self) -> int:
+        return self.block_grains * self.block_steps_min + self.grains * self.steps_min
+
+    @property
+    def grain_steps_max(self) -> int:
+        return self.block_grains * self.block_steps_max + self.grains * self.steps_max
 
 
 @dataclass(frozen=True)
@@ -187,11 +200,11 @@ def estimate_bed(spec: BedSpec, ranks: int = 1, measured: Measured = MEASURED) -
 
 
 def _bed(spec: BedSpec, ranks: int, measured: Measured) -> BedEstimate:
+    if spec.fidelity.bed_block_length is not None:
+        return _tiled_bed(spec, ranks, measured)
     ctx = settle_context(spec)
     grains = grains_in(spec.fidelity, spec.dims)
-    # one chunk pours, then min_chunks..max_chunks chunks settle (templates/bed_settle.j2)
-    lo = ctx["pour_steps"] + ctx["min_chunks"] * ctx["chunk_steps"]
-    hi = ctx["pour_steps"] + ctx["max_chunks"] * ctx["chunk_steps"]
+    lo, hi = _settle_steps(ctx)
     return BedEstimate(
         spec.key(),
         spec.dims,
@@ -202,6 +215,33 @@ def _bed(spec: BedSpec, ranks: int, measured: Measured) -> BedEstimate:
         hi,
         core_hours(grains * lo, ranks, measured),
         core_hours(grains * hi, ranks, measured),
+    )
+
+
+def _settle_steps(ctx: dict) -> tuple[int, int]:
+    """One chunk pours, then min_chunks..max_chunks chunks settle (templates/bed_settle.j2)."""
+    lo = ctx["pour_steps"] + ctx["min_chunks"] * ctx["chunk_steps"]
+    hi = ctx["pour_steps"] + ctx["max_chunks"] * ctx["chunk_steps"]
+    return lo, hi
+
+
+def _tiled_bed(spec: BedSpec, ranks: int, measured: Measured) -> BedEstimate:
+    """A tiled bed: its block poured and settled by the bed's rule (with its grains), then
+    the whole bed's grains settled again for the re-settle's chunks (no pour)."""
+    from ..run.tiled_bed import block_context, block_spec, resettle_context
+
+    bctx, tctx = block_context(spec), resettle_context(spec)
+    block_grains = grains_in(spec.fidelity, block_spec(spec).dims)
+    grains = grains_in(spec.fidelity, spec.dims)
+    block_lo, block_hi = _settle_steps(bctx)
+    lo, hi = tctx["min_chunks"] * tctx["chunk_steps"], tctx["max_chunks"] * tctx["chunk_steps"]
+    est = BedEstimate(
+        spec.key(), spec.dims, spec.gravity, spec.seed, grains, lo, hi, 0.0, 0.0, block_grains, block_lo, block_hi
+    )
+    return dataclasses.replace(
+        est,
+        core_hours_min=core_hours(est.grain_steps_min, ranks, measured),
+        core_hours_max=core_hours(est.grain_steps_max, ranks, measured),
     )
 
 

@@ -128,9 +128,14 @@ def estimate_summary(states, costs, ranks: int, measured) -> str:
         f"{len(beds)} beds to settle if not cached ({h(lo)}-{h(hi)} core-hours):"
     ]
     for b in beds.values():
+        block = (
+            f"a block of {b.block_grains:,} grains, {b.block_steps_min:,}-{b.block_steps_max:,} steps, tiled to "
+            if b.block_grains
+            else ""
+        )
         lines.append(
             f"  bed {b.dims.length:g} x {b.dims.width:g} x {b.dims.depth:g} m, g = {b.gravity:.4g}, "
-            f"seed {b.seed}: {b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
+            f"seed {b.seed}: {block}{b.grains:,} grains, {b.steps_min:,}-{b.steps_max:,} steps, "
             f"{h(b.core_hours_min)}-{h(b.core_hours_max)} core-hours"
         )
     lines.append(source_line(measured))

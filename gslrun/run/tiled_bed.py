@@ -18,7 +18,7 @@ import math
 import re
 from pathlib import Path
 
-from ..errors import ConfigError, ParseError, SolverError
+from ..errors import ParseError, SolverError
 from ..io.workspace import atomic_write_text
 from ..scene import decks
 from . import bed_tiling
