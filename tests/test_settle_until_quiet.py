@@ -28,7 +28,7 @@ def test_no_preset_sets_it_and_its_default_is_in_no_key():
     for fid in PRESETS.values():
         assert fid.settle_until_quiet is False
         assert "settle_until_quiet" not in fid.to_dict() and "settle_until_quiet" not in fid.settling_dict()
-    assert KEYED_ONLY_WHEN_SET == {"settle_until_quiet": False}
+    assert KEYED_ONLY_WHEN_SET["settle_until_quiet"] is False
     spec = _bed_spec()
     explicit = dataclasses.replace(spec, fidelity=spec.fidelity.with_changes(settle_until_quiet=False))
     assert explicit.key() == spec.key()

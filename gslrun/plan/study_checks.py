@@ -220,6 +220,13 @@ def _check_bed(path: Path, where: str, label: str, spec, fidelity) -> None:
             f"{path}: {where}: {label}: {err}; fidelity {fidelity.name} caps the bed at "
             f"max_bed_length = {fidelity.max_bed_length:g} m"
         ) from None
+    if fidelity.bed_block_length is not None:
+        from ..run.bed_tiling import block_count
+
+        try:
+            block_count(dims.length, fidelity.bed_block_length)
+        except ConfigError as err:
+            raise ConfigError(f"{path}: {where}: {label}: {err}") from None
     grain = 4.0 / 3.0 * math.pi * fidelity.particle_radius**3
     grains = _SOLID_FRACTION * dims.length * dims.width * dims.depth / grain
     if grains > MAX_GRAINS:

@@ -33,12 +33,12 @@ TILED_DATA = "tiled.data"  # its copies, before they settle again (scratch)
 #: Its kinetic energy is that of the grains next to the end walls, which slide into the
 #: room the dropped copies leave (docs/results/presets.md, "Tiled beds").
 RESETTLE_MIN_CHUNKS = 2
-#: The re-settle's quiet is judged on the grains further than this many mean grain
-#: diameters from the end walls: nearer, the grains slide into the room the dropped
-#: copies leave (measured on a tiny bed: the median grain within 2 diameters of a wall
-#: moved 0.1 r in the re-settle, between 2 and 5 diameters 0.006 r, the rest 0.002 r).
-#: The wheel starts an outer radius plus half a diameter from the wall, far beyond.
-END_ZONE_DIAMETERS = 3.0
+#: The re-settle's quiet is judged on the grains further than the bed's depth from the end
+#: walls: nearer, the grains slide into the room the dropped copies leave. Measured on the
+#: standard lunar 0.8 m bed at 1e7 Pa (docs/results/presets.md, "Tiled beds"): in its
+#: re-settle the median grain within 2 diameters of a wall moved 0.5 r, 3-5 diameters out
+#: 0.04 r, 5-10 out (the bed is 7.5 deep) 0.004 r, further and at the seams 0.001 r. The
+#: wheel starts an outer radius plus fidelity.end_margin_factor diameters from the wall.
 
 
 def block_spec(spec: BedSpec) -> BedSpec:
@@ -68,7 +68,7 @@ def resettle_context(spec: BedSpec) -> dict:
     ctx["max_chunks"] = max(RESETTLE_MIN_CHUNKS, ctx["min_chunks"])
     ctx["min_chunks"] = RESETTLE_MIN_CHUNKS
     ctx["tiled_data"] = TILED_DATA
-    ctx["end_zone"] = END_ZONE_DIAMETERS * 2 * spec.fidelity.particle_radius
+    ctx["end_zone"] = spec.dims.depth
     return ctx
 
 
