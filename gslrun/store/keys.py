@@ -59,6 +59,8 @@ CODE_GROUPS: dict[str, tuple[str, ...]] = {
     "scene": (
         "model/geometry.py",
         "run/bed.py",
+        "run/tiled_bed.py",
+        "run/bed_tiling.py",
         "batch/bedcache.py",
         "run/wheel_run.py",
         "io/series.py",
