@@ -77,7 +77,7 @@ class Fidelity:
     # bed's own rule, copied end to end to the bed's length (a whole number of blocks)
     # and settled briefly between the end walls (gslrun/run/tiled_bed.py). None pours
     # the whole bed. Assumed, not yet shown to leave the steady means within their noise
-    # (docs/results/presets.md, "Tiled beds").
+    # (docs/results/speed-and-cost.md, "Tiled beds").
     bed_block_length: float | None = None
     # insert/pack volume fraction (0.45 is not reached: LIGGGHTS inserts large grains first and drops the small ones)
     fill_fraction: float = 0.30

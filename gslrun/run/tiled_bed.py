@@ -31,12 +31,12 @@ TILED_DATA = "tiled.data"  # its copies, before they settle again (scratch)
 #: never judged), at most as many as a bed poured whole settles at the least (its minimum
 #: time), so a tiled bed never settles its full grain count for longer than a fresh one.
 #: Its kinetic energy is that of the grains next to the end walls, which slide into the
-#: room the dropped copies leave (docs/results/presets.md, "Tiled beds").
+#: room the dropped copies leave (docs/results/speed-and-cost.md, "Tiled beds").
 RESETTLE_MIN_CHUNKS = 2
 #: The re-settle's quiet is judged on the grains further than the bed's depth from the end
 #: walls: nearer, the grains slide into the room the dropped copies leave. Measured on the
-#: standard lunar 0.8 m bed at 1e7 Pa (docs/results/presets.md, "Tiled beds"): in its
-#: re-settle the median grain within 2 diameters of a wall moved 0.5 r, 3-5 diameters out
+#: standard lunar 0.8 m bed at 1e7 Pa (docs/results/speed-and-cost.md, "Tiled beds"): in a
+#: 6-chunk re-settle the median grain within 2 diameters of a wall moved 0.5 r, 3-5 diameters out
 #: 0.04 r, 5-10 out (the bed is 7.5 deep) 0.004 r, further and at the seams 0.001 r. The
 #: wheel starts an outer radius plus fidelity.end_margin_factor diameters from the wall.
 

@@ -1,7 +1,7 @@
 # Tiled beds, the off arm (issue 37 item 3): tiled-beds.yaml with every bed poured whole,
 # as every shipped study pours them (no bed_block_length). Same wheel, conditions, drive,
 # preset and seeds; the two arms are compared on their steady GSL means and their
-# seed-to-seed spread (docs/results/presets.md, "Tiled beds").
+# seed-to-seed spread (docs/results/speed-and-cost.md, "Tiled beds").
 #   gslrun sweep studies/benchmarks/tiled-beds-off.yaml -j 2
 # The 10 kg wheel of studies/regime/mass-10-e2.4e8.yaml (its mass and source there), at
 # standard's own E (1e7 Pa) to be cheap.

@@ -1,10 +1,12 @@
 # Tiled beds, the on arm (issue 37 item 3: beds at most 10 % of a study's solver CPU):
 # every bed is made of copies of a 0.4 m block, periodic along x, poured and settled by
 # the bed's own rule and settled again briefly between the end walls
-# (fidelity.bed_block_length, gslrun/run/tiled_bed.py; cost in docs/results/presets.md,
+# (fidelity.bed_block_length, gslrun/run/tiled_bed.py; cost in docs/results/speed-and-cost.md,
 # "Tiled beds"). Its off arm, tiled-beds-off.yaml, pours every bed whole; the two are
 # compared on their steady GSL means and their seed-to-seed spread:
-#   gslrun sweep studies/benchmarks/tiled-beds.yaml -j 2 && gslrun sweep studies/benchmarks/tiled-beds-off.yaml -j 2
+#   gslrun sweep studies/benchmarks/tiled-beds-off.yaml -j 2 --output runs/tiled-beds-off
+#   gslrun sweep studies/benchmarks/tiled-beds.yaml -j 2 --output runs/tiled-beds
+#   python scripts/paired_runs.py runs/tiled-beds-off runs/tiled-beds
 # The 10 kg wheel of studies/regime/mass-10-e2.4e8.yaml (its mass and source there), at the two
 # conditions of that study, at standard's own E (1e7 Pa) to be cheap: the tiling is a
 # question about the bed, asked where a bed costs least.
