@@ -18,7 +18,7 @@ from test_bed_integrity import _bed_spec
 from test_wheel_scene import _spec as wheel_spec
 
 from gslrun.batch import bedcache, estimate
-from gslrun.errors import ConfigError
+from gslrun.errors import ConfigError, ParseError
 from gslrun.law.packing import core_bulk_density
 from gslrun.model.fidelity import KEYED_ONLY_WHEN_SET, grains_in
 from gslrun.model.presets import PRESETS
@@ -143,7 +143,7 @@ def test_the_tiled_data_file_reads_back_in_the_bed_reader():
 
 def test_a_block_holding_other_atoms_than_soil_is_refused():
     text = BLOCK_TEXT.replace("4 1 0.01 2890 0.002", "4 3 0.01 2890 0.002")
-    with pytest.raises(Exception, match="soil grains"):
+    with pytest.raises(ParseError, match="soil grains"):
         bed_tiling.tile(bed_tiling.read_grains(text), 0.1, 2)
 
 
@@ -186,7 +186,9 @@ def test_a_study_whose_beds_are_not_whole_blocks_is_refused_before_running(tmp_p
     study["material"] = str(FJS1)
     assert load_study(_write(tmp_path / "ok.yaml", study)).fidelity.bed_block_length == 0.4
     study["fidelity"]["bed_block_length"] = 0.3  # neither 2.0 m nor 0.8 m is whole blocks of it
-    with pytest.raises(ConfigError, match=r"fidelity: .*fidelity\.bed_block_length: the bed is 2 m long, not a whole number of 0\.3 m"):
+    with pytest.raises(
+        ConfigError, match=r"fidelity: .*fidelity\.bed_block_length: the bed is 2 m long, not a whole number of 0\.3 m"
+    ):
         load_study(_write(tmp_path / "bad.yaml", study))
 
 
@@ -256,5 +258,5 @@ def test_a_wheel_run_on_a_tiled_bed_completes(tmp_path):
     (bed,) = bedcache.finished_beds(tmp_path / "beds")
     assert "tiled" in bed.record and result.metadata["bed"]["key"] == bed_spec_for(run).key() == bed.key
     assert result.metadata["grains_lost"] == 0 and result.metadata["particle_count"] == bed.record["n_grains"]
-    assert len(result.series) > 10 and result.steady["s_mean"] == pytest.approx(result.steady["s_mean"])
+    assert len(result.series) > 10 and math.isfinite(result.steady["s_mean"])
     assert result.steady["Fz_mean"] == pytest.approx(run.run.wheel.mass * 9.81, rel=0.10)
