@@ -260,6 +260,9 @@ class Material:
     # scene's grain's into cohesion_measured_here, which cohesion_at uses
     cohesion_measurements: tuple[MeasuredCohesion, ...] = field(default=(), compare=False, hash=False)
     cohesion_measured_here: tuple[MeasuredCohesion, ...] = ()
+    # the grain (mean radius, preset E) the top-level contact values were calibrated on,
+    # from the file's provenance (None: it does not say); not physics
+    calibrated_on: tuple[float, float] | None = field(default=None, compare=False, hash=False)
 
     def for_grain(self, particle_radius: float, youngs_modulus: float) -> Material:
         """The soil on a scene of this grain (mean radius, preset E at the reference gravity).
@@ -290,7 +293,11 @@ class Material:
             rolling_friction=entry.rolling_friction,
             cohesion_energy_density=entry.cohesion_energy_density,
         )
-        return dataclasses.replace(picked, sources=sources, grains=(), cohesion_measured_here=here)
+        # the picked values are this grain's own: they were calibrated on it
+        calibrated_on = (entry.particle_radius, entry.youngs_modulus)
+        return dataclasses.replace(
+            picked, sources=sources, grains=(), cohesion_measured_here=here, calibrated_on=calibrated_on
+        )
 
     def for_fidelity(self, fidelity) -> Material:
         """:meth:`for_grain` of a fidelity preset's grain: its mean radius and its E at the reference gravity."""
@@ -299,6 +306,21 @@ class Material:
     def calibrated_grain(self, particle_radius: float, youngs_modulus: float) -> GrainCalibration | None:
         """The ``grains:`` entry of that grain, if the file has one."""
         return next((g for g in self.grains if g.matches(particle_radius, youngs_modulus)), None)
+
+    def calibration_points(self) -> list[tuple[float, float]]:
+        """The grains (mean radius, preset E) whose contact values were calibrated:
+        the top level's (if the file's provenance names it) and each ``grains:`` entry's."""
+        top = [self.calibrated_on] if self.calibrated_on else []
+        return top + [(g.particle_radius, g.youngs_modulus) for g in self.grains]
+
+    def calibrated_for(self, particle_radius: float, youngs_modulus: float) -> bool | None:
+        """Whether this file's values were calibrated on that grain; None when no ``grains:``
+        entry is that grain and the file does not say where its top-level values were."""
+        if self.calibrated_grain(particle_radius, youngs_modulus) is not None:
+            return True
+        if self.calibrated_on is None:
+            return None
+        return _same_grain(*self.calibrated_on, particle_radius, youngs_modulus)
 
     def cohesion_at(self, gravity: float, youngs_ratio: float = 1.0) -> float:
         """SJKR cohesion energy density k_c (J/m3) to use under ``gravity``.
@@ -374,7 +396,7 @@ class Material:
     def physics(self) -> dict[str, Any]:
         """The values that determine a simulation (for hashing), no sources."""
         data = dataclasses.asdict(self)
-        for key in ("targets", "search_bounds", "sources", "name", "grains", "cohesion_measurements"):
+        for key in ("targets", "search_bounds", "sources", "name", "grains", "cohesion_measurements", "calibrated_on"):
             data.pop(key)
         if not self.cohesion_measured_here:
             data.pop("cohesion_measured_here")  # absent before the option: cases keep their keys
@@ -562,6 +584,14 @@ def _si_values(m: _MaterialFile, path: Path) -> tuple[dict[str, float], dict[str
     return values, targets
 
 
+def _calibrated_on(provenance: dict[str, Any] | None) -> tuple[float, float] | None:
+    """(mean grain radius, E) of a search's provenance record, if it names both as numbers."""
+    prov = provenance or {}
+    radius, youngs = prov.get("grain_radius_m"), prov.get("youngs_modulus_pa")
+    numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (radius, youngs))
+    return (float(radius), float(youngs)) if numbers else None  # type: ignore[arg-type]
+
+
 def load_material(path: Path) -> Material:
     """Read and validate a material file; a bad one raises ConfigError naming the field."""
     path = Path(path)
@@ -615,6 +645,7 @@ def load_material(path: Path) -> Material:
             take("cohesion.reference_youngs_modulus", youngs) if youngs is not None else None
         ),
         targets=targets,
+        calibrated_on=_calibrated_on(parsed.provenance),
         search_bounds={k: (float(a), float(b)) for k, (a, b) in parsed.search_bounds.items()},
         sources=sources,
         grains=tuple(

@@ -551,6 +551,7 @@ def load_study(path: Path, output_dir: Path | None = None) -> Study:
             cases.append(Case(condition, seed, target, tests))
     study_checks.check_runs(path, _roles(cases), fidelity, material)
     warnings = study_checks.slope_warnings(path, (c.theta_deg for c in conditions), material, material_path)
+    warnings += study_checks.calibration_warnings(path, material, material_path, fidelity)
 
     if output_dir:
         out, field = Path(output_dir), "--output"

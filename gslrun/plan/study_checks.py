@@ -15,6 +15,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from ..errors import ConfigError
+from ..model.presets import PRESETS, get_fidelity
 
 #: A bed with more grains than this is refused (memory and days of solver time).
 MAX_GRAINS = 20_000_000
@@ -250,6 +251,35 @@ def slope_warnings(path: Path, thetas: Iterable[float], material, material_path:
         f"(taken as its friction angle, {target.value:g} deg in {material_path.name}): "
         "the bed may slide under its own weight"
     ]
+
+
+def calibration_warnings(path: Path, material, material_path: Path, fidelity) -> list[str]:
+    """A warning when the study's grain (mean radius, E) is not one the soil was calibrated on.
+
+    Cohesion and rolling resistance do not carry exactly to another grain or E
+    (a stiffer grain's shear envelope is steeper: docs/results/soil-calibration.md),
+    so values used off their calibration points are the soil's only by assumption.
+    """
+    radius = fidelity.particle_radius
+    youngs = fidelity.youngs_modulus_at(material.reference_gravity)
+    if material.calibrated_for(radius, youngs) is not False:
+        return []
+    where = "; ".join(f"d = {2e3 * r:g} mm, E = {_pa(e)} Pa" for r, e in material.calibration_points())
+    command = f"gslrun calibrate --material {material_path} --fidelity {fidelity.name}"
+    preset = get_fidelity(fidelity.name) if fidelity.name in PRESETS else None
+    if preset is None or not math.isclose(preset.particle_radius, radius, rel_tol=1e-6):
+        command += f" --grain-diameter {2 * radius:g}"
+    if preset is None or not math.isclose(preset.youngs_modulus, fidelity.youngs_modulus, rel_tol=1e-6):
+        command += f" --set youngs_modulus={_pa(fidelity.youngs_modulus)}"
+    return [
+        f"{path}: fidelity: the soil of {material_path.name} was calibrated on grains of {where}, not on "
+        f"this study's (d = {2e3 * radius:g} mm, E = {_pa(youngs)} Pa): its contact values are carried there, "
+        f"not shown to meet the soil's targets; check with {command}"
+    ]
+
+
+def _pa(value: float) -> str:
+    return f"{value:.3g}".replace("e+0", "e").replace("e+", "e")
 
 
 def check_output_dir(out: Path, field: str) -> None:
