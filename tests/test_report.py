@@ -360,3 +360,17 @@ def test_the_page_says_who_made_it_and_which_runs_began_unsettled(report):
     page = report_html.page("two", "", [], unsettled=["gsl w=pi th=+0 s1", "target w=pi th=+0 s1"])
     assert 'id="unsettled"' in page and "Runs that began driving before the wheel settled (2)" in page
     assert "<li>gsl w=pi th=+0 s1</li>" in page
+
+
+def test_the_report_carries_the_studys_input_warnings_under_the_verdict(report):
+    # the tiny preset's grain is none that FJS-1 was calibrated on: the study is warned at load,
+    # and the report says so where its numbers are read, not only on the sweep's stderr
+    folder, _ = report
+    errors = (folder / "errors.md").read_text()
+    verdict_at = errors.index("Verdict:")
+    caution_at = errors.index("Read the numbers below with the study's inputs")
+    assert verdict_at < caution_at < errors.index("Each test run is mapped")
+    assert "was calibrated on grains of d = 10 mm, E = 1e7 Pa" in errors
+    text = (folder / "index.html").read_text()
+    assert 'id="inputs"' in text and text.index('id="verdict"') < text.index('id="inputs"')
+    assert 'id="inputs"' not in report_html.page("none", "", [])

@@ -181,7 +181,9 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
     paragraph = verdict.paragraph(steady_table, table)
     atomic_write_text(
         folder / "errors.md",
-        markdown_table(table, study, missing, mean_table, steady_table, seeds, bias_table, paragraph)
+        markdown_table(
+            table, study, missing, mean_table, steady_table, seeds, bias_table, paragraph + caution_text(study)
+        )
         + "".join(f"{line}\n" for line in unsettled_lines(unsettled))
         + "\n"
         + "\n".join(provenance.report_lines(made))
@@ -194,7 +196,17 @@ def compare_study(study: Study, plots: bool = True) -> ComparisonReport:
 
         figures = plots_mod.write_figures(study, table, series_for_plots, folder, steady_table)
     page = report_html.write(
-        folder, study.name, paragraph, figures, steady_table, table, bias_table, missing, unsettled, made
+        folder,
+        study.name,
+        paragraph,
+        figures,
+        steady_table,
+        table,
+        bias_table,
+        missing,
+        unsettled,
+        made,
+        cautions=study.warnings,
     )
     return ComparisonReport(
         table, folder, figures, missing, steady_table, seeds, bias_table, made, unsettled, paragraph, page
@@ -210,6 +222,15 @@ def unsettled_runs(study: Study, done: dict, sinks: dict[RunSpec, dict]) -> list
     """The compared runs whose sink-in reached its cap before the wheel settled (``sink.settled`` false)."""
     labels = {spec: label for label, spec in study.runs()}
     return [labels[spec] for spec in labels if spec in done and sinks.get(spec, {}).get("settled") is False]
+
+
+def caution_text(study: Study) -> str:
+    """errors.md's list of the study's input warnings, under the verdict: a soil used off the grain it
+    was calibrated on, a slope beyond repose. The numbers below hold for those inputs."""
+    if not study.warnings:
+        return ""
+    items = "".join(f"\n- {warning}" for warning in study.warnings)
+    return f"\n\nRead the numbers below with the study's inputs, which gslrun warned about:{items}"
 
 
 def unsettled_lines(unsettled: list[str]) -> list[str]:

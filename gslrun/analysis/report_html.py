@@ -243,6 +243,14 @@ def _code_spans(markdown: str) -> str:
     return re.sub(r"`([^`]*)`", r"<code>\1</code>", html.escape(markdown))
 
 
+def _cautions_section(cautions: Sequence[str]) -> str:
+    """The study's input warnings (a soil off its calibrated grain, a slope beyond repose), under the verdict."""
+    if not cautions:
+        return ""
+    items = "".join(f"<li>{html.escape(c)}</li>" for c in cautions)
+    return f'<h2 id="inputs">Read with the study\'s inputs ({len(cautions)} warning(s))</h2><ul>{items}</ul>'
+
+
 def _unsettled_section(labels: Sequence[str]) -> str:
     """The runs whose sink-in reached its cap: their drive began from a wheel still moving."""
     if not labels:
@@ -284,10 +292,11 @@ def page(
     records: Sequence[str] = (),
     unsettled: Sequence[str] = (),
     made: dict | None = None,
+    cautions: Sequence[str] = (),
 ) -> str:
     """The page's HTML. ``figures`` are image files in the page's folder; ``records``: files there to link;
     ``unsettled``: labels of runs that began driving before the wheel settled;
-    ``made``: who made the page (provenance.json's record)."""
+    ``made``: who made the page (provenance.json's record); ``cautions``: the study's input warnings."""
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en">',
@@ -299,6 +308,7 @@ def page(
         "<body>",
         f"<h1>{html.escape(name)}: does the scaling law predict the target?</h1>",
         f'<p class="verdict" id="verdict">{html.escape(paragraph or "No verdict: no steady differences yet.")}</p>',
+        _cautions_section(cautions),
         _scores_section(verdict.scores(steady_table, table) if steady_table is not None else pd.DataFrame()),
     ]
     if figures:
@@ -334,6 +344,7 @@ def write(
     missing: Sequence[str] = (),
     unsettled: Sequence[str] = (),
     made: dict | None = None,
+    cautions: Sequence[str] = (),
 ) -> Path:
     """Write ``folder/index.html`` atomically; the figures must be in ``folder`` (the page names them relative)."""
     folder = Path(folder)
@@ -344,6 +355,6 @@ def write(
     path = folder / PAGE
     atomic_write_text(
         path,
-        page(name, paragraph, figures, steady_table, table, bias_table, missing, records, unsettled, made),
+        page(name, paragraph, figures, steady_table, table, bias_table, missing, records, unsettled, made, cautions),
     )
     return path
