@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import textwrap
+import warnings
 from pathlib import Path
 
 import matplotlib
@@ -132,7 +133,10 @@ def single_run_figures(
 def _over_seeds(runs: list[pd.DataFrame], grid: np.ndarray, metric: str) -> tuple[np.ndarray, np.ndarray | None]:
     """The mean of ``metric`` over the runs on ``grid``, and its standard deviation over them (None with one run)."""
     values = np.array([interpolate_onto(run, grid, (metric,))[metric].to_numpy(float) for run in runs])
-    with np.errstate(all="ignore"):
+    # where no run has a value (one drive is shorter), the mean is NaN and so drawn as a gap;
+    # numpy says so with a RuntimeWarning, which is not the user's to read
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         mean = np.nanmean(values, axis=0) if len(runs) > 1 else values[0]
         sd = np.nanstd(values, axis=0, ddof=1) if len(runs) > 1 else None
     return mean, sd
