@@ -134,7 +134,8 @@ def test_the_sweep_command_prints_a_warning_naming_the_damaged_run(
     damage(victim.folder / "series.csv", "halved")
     result = runner.invoke(app, ["sweep", str(study.path), "--output", str(study.output_dir), "-j", "1"])
     assert result.exit_code == 0, result.output
-    warning = [line for line in result.output.splitlines() if line.startswith("warning:")]
+    # the study's own warning (tiny's grain is not one FJS-1 was calibrated on) aside
+    warning = [w for w in result.output.splitlines() if w.startswith("warning:") and "was calibrated on" not in w]
     assert len(warning) == 1 and victim.label in warning[0] and "series.csv" in warning[0]
     assert "1 run, 5 reused, 0 failed" in result.output
     assert "Traceback" not in result.output

@@ -104,7 +104,9 @@ def test_progress_goes_to_stderr_and_the_tables_to_stdout(write_study, tmp_path,
 
 def test_quiet_says_only_the_summary(write_study, tmp_path, monkeypatch, solver_looks_installed):
     result = sweep_with(write_study, tmp_path, monkeypatch, "--quiet")
-    assert result.stderr.strip() == ""
+    # warnings still show (here the study's: tiny's grain is not one FJS-1 was calibrated on); progress does not
+    lines = result.stderr.strip().splitlines()
+    assert lines and all(line.startswith("warning:") and "was calibrated on" in line for line in lines)
     assert "runs: 2 run, 0 reused, 0 failed" in result.stdout
 
 
