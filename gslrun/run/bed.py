@@ -30,6 +30,7 @@ from ..model.fidelity import BedDims, Fidelity
 from ..model.materials import Material
 from ..scene import decks
 from ..store import keys
+from .bed_tiling import section_lines
 from .engine import LaunchProfile, run_deck, tail
 
 log = logging.getLogger(__name__)
@@ -128,19 +129,11 @@ def read_data_atoms(text: str, source: Path | str = "data file") -> pd.DataFrame
     a file cut short or torn is a :class:`ParseError` naming ``source``.
     """
     header = re.search(r"^\s*(\d+)\s+atoms\s*$", text, re.MULTILINE)
-    m = re.search(r"^Atoms\b.*$", text, re.MULTILINE)
-    if not m:
+    lines = section_lines(text, "Atoms")
+    if lines is None:
         raise ParseError(f"{source}: no Atoms section (file cut short?)")
     rows = []
-    first = text.count("\n", 0, m.end())  # lines before the rest of the Atoms line
-    for number, line in enumerate(text[m.end() :].splitlines(), start=first + 1):
-        line = line.strip()
-        if not line:
-            if rows:
-                break
-            continue
-        if line[0].isalpha():
-            break
+    for number, line in lines:
         fields = line.split()
         try:
             values = [float(v) for v in fields[:7]]

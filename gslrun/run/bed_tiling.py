@@ -51,26 +51,34 @@ class Grains:
         return len(self.ids)
 
 
-def _section(text: str, name: str, source: str) -> list[list[str]] | None:
+def section_lines(text: str, name: str) -> list[tuple[int, str]] | None:
+    """The numbered lines (1-based, stripped) of a data file's section ``name`` (``Atoms``,
+    ``Velocities``), up to its first blank line or next header; None if the file has no such section."""
     m = re.search(rf"^{name}\b.*$", text, re.MULTILINE)
     if not m:
         return None
-    rows: list[list[str]] = []
-    for line in text[m.end() :].splitlines():
+    lines: list[tuple[int, str]] = []
+    first = text.count("\n", 0, m.end())  # lines before the rest of the header line
+    for number, line in enumerate(text[m.end() :].splitlines(), start=first + 1):
         line = line.strip()
         if not line:
-            if rows:
+            if lines:
                 break
             continue
         if line[0].isalpha():
             break
-        rows.append(line.split())
-    return rows
+        lines.append((number, line))
+    return lines
+
+
+def _section(text: str, name: str) -> list[list[str]] | None:
+    lines = section_lines(text, name)
+    return None if lines is None else [line.split() for _, line in lines]
 
 
 def read_grains(text: str, source: str = "data file") -> Grains:
     """The grains of a ``write_data`` file: positions, image flags and velocities."""
-    atoms = _section(text, "Atoms", source)
+    atoms = _section(text, "Atoms")
     if not atoms:
         raise ParseError(f"{source}: no Atoms section (file cut short?)")
     try:
@@ -82,7 +90,7 @@ def read_grains(text: str, source: str = "data file") -> Grains:
     image = arr[:, 7:10].astype(int) if arr.shape[1] == 10 else np.zeros((len(arr), 3), dtype=int)
     ids = arr[:, 0].astype(int)
     vel = np.zeros((len(arr), 6))
-    rows = _section(text, "Velocities", source) or []
+    rows = _section(text, "Velocities") or []
     if rows:
         try:
             v = np.array([[float(x) for x in row[:7]] for row in rows])
